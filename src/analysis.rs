@@ -1,0 +1,199 @@
+//! Linear analysis of the model about a state: static equilibrium (Newton's method on the full
+//! nonlinear force balance), the Jacobian of the equations of motion, its eigenvalues (RK4
+//! stability limit) and the undamped modes.
+
+use crate::model::{Model, State, DOF, NSTATE};
+use nalgebra::{SMatrix, SVector, SymmetricEigen};
+
+/// The 14x14 state matrix `A = df/dy`.
+pub type StateMatrix = SMatrix<f64, NSTATE, NSTATE>;
+
+/// RK4's stability bound on `|lambda| * step` used for the limit (the true region reaches 2.78
+/// on the imaginary axis and 2.79 on the real axis).
+pub const RK4_STABILITY_BOUND: f64 = 2.8;
+
+/// How the Jacobian is differenced. At a kink of a tabulated curve the one-sided differences
+/// see the slope of one side each; the central difference averages them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Difference {
+    /// `(f(y + h) - f(y)) / h`
+    Forward,
+    /// `(f(y) - f(y - h)) / h`
+    Backward,
+    /// `(f(y + h) - f(y - h)) / 2h`
+    Central,
+}
+
+fn perturbation(value: f64) -> f64 {
+    1e-7 * (1.0 + value.abs())
+}
+
+/// Jacobian of `f(t, y)` with respect to `y` by finite differences.
+pub fn jacobian(model: &Model, t: f64, y: &State, diff: Difference) -> StateMatrix {
+    let mut a = StateMatrix::zeros();
+    let f0 = model.eval(t, y);
+    for j in 0..NSTATE {
+        let h = perturbation(y[j]);
+        let mut yp = *y;
+        let mut ym = *y;
+        let (fp, fm, width) = match diff {
+            Difference::Forward => {
+                yp[j] += h;
+                (model.eval(t, &yp), f0, h)
+            }
+            Difference::Backward => {
+                ym[j] -= h;
+                (f0, model.eval(t, &ym), h)
+            }
+            Difference::Central => {
+                yp[j] += h;
+                ym[j] -= h;
+                (model.eval(t, &yp), model.eval(t, &ym), 2.0 * h)
+            }
+        };
+        for i in 0..NSTATE {
+            a[(i, j)] = (fp[i] - fm[i]) / width;
+        }
+    }
+    a
+}
+
+/// Scaled static residual: the generalised forces at rest divided by a weight scale, so that
+/// every entry is dimensionless and of order one when far from equilibrium.
+fn static_residual(model: &Model, q: &[f64; DOF], scale: &[f64; DOF]) -> SVector<f64, DOF> {
+    let mut y = [0.0; NSTATE];
+    y[..DOF].copy_from_slice(q);
+    let dy = model.eval(0.0, &y);
+    let m = model.mass_diagonal();
+    SVector::from_fn(|i, _| m[i] * dy[DOF + i] / scale[i])
+}
+
+/// Static equilibrium with the road at `t = 0`: the displacements at which every generalised
+/// force balances, found by damped Newton iteration from the undeflected state. Returns the
+/// displacements in DOF order or a description of why no equilibrium was found.
+pub fn static_equilibrium(model: &Model) -> Result<[f64; DOF], String> {
+    let v = model.vehicle();
+    let weight = (v.sprung_mass + 2.0 * v.front.unsprung_mass + 2.0 * v.rear.unsprung_mass)
+        * v.gravity.max(1.0);
+    let m = model.mass_diagonal();
+    let g = v.gravity.max(1.0);
+    let arm = v.wheelbase();
+    let scale: [f64; DOF] = [
+        m[0] * g + weight * 1e-3,
+        m[1] * g + weight * 1e-3,
+        m[2] * g + weight * 1e-3,
+        m[3] * g + weight * 1e-3,
+        weight,
+        weight * arm,
+        weight * v.track,
+    ];
+    let mut q = [0.0; DOF];
+    let mut r = static_residual(model, &q, &scale);
+    let mut converged_at = None;
+    for iter in 0..200 {
+        let norm = r.amax();
+        if norm < 1e-14 {
+            converged_at.get_or_insert(iter);
+        }
+        // Two polishing iterations past convergence take the residual to rounding level.
+        if converged_at.is_some_and(|c| iter >= c + 2) {
+            return Ok(q);
+        }
+        let mut jac = SMatrix::<f64, DOF, DOF>::zeros();
+        for j in 0..DOF {
+            let h = perturbation(q[j]);
+            let mut qp = q;
+            let mut qm = q;
+            qp[j] += h;
+            qm[j] -= h;
+            let col = (static_residual(model, &qp, &scale) - static_residual(model, &qm, &scale))
+                / (2.0 * h);
+            jac.set_column(j, &col);
+        }
+        let Some(dq) = jac.lu().solve(&(-r)) else {
+            return Err("the stiffness matrix is singular (a corner without a spring?)".into());
+        };
+        // Backtracking: accept the full Newton step unless it increases the residual.
+        let mut alpha = 1.0;
+        loop {
+            let trial: [f64; DOF] = std::array::from_fn(|i| q[i] + alpha * dq[i]);
+            let rt = static_residual(model, &trial, &scale);
+            if rt.amax() <= norm || alpha < 1e-6 || converged_at.is_some() {
+                q = trial;
+                r = rt;
+                break;
+            }
+            alpha *= 0.5;
+        }
+        if q.iter().any(|x| !x.is_finite()) {
+            return Err("Newton's method diverged".into());
+        }
+    }
+    if converged_at.is_some() {
+        return Ok(q);
+    }
+    Err(format!(
+        "Newton's method did not converge in 200 iterations (scaled residual {:e})",
+        r.amax()
+    ))
+}
+
+/// The state at rest at the given displacements.
+pub fn rest_state(q: &[f64; DOF]) -> State {
+    let mut y = [0.0; NSTATE];
+    y[..DOF].copy_from_slice(q);
+    y
+}
+
+/// Largest eigenvalue modulus `|lambda|` (1/s) of the model linearised at `y`: the larger of the
+/// forward- and backward-difference Jacobians, so a kink at the linearisation point counts
+/// with its stiffer side.
+pub fn spectral_radius(model: &Model, y: &State) -> f64 {
+    [Difference::Forward, Difference::Backward]
+        .into_iter()
+        .map(|d| {
+            jacobian(model, 0.0, y, d)
+                .complex_eigenvalues()
+                .iter()
+                .map(|l| l.norm())
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// One undamped mode of the linearised model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UndampedMode {
+    /// Natural frequency, Hz.
+    pub frequency_hz: f64,
+    /// Mode shape in DOF order, scaled to unit largest component.
+    pub shape: [f64; DOF],
+}
+
+/// Undamped modes at displacements `q`: the eigenproblem `K phi = omega^2 M phi` with `K` the
+/// tangent stiffness `-M d(qddot)/dq` from the central-difference Jacobian, solved in the
+/// symmetric form `M^-1/2 K M^-1/2`. Sorted by frequency.
+pub fn undamped_modes(model: &Model, q: &[f64; DOF]) -> Vec<UndampedMode> {
+    let a = jacobian(model, 0.0, &rest_state(q), Difference::Central);
+    let m = model.mass_diagonal();
+    let sq: [f64; DOF] = std::array::from_fn(|i| m[i].sqrt());
+    let s = SMatrix::<f64, DOF, DOF>::from_fn(|i, j| -sq[i] * a[(DOF + i, j)] / sq[j]);
+    let s = (s + s.transpose()) * 0.5;
+    let eig = SymmetricEigen::new(s);
+    let mut modes: Vec<UndampedMode> = (0..DOF)
+        .map(|k| {
+            let w2 = eig.eigenvalues[k].max(0.0);
+            let raw: [f64; DOF] = std::array::from_fn(|i| eig.eigenvectors[(i, k)] / sq[i]);
+            let big = raw
+                .iter()
+                .copied()
+                .fold(0.0_f64, |acc, x| if x.abs() > acc.abs() { x } else { acc });
+            UndampedMode {
+                frequency_hz: w2.sqrt() / (2.0 * std::f64::consts::PI),
+                shape: raw.map(|x| x / big),
+            }
+        })
+        .collect();
+    modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+    modes
+}

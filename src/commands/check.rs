@@ -1,0 +1,84 @@
+//! `vdyn check`: validate a scenario and show what would be simulated.
+
+use crate::cli::CheckArgs;
+use anyhow::Result;
+use std::process::ExitCode;
+use vdyn::curve::Element;
+use vdyn::{Scenario, Simulation, DOF_NAMES};
+
+fn element(e: &Element, unit: &str) -> String {
+    match e {
+        Element::Linear(k) => format!("linear {k} {unit}"),
+        Element::Table(c) => format!(
+            "table of {} points over [{}, {}], equivalent rate {:.1} {unit}",
+            c.x().len(),
+            c.x()[0],
+            c.x()[c.x().len() - 1],
+            c.equivalent_rate()
+        ),
+    }
+}
+
+pub fn run(args: &CheckArgs) -> Result<ExitCode> {
+    let scenario = Scenario::from_file(&args.scenario)?;
+    let sim = Simulation::prepare(scenario)?;
+    let s = &sim.scenario;
+    let v = &s.vehicle;
+    println!("{}: ok", args.scenario.display());
+    println!("name: {}", s.name);
+    if let Some(d) = &s.description {
+        println!("description: {d}");
+    }
+    println!(
+        "vehicle{}:",
+        s.preset
+            .as_ref()
+            .map(|p| format!(" (preset {p})"))
+            .unwrap_or_default()
+    );
+    println!("  sprung_mass    {} kg", v.sprung_mass);
+    println!("  cg_to_front    {} m", v.cg_to_front);
+    println!("  cg_to_rear     {} m", v.cg_to_rear);
+    println!("  track          {} m", v.track);
+    println!("  roll_inertia   {} kg m^2", v.roll_inertia);
+    println!("  pitch_inertia  {} kg m^2", v.pitch_inertia);
+    println!("  gravity        {} m/s^2", v.gravity);
+    for (name, axle) in [("front", &v.front), ("rear", &v.rear)] {
+        println!("  {name}:");
+        println!("    unsprung_mass  {} kg", axle.unsprung_mass);
+        println!("    tire_stiffness {} N/m", axle.tire_stiffness);
+        println!("    tire_damping   {} N s/m", axle.tire_damping);
+        println!("    spring         {}", element(&axle.spring, "N/m"));
+        println!("    damper         {}", element(&axle.damper, "N s/m"));
+    }
+    let f = s.suspension.factors;
+    println!(
+        "suspension: {:?}, {:?} kinematics, stiffness factors front {} rear {}, damping factors front {} rear {}",
+        s.suspension.model, s.suspension.kinematics, f.front_stiffness, f.rear_stiffness,
+        f.front_damping, f.rear_damping
+    );
+    println!("road: {:?}", s.road.feature);
+    println!(
+        "  start {} m, side {:?}, right_offset {} m",
+        s.road.start, s.road.side, s.road.right_offset
+    );
+    println!(
+        "run: {} km/h for {} s, step {} s ({} steps), output every {} s",
+        s.run.speed_kmh,
+        s.run.duration,
+        s.run.step,
+        s.run.steps(),
+        s.run.output_step
+    );
+    println!("static equilibrium (m, rad):");
+    for (name, q) in DOF_NAMES.iter().zip(&sim.equilibrium) {
+        println!("  {name:<7} {q:>12.6}");
+    }
+    println!(
+        "stability: largest |lambda| = {:.1} 1/s, RK4 step limit {:.3e} s (step is {:.1}% of it)",
+        sim.lambda_max,
+        sim.step_limit,
+        100.0 * s.run.step / sim.step_limit
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,34 @@
+//! One module per subcommand: orchestration, file I/O and terminal output.
+
+mod check;
+mod run;
+
+use crate::cli::Command;
+use std::process::ExitCode;
+
+/// Bad command-line input found by a command (exit code 2).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct UsageError(pub String);
+
+/// Run a subcommand.
+pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
+    match command {
+        Command::Run(args) => run::run(&args),
+        Command::Check(args) => check::run(&args),
+    }
+}
+
+/// 2 when the error is bad input anywhere in its chain, else 1.
+pub fn exit_code(e: &anyhow::Error) -> u8 {
+    let input = e.chain().any(|c| {
+        c.downcast_ref::<vdyn::Error>()
+            .is_some_and(|v| v.is_input())
+            || c.downcast_ref::<UsageError>().is_some()
+    });
+    if input {
+        2
+    } else {
+        1
+    }
+}

@@ -1,0 +1,121 @@
+//! `vdyn run`: simulate scenarios and write their outputs.
+
+use super::UsageError;
+use crate::cli::RunArgs;
+use anyhow::{Context, Result};
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+use vdyn::output::{write_atomic, AtomicFile, HistoryWriter, Summary, DOF_STAT_COLUMNS};
+use vdyn::{Scenario, Simulation, DOF_NAMES};
+
+/// Load and prepare every scenario first, so that bad input anywhere stops the command before
+/// any output exists.
+pub fn run(args: &RunArgs) -> Result<ExitCode> {
+    let mut sims = Vec::new();
+    let mut names = HashSet::new();
+    for path in &args.scenarios {
+        let scenario = Scenario::from_file(path)?;
+        if !names.insert(scenario.name.clone()) {
+            return Err(UsageError(format!(
+                "{}: scenario name `{}` is used by another scenario of this command; \
+                 their outputs would overwrite each other",
+                path.display(),
+                scenario.name
+            ))
+            .into());
+        }
+        sims.push(Simulation::prepare(scenario)?);
+    }
+    for sim in &sims {
+        let dir = args.output.join(&sim.scenario.name);
+        let started = Instant::now();
+        let summary =
+            run_one(sim, &dir).with_context(|| format!("scenario `{}`", sim.scenario.name))?;
+        if !args.quiet {
+            print_table(&summary, &dir, started.elapsed().as_secs_f64());
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Run one simulation into `dir`; on failure remove what it wrote.
+fn run_one(sim: &Simulation, dir: &Path) -> Result<Summary> {
+    let created = !dir.exists();
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let result = write_outputs(sim, dir);
+    if result.is_err() && created {
+        // Only removes the directory if nothing else is in it.
+        let _ = std::fs::remove_dir(dir);
+    }
+    result
+}
+
+fn write_outputs(sim: &Simulation, dir: &Path) -> Result<Summary> {
+    let history_path = dir.join("history.csv");
+    let mut file = AtomicFile::create(&history_path)?;
+    let stride = sim.scenario.run.output_stride();
+    let mut history = HistoryWriter::new(file.writer(), stride, history_path.clone())?;
+    let (summary, _) = sim.run_observed(&mut history)?;
+    drop(history);
+    let json_path = dir.join("summary.json");
+    let csv_path = dir.join("summary.csv");
+    let json = serde_json::to_string_pretty(&summary)? + "\n";
+    // Write the summaries first and commit the history last: a directory whose history.csv
+    // exists is complete.
+    write_atomic(&json_path, json.as_bytes())?;
+    write_atomic(&csv_path, summary_csv(&summary).as_bytes())?;
+    file.commit()?;
+    Ok(summary)
+}
+
+/// `summary.csv`: the per-DOF table, one row per DOF.
+pub fn summary_csv(summary: &Summary) -> String {
+    let mut out = String::from("dof,");
+    out += &DOF_STAT_COLUMNS.join(",");
+    out.push('\n');
+    for (name, st) in DOF_NAMES.iter().zip(&summary.dofs.0) {
+        out += name;
+        for v in st.values() {
+            out.push(',');
+            out += &v.to_string();
+        }
+        out.push('\n');
+    }
+    out
+}
+
+fn print_table(summary: &Summary, dir: &Path, seconds: f64) {
+    println!(
+        "{}: {} steps of {} s in {:.2} s -> {}",
+        summary.scenario,
+        summary.steps,
+        summary.step,
+        seconds,
+        PathBuf::from(dir).display()
+    );
+    println!(
+        "  {:<7} {:>12} {:>12} {:>12} {:>12}",
+        "dof", "initial", "min", "max", "amplitude"
+    );
+    for (name, st) in DOF_NAMES.iter().zip(&summary.dofs.0) {
+        println!(
+            "  {:<7} {:>12.6} {:>12.6} {:>12.6} {:>12.6}",
+            name, st.initial, st.min, st.max, st.amplitude
+        );
+    }
+    println!(
+        "  peak |bounce acceleration| {:.3} m/s^2 at t = {:.3} s{}",
+        summary.peak_platform_acceleration.value,
+        summary.peak_platform_acceleration.t,
+        if summary.extrapolated_samples > 0 {
+            format!(
+                "; {} element evaluations outside their tables (extrapolated)",
+                summary.extrapolated_samples
+            )
+        } else {
+            String::new()
+        }
+    );
+}

@@ -1,0 +1,234 @@
+//! Suspension element characteristics: tabulated force curves (paper Fig. 3) or linear rates.
+//!
+//! A spring maps deflection (m, positive in extension) to force (N, positive in tension); a damper
+//! maps velocity (m/s, positive in extension) to force. Tables are interpolated piecewise-linearly
+//! (the paper's "linear interpolation considering two subsequent values"), and outside the table
+//! the end segment is extended linearly.
+
+use crate::error::Result;
+use crate::table;
+
+/// Column names of a spring table.
+pub const SPRING_HEADER: [&str; 2] = ["deflection_m", "force_n"];
+/// Column names of a damper table.
+pub const DAMPER_HEADER: [&str; 2] = ["velocity_m_s", "force_n"];
+
+/// A validated piecewise-linear curve: at least two points, x strictly increasing, all finite.
+/// Segment slopes and intercepts are precomputed so that an evaluation is one multiply-add.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curve {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    /// `slope[i]`, `intercept[i]`: the line through points i and i+1 (`y = intercept + slope x`).
+    slope: Vec<f64>,
+    intercept: Vec<f64>,
+}
+
+impl Curve {
+    /// Build from points; `source_name` names the data in errors. The same rules as for a CSV
+    /// table apply (at least two points, finite, x strictly increasing).
+    pub fn new(source_name: &str, x: Vec<f64>, y: Vec<f64>) -> Result<Curve> {
+        table::check_points(source_name, &x, &y)?;
+        Ok(Curve::from_validated(x, y))
+    }
+
+    /// Parse a CSV table with the given header (see [`SPRING_HEADER`], [`DAMPER_HEADER`]).
+    pub fn from_csv(source_name: &str, text: &str, header: [&str; 2]) -> Result<Curve> {
+        let mut t = table::parse(source_name, text, &header, &[])?;
+        let y = t.columns.pop().unwrap_or_default();
+        let x = t.columns.pop().unwrap_or_default();
+        Ok(Curve::from_validated(x, y))
+    }
+
+    fn from_validated(x: Vec<f64>, y: Vec<f64>) -> Curve {
+        let slope: Vec<f64> = x
+            .windows(2)
+            .zip(y.windows(2))
+            .map(|(xs, ys)| (ys[1] - ys[0]) / (xs[1] - xs[0]))
+            .collect();
+        let intercept = slope
+            .iter()
+            .zip(x.iter().zip(&y))
+            .map(|(m, (x0, y0))| y0 - m * x0)
+            .collect();
+        Curve {
+            x,
+            y,
+            slope,
+            intercept,
+        }
+    }
+
+    /// The tabulated abscissae.
+    pub fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// The tabulated ordinates.
+    pub fn y(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// The curve with every force multiplied by `factor` (paper Fig. 8).
+    pub fn scaled(&self, factor: f64) -> Curve {
+        Curve::from_validated(self.x.clone(), self.y.iter().map(|v| v * factor).collect())
+    }
+
+    /// Least-squares slope through the origin over the tabulated points,
+    /// `sum(x y) / sum(x^2)`: the paper's "equivalent" linear coefficient.
+    pub fn equivalent_rate(&self) -> f64 {
+        let sxy: f64 = self.x.iter().zip(&self.y).map(|(x, y)| x * y).sum();
+        let sxx: f64 = self.x.iter().map(|x| x * x).sum();
+        sxy / sxx
+    }
+
+    /// True when `q` lies outside the tabulated range (evaluation extrapolates).
+    #[inline]
+    pub fn is_outside(&self, q: f64) -> bool {
+        q < self.x[0] || q > self.x[self.x.len() - 1]
+    }
+
+    /// Evaluate at `q` by binary search.
+    pub fn eval(&self, q: f64) -> f64 {
+        let i = self.x[1..self.x.len() - 1].partition_point(|&xi| xi <= q);
+        self.intercept[i] + self.slope[i] * q
+    }
+
+    /// Local slope (tangent) at `q`; at a tabulated point, the slope of the segment to its right.
+    pub fn slope_at(&self, q: f64) -> f64 {
+        let i = self.x[1..self.x.len() - 1].partition_point(|&xi| xi <= q);
+        self.slope[i]
+    }
+
+    /// Evaluate at `q`, starting the segment search at `*segment` and leaving there the segment
+    /// used. Successive queries of a smooth simulation move at most a segment or two, so this is
+    /// a couple of comparisons instead of a binary search. `*segment` must be a valid segment
+    /// index (`< number of points - 1`); 0 always is.
+    #[inline(always)]
+    pub fn eval_from(&self, q: f64, segment: &mut usize) -> f64 {
+        let last = self.slope.len() - 1;
+        let mut i = (*segment).min(last);
+        while i > 0 && q < self.x[i] {
+            i -= 1;
+        }
+        while i < last && q >= self.x[i + 1] {
+            i += 1;
+        }
+        *segment = i;
+        self.intercept[i] + self.slope[i] * q
+    }
+}
+
+/// A suspension element: a tabulated curve or a linear rate (N/m for springs, N s/m for dampers).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Element {
+    /// `F = rate * q`.
+    Linear(f64),
+    /// Piecewise-linear table.
+    Table(Curve),
+}
+
+impl Element {
+    /// The element with its force multiplied by `factor`.
+    pub fn scaled(&self, factor: f64) -> Element {
+        match self {
+            Element::Linear(k) => Element::Linear(k * factor),
+            Element::Table(c) => Element::Table(c.scaled(factor)),
+        }
+    }
+
+    /// The equivalent linear rate: the rate itself, or the table's least-squares slope.
+    pub fn equivalent_rate(&self) -> f64 {
+        match self {
+            Element::Linear(k) => *k,
+            Element::Table(c) => c.equivalent_rate(),
+        }
+    }
+
+    /// The element replaced by its equivalent linear rate (`model = "linear"`).
+    pub fn linearised(&self) -> Element {
+        Element::Linear(self.equivalent_rate())
+    }
+
+    /// Force at `q` (no segment hint; for set-up code, not the integration loop).
+    pub fn force(&self, q: f64) -> f64 {
+        match self {
+            Element::Linear(k) => k * q,
+            Element::Table(c) => c.eval(q),
+        }
+    }
+
+    /// Tangent stiffness (or damping) at `q`.
+    pub fn tangent(&self, q: f64) -> f64 {
+        match self {
+            Element::Linear(k) => *k,
+            Element::Table(c) => c.slope_at(q),
+        }
+    }
+
+    /// Force at `q` with a segment hint (see [`Curve::eval_from`]).
+    #[inline(always)]
+    pub fn force_from(&self, q: f64, segment: &mut usize) -> f64 {
+        match self {
+            Element::Linear(k) => k * q,
+            Element::Table(c) => c.eval_from(q, segment),
+        }
+    }
+
+    /// True when `q` is outside the table (never for a linear rate).
+    #[inline]
+    pub fn is_outside(&self, q: f64) -> bool {
+        match self {
+            Element::Linear(_) => false,
+            Element::Table(c) => c.is_outside(q),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tri() -> Curve {
+        Curve::new("t", vec![-1.0, 0.0, 2.0], vec![-3.0, 0.0, 2.0]).unwrap()
+    }
+
+    #[test]
+    fn interpolates_and_extends_end_segments() {
+        let c = tri();
+        assert_eq!(c.eval(-0.5), -1.5);
+        assert_eq!(c.eval(1.0), 1.0);
+        assert_eq!(c.eval(-2.0), -6.0); // slope 3 extended
+        assert_eq!(c.eval(4.0), 4.0); // slope 1 extended
+        assert!(c.is_outside(-1.5) && c.is_outside(2.5) && !c.is_outside(0.3));
+    }
+
+    #[test]
+    fn hinted_and_binary_search_agree_everywhere() {
+        let c = tri();
+        let mut seg = 0;
+        for k in -400..=400 {
+            let q = k as f64 * 0.01 * if k % 3 == 0 { -1.0 } else { 1.0 };
+            assert_eq!(c.eval_from(q, &mut seg), c.eval(q), "q = {q}");
+        }
+        let mut seg = 1;
+        assert_eq!(c.eval_from(-5.0, &mut seg), -15.0);
+        assert_eq!(seg, 0);
+    }
+
+    #[test]
+    fn equivalent_rate_is_least_squares_through_origin() {
+        // Points on y = 5x give exactly 5; sum(xy)/sum(x^2) for (1,1),(2,3): 7/5.
+        let c = Curve::new("t", vec![-1.0, 0.5, 2.0], vec![-5.0, 2.5, 10.0]).unwrap();
+        assert!((c.equivalent_rate() - 5.0).abs() < 1e-12);
+        let c = Curve::new("t", vec![1.0, 2.0], vec![1.0, 3.0]).unwrap();
+        assert!((c.equivalent_rate() - 1.4).abs() < 1e-12);
+    }
+
+    #[test]
+    fn scaling_scales_forces_and_rate() {
+        let c = tri().scaled(1.3);
+        assert!((c.eval(1.0) - 1.3).abs() < 1e-12);
+        assert!((Element::Linear(2.0).scaled(1.5).equivalent_rate() - 3.0).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,89 @@
+//! Typed errors of the library.
+//!
+//! Every error says where it comes from (the file, the TOML key path, the CSV row, the simulation
+//! time) and which class it belongs to: [`Error::is_input`] separates bad input (exit code 2 in the
+//! binary) from failures of a well-formed run (I/O, divergence: exit code 1).
+
+use std::path::PathBuf;
+
+/// Result alias of the library.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Everything that can go wrong in vdyn's library.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The scenario file is not valid TOML or does not match the schema. The message from the
+    /// TOML parser carries the line, the column and the key path.
+    #[error("{file}: {message}")]
+    Toml { file: PathBuf, message: String },
+
+    /// A value is present and well typed but out of its valid range, missing, or inconsistent.
+    #[error("{file}: `{key}`: {message}")]
+    Invalid {
+        file: PathBuf,
+        key: String,
+        message: String,
+    },
+
+    /// A curve or profile table is malformed. `row` is the 1-based line number in the file
+    /// (the header is line 1), when the problem belongs to a row.
+    #[error("{}{}: {message}", source_name, row.map(|r| format!(", line {r}")).unwrap_or_default())]
+    Table {
+        source_name: String,
+        row: Option<usize>,
+        message: String,
+    },
+
+    /// A file named by the input could not be read.
+    #[error("{}: cannot read: {source}", path.display())]
+    Read {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+
+    /// The requested step is past RK4's stability bound for the linearised model.
+    #[error(
+        "{file}: `run.step` = {step:e} s is past the RK4 stability limit of this model \
+         ({limit:e} s: the fastest mode has |lambda| = {lambda_max:.1} 1/s and RK4 needs \
+         |lambda| * step <= 2.8); use a step of at most {limit:e} s"
+    )]
+    Unstable {
+        file: PathBuf,
+        step: f64,
+        limit: f64,
+        lambda_max: f64,
+    },
+
+    /// Newton's method found no static equilibrium.
+    #[error("{file}: no static equilibrium found: {message}")]
+    NoEquilibrium { file: PathBuf, message: String },
+
+    /// The state became NaN or infinite during a run.
+    #[error("the simulation diverged at t = {time} s (state is no longer finite)")]
+    Diverged { time: f64 },
+
+    /// Writing an output failed.
+    #[error("{}: cannot write: {source}", path.display())]
+    Write {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+impl Error {
+    /// True when the error is the input's fault (the binary exits with code 2), false for
+    /// failures of a valid run (code 1).
+    pub fn is_input(&self) -> bool {
+        match self {
+            Error::Toml { .. }
+            | Error::Invalid { .. }
+            | Error::Table { .. }
+            | Error::Read { .. }
+            | Error::Unstable { .. }
+            | Error::NoEquilibrium { .. } => true,
+            Error::Diverged { .. } | Error::Write { .. } => false,
+        }
+    }
+}

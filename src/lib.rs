@@ -1,0 +1,49 @@
+//! # vdyn: ride dynamics of road vehicles
+//!
+//! The 7-DOF full-vehicle model (chassis bounce, pitch and roll; four unsprung masses) with
+//! nonlinear suspension springs and dampers from tabulated curves, tyres as spring-dampers,
+//! gravity and static preload kept, integrated with fixed-step RK4.
+//!
+//! ```
+//! use vdyn::{Scenario, Simulation};
+//! use std::path::Path;
+//!
+//! let toml = r#"
+//!     [vehicle]
+//!     preset = "light-truck-loaded"
+//!     [suspension]
+//!     model = "linear"
+//!     [road]
+//!     kind = "hole"
+//!     length = 1.0
+//!     depth = 0.15
+//!     side = "right"
+//!     [run]
+//!     speed_kmh = 40.0
+//!     duration = 0.5
+//! "#;
+//! let scenario = Scenario::from_toml(toml, Path::new("hole.toml"), Path::new(".")).unwrap();
+//! let sim = Simulation::prepare(scenario).unwrap();
+//! let (summary, _final_state) = sim.run_summary().unwrap();
+//! // With the equivalent linear rates the loaded truck settles 0.15412 m below its
+//! // undeflected position (paper Section 3).
+//! assert!((summary.dofs.0[4].initial / -0.15412 - 1.0).abs() < 2e-3);
+//! assert!(summary.dofs.0[6].amplitude > 0.0); // a hole on one side excites roll
+//! ```
+
+pub mod analysis;
+pub mod curve;
+pub mod error;
+pub mod integrate;
+pub mod model;
+pub mod output;
+pub mod scenario;
+pub mod sim;
+pub(crate) mod table;
+
+pub use curve::{Curve, Element};
+pub use error::{Error, Result};
+pub use model::{Model, State, DOF, DOF_NAMES};
+pub use output::{Summary, SummaryBuilder};
+pub use scenario::Scenario;
+pub use sim::Simulation;

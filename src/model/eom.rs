@@ -1,0 +1,294 @@
+//! Equations of motion, paper Eqs. (1)-(3), evaluated from the element forces at every call.
+//!
+//! State layout (`NSTATE` = 14): displacements `x1 x2 x3 x4 xp theta1 theta2` (m, m, rad) followed
+//! by their velocities, in the paper's DOF order (1 FL, 2 RL, 3 FR, 4 RR).
+//!
+//! Sign conventions (paper Eqs. (2)-(3)): suspension deflection `u_i - x_i` and tyre deflection
+//! `x_i - z_i` are positive in extension; a positive force is tension. Positive `theta1` lowers the
+//! front corners, positive `theta2` raises the left corners.
+
+use super::road::Road;
+use super::vehicle::Vehicle;
+use crate::curve::Element;
+
+/// Number of mechanical degrees of freedom.
+pub const DOF: usize = 7;
+/// Length of the first-order state.
+pub const NSTATE: usize = 2 * DOF;
+/// A first-order state `[q, qdot]`.
+pub type State = [f64; NSTATE];
+/// Names of the DOFs in state order; the output files use these.
+pub const DOF_NAMES: [&str; DOF] = ["x1", "x2", "x3", "x4", "xp", "theta1", "theta2"];
+
+/// Corner kinematics of paper Eq. (2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kinematics {
+    /// The paper's small-rotation form `u_i = xp + l_i theta1 + s_i theta2`.
+    SmallAngle,
+    /// The sin/cos form `u_i = xp + l_i sin(theta1) + s_i cos(theta1) sin(theta2)`.
+    Exact,
+}
+
+/// Per-corner quantities recorded at the first RK4 stage of every step (the state the step
+/// starts from), for outputs and summaries.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CornerRecord {
+    /// Road elevation under each wheel, m.
+    pub z: [f64; 4],
+    /// Road input rate, m/s.
+    pub zdot: [f64; 4],
+    /// Suspension deflection `u_i - x_i`, m (extension +).
+    pub susp_defl: [f64; 4],
+    /// Suspension deflection rate, m/s.
+    pub susp_vel: [f64; 4],
+    /// Suspension force `F_i2` (spring + damper), N (tension +).
+    pub susp_force: [f64; 4],
+    /// Tyre force `F_i1`, N (tension +).
+    pub tire_force: [f64; 4],
+    /// The spring was evaluated outside its table.
+    pub spring_outside: [bool; 4],
+    /// The damper was evaluated outside its table.
+    pub damper_outside: [bool; 4],
+}
+
+/// Mutable look-up hints carried from one evaluation to the next (curve segments, road profile
+/// segments). Any value is valid; it only makes look-ups faster.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Scratch {
+    spring: [usize; 4],
+    damper: [usize; 4],
+    road: [usize; 4],
+}
+
+/// The assembled model: a vehicle on a road at a constant speed, with the suspension elements
+/// already scaled and (for the linear model) linearised.
+#[derive(Debug, Clone)]
+pub struct Model {
+    vehicle: Vehicle,
+    road: Road,
+    kinematics: Kinematics,
+    speed: f64,
+    // Derived, per corner (FL, RL, FR, RR):
+    inv_mass: [f64; 4],
+    kt: [f64; 4],
+    ct: [f64; 4],
+    /// Longitudinal lever `l_i`: -a1 front, +a2 rear.
+    lever: [f64; 4],
+    /// Lateral half-track `s_i`: +a3/2 left, -a3/2 right.
+    half_track: [f64; 4],
+    springs: [Element; 4],
+    dampers: [Element; 4],
+    inv_mp: f64,
+    inv_iyy: f64,
+    inv_ixx: f64,
+    g: f64,
+    wheelbase: f64,
+}
+
+impl Model {
+    /// Assemble the model. `speed` is in m/s. Parameters are assumed validated (see
+    /// [`crate::scenario`]).
+    pub fn new(vehicle: Vehicle, road: Road, kinematics: Kinematics, speed: f64) -> Model {
+        let axle = |i: usize| vehicle.axle(i).clone();
+        let a1 = vehicle.cg_to_front;
+        let a2 = vehicle.cg_to_rear;
+        let h = vehicle.track / 2.0;
+        Model {
+            inv_mass: std::array::from_fn(|i| 1.0 / axle(i).unsprung_mass),
+            kt: std::array::from_fn(|i| axle(i).tire_stiffness),
+            ct: std::array::from_fn(|i| axle(i).tire_damping),
+            lever: [-a1, a2, -a1, a2],
+            half_track: [h, h, -h, -h],
+            springs: std::array::from_fn(|i| axle(i).spring),
+            dampers: std::array::from_fn(|i| axle(i).damper),
+            inv_mp: 1.0 / vehicle.sprung_mass,
+            inv_iyy: 1.0 / vehicle.pitch_inertia,
+            inv_ixx: 1.0 / vehicle.roll_inertia,
+            g: vehicle.gravity,
+            wheelbase: vehicle.wheelbase(),
+            vehicle,
+            road,
+            kinematics,
+            speed,
+        }
+    }
+
+    /// The vehicle the model was built from.
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    /// The road.
+    pub fn road(&self) -> &Road {
+        &self.road
+    }
+
+    /// Speed, m/s.
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
+
+    /// Corner kinematics in use.
+    pub fn kinematics(&self) -> Kinematics {
+        self.kinematics
+    }
+
+    /// The mass matrix diagonal in DOF order: `m1 m2 m3 m4 m_p I_yy I_xx`.
+    pub fn mass_diagonal(&self) -> [f64; DOF] {
+        let v = &self.vehicle;
+        [
+            v.front.unsprung_mass,
+            v.rear.unsprung_mass,
+            v.front.unsprung_mass,
+            v.rear.unsprung_mass,
+            v.sprung_mass,
+            v.pitch_inertia,
+            v.roll_inertia,
+        ]
+    }
+
+    /// Corner displacement `u_i` and the kinematic Jacobian row `(du/dtheta1, du/dtheta2)`
+    /// (`du/dxp` = 1), paper Eq. (2).
+    #[inline(always)]
+    fn corner(&self, i: usize, q: &[f64]) -> (f64, f64, f64) {
+        let (xp, th1, th2) = (q[4], q[5], q[6]);
+        match self.kinematics {
+            Kinematics::SmallAngle => (
+                xp + self.lever[i] * th1 + self.half_track[i] * th2,
+                self.lever[i],
+                self.half_track[i],
+            ),
+            Kinematics::Exact => {
+                let (s1, c1) = th1.sin_cos();
+                let (s2, c2) = th2.sin_cos();
+                (
+                    xp + self.lever[i] * s1 + self.half_track[i] * c1 * s2,
+                    self.lever[i] * c1 - self.half_track[i] * s1 * s2,
+                    self.half_track[i] * c1 * c2,
+                )
+            }
+        }
+    }
+
+    /// Time derivative of the state, paper Eqs. (1)-(3): `dy = f(t, y)`.
+    ///
+    /// The platform's generalised forces are `-J^T F` with `J` the corner Jacobian of Eq. (2); with
+    /// small-angle kinematics `J` is constant and this is exactly Eq. (1). With `RECORD` the
+    /// corner quantities are written to `rec`; without, `rec` is left alone.
+    #[inline(always)]
+    pub fn deriv<const RECORD: bool>(
+        &self,
+        t: f64,
+        y: &State,
+        dy: &mut State,
+        scratch: &mut Scratch,
+        rec: &mut CornerRecord,
+    ) {
+        let (q, qd) = y.split_at(DOF);
+        let (z, zd) = self
+            .road
+            .inputs(t, self.speed, self.wheelbase, &mut scratch.road);
+        let mut sum_f = 0.0;
+        let mut pitch = 0.0;
+        let mut roll = 0.0;
+        for i in 0..4 {
+            let (u, j1, j2) = self.corner(i, q);
+            let ud = qd[4] + j1 * qd[5] + j2 * qd[6];
+            let defl = u - q[i];
+            let vel = ud - qd[i];
+            // Eq. (3): suspension (i2) and tyre (i1) forces.
+            let f2 = self.springs[i].force_from(defl, &mut scratch.spring[i])
+                + self.dampers[i].force_from(vel, &mut scratch.damper[i]);
+            let f1 = self.kt[i] * (q[i] - z[i]) + self.ct[i] * (qd[i] - zd[i]);
+            // Eq. (1), unsprung masses: m_i x_i'' = F_i2 - F_i1 - m_i g.
+            dy[DOF + i] = (f2 - f1) * self.inv_mass[i] - self.g;
+            sum_f += f2;
+            pitch += j1 * f2;
+            roll += j2 * f2;
+            if RECORD {
+                rec.z[i] = z[i];
+                rec.zdot[i] = zd[i];
+                rec.susp_defl[i] = defl;
+                rec.susp_vel[i] = vel;
+                rec.susp_force[i] = f2;
+                rec.tire_force[i] = f1;
+                rec.spring_outside[i] = self.springs[i].is_outside(defl);
+                rec.damper_outside[i] = self.dampers[i].is_outside(vel);
+            }
+        }
+        dy[..DOF].copy_from_slice(qd);
+        // Eq. (1), platform: bounce, pitch (Euler about y'), roll (Euler about x').
+        dy[DOF + 4] = -sum_f * self.inv_mp - self.g;
+        dy[DOF + 5] = -pitch * self.inv_iyy;
+        dy[DOF + 6] = -roll * self.inv_ixx;
+    }
+
+    /// `f(t, y)` without hints or records, for set-up code (equilibrium, linearisation).
+    pub fn eval(&self, t: f64, y: &State) -> State {
+        let mut dy = [0.0; NSTATE];
+        self.deriv::<false>(
+            t,
+            y,
+            &mut dy,
+            &mut Scratch::default(),
+            &mut CornerRecord::default(),
+        );
+        dy
+    }
+
+    /// The corner record at `(t, y)`.
+    pub fn record(&self, t: f64, y: &State) -> CornerRecord {
+        let mut dy = [0.0; NSTATE];
+        let mut rec = CornerRecord::default();
+        self.deriv::<true>(t, y, &mut dy, &mut Scratch::default(), &mut rec);
+        rec
+    }
+
+    /// Mechanical energy relative to the undeflected state at rest: kinetic, spring and tyre
+    /// strain (integrals of the element curves from zero deflection), and gravity potential.
+    /// Conserved when damping and road input are zero. Strain energy of tabulated springs is
+    /// integrated exactly over the piecewise-linear curve.
+    pub fn energy(&self, t: f64, y: &State) -> f64 {
+        let (q, qd) = y.split_at(DOF);
+        let m = self.mass_diagonal();
+        let kinetic: f64 = (0..DOF).map(|i| 0.5 * m[i] * qd[i] * qd[i]).sum();
+        let rec = self.record(t, y);
+        let strain: f64 = (0..4)
+            .map(|i| {
+                let d = rec.susp_defl[i];
+                let spring = match &self.springs[i] {
+                    Element::Linear(k) => 0.5 * k * d * d,
+                    Element::Table(c) => integrate_curve(c, d),
+                };
+                let td = q[i] - rec.z[i];
+                spring + 0.5 * self.kt[i] * td * td
+            })
+            .sum();
+        let gravity: f64 = (0..5).map(|i| m[i] * self.g * q[i]).sum();
+        kinetic + strain + gravity
+    }
+}
+
+/// `integral_0^d F(x) dx` of a piecewise-linear curve (trapezoids are exact on it).
+fn integrate_curve(c: &crate::curve::Curve, d: f64) -> f64 {
+    // Fine sub-sampling between 0 and d, every sub-interval inside one segment is exact; the
+    // breakpoints are included explicitly.
+    let mut pts: Vec<f64> = c
+        .x()
+        .iter()
+        .copied()
+        .filter(|&x| (x > 0.0_f64.min(d)) && (x < 0.0_f64.max(d)))
+        .collect();
+    pts.push(0.0);
+    pts.push(d);
+    pts.sort_by(f64::total_cmp);
+    let area: f64 = pts
+        .windows(2)
+        .map(|w| 0.5 * (c.eval(w[0]) + c.eval(w[1])) * (w[1] - w[0]))
+        .sum();
+    if d >= 0.0 {
+        area
+    } else {
+        -area
+    }
+}

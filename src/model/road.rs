@@ -1,0 +1,283 @@
+//! Road inputs: the elevation `h(s)` of a wheel track as a function of the distance `s` along the
+//! road, and the wheel inputs `z_i(t)` of paper Fig. 4.
+//!
+//! The front wheels see `h(v t)`, the rear wheels `h(v t - (a1 + a2))` (the paper's wheelbase
+//! delay). The input rate is `v h'(s)`, with `h'` computed analytically.
+
+use crate::curve::Curve;
+use std::f64::consts::PI;
+
+/// Which wheel track carries the feature.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    /// Both tracks (left and right wheels).
+    Both,
+    /// Left wheels (1, 2) only.
+    Left,
+    /// Right wheels (3, 4) only.
+    Right,
+}
+
+/// The shape of a road feature, starting at `s = 0` (the [`Road`] shifts it by `start`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Feature {
+    /// A flat road: `h = 0`.
+    Flat,
+    /// Haversine bump: `h = H/2 (1 - cos(2 pi s / L))` on `[0, L]`.
+    SpeedBump { length: f64, height: f64 },
+    /// Haversine hole: `h = -D/2 (1 - cos(2 pi s / L))` on `[0, L]`.
+    Hole { length: f64, depth: f64 },
+    /// Stones of width `w` separated by haversine grooves of width `gap` and depth `depth`,
+    /// over `[0, length]` (length may be infinite).
+    Cobblestone {
+        stone_width: f64,
+        gap: f64,
+        depth: f64,
+        length: f64,
+    },
+    /// `h = A sin(2 pi s / lambda)` over `cycles` wavelengths (may be infinite).
+    Sine {
+        amplitude: f64,
+        wavelength: f64,
+        cycles: f64,
+    },
+    /// Measured elevation: left and right tracks, linear interpolation, end values held.
+    Profile { left: Curve, right: Curve },
+}
+
+/// A road: a feature placed at `start` on the chosen side, the right track optionally shifted.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Road {
+    /// The feature's shape.
+    pub feature: Feature,
+    /// Distance (m) the front axle travels before the feature begins.
+    pub start: f64,
+    /// Which track sees the feature.
+    pub side: Side,
+    /// The right track sees `h(s - right_offset)`, m.
+    pub right_offset: f64,
+}
+
+/// Haversine `-D/2 (1 - cos(2 pi s/L))` and its derivative on `[0, L]`, zero outside.
+#[inline]
+fn haversine(s: f64, length: f64, amplitude: f64) -> (f64, f64) {
+    if !(0.0..=length).contains(&s) {
+        return (0.0, 0.0);
+    }
+    let w = 2.0 * PI / length;
+    let (sin, cos) = (w * s).sin_cos();
+    (amplitude / 2.0 * (1.0 - cos), amplitude / 2.0 * w * sin)
+}
+
+/// Profile value and slope: linear interpolation, end values held (slope 0 outside).
+#[inline]
+fn profile_at(c: &Curve, s: f64, segment: &mut usize) -> (f64, f64) {
+    let x = c.x();
+    let y = c.y();
+    if s <= x[0] {
+        return (y[0], 0.0);
+    }
+    if s >= x[x.len() - 1] {
+        return (y[y.len() - 1], 0.0);
+    }
+    let h = c.eval_from(s, segment);
+    let i = *segment;
+    (h, (y[i + 1] - y[i]) / (x[i + 1] - x[i]))
+}
+
+impl Feature {
+    /// Elevation (m) and slope dh/ds of the left (`right == false`) or right track at local
+    /// distance `s` from the feature's start. `segment` is a look-up hint for profiles.
+    #[inline]
+    pub fn eval(&self, s: f64, right: bool, segment: &mut usize) -> (f64, f64) {
+        match self {
+            Feature::Flat => (0.0, 0.0),
+            Feature::SpeedBump { length, height } => haversine(s, *length, *height),
+            Feature::Hole { length, depth } => haversine(s, *length, -*depth),
+            Feature::Cobblestone {
+                stone_width,
+                gap,
+                depth,
+                length,
+            } => {
+                if !(0.0..=*length).contains(&s) {
+                    return (0.0, 0.0);
+                }
+                let sigma = s % (stone_width + gap);
+                if sigma < *stone_width {
+                    (0.0, 0.0)
+                } else {
+                    haversine(sigma - stone_width, *gap, -*depth)
+                }
+            }
+            Feature::Sine {
+                amplitude,
+                wavelength,
+                cycles,
+            } => {
+                if s < 0.0 || s > cycles * wavelength {
+                    return (0.0, 0.0);
+                }
+                let w = 2.0 * PI / wavelength;
+                let (sin, cos) = (w * s).sin_cos();
+                (amplitude * sin, amplitude * w * cos)
+            }
+            Feature::Profile { left, right: r } => {
+                profile_at(if right { r } else { left }, s, segment)
+            }
+        }
+    }
+}
+
+impl Road {
+    /// A flat road.
+    pub fn flat() -> Road {
+        Road {
+            feature: Feature::Flat,
+            start: 0.0,
+            side: Side::Both,
+            right_offset: 0.0,
+        }
+    }
+
+    /// Elevation and slope of one track at road distance `s`.
+    #[inline]
+    pub fn track(&self, s: f64, right: bool, segment: &mut usize) -> (f64, f64) {
+        let on = match self.side {
+            Side::Both => true,
+            Side::Left => !right,
+            Side::Right => right,
+        };
+        if !on {
+            return (0.0, 0.0);
+        }
+        let local = if right {
+            s - self.start - self.right_offset
+        } else {
+            s - self.start
+        };
+        self.feature.eval(local, right, segment)
+    }
+
+    /// Wheel inputs at time `t`: elevations `z` (m) and rates `zdot` (m/s) of wheels
+    /// 1 FL, 2 RL, 3 FR, 4 RR, for speed `v` (m/s) and wheelbase `wheelbase` (m).
+    #[inline]
+    pub fn inputs(
+        &self,
+        t: f64,
+        v: f64,
+        wheelbase: f64,
+        segments: &mut [usize; 4],
+    ) -> ([f64; 4], [f64; 4]) {
+        let s_front = v * t;
+        let s_rear = s_front - wheelbase;
+        let [g0, g1, g2, g3] = segments;
+        let (z1, d1) = self.track(s_front, false, g0);
+        let (z2, d2) = self.track(s_rear, false, g1);
+        let (z3, d3) = self.track(s_front, true, g2);
+        let (z4, d4) = self.track(s_rear, true, g3);
+        ([z1, z2, z3, z4], [v * d1, v * d2, v * d3, v * d4])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn slope_matches_derivative(f: &Feature, s_values: &[f64]) {
+        let mut seg = 0;
+        for &s in s_values {
+            let h = 1e-7;
+            let (_, d) = f.eval(s, false, &mut seg);
+            let fd =
+                (f.eval(s + h, false, &mut seg).0 - f.eval(s - h, false, &mut seg).0) / (2.0 * h);
+            assert!(
+                (d - fd).abs() < 1e-6 * (1.0 + d.abs()),
+                "{f:?} at {s}: {d} vs {fd}"
+            );
+        }
+    }
+
+    #[test]
+    fn shapes_match_their_formulas() {
+        let mut seg = 0;
+        let bump = Feature::SpeedBump {
+            length: 1.5,
+            height: 0.2,
+        };
+        assert!((bump.eval(0.75, false, &mut seg).0 - 0.2).abs() < 1e-15);
+        assert_eq!(bump.eval(-0.1, false, &mut seg), (0.0, 0.0));
+        assert_eq!(bump.eval(1.6, false, &mut seg), (0.0, 0.0));
+        let hole = Feature::Hole {
+            length: 1.0,
+            depth: 0.15,
+        };
+        assert!((hole.eval(0.5, false, &mut seg).0 + 0.15).abs() < 1e-15);
+        let cob = Feature::Cobblestone {
+            stone_width: 0.1,
+            gap: 0.01,
+            depth: 0.01,
+            length: f64::INFINITY,
+        };
+        assert_eq!(cob.eval(0.05, false, &mut seg).0, 0.0);
+        // middle of the third groove: 2 * 0.11 + 0.105
+        assert!((cob.eval(0.325, false, &mut seg).0 + 0.01).abs() < 1e-12);
+        let sine = Feature::Sine {
+            amplitude: 0.01,
+            wavelength: 2.0,
+            cycles: 3.0,
+        };
+        assert!((sine.eval(0.5, false, &mut seg).0 - 0.01).abs() < 1e-15);
+        assert_eq!(sine.eval(6.5, false, &mut seg), (0.0, 0.0));
+        slope_matches_derivative(&bump, &[0.1, 0.6, 1.2]);
+        slope_matches_derivative(&hole, &[0.1, 0.6, 0.9]);
+        slope_matches_derivative(&cob, &[0.102, 0.105, 0.2171]);
+        slope_matches_derivative(&sine, &[0.1, 1.3, 5.9]);
+    }
+
+    #[test]
+    fn profile_interpolates_and_holds_ends() {
+        let left = Curve::new("p", vec![0.0, 1.0, 3.0], vec![0.0, 0.1, -0.1]).unwrap();
+        let f = Feature::Profile {
+            left: left.clone(),
+            right: left,
+        };
+        let mut seg = 0;
+        assert_eq!(f.eval(-1.0, false, &mut seg), (0.0, 0.0));
+        assert!((f.eval(2.0, false, &mut seg).0 - 0.0).abs() < 1e-15);
+        assert!((f.eval(2.0, true, &mut seg).1 + 0.1).abs() < 1e-15);
+        assert_eq!(f.eval(9.0, false, &mut seg), (-0.1, 0.0));
+    }
+
+    #[test]
+    fn wheelbase_delay_side_and_offset() {
+        let road = Road {
+            feature: Feature::Hole {
+                length: 1.0,
+                depth: 0.1,
+            },
+            start: 2.0,
+            side: Side::Right,
+            right_offset: 0.0,
+        };
+        let mut segs = [0; 4];
+        let v = 10.0;
+        // front axle at 2.5 m: front right at the bottom of the hole, left untouched.
+        let (z, _) = road.inputs(0.25, v, 3.9, &mut segs);
+        assert_eq!(z[0], 0.0);
+        assert!((z[2] + 0.1).abs() < 1e-15);
+        assert_eq!(z[3], 0.0);
+        // 3.9 m later the rear right is there.
+        let (z, zd) = road.inputs(0.25 + 0.39, v, 3.9, &mut segs);
+        assert!((z[3] + 0.1).abs() < 1e-12 && z[1] == 0.0);
+        assert!(zd[3].abs() < 1e-9);
+        let shifted = Road {
+            right_offset: 0.5,
+            side: Side::Both,
+            ..road
+        };
+        let (z, _) = shifted.inputs(0.25, v, 3.9, &mut segs);
+        assert!((z[0] + 0.1).abs() < 1e-15, "left at the bottom: {z:?}");
+        assert!(z[2].abs() < 1e-15, "right only entering: {z:?}");
+    }
+}

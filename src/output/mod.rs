@@ -1,0 +1,83 @@
+//! Outputs: the streaming time history and the run summary.
+
+pub mod history;
+pub mod summary;
+
+pub use history::{HistoryWriter, HISTORY_COLUMNS};
+pub use summary::{DofStats, Summary, SummaryBuilder, DOF_STAT_COLUMNS, WHEEL_NAMES};
+
+use crate::error::{Error, Result};
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// A file written under a temporary name and renamed into place by [`AtomicFile::commit`], so
+/// that an interrupted or failed write never leaves a file that looks complete. Dropping it
+/// without committing removes the temporary file.
+pub struct AtomicFile {
+    target: PathBuf,
+    temp: PathBuf,
+    writer: Option<BufWriter<File>>,
+}
+
+impl AtomicFile {
+    /// Create `<target>.partial` for writing.
+    pub fn create(target: &Path) -> Result<AtomicFile> {
+        let mut name = target.file_name().unwrap_or_default().to_os_string();
+        name.push(".partial");
+        let temp = target.with_file_name(name);
+        let file = File::create(&temp).map_err(|source| Error::Write {
+            path: temp.clone(),
+            source,
+        })?;
+        Ok(AtomicFile {
+            target: target.to_path_buf(),
+            temp,
+            writer: Some(BufWriter::with_capacity(1 << 16, file)),
+        })
+    }
+
+    /// The buffered writer.
+    pub fn writer(&mut self) -> &mut BufWriter<File> {
+        self.writer.as_mut().expect("writer present until commit")
+    }
+
+    /// The final path.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
+    /// Flush, sync and rename into place.
+    pub fn commit(mut self) -> Result<()> {
+        let err = |path: &Path, source| Error::Write {
+            path: path.to_path_buf(),
+            source,
+        };
+        let writer = self.writer.take().expect("writer present until commit");
+        let file = writer
+            .into_inner()
+            .map_err(|e| err(&self.temp, e.into_error()))?;
+        file.sync_all().map_err(|e| err(&self.temp, e))?;
+        std::fs::rename(&self.temp, &self.target).map_err(|e| err(&self.target, e))?;
+        Ok(())
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        if self.writer.is_some() {
+            self.writer = None;
+            let _ = std::fs::remove_file(&self.temp);
+        }
+    }
+}
+
+/// Write `bytes` to `path` atomically.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let mut f = AtomicFile::create(path)?;
+    f.writer().write_all(bytes).map_err(|source| Error::Write {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    f.commit()
+}
