@@ -188,9 +188,9 @@ impl Model {
         let (z, zd) = self
             .road
             .inputs(t, self.speed, self.wheelbase, &mut scratch.road);
-        let mut sum_f = 0.0;
-        let mut pitch = 0.0;
-        let mut roll = 0.0;
+        let mut f2s = [0.0; 4];
+        let mut pitch_terms = [0.0; 4];
+        let mut roll_terms = [0.0; 4];
         for i in 0..4 {
             let (u, j1, j2) = self.corner(i, q);
             let ud = qd[4] + j1 * qd[5] + j2 * qd[6];
@@ -202,9 +202,9 @@ impl Model {
             let f1 = self.kt[i] * (q[i] - z[i]) + self.ct[i] * (qd[i] - zd[i]);
             // Eq. (1), unsprung masses: m_i x_i'' = F_i2 - F_i1 - m_i g.
             dy[DOF + i] = (f2 - f1) * self.inv_mass[i] - self.g;
-            sum_f += f2;
-            pitch += j1 * f2;
-            roll += j2 * f2;
+            f2s[i] = f2;
+            pitch_terms[i] = j1 * f2;
+            roll_terms[i] = j2 * f2;
             if RECORD {
                 rec.z[i] = z[i];
                 rec.zdot[i] = zd[i];
@@ -216,6 +216,12 @@ impl Model {
                 rec.damper_outside[i] = self.dampers[i].is_outside(vel);
             }
         }
+        // Left (1, 2) and right (3, 4) corners are summed apart and then added, so that a
+        // left-right symmetric state gives exactly zero roll moment in floating point.
+        let pair_sum = |v: [f64; 4]| (v[0] + v[1]) + (v[2] + v[3]);
+        let sum_f = pair_sum(f2s);
+        let pitch = pair_sum(pitch_terms);
+        let roll = pair_sum(roll_terms);
         dy[..DOF].copy_from_slice(qd);
         // Eq. (1), platform: bounce, pitch (Euler about y'), roll (Euler about x').
         dy[DOF + 4] = -sum_f * self.inv_mp - self.g;

@@ -1,0 +1,366 @@
+//! Validation of the model against independent references: the paper's published static
+//! pre-displacements, symmetry, RK4's convergence order, energy conservation, the static
+//! equilibrium as a fixed point, the corrected linearisation of paper Eq. (4), and
+//! eigenfrequencies against simulated free responses.
+
+mod common;
+
+use common::{scenario, shipped, sim, trajectory, Each};
+use vdyn::analysis::{self, Difference};
+use vdyn::model::{CornerRecord, DOF, NSTATE};
+use vdyn::{Scenario, Simulation, State};
+
+fn linear_truck(preset: &str, road_and_run: &str) -> String {
+    format!("[vehicle]\npreset = \"{preset}\"\n[suspension]\nmodel = \"linear\"\n{road_and_run}")
+}
+
+const FLAT_1S: &str = "[road]\nkind = \"flat\"\n[run]\nspeed_kmh = 0.0\nduration = 1.0\n";
+
+/// Paper Section 3: static pre-displacements (unloaded / loaded), reproduced by the equivalent
+/// linear rates within 0.2 % (the reference notes show 0.15 % from rounding of the published
+/// digits).
+#[test]
+fn static_pre_displacements_match_the_paper_table() {
+    let table = [
+        (
+            "light-truck-unloaded",
+            [-0.01122, -0.00278, -0.09942, 0.02916],
+        ),
+        (
+            "light-truck-loaded",
+            [-0.01599, -0.01624, -0.15412, 0.01514],
+        ),
+    ];
+    for (preset, [front, rear, xp, pitch]) in table {
+        let s = sim(&linear_truck(preset, FLAT_1S));
+        let q = s.equilibrium;
+        let expect = [front, rear, front, rear, xp, pitch];
+        for (i, want) in expect.iter().enumerate() {
+            let rel = (q[i] - want).abs() / want.abs();
+            eprintln!(
+                "{preset} {}: vdyn {:.6} paper {want} ({:+.3} %)",
+                vdyn::DOF_NAMES[i],
+                q[i],
+                (q[i] / want - 1.0) * 100.0
+            );
+            assert!(
+                rel < 2e-3,
+                "{preset} {}: vdyn {} vs paper {want} ({:.3} %)",
+                vdyn::DOF_NAMES[i],
+                q[i],
+                rel * 100.0
+            );
+        }
+        assert!(q[6].abs() < 1e-12, "{preset}: roll {}", q[6]);
+    }
+}
+
+/// A speed bump on both tracks is left-right symmetric: no roll and identical left and right
+/// wheels at every step (paper Fig. 6).
+#[test]
+fn speed_bump_on_both_tracks_has_no_roll() {
+    for file in ["speed_bump_loaded.toml", "speed_bump_unloaded.toml"] {
+        let s = Simulation::prepare(Scenario::from_file(&shipped(file)).unwrap()).unwrap();
+        let mut worst = [0.0_f64; 3];
+        s.run_with(&mut Each(|_, _, y: &State, _: &State, _: &CornerRecord| {
+            worst[0] = worst[0].max(y[6].abs());
+            worst[1] = worst[1].max((y[0] - y[2]).abs());
+            worst[2] = worst[2].max((y[1] - y[3]).abs());
+        }))
+        .unwrap();
+        assert!(worst[0] < 1e-12, "{file}: |theta2| reached {}", worst[0]);
+        // Equal up to rounding: the Newton solution of the static state is symmetric only to
+        // the last bits, while the wheels move by 0.2 m.
+        assert!(worst[1] < 1e-12, "{file}: |x1 - x3| reached {}", worst[1]);
+        assert!(worst[2] < 1e-12, "{file}: |x2 - x4| reached {}", worst[2]);
+        let (summary, _) = s.run_summary().unwrap();
+        assert!(
+            summary.dofs.0[0].amplitude > 0.1,
+            "the bump moves the wheels"
+        );
+    }
+}
+
+/// A hole under the right wheels only: right and left wheels differ and roll is excited.
+#[test]
+fn hole_on_the_right_excites_roll() {
+    let s =
+        Simulation::prepare(Scenario::from_file(&shipped("hole_loaded.toml")).unwrap()).unwrap();
+    let (summary, _) = s.run_summary().unwrap();
+    let d = &summary.dofs.0;
+    assert!(d[6].amplitude > 5e-3, "roll amplitude {}", d[6].amplitude);
+    assert!(
+        d[2].amplitude > 10.0 * d[0].amplitude,
+        "x3 {} vs x1 {}",
+        d[2].amplitude,
+        d[0].amplitude
+    );
+    assert!(
+        d[3].amplitude > 10.0 * d[1].amplitude,
+        "x4 {} vs x2 {}",
+        d[3].amplitude,
+        d[1].amplitude
+    );
+    // The right wheels follow the 0.15 m hole closely (tyres are stiff).
+    assert!(
+        d[2].amplitude > 0.12 && d[2].amplitude < 0.16,
+        "x3 {}",
+        d[2].amplitude
+    );
+}
+
+fn final_state(toml: &str) -> State {
+    let s = sim(toml);
+    s.run_with(&mut vdyn::sim::NoObserver).unwrap()
+}
+
+/// Classic RK4 is fourth order: halving the step divides the global error by about 16. A
+/// smooth case: the linear truck dropped from the undeflected state on a flat road.
+#[test]
+fn rk4_global_error_is_fourth_order() {
+    let case = |step: f64| {
+        linear_truck(
+            "light-truck-loaded",
+            &format!(
+                "[road]\nkind = \"flat\"\n[run]\nspeed_kmh = 0.0\nduration = 0.4\nstep = {step:e}\n\
+                 output_step = 0.04\ninitial = \"zero\"\n"
+            ),
+        )
+    };
+    let reference = final_state(&case(2.5e-6));
+    let err = |step: f64| {
+        let y = final_state(&case(step));
+        (0..NSTATE)
+            .map(|i| (y[i] - reference[i]).abs())
+            .fold(0.0, f64::max)
+    };
+    let (e1, e2, e3) = (err(2e-3), err(1e-3), err(5e-4));
+    eprintln!(
+        "RK4 errors {e1:e} {e2:e} {e3:e}: ratios {} {}",
+        e1 / e2,
+        e2 / e3
+    );
+    for (a, b) in [(e1, e2), (e2, e3)] {
+        let ratio = a / b;
+        assert!(
+            (12.0..=20.0).contains(&ratio),
+            "error ratio {ratio} ({a:e} / {b:e})"
+        );
+    }
+}
+
+fn undamped_linear(initial: &str, duration: f64, step: f64) -> String {
+    format!(
+        "[vehicle]\npreset = \"light-truck-loaded\"\n\
+         front.tire_damping = 0.0\nrear.tire_damping = 0.0\nfront.damper = 0.0\nrear.damper = 0.0\n\
+         [suspension]\nmodel = \"linear\"\n\
+         [road]\nkind = \"flat\"\n\
+         [run]\nspeed_kmh = 0.0\nduration = {duration}\nstep = {step:e}\noutput_step = {step:e}\n\
+         initial = {initial}\n"
+    )
+}
+
+fn equilibrium_of_undamped() -> [f64; DOF] {
+    sim(&undamped_linear("\"static\"", 1.0, 1e-4)).equilibrium
+}
+
+fn displaced(q: &[f64; DOF], dq: &[f64; DOF]) -> String {
+    let v: Vec<String> = (0..DOF).map(|i| format!("{:e}", q[i] + dq[i])).collect();
+    format!("[{}]", v.join(", "))
+}
+
+/// Without damping or road input, mechanical energy (kinetic + strain + gravity) is conserved:
+/// over 3 s of free vibration it drifts by less than 1e-6 of the vibration energy.
+#[test]
+fn undamped_free_vibration_conserves_energy() {
+    let q = equilibrium_of_undamped();
+    let dq = [0.004, -0.003, 0.002, 0.001, 0.02, -0.004, 0.003];
+    let s = sim(&undamped_linear(&displaced(&q, &dq), 3.0, 1e-4));
+    let e_static = s.model.energy(0.0, &analysis::rest_state(&q));
+    let e0 = s.model.energy(0.0, &s.initial_state) - e_static;
+    assert!(e0 > 1.0, "vibration energy {e0} J");
+    let mut worst = 0.0_f64;
+    s.run_with(&mut Each(|_, t, y: &State, _: &State, _: &CornerRecord| {
+        let e = s.model.energy(t, y) - e_static;
+        worst = worst.max(((e - e0) / e0).abs());
+    }))
+    .unwrap();
+    eprintln!("relative energy drift {worst:e} of {e0} J");
+    assert!(worst < 1e-6, "relative energy drift {worst:e}");
+}
+
+/// Started at its static equilibrium on a flat road, the nonlinear truck stays there.
+#[test]
+fn flat_road_from_static_equilibrium_stays_at_rest() {
+    for preset in ["light-truck-loaded", "light-truck-unloaded"] {
+        let s = sim(&format!(
+            "[vehicle]\npreset = \"{preset}\"\n[road]\nkind = \"flat\"\n[run]\nspeed_kmh = 40.0\nduration = 3.0\n"
+        ));
+        let (summary, last) = s.run_summary().unwrap();
+        for (i, st) in summary.dofs.0.iter().enumerate() {
+            assert!(
+                st.amplitude < 1e-12,
+                "{preset} {}: moved {:e}",
+                vdyn::DOF_NAMES[i],
+                st.amplitude
+            );
+        }
+        assert!(
+            last[DOF..].iter().all(|v| v.abs() < 1e-12),
+            "{preset}: velocities {last:?}"
+        );
+    }
+}
+
+/// The stiffness matrix of paper Eq. (4), with its (7,7) entry corrected to
+/// `(k12 + k22 + k32 + k42) a3^2 / 4`, built here by hand from the paper's entries.
+fn eq4_stiffness(k1: [f64; 4], k2: [f64; 4], a1: f64, a2: f64, a3: f64) -> [[f64; DOF]; DOF] {
+    let [k12, k22, k32, k42] = k2;
+    let h = a3 / 2.0;
+    let mut k = [[0.0; DOF]; DOF];
+    for i in 0..4 {
+        k[i][i] = k1[i] + k2[i];
+    }
+    let col5 = [-k12, -k22, -k32, -k42];
+    let col6 = [k12 * a1, -k22 * a2, k32 * a1, -k42 * a2];
+    let col7 = [-k12 * h, -k22 * h, k32 * h, k42 * h];
+    for i in 0..4 {
+        k[i][4] = col5[i];
+        k[4][i] = col5[i];
+        k[i][5] = col6[i];
+        k[5][i] = col6[i];
+        k[i][6] = col7[i];
+        k[6][i] = col7[i];
+    }
+    k[4][4] = k12 + k22 + k32 + k42;
+    k[4][5] = -k12 * a1 + k22 * a2 - k32 * a1 + k42 * a2;
+    k[5][4] = k[4][5];
+    k[4][6] = (k12 + k22 - k32 - k42) * h;
+    k[6][4] = k[4][6];
+    k[5][5] = k12 * a1 * a1 + k22 * a2 * a2 + k32 * a1 * a1 + k42 * a2 * a2;
+    k[5][6] = (-k12 * a1 + k22 * a2 + k32 * a1 - k42 * a2) * h;
+    k[6][5] = k[5][6];
+    k[6][6] = (k12 + k22 + k32 + k42) * a3 * a3 / 4.0;
+    k
+}
+
+/// The equations of motion, linearised numerically, give exactly the (corrected) stiffness and
+/// damping matrices of paper Eq. (4).
+#[test]
+fn linearisation_matches_corrected_eq4() {
+    let s = sim(&linear_truck("light-truck-loaded", FLAT_1S));
+    let v = s.model.vehicle();
+    let kf = v.front.spring.equivalent_rate();
+    let kr = v.rear.spring.equivalent_rate();
+    let cf = v.front.damper.equivalent_rate();
+    let cr = v.rear.damper.equivalent_rate();
+    let (a1, a2, a3) = (v.cg_to_front, v.cg_to_rear, v.track);
+    let k = eq4_stiffness([1e6, 2e6, 1e6, 2e6], [kf, kr, kf, kr], a1, a2, a3);
+    let c = eq4_stiffness([500.0, 1000.0, 500.0, 1000.0], [cf, cr, cf, cr], a1, a2, a3);
+    let a = analysis::jacobian(&s.model, 0.0, &s.initial_state, Difference::Central);
+    let m = s.model.mass_diagonal();
+    for i in 0..DOF {
+        for j in 0..DOF {
+            let k_num = -m[i] * a[(DOF + i, j)];
+            let c_num = -m[i] * a[(DOF + i, DOF + j)];
+            let tol_k = 1e-6 * k[i][i].abs().max(k[j][j].abs());
+            let tol_c = 1e-6 * c[i][i].abs().max(c[j][j].abs());
+            assert!(
+                (k_num - k[i][j]).abs() < tol_k,
+                "K[{i}][{j}]: {k_num} vs Eq. (4) {}",
+                k[i][j]
+            );
+            assert!(
+                (c_num - c[i][j]).abs() < tol_c,
+                "C[{i}][{j}]: {c_num} vs Eq. (4) {}",
+                c[i][j]
+            );
+        }
+    }
+    // The printed Eq. (4) entry (a3^2 / 2) would be twice the true roll stiffness.
+    let printed = (2.0 * kf + 2.0 * kr) * a3 * a3 / 2.0;
+    assert!((-m[6] * a[(13, 6)] - printed).abs() > 0.4 * printed);
+}
+
+/// Frequency of a sampled signal from its zero crossings (linear interpolation between steps).
+fn crossing_frequency(samples: &[(f64, f64)]) -> f64 {
+    let mut crossings = Vec::new();
+    for w in samples.windows(2) {
+        let ((t0, a), (t1, b)) = (w[0], w[1]);
+        if a < 0.0 && b >= 0.0 {
+            crossings.push(t0 + (t1 - t0) * (-a) / (b - a));
+        }
+    }
+    assert!(
+        crossings.len() >= 6,
+        "only {} upward crossings",
+        crossings.len()
+    );
+    let n = crossings.len() - 1;
+    n as f64 / (crossings[n] - crossings[0])
+}
+
+/// Each undamped eigenfrequency of the linearised model equals the oscillation frequency of a
+/// simulated free response started along that mode shape (to 1e-4).
+#[test]
+fn eigenfrequencies_match_simulated_free_responses() {
+    let q = equilibrium_of_undamped();
+    let model_sim = sim(&undamped_linear("\"static\"", 1.0, 1e-4));
+    let modes = analysis::undamped_modes(&model_sim.model, &q);
+    assert_eq!(modes.len(), DOF);
+    for mode in &modes {
+        let f = mode.frequency_hz;
+        assert!(f > 0.5 && f < 50.0, "frequency {f}");
+        let step = (1.0 / (f * 400.0)).min(1e-4);
+        let step = 1e-4 / (1e-4 / step).ceil();
+        let periods = 12.0;
+        let duration = ((periods / f) / step).ceil() * step;
+        let dq = mode.shape.map(|x| 1e-3 * x);
+        let s = sim(&undamped_linear(&displaced(&q, &dq), duration, step));
+        let k = mode
+            .shape
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+            .map(|(i, _)| i)
+            .unwrap();
+        let traj: Vec<(f64, f64)> = trajectory(&s)
+            .iter()
+            .map(|(t, y)| (*t, y[k] - q[k]))
+            .collect();
+        let measured = crossing_frequency(&traj);
+        eprintln!("mode {f:.6} Hz, measured {measured:.6} Hz");
+        assert!(
+            (measured / f - 1.0).abs() < 1e-4,
+            "mode at {f} Hz (dominant {}): measured {measured} Hz",
+            vdyn::DOF_NAMES[k]
+        );
+    }
+}
+
+/// Scenario files with presets resolve to the paper's parameters.
+#[test]
+fn presets_hold_the_paper_parameters() {
+    let s = scenario(
+        "[vehicle]\npreset = \"light-truck-unloaded\"\n[run]\nspeed_kmh = 1\nduration = 1\n",
+    );
+    let v = &s.vehicle;
+    assert_eq!(
+        (v.sprung_mass, v.cg_to_front, v.cg_to_rear, v.track),
+        (3240.0, 1.218, 2.682, 1.7)
+    );
+    assert_eq!((v.roll_inertia, v.pitch_inertia), (2084.0, 7138.0));
+    assert_eq!((v.front.unsprung_mass, v.rear.unsprung_mass), (30.0, 60.0));
+    assert_eq!((v.front.tire_stiffness, v.rear.tire_stiffness), (1e6, 2e6));
+    assert_eq!((v.front.tire_damping, v.rear.tire_damping), (500.0, 1000.0));
+    // Reference notes: least-squares slopes through the origin of the shipped curves.
+    let rates = [
+        (v.front.spring.equivalent_rate(), 88_350.0),
+        (v.rear.spring.equivalent_rate(), 269_200.0),
+        (v.front.damper.equivalent_rate(), 5_636.0),
+        (v.rear.damper.equivalent_rate(), 12_003.0),
+    ];
+    for (got, want) in rates {
+        assert!((got / want - 1.0).abs() < 1e-4, "{got} vs {want}");
+    }
+}
