@@ -14,11 +14,23 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 pub enum Error {
     /// The scenario file is not valid TOML or does not match the schema. The message from the
     /// TOML parser carries the line, the column and the key path.
-    #[error("{file}: {message}")]
-    Toml { file: PathBuf, message: String },
+    #[error("{}: {}{message}", file.display(), key.as_ref().map(|k| format!("in `{k}`: ")).unwrap_or_default())]
+    Toml {
+        file: PathBuf,
+        key: Option<String>,
+        message: String,
+    },
+
+    /// A file named at `key` of scenario `file` is unreadable or malformed.
+    #[error("{}: `{key}`: {inner}", file.display())]
+    Referenced {
+        file: PathBuf,
+        key: String,
+        inner: Box<Error>,
+    },
 
     /// A value is present and well typed but out of its valid range, missing, or inconsistent.
-    #[error("{file}: `{key}`: {message}")]
+    #[error("{}: `{key}`: {message}", file.display())]
     Invalid {
         file: PathBuf,
         key: String,
@@ -35,18 +47,18 @@ pub enum Error {
     },
 
     /// A file named by the input could not be read.
-    #[error("{}: cannot read: {source}", path.display())]
+    #[error("{}: cannot read: {error}", path.display())]
     Read {
         path: PathBuf,
-        #[source]
-        source: std::io::Error,
+        error: std::io::Error,
     },
 
     /// The requested step is past RK4's stability bound for the linearised model.
     #[error(
-        "{file}: `run.step` = {step:e} s is past the RK4 stability limit of this model \
+        "{}: `run.step` = {step:e} s is past the RK4 stability limit of this model \
          ({limit:e} s: the fastest mode has |lambda| = {lambda_max:.1} 1/s and RK4 needs \
-         |lambda| * step <= 2.8); use a step of at most {limit:e} s"
+         |lambda| * step <= 2.8); use a step of at most {limit:e} s",
+        file.display()
     )]
     Unstable {
         file: PathBuf,
@@ -56,19 +68,21 @@ pub enum Error {
     },
 
     /// Newton's method found no static equilibrium.
-    #[error("{file}: no static equilibrium found: {message}")]
+    #[error("{}: no static equilibrium found: {message}", file.display())]
     NoEquilibrium { file: PathBuf, message: String },
 
-    /// The state became NaN or infinite during a run.
-    #[error("the simulation diverged at t = {time} s (state is no longer finite)")]
+    /// The state became non-finite or absurdly large (beyond 1e6) during a run.
+    #[error(
+        "the simulation diverged at t = {time} s (the state is no longer finite or has passed \
+         1e6 m or rad); a smaller run.step or smoother curves may help"
+    )]
     Diverged { time: f64 },
 
     /// Writing an output failed.
-    #[error("{}: cannot write: {source}", path.display())]
+    #[error("{}: cannot write: {error}", path.display())]
     Write {
         path: PathBuf,
-        #[source]
-        source: std::io::Error,
+        error: std::io::Error,
     },
 }
 
@@ -77,6 +91,7 @@ impl Error {
     /// failures of a valid run (code 1).
     pub fn is_input(&self) -> bool {
         match self {
+            Error::Referenced { inner, .. } => inner.is_input(),
             Error::Toml { .. }
             | Error::Invalid { .. }
             | Error::Table { .. }

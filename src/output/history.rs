@@ -82,7 +82,7 @@ impl<W: Write> HistoryWriter<W> {
         out.write_all(header.as_bytes())
             .map_err(|source| Error::Write {
                 path: path.clone(),
-                source,
+                error: source,
             })?;
         Ok(HistoryWriter {
             out,
@@ -122,7 +122,7 @@ impl<W: Write> Observer for HistoryWriter<W> {
             .write_all(&self.line)
             .map_err(|source| Error::Write {
                 path: self.path.clone(),
-                source,
+                error: source,
             })
     }
 }

@@ -28,7 +28,7 @@ impl AtomicFile {
         let temp = target.with_file_name(name);
         let file = File::create(&temp).map_err(|source| Error::Write {
             path: temp.clone(),
-            source,
+            error: source,
         })?;
         Ok(AtomicFile {
             target: target.to_path_buf(),
@@ -51,7 +51,7 @@ impl AtomicFile {
     pub fn commit(mut self) -> Result<()> {
         let err = |path: &Path, source| Error::Write {
             path: path.to_path_buf(),
-            source,
+            error: source,
         };
         let writer = self.writer.take().expect("writer present until commit");
         let file = writer
@@ -77,7 +77,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let mut f = AtomicFile::create(path)?;
     f.writer().write_all(bytes).map_err(|source| Error::Write {
         path: path.to_path_buf(),
-        source,
+        error: source,
     })?;
     f.commit()
 }

@@ -7,6 +7,9 @@ use crate::model::{CornerRecord, State, DOF, DOF_NAMES};
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
 
+/// A state component whose magnitude reaches this is taken as divergence.
+pub const DIVERGENCE_BOUND: f64 = 1e6;
+
 /// Wheel names in corner order.
 pub const WHEEL_NAMES: [&str; 4] = ["front_left", "rear_left", "front_right", "rear_right"];
 
@@ -223,7 +226,10 @@ fn widen(range: &mut (f64, f64), v: f64) {
 impl Observer for SummaryBuilder {
     #[inline]
     fn observe(&mut self, n: u64, t: f64, y: &State, dy: &State, rec: &CornerRecord) -> Result<()> {
-        if !y.iter().all(|v| v.is_finite()) {
+        // Divergence: not finite, or beyond any physical scale (1e6 m, rad, m/s or rad/s); an
+        // unstable explicit integration grows geometrically and passes this long before
+        // overflowing.
+        if !y.iter().all(|v| v.abs() < DIVERGENCE_BOUND) {
             return Err(Error::Diverged { time: t });
         }
         if n == 0 {

@@ -136,6 +136,15 @@ impl Ctx<'_> {
         }
     }
 
+    /// An error in a file named by `key`, tagged with the scenario file and key.
+    fn referenced(&self, key: &str, e: Error) -> Error {
+        Error::Referenced {
+            file: self.file.to_path_buf(),
+            key: key.to_string(),
+            inner: Box::new(e),
+        }
+    }
+
     fn required(&self, key: &str, v: Option<f64>, what: &str) -> Result<f64> {
         v.ok_or_else(|| self.invalid(key, format!("missing: expected {what}")))
     }
@@ -168,7 +177,7 @@ impl Ctx<'_> {
         let path = self.dir.join(rel);
         let text = std::fs::read_to_string(&path).map_err(|source| Error::Read {
             path: path.clone(),
-            source,
+            error: source,
         })?;
         Ok((path.display().to_string(), text))
     }
@@ -190,9 +199,11 @@ impl Ctx<'_> {
                         })
                         .map(Element::Table);
                 }
-                let (name, text) = self.read(f)?;
                 let header = if spring { SPRING_HEADER } else { DAMPER_HEADER };
-                Curve::from_csv(&name, &text, header).map(Element::Table)
+                self.read(f)
+                    .and_then(|(name, text)| Curve::from_csv(&name, &text, header))
+                    .map(Element::Table)
+                    .map_err(|e| self.referenced(key, e))
             }
         }
     }
@@ -331,15 +342,18 @@ impl Ctx<'_> {
                         "missing: expected the path of a CSV profile `distance_m,left_m[,right_m]`",
                     )
                 })?;
-                let (name, text) = self.read(file)?;
-                let t = table::parse(&name, &text, &["distance_m", "left_m"], &["right_m"])?;
-                let x = &t.columns[0];
-                let left = Curve::new(&name, x.clone(), t.columns[1].clone())?;
-                let right = match t.columns.get(2) {
-                    Some(r) => Curve::new(&name, x.clone(), r.clone())?,
-                    None => left.clone(),
+                let load = || -> Result<Feature> {
+                    let (name, text) = self.read(file)?;
+                    let t = table::parse(&name, &text, &["distance_m", "left_m"], &["right_m"])?;
+                    let x = &t.columns[0];
+                    let left = Curve::new(&name, x.clone(), t.columns[1].clone())?;
+                    let right = match t.columns.get(2) {
+                        Some(r) => Curve::new(&name, x.clone(), r.clone())?,
+                        None => left.clone(),
+                    };
+                    Ok(Feature::Profile { left, right })
                 };
-                Feature::Profile { left, right }
+                load().map_err(|e| self.referenced("road.file", e))?
             }
         };
         let default_offset = match &feature {
@@ -384,7 +398,7 @@ impl Scenario {
     pub fn from_file(path: &Path) -> Result<Scenario> {
         let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
             path: path.to_path_buf(),
-            source,
+            error: source,
         })?;
         let dir = path.parent().unwrap_or(Path::new("."));
         Scenario::from_toml(&text, path, dir)
@@ -393,9 +407,15 @@ impl Scenario {
     /// Validate scenario `text`; `file` names it in messages (and gives the default name),
     /// relative paths resolve against `dir`.
     pub fn from_toml(text: &str, file: &Path, dir: &Path) -> Result<Scenario> {
-        let raw: RawScenario = toml::from_str(text).map_err(|e| Error::Toml {
+        let toml_error = |path: Option<String>, e: toml::de::Error| Error::Toml {
             file: file.to_path_buf(),
+            key: path.filter(|p| !p.is_empty() && p != "."),
             message: e.to_string().trim_end().to_string(),
+        };
+        let de = toml::Deserializer::parse(text).map_err(|e| toml_error(None, e))?;
+        let raw: RawScenario = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            toml_error(Some(path), e.into_inner())
         })?;
         let cx = Ctx { file, dir };
         let mut rv = raw.vehicle;
