@@ -150,10 +150,14 @@ fn rk4_global_error_is_fourth_order() {
 }
 
 fn undamped_linear(initial: &str, duration: f64, step: f64) -> String {
+    undamped(initial, duration, step, "linear", "small-angle")
+}
+
+fn undamped(initial: &str, duration: f64, step: f64, model: &str, kinematics: &str) -> String {
     format!(
         "[vehicle]\npreset = \"light-truck-loaded\"\n\
          front.tire_damping = 0.0\nrear.tire_damping = 0.0\nfront.damper = 0.0\nrear.damper = 0.0\n\
-         [suspension]\nmodel = \"linear\"\n\
+         [suspension]\nmodel = \"{model}\"\nkinematics = \"{kinematics}\"\n\
          [road]\nkind = \"flat\"\n\
          [run]\nspeed_kmh = 0.0\nduration = {duration}\nstep = {step:e}\noutput_step = {step:e}\n\
          initial = {initial}\n"
@@ -170,12 +174,25 @@ fn displaced(q: &[f64; DOF], dq: &[f64; DOF]) -> String {
 }
 
 /// Without damping or road input, mechanical energy (kinetic + strain + gravity) is conserved:
-/// over 3 s of free vibration it drifts by less than 1e-6 of the vibration energy.
+/// over 3 s of free vibration it drifts by less than 1e-6 of the vibration energy. Checked for
+/// the linear model (the issue's case), and also for the nonlinear curves and the exact
+/// kinematics, whose platform moments are the Jacobian transpose of Eq. (2) and therefore
+/// conservative too.
 #[test]
 fn undamped_free_vibration_conserves_energy() {
-    let q = equilibrium_of_undamped();
+    for (model, kinematics) in [
+        ("linear", "small-angle"),
+        ("nonlinear", "small-angle"),
+        ("linear", "exact"),
+    ] {
+        energy_drift(model, kinematics);
+    }
+}
+
+fn energy_drift(model: &str, kinematics: &str) {
+    let q = sim(&undamped("\"static\"", 1.0, 1e-4, model, kinematics)).equilibrium;
     let dq = [0.004, -0.003, 0.002, 0.001, 0.02, -0.004, 0.003];
-    let s = sim(&undamped_linear(&displaced(&q, &dq), 3.0, 1e-4));
+    let s = sim(&undamped(&displaced(&q, &dq), 3.0, 1e-4, model, kinematics));
     let e_static = s.model.energy(0.0, &analysis::rest_state(&q));
     let e0 = s.model.energy(0.0, &s.initial_state) - e_static;
     assert!(e0 > 1.0, "vibration energy {e0} J");
@@ -185,8 +202,11 @@ fn undamped_free_vibration_conserves_energy() {
         worst = worst.max(((e - e0) / e0).abs());
     }))
     .unwrap();
-    eprintln!("relative energy drift {worst:e} of {e0} J");
-    assert!(worst < 1e-6, "relative energy drift {worst:e}");
+    eprintln!("{model}/{kinematics}: relative energy drift {worst:e} of {e0} J");
+    assert!(
+        worst < 1e-6,
+        "{model}/{kinematics}: relative energy drift {worst:e}"
+    );
 }
 
 /// Started at its static equilibrium on a flat road, the nonlinear truck stays there.
@@ -363,4 +383,96 @@ fn presets_hold_the_paper_parameters() {
     for (got, want) in rates {
         assert!((got / want - 1.0).abs() < 1e-4, "{got} vs {want}");
     }
+}
+
+/// For small rotations the exact (sin/cos) kinematics agree with the paper's small-angle form:
+/// the hole response differs by far less than its size.
+#[test]
+fn exact_kinematics_agree_with_small_angle_for_small_rotations() {
+    let run = |kin: &str| {
+        let toml = std::fs::read_to_string(shipped("hole_loaded.toml"))
+            .unwrap()
+            .replace(
+                "model = \"nonlinear\"",
+                &format!("model = \"nonlinear\"\nkinematics = \"{kin}\""),
+            );
+        sim(&toml).run_summary().unwrap().0
+    };
+    let (a, b) = (run("small-angle"), run("exact"));
+    for i in 0..DOF {
+        let (x, y) = (a.dofs.0[i].amplitude, b.dofs.0[i].amplitude);
+        assert!(
+            (x - y).abs() < 0.03 * x,
+            "{}: {x} vs {y}",
+            vdyn::DOF_NAMES[i]
+        );
+        assert!(
+            x != y || i == 6,
+            "the two kinematics should not be identical"
+        );
+    }
+}
+
+/// A measured profile sampled every 5 mm from the hole's formula reproduces the analytic hole
+/// run (right track only through the profile's `right_m` column; left flat).
+#[test]
+fn sampled_profile_reproduces_the_analytic_hole() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    let mut csv = String::from("distance_m,left_m,right_m\n");
+    for k in 0..=200 {
+        let s = k as f64 * 0.005;
+        let h = -0.15 / 2.0 * (1.0 - (2.0 * std::f64::consts::PI * s).cos());
+        csv += &format!("{s},0,{h}\n");
+    }
+    std::fs::write(tmp.path().join("hole.csv"), csv).unwrap();
+    let run = "[run]\nspeed_kmh = 40.0\nduration = 2.0\n";
+    let profile = format!(
+        "[vehicle]\npreset = \"light-truck-loaded\"\n[road]\nkind = \"profile\"\nfile = \"hole.csv\"\nstart = 2.0\n{run}"
+    );
+    let analytic = format!(
+        "[vehicle]\npreset = \"light-truck-loaded\"\n[road]\nkind = \"hole\"\nlength = 1.0\ndepth = 0.15\nside = \"right\"\nstart = 2.0\n{run}"
+    );
+    let p = Simulation::prepare(
+        Scenario::from_toml(&profile, &tmp.path().join("p.toml"), tmp.path()).unwrap(),
+    )
+    .unwrap()
+    .run_summary()
+    .unwrap()
+    .0;
+    let a = sim(&analytic).run_summary().unwrap().0;
+    for i in 0..DOF {
+        let (x, y) = (a.dofs.0[i].amplitude, p.dofs.0[i].amplitude);
+        assert!(
+            (x - y).abs() < 0.01 * x,
+            "{}: analytic {x} vs profile {y}",
+            vdyn::DOF_NAMES[i]
+        );
+    }
+}
+
+/// A long sine road (1 Hz input) reaches a periodic steady state: after 30 s two successive
+/// periods of the bounce response agree to 1e-4 of its amplitude.
+#[test]
+fn sine_road_steady_state_is_periodic() {
+    // lambda = 3.9 m (the wheelbase), 1 Hz at 14.04 km/h.
+    let toml = "[vehicle]\npreset = \"light-truck-loaded\"\n[suspension]\nmodel = \"linear\"\n\
+        [road]\nkind = \"sine\"\namplitude = 0.01\nwavelength = 3.9\nstart = 0.0\n\
+        [run]\nspeed_kmh = 14.04\nduration = 30.0\noutput_step = 0.01\n";
+    let s = sim(toml);
+    let traj = trajectory(&s);
+    // Compare the last two periods.
+    let period_steps = (1.0 / 1e-4) as usize;
+    let n = traj.len();
+    let amp = traj[n - 2 * period_steps..]
+        .iter()
+        .map(|(_, y)| (y[4] - s.equilibrium[4]).abs())
+        .fold(0.0, f64::max);
+    let diff = (n - period_steps..n)
+        .map(|k| (traj[k].1[4] - traj[k - period_steps].1[4]).abs())
+        .fold(0.0, f64::max);
+    assert!(amp > 1e-3, "bounce amplitude {amp}");
+    assert!(
+        diff < 1e-6 * amp.max(1e-3) * 100.0,
+        "not periodic: {diff:e} vs amplitude {amp:e}"
+    );
 }

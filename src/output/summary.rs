@@ -263,3 +263,42 @@ impl Observer for SummaryBuilder {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Statistics of a known sampled signal, computed by hand: x = 1, 3, 0, 2 (initial 1).
+    #[test]
+    fn statistics_of_a_known_signal() {
+        let mut b = SummaryBuilder::new();
+        let rec = CornerRecord::default();
+        for (n, x) in [1.0, 3.0, 0.0, 2.0].into_iter().enumerate() {
+            let mut y = [0.0; 14];
+            y[4] = x;
+            b.observe(n as u64, n as f64 * 0.5, &y, &[0.0; 14], &rec)
+                .unwrap();
+        }
+        let s = b.finish("t", 0.5);
+        let xp = s.dofs.0[4];
+        assert_eq!(
+            (xp.initial, xp.min, xp.max, xp.peak_to_peak),
+            (1.0, 0.0, 3.0, 3.0)
+        );
+        assert_eq!((xp.t_min, xp.t_max, xp.amplitude), (1.0, 0.5, 2.0));
+        // deviations 0, 2, -1, 1: rms = sqrt(6 / 4)
+        assert!((xp.rms - 1.5_f64.sqrt()).abs() < 1e-15);
+        assert_eq!((s.steps, s.duration), (3, 1.5));
+    }
+
+    #[test]
+    fn non_finite_or_huge_state_is_divergence() {
+        let rec = CornerRecord::default();
+        for bad in [f64::NAN, f64::INFINITY, 2e6] {
+            let mut y = [0.0; 14];
+            y[9] = bad;
+            let e = SummaryBuilder::new().observe(7, 0.7, &y, &[0.0; 14], &rec);
+            assert!(matches!(e, Err(Error::Diverged { time }) if time == 0.7));
+        }
+    }
+}
