@@ -217,6 +217,13 @@ fn flat_road_from_static_equilibrium_stays_at_rest() {
             "[vehicle]\npreset = \"{preset}\"\n[road]\nkind = \"flat\"\n[run]\nspeed_kmh = 40.0\nduration = 3.0\n"
         ));
         let (summary, last) = s.run_summary().unwrap();
+        let worst = summary
+            .dofs
+            .0
+            .iter()
+            .map(|d| d.amplitude)
+            .fold(0.0, f64::max);
+        eprintln!("{preset}: largest excursion from equilibrium {worst:e}");
         for (i, st) in summary.dofs.0.iter().enumerate() {
             assert!(
                 st.amplitude < 1e-12,
