@@ -89,15 +89,22 @@ pub fn static_equilibrium(model: &Model) -> Result<[f64; DOF], String> {
     ];
     let mut q = [0.0; DOF];
     let mut r = static_residual(model, &q, &scale);
-    let mut converged_at = None;
-    for iter in 0..200 {
+    // Converged once the scaled residual is below CONVERGED; then a few more iterations polish
+    // it to rounding level, keeping the best iterate (rounding can make the last bits cycle).
+    const CONVERGED: f64 = 1e-12;
+    const POLISH: usize = 3;
+    let mut best = (r.amax(), q);
+    let mut polished = 0;
+    for _ in 0..200 {
         let norm = r.amax();
-        if norm < 1e-14 {
-            converged_at.get_or_insert(iter);
+        if norm < best.0 {
+            best = (norm, q);
         }
-        // Two polishing iterations past convergence take the residual to rounding level.
-        if converged_at.is_some_and(|c| iter >= c + 2) {
-            return Ok(q);
+        if best.0 < CONVERGED {
+            if polished == POLISH || best.0 == 0.0 {
+                return Ok(best.1);
+            }
+            polished += 1;
         }
         let mut jac = SMatrix::<f64, DOF, DOF>::zeros();
         for j in 0..DOF {
@@ -118,7 +125,7 @@ pub fn static_equilibrium(model: &Model) -> Result<[f64; DOF], String> {
         loop {
             let trial: [f64; DOF] = std::array::from_fn(|i| q[i] + alpha * dq[i]);
             let rt = static_residual(model, &trial, &scale);
-            if rt.amax() <= norm || alpha < 1e-6 || converged_at.is_some() {
+            if rt.amax() <= norm || alpha < 1e-6 || best.0 < CONVERGED {
                 q = trial;
                 r = rt;
                 break;
@@ -129,12 +136,12 @@ pub fn static_equilibrium(model: &Model) -> Result<[f64; DOF], String> {
             return Err("Newton's method diverged".into());
         }
     }
-    if converged_at.is_some() {
-        return Ok(q);
+    if best.0 < CONVERGED {
+        return Ok(best.1);
     }
     Err(format!(
         "Newton's method did not converge in 200 iterations (scaled residual {:e})",
-        r.amax()
+        best.0
     ))
 }
 

@@ -28,6 +28,15 @@ pub enum Command {
     /// rates, static equilibrium and the RK4 stability limit.
     #[command(after_help = "Example:\n  vdyn check scenarios/hole_loaded.toml")]
     Check(CheckArgs),
+    /// Run a parameter sweep of suspension stiffness and damping factors, in parallel.
+    #[command(after_help = "Examples:\n  vdyn sweep --stiffness 0.7..1.3\n  \
+        vdyn sweep --damping 0.7..1.3 --step 0.05\n  \
+        vdyn sweep scenarios/hole_loaded.toml --front-stiffness 0.8,1.0,1.2 --rear-damping 0.5..1.5:0.25\n  \
+        vdyn sweep --stiffness 0.7..1.3 --shard 0/4 -o shard0   (then: vdyn merge shard0 shard1 ...)")]
+    Sweep(SweepArgs),
+    /// Merge sweep shards (directories written with --shard) into one sweep.csv and sweep.json.
+    #[command(after_help = "Example:\n  vdyn merge shard0 shard1 shard2 shard3 -o merged")]
+    Merge(MergeArgs),
 }
 
 #[derive(Debug, Args)]
@@ -48,4 +57,59 @@ pub struct CheckArgs {
     /// Scenario TOML file.
     #[arg(value_name = "SCENARIO")]
     pub scenario: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Base scenario; default: the paper's sweep case (loaded truck, nonlinear curves,
+    /// 1 m x 0.15 m hole under the right wheels at 40 km/h).
+    #[arg(value_name = "SCENARIO")]
+    pub scenario: Option<PathBuf>,
+    /// Stiffness factors for both axles: START..END (grid of --step), START..END:STEP, or a
+    /// comma list.
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    pub stiffness: Option<String>,
+    /// Damping factors for both axles.
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    pub damping: Option<String>,
+    /// Front stiffness factors (multiply the global ones).
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    pub front_stiffness: Option<String>,
+    /// Rear stiffness factors.
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    pub rear_stiffness: Option<String>,
+    /// Front damping factors.
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    pub front_damping: Option<String>,
+    /// Rear damping factors.
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    pub rear_damping: Option<String>,
+    /// Grid step of START..END ranges.
+    #[arg(long, default_value_t = 0.1)]
+    pub step: f64,
+    /// Worker threads (default: all cores).
+    #[arg(short, long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Run only the cases with index mod N == K and write a shard for `vdyn merge`.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Also write each case's history.csv under DIR/cases/<case>/.
+    #[arg(long)]
+    pub keep_histories: bool,
+    /// Output directory.
+    #[arg(short, long, value_name = "DIR", default_value = "out/sweep")]
+    pub output: PathBuf,
+    /// No progress bar and no table.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Shard directories (each holding a sweep.json written with --shard).
+    #[arg(required = true, value_name = "DIR")]
+    pub shards: Vec<PathBuf>,
+    /// Output directory.
+    #[arg(short, long, value_name = "DIR", default_value = "out/sweep")]
+    pub output: PathBuf,
 }

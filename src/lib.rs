@@ -39,6 +39,7 @@ pub mod model;
 pub mod output;
 pub mod scenario;
 pub mod sim;
+pub mod sweep;
 pub(crate) mod table;
 
 pub use curve::{Curve, Element};

@@ -2,6 +2,7 @@
 
 mod check;
 mod run;
+mod sweep;
 
 use crate::cli::Command;
 use std::process::ExitCode;
@@ -16,6 +17,8 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
     match command {
         Command::Run(args) => run::run(&args),
         Command::Check(args) => check::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
+        Command::Merge(args) => sweep::merge(&args),
     }
 }
 

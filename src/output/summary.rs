@@ -27,7 +27,7 @@ pub const DOF_STAT_COLUMNS: [&str; 8] = [
 ];
 
 /// Statistics of one DOF over a run (m or rad; times in s).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 pub struct DofStats {
     /// Value at t = 0.
     pub initial: f64,

@@ -1,0 +1,239 @@
+//! `vdyn sweep` and `vdyn merge`: orchestration, progress bar and files; the work is in
+//! `vdyn::sweep`.
+
+use super::UsageError;
+use crate::cli::{MergeArgs, SweepArgs};
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+use vdyn::output::write_atomic;
+use vdyn::sweep::{self, Axis, AxisKind, CaseStatus, Shard, Sweep, SweepFile};
+use vdyn::{Scenario, Simulation, DOF_NAMES};
+
+fn usage<E: std::fmt::Display>(e: E) -> anyhow::Error {
+    UsageError(e.to_string()).into()
+}
+
+pub fn run(args: &SweepArgs) -> Result<ExitCode> {
+    let (text, file, dir) = match &args.scenario {
+        Some(p) => (
+            std::fs::read_to_string(p).map_err(|error| vdyn::Error::Read {
+                path: p.clone(),
+                error,
+            })?,
+            p.clone(),
+            p.parent().unwrap_or(Path::new(".")).to_path_buf(),
+        ),
+        None => (
+            sweep::DEFAULT_SCENARIO.to_string(),
+            PathBuf::from("<built-in hole_loaded>"),
+            PathBuf::from("."),
+        ),
+    };
+    let base = Scenario::from_toml(&text, &file, &dir)?;
+    // The base case must be valid: a broken base makes every case fail.
+    Simulation::prepare(base.clone())?;
+    if !(args.step > 0.0 && args.step.is_finite()) {
+        return Err(usage(format!("--step must be > 0, got {}", args.step)));
+    }
+    let given = [
+        (AxisKind::Stiffness, &args.stiffness),
+        (AxisKind::Damping, &args.damping),
+        (AxisKind::FrontStiffness, &args.front_stiffness),
+        (AxisKind::RearStiffness, &args.rear_stiffness),
+        (AxisKind::FrontDamping, &args.front_damping),
+        (AxisKind::RearDamping, &args.rear_damping),
+    ];
+    let mut axes = Vec::new();
+    for (kind, range) in given {
+        if let Some(r) = range {
+            let values = sweep::parse_range(r, args.step)
+                .map_err(|e| usage(format!("--{}: {e}", kind.name().replace('_', "-"))))?;
+            axes.push(Axis { kind, values });
+        }
+    }
+    let total = sweep::case_count(&axes).map_err(usage)?;
+    let shard = match &args.shard {
+        Some(s) => Shard::parse(s).map_err(usage)?,
+        None => Shard::ALL,
+    };
+    let jobs = match args.jobs {
+        Some(0) => return Err(usage("--jobs must be at least 1")),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let n_run = shard.indices(total).count();
+    std::fs::create_dir_all(&args.output)
+        .with_context(|| format!("creating {}", args.output.display()))?;
+    let sw = Sweep {
+        base,
+        axes,
+        shard,
+        histories: args.keep_histories.then(|| args.output.join("cases")),
+    };
+    let bar = if args.quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(n_run as u64).with_style(
+            ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} cases  {per_sec}  ETA {eta}  [{elapsed_precise}]",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        )
+    };
+    let started = Instant::now();
+    let results = sw.run(jobs, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    let seconds = started.elapsed().as_secs_f64();
+    let failed = results
+        .iter()
+        .filter(|r| r.status == CaseStatus::Failed)
+        .count();
+    let out = SweepFile {
+        scenario: sw.base.name.clone(),
+        scenario_toml: text,
+        axes: sw.axes.clone(),
+        total_cases: total,
+        shard,
+        cases: results,
+    };
+    let written = if shard.count > 1 {
+        let path = args
+            .output
+            .join(format!("shard-{}-of-{}.json", shard.index, shard.count));
+        write_atomic(&path, (serde_json::to_string(&out)? + "\n").as_bytes())?;
+        vec![path]
+    } else {
+        write_sweep(&out, &args.output)?
+    };
+    if !args.quiet {
+        if out.cases.len() <= 50 && shard.count == 1 {
+            print_table(&out);
+        }
+        println!(
+            "{} of {} cases ({} failed) in {:.2} s on {} thread(s) -> {}",
+            out.cases.len(),
+            total,
+            failed,
+            seconds,
+            jobs,
+            written
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    for r in out.cases.iter().filter(|r| r.status == CaseStatus::Failed) {
+        eprintln!("case {} failed: {}", r.case, r.message);
+    }
+    Ok(if failed > 0 {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+/// Write `sweep.csv` and `sweep.json` of a whole sweep.
+fn write_sweep(out: &SweepFile, dir: &Path) -> Result<Vec<PathBuf>> {
+    let csv_path = dir.join("sweep.csv");
+    let json_path = dir.join("sweep.json");
+    write_atomic(
+        &json_path,
+        (serde_json::to_string_pretty(out)? + "\n").as_bytes(),
+    )?;
+    write_atomic(&csv_path, sweep::to_csv(&out.axes, &out.cases)?.as_bytes())?;
+    Ok(vec![csv_path, json_path])
+}
+
+fn print_table(out: &SweepFile) {
+    let mut head = String::from("  case");
+    for a in &out.axes {
+        head += &format!(" {:>15}", a.kind.name());
+    }
+    for d in DOF_NAMES {
+        head += &format!(" {:>10}", format!("{d}_amp"));
+    }
+    println!("{head}");
+    for r in &out.cases {
+        let mut line = format!("  {:>4}", r.case);
+        for v in &r.values {
+            line += &format!(" {v:>15}");
+        }
+        match &r.dofs {
+            Some(d) => {
+                for st in d {
+                    line += &format!(" {:>10.6}", st.amplitude);
+                }
+            }
+            None => line += "  failed",
+        }
+        println!("{line}");
+    }
+}
+
+/// The shard files named by `path`: the file itself, or every `shard-*-of-*.json` in a
+/// directory.
+fn shard_files(path: &Path) -> Result<Vec<PathBuf>> {
+    if !path.is_dir() {
+        return Ok(vec![path.to_path_buf()]);
+    }
+    let mut files: Vec<PathBuf> = std::fs::read_dir(path)
+        .map_err(|error| vdyn::Error::Read {
+            path: path.to_path_buf(),
+            error,
+        })?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("shard-") && n.ends_with(".json"))
+        })
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(usage(format!(
+            "{}: no shard-*-of-*.json files in this directory",
+            path.display()
+        )));
+    }
+    Ok(files)
+}
+
+pub fn merge(args: &MergeArgs) -> Result<ExitCode> {
+    let mut shards = Vec::new();
+    for p in &args.shards {
+        for f in shard_files(p)? {
+            let text = std::fs::read_to_string(&f).map_err(|error| vdyn::Error::Read {
+                path: f.clone(),
+                error,
+            })?;
+            let s: SweepFile = serde_json::from_str(&text)
+                .map_err(|e| usage(format!("{}: not a sweep shard: {e}", f.display())))?;
+            shards.push(s);
+        }
+    }
+    let merged = sweep::merge(shards).map_err(usage)?;
+    std::fs::create_dir_all(&args.output)
+        .with_context(|| format!("creating {}", args.output.display()))?;
+    let written = write_sweep(&merged, &args.output)?;
+    let failed = merged
+        .cases
+        .iter()
+        .filter(|r| r.status == CaseStatus::Failed)
+        .count();
+    println!(
+        "merged {} cases ({} failed) -> {}",
+        merged.cases.len(),
+        failed,
+        written[0].display()
+    );
+    Ok(if failed > 0 {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
+}

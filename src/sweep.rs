@@ -1,0 +1,562 @@
+//! Parameter sweeps: factor axes, their Cartesian product of cases, and deterministic parallel
+//! execution. No UI here: progress is reported through a callback.
+//!
+//! Each case is the base scenario with its suspension factors multiplied by the case's axis
+//! values, prepared and run exactly as `vdyn run` would. Cases are independent, so results are
+//! bit-identical whatever the number of threads; they are returned in case order.
+
+use crate::error::{Error, Result};
+use crate::output::{DofStats, HistoryWriter, Summary};
+use crate::scenario::{Factors, Scenario};
+use crate::sim::Simulation;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// The base scenario of `vdyn sweep` when none is given: the paper's stiffness and damping
+/// study case (loaded truck, nonlinear curves, 1 m x 0.15 m hole under the right wheels at
+/// 40 km/h).
+pub const DEFAULT_SCENARIO: &str = include_str!("../scenarios/hole_loaded.toml");
+
+/// Largest number of cases a sweep may have.
+pub const MAX_CASES: usize = 1_000_000;
+
+/// A sweep axis: which factors it multiplies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AxisKind {
+    /// Both springs.
+    Stiffness,
+    /// Both dampers.
+    Damping,
+    /// Front springs.
+    FrontStiffness,
+    /// Rear springs.
+    RearStiffness,
+    /// Front dampers.
+    FrontDamping,
+    /// Rear dampers.
+    RearDamping,
+}
+
+impl AxisKind {
+    /// All kinds, in the order their columns appear.
+    pub const ALL: [AxisKind; 6] = [
+        AxisKind::Stiffness,
+        AxisKind::Damping,
+        AxisKind::FrontStiffness,
+        AxisKind::RearStiffness,
+        AxisKind::FrontDamping,
+        AxisKind::RearDamping,
+    ];
+
+    /// Column and flag name (`front_stiffness`; the flag is `--front-stiffness`).
+    pub fn name(self) -> &'static str {
+        match self {
+            AxisKind::Stiffness => "stiffness",
+            AxisKind::Damping => "damping",
+            AxisKind::FrontStiffness => "front_stiffness",
+            AxisKind::RearStiffness => "rear_stiffness",
+            AxisKind::FrontDamping => "front_damping",
+            AxisKind::RearDamping => "rear_damping",
+        }
+    }
+
+    fn apply(self, f: &mut Factors, v: f64) {
+        match self {
+            AxisKind::Stiffness => {
+                f.front_stiffness *= v;
+                f.rear_stiffness *= v;
+            }
+            AxisKind::Damping => {
+                f.front_damping *= v;
+                f.rear_damping *= v;
+            }
+            AxisKind::FrontStiffness => f.front_stiffness *= v,
+            AxisKind::RearStiffness => f.rear_stiffness *= v,
+            AxisKind::FrontDamping => f.front_damping *= v,
+            AxisKind::RearDamping => f.rear_damping *= v,
+        }
+    }
+}
+
+/// One axis and its values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Axis {
+    /// What the values multiply.
+    pub kind: AxisKind,
+    /// The factors, > 0.
+    pub values: Vec<f64>,
+}
+
+/// A malformed range or axis (an input error).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct RangeError(pub String);
+
+/// Round to 12 decimals so that grid values print as written (0.7 + 3 * 0.1 is 1, not
+/// 1.0000000000000002); far below any meaningful factor resolution.
+fn tidy(x: f64) -> f64 {
+    (x * 1e12).round() / 1e12
+}
+
+/// Parse a range: `START..END` on a grid of `default_step`, `START..END:STEP`, or a comma list
+/// `a,b,c`. Grid values are `START + i * STEP` (no accumulation), `END` included when it falls on
+/// the grid (to 1e-9 of a step). Every value must be > 0.
+pub fn parse_range(text: &str, default_step: f64) -> std::result::Result<Vec<f64>, RangeError> {
+    let err = |m: String| RangeError(format!("range `{text}`: {m}"));
+    let num = |s: &str| -> std::result::Result<f64, RangeError> {
+        let v: f64 = s
+            .trim()
+            .parse()
+            .map_err(|_| err(format!("`{}` is not a number", s.trim())))?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(err(format!("`{}` is not finite", s.trim())))
+        }
+    };
+    let values = if let Some((start, rest)) = text.split_once("..") {
+        let (end, step) = match rest.split_once(':') {
+            Some((e, s)) => (num(e)?, num(s)?),
+            None => (num(rest)?, default_step),
+        };
+        let start = num(start)?;
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(err(format!("the step must be > 0, got {step}")));
+        }
+        if end < start {
+            return Err(err(format!("empty: END {end} is below START {start}")));
+        }
+        let n = ((end - start) / step + 1e-9).floor();
+        if n + 1.0 > MAX_CASES as f64 {
+            return Err(err(format!(
+                "{} values, more than the {MAX_CASES} allowed",
+                n + 1.0
+            )));
+        }
+        (0..=n as usize)
+            .map(|i| tidy(start + i as f64 * step))
+            .collect::<Vec<_>>()
+    } else {
+        text.split(',')
+            .map(num)
+            .collect::<std::result::Result<Vec<_>, _>>()?
+    };
+    if values.is_empty() {
+        return Err(err("no values".into()));
+    }
+    if let Some(bad) = values.iter().find(|v| **v <= 0.0) {
+        return Err(err(format!("factors must be > 0, got {bad}")));
+    }
+    Ok(values)
+}
+
+/// One case of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// Index in the full Cartesian product (row-major: the first axis varies slowest).
+    pub index: usize,
+    /// One value per axis.
+    pub values: Vec<f64>,
+}
+
+/// Number of cases of the product of `axes`, or an error past [`MAX_CASES`].
+pub fn case_count(axes: &[Axis]) -> std::result::Result<usize, RangeError> {
+    if axes.is_empty() {
+        return Err(RangeError(
+            "no sweep axis given: use --stiffness, --damping, --front-stiffness, \
+             --rear-stiffness, --front-damping or --rear-damping"
+                .into(),
+        ));
+    }
+    let mut n: usize = 1;
+    for a in axes {
+        n = n.saturating_mul(a.values.len());
+    }
+    if n > MAX_CASES {
+        return Err(RangeError(format!(
+            "the axes give {n} cases, more than the {MAX_CASES} allowed"
+        )));
+    }
+    Ok(n)
+}
+
+/// Case `index` of the product of `axes`.
+pub fn case(axes: &[Axis], index: usize) -> Case {
+    let mut rest = index;
+    let mut values = vec![0.0; axes.len()];
+    for (k, a) in axes.iter().enumerate().rev() {
+        values[k] = a.values[rest % a.values.len()];
+        rest /= a.values.len();
+    }
+    Case { index, values }
+}
+
+/// Which cases to run: `index mod count == k`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// This shard, `0 <= index < count`.
+    pub index: usize,
+    /// Number of shards, >= 1.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole sweep.
+    pub const ALL: Shard = Shard { index: 0, count: 1 };
+
+    /// Parse `K/N`.
+    pub fn parse(text: &str) -> std::result::Result<Shard, RangeError> {
+        let err = || RangeError(format!("shard `{text}`: expected K/N with 0 <= K < N"));
+        let (k, n) = text.split_once('/').ok_or_else(err)?;
+        let index: usize = k.trim().parse().map_err(|_| err())?;
+        let count: usize = n.trim().parse().map_err(|_| err())?;
+        if count == 0 || index >= count {
+            return Err(err());
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// The case indices of this shard among `total`.
+    pub fn indices(self, total: usize) -> impl Iterator<Item = usize> {
+        (self.index..total).step_by(self.count)
+    }
+}
+
+/// The outcome of one case.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseResult {
+    /// Case index.
+    pub case: usize,
+    /// Axis values, in axis order.
+    pub values: Vec<f64>,
+    /// `ok` or `failed`.
+    pub status: CaseStatus,
+    /// Why it failed; empty when ok.
+    pub message: String,
+    /// Per-DOF statistics (absent when failed).
+    pub dofs: Option<[DofStats; crate::model::DOF]>,
+}
+
+/// Status of a case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CaseStatus {
+    /// Ran to the end.
+    Ok,
+    /// Bad parameters for this case, or diverged.
+    Failed,
+}
+
+/// Everything a sweep needs.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// The base scenario.
+    pub base: Scenario,
+    /// The axes.
+    pub axes: Vec<Axis>,
+    /// Which cases to run.
+    pub shard: Shard,
+    /// Write each case's history into `histories/<case>/history.csv` under this directory.
+    pub histories: Option<PathBuf>,
+}
+
+impl Sweep {
+    /// The base scenario with case `c`'s factors applied.
+    pub fn scenario_for(&self, c: &Case) -> Scenario {
+        let mut s = self.base.clone();
+        for (axis, v) in self.axes.iter().zip(&c.values) {
+            axis.kind.apply(&mut s.suspension.factors, *v);
+        }
+        s.name = format!("{}-case{}", self.base.name, c.index);
+        s
+    }
+
+    /// Run one case; failures become a failed result, not an error.
+    pub fn run_case(&self, c: &Case) -> CaseResult {
+        let outcome =
+            Simulation::prepare(self.scenario_for(c)).and_then(|sim| match &self.histories {
+                None => sim.run_summary().map(|(s, _)| s),
+                Some(dir) => run_with_history(&sim, &dir.join(c.index.to_string())),
+            });
+        match outcome {
+            Ok(summary) => CaseResult {
+                case: c.index,
+                values: c.values.clone(),
+                status: CaseStatus::Ok,
+                message: String::new(),
+                dofs: Some(summary.dofs.0),
+            },
+            Err(e) => CaseResult {
+                case: c.index,
+                values: c.values.clone(),
+                status: CaseStatus::Failed,
+                message: e.to_string(),
+                dofs: None,
+            },
+        }
+    }
+
+    /// Run this shard's cases on a pool of `jobs` threads, calling `progress` after each case.
+    /// Results are in case order and do not depend on `jobs`.
+    pub fn run(&self, jobs: usize, progress: &(dyn Fn() + Sync)) -> Result<Vec<CaseResult>> {
+        let total = case_count(&self.axes).map_err(|e| Error::Invalid {
+            file: self.base.source.clone(),
+            key: "sweep axes".into(),
+            message: e.0,
+        })?;
+        let indices: Vec<usize> = self.shard.indices(total).collect();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(jobs.max(1))
+            .build()
+            .map_err(|e| Error::Invalid {
+                file: self.base.source.clone(),
+                key: "--jobs".into(),
+                message: format!("cannot start {jobs} threads: {e}"),
+            })?;
+        Ok(pool.install(|| {
+            indices
+                .par_iter()
+                .map(|&i| {
+                    let r = self.run_case(&case(&self.axes, i));
+                    progress();
+                    r
+                })
+                .collect()
+        }))
+    }
+}
+
+fn run_with_history(sim: &Simulation, dir: &std::path::Path) -> Result<Summary> {
+    std::fs::create_dir_all(dir).map_err(|error| Error::Write {
+        path: dir.to_path_buf(),
+        error,
+    })?;
+    let path = dir.join("history.csv");
+    let mut file = crate::output::AtomicFile::create(&path)?;
+    let mut w = HistoryWriter::new(
+        file.writer(),
+        sim.scenario.run.output_stride(),
+        path.clone(),
+    )?;
+    let (summary, _) = sim.run_observed(&mut w)?;
+    drop(w);
+    file.commit()?;
+    Ok(summary)
+}
+
+/// Per-DOF statistics that appear in `sweep.csv`, in column order.
+pub const SWEEP_STATS: [&str; 4] = ["amplitude", "peak_to_peak", "min", "max"];
+
+fn stat(st: &DofStats, name: &str) -> f64 {
+    match name {
+        "amplitude" => st.amplitude,
+        "peak_to_peak" => st.peak_to_peak,
+        "min" => st.min,
+        _ => st.max,
+    }
+}
+
+/// The header of `sweep.csv` for these axes.
+pub fn csv_header(axes: &[Axis]) -> Vec<String> {
+    let mut h = vec!["case".to_string()];
+    h.extend(axes.iter().map(|a| a.kind.name().to_string()));
+    h.push("status".into());
+    h.push("message".into());
+    for dof in crate::model::DOF_NAMES {
+        for s in SWEEP_STATS {
+            h.push(format!("{dof}_{s}"));
+        }
+    }
+    h
+}
+
+/// `sweep.csv` text for results in case order.
+pub fn to_csv(axes: &[Axis], results: &[CaseResult]) -> Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let csv_err = |e: csv::Error| Error::Write {
+        path: PathBuf::from("sweep.csv"),
+        error: std::io::Error::other(e),
+    };
+    w.write_record(csv_header(axes)).map_err(csv_err)?;
+    let mut fmt = ryu::Buffer::new();
+    for r in results {
+        let mut rec: Vec<String> = vec![r.case.to_string()];
+        rec.extend(r.values.iter().map(|v| fmt.format(*v).to_string()));
+        rec.push(
+            match r.status {
+                CaseStatus::Ok => "ok",
+                CaseStatus::Failed => "failed",
+            }
+            .into(),
+        );
+        rec.push(r.message.clone());
+        for k in 0..crate::model::DOF {
+            for s in SWEEP_STATS {
+                rec.push(match &r.dofs {
+                    Some(d) => fmt.format(stat(&d[k], s)).to_string(),
+                    None => String::new(),
+                });
+            }
+        }
+        w.write_record(&rec).map_err(csv_err)?;
+    }
+    let bytes = w.into_inner().map_err(|e| csv_err(e.into_error().into()))?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+/// `sweep.json` (and shard files): the base scenario's text, the axes, and the results.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepFile {
+    /// Base scenario name.
+    pub scenario: String,
+    /// The base scenario's TOML text, so the sweep can be reproduced.
+    pub scenario_toml: String,
+    /// The axes.
+    pub axes: Vec<Axis>,
+    /// Cases in the whole sweep.
+    pub total_cases: usize,
+    /// The shard these results are (`{index: 0, count: 1}` for a whole sweep).
+    pub shard: Shard,
+    /// Results, in case order.
+    pub cases: Vec<CaseResult>,
+}
+
+/// Merge shard files into the whole sweep: same scenario and axes, every case exactly once.
+pub fn merge(shards: Vec<SweepFile>) -> std::result::Result<SweepFile, RangeError> {
+    let first = shards
+        .first()
+        .ok_or_else(|| RangeError("no shards to merge".into()))?
+        .clone();
+    let mut cases: Vec<Option<CaseResult>> = vec![None; first.total_cases];
+    for s in shards {
+        if s.scenario_toml != first.scenario_toml || s.axes != first.axes {
+            return Err(RangeError(format!(
+                "shard {}/{} belongs to another sweep (its scenario or axes differ)",
+                s.shard.index, s.shard.count
+            )));
+        }
+        for c in s.cases {
+            let i = c.case;
+            let slot = cases
+                .get_mut(i)
+                .ok_or_else(|| RangeError(format!("case {i} is beyond the sweep's size")))?;
+            if slot.is_some() {
+                return Err(RangeError(format!(
+                    "case {i} appears in more than one shard"
+                )));
+            }
+            *slot = Some(c);
+        }
+    }
+    let missing: Vec<usize> = (0..cases.len()).filter(|i| cases[*i].is_none()).collect();
+    if !missing.is_empty() {
+        return Err(RangeError(format!(
+            "{} case(s) missing (first: {}); is a shard absent?",
+            missing.len(),
+            missing[0]
+        )));
+    }
+    Ok(SweepFile {
+        shard: Shard::ALL,
+        cases: cases.into_iter().flatten().collect(),
+        ..first
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_parse_as_documented() {
+        assert_eq!(
+            parse_range("0.7..1.3", 0.1).unwrap(),
+            vec![0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3]
+        );
+        assert_eq!(
+            parse_range("0.5..1.5:0.25", 0.1).unwrap(),
+            vec![0.5, 0.75, 1.0, 1.25, 1.5]
+        );
+        assert_eq!(
+            parse_range("0.5..1.4:0.25", 0.1).unwrap(),
+            vec![0.5, 0.75, 1.0, 1.25]
+        );
+        assert_eq!(
+            parse_range("0.7,1.0,1.3", 0.1).unwrap(),
+            vec![0.7, 1.0, 1.3]
+        );
+        assert_eq!(parse_range("1..1", 0.1).unwrap(), vec![1.0]);
+        for bad in [
+            "1.3..0.7",
+            "0.7..1.3:0",
+            "0.7..1.3:-0.1",
+            "0..1",
+            "a..b",
+            "1,,2",
+            "-1,2",
+            "0.7..1.3:nan",
+        ] {
+            assert!(parse_range(bad, 0.1).is_err(), "{bad}");
+        }
+        assert!(parse_range("1..2e7:1e-3", 0.1).is_err());
+    }
+
+    #[test]
+    fn product_is_row_major_and_bounded() {
+        let axes = vec![
+            Axis {
+                kind: AxisKind::Stiffness,
+                values: vec![1.0, 2.0],
+            },
+            Axis {
+                kind: AxisKind::Damping,
+                values: vec![3.0, 4.0, 5.0],
+            },
+        ];
+        assert_eq!(case_count(&axes).unwrap(), 6);
+        assert_eq!(case(&axes, 0).values, vec![1.0, 3.0]);
+        assert_eq!(case(&axes, 2).values, vec![1.0, 5.0]);
+        assert_eq!(case(&axes, 4).values, vec![2.0, 4.0]);
+        let big = vec![
+            Axis {
+                kind: AxisKind::Stiffness,
+                values: vec![1.0; 1001]
+            };
+            2
+        ];
+        assert!(case_count(&big).is_err());
+        assert!(case_count(&[]).is_err());
+    }
+
+    #[test]
+    fn shards_partition_the_cases() {
+        let s = Shard::parse("1/4").unwrap();
+        assert_eq!(s.indices(10).collect::<Vec<_>>(), vec![1, 5, 9]);
+        let all: usize = (0..4)
+            .map(|k| Shard { index: k, count: 4 }.indices(10).count())
+            .sum();
+        assert_eq!(all, 10);
+        for bad in ["4/4", "1", "a/2", "0/0", "-1/2"] {
+            assert!(Shard::parse(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn axes_multiply_factors() {
+        let mut f = Factors::ONE;
+        AxisKind::Stiffness.apply(&mut f, 2.0);
+        AxisKind::FrontStiffness.apply(&mut f, 1.5);
+        AxisKind::RearDamping.apply(&mut f, 0.5);
+        assert_eq!(
+            (
+                f.front_stiffness,
+                f.rear_stiffness,
+                f.front_damping,
+                f.rear_damping
+            ),
+            (3.0, 2.0, 1.0, 0.5)
+        );
+    }
+}

@@ -1,0 +1,241 @@
+//! `vdyn sweep` and `vdyn merge`: determinism across thread counts, shards, agreement with
+//! `vdyn run`, the paper's stiffness trends, failed cases and bad ranges.
+
+mod common;
+
+use assert_cmd::Command;
+use common::{read, shipped};
+use predicates::prelude::*;
+use std::path::Path;
+use tempfile::TempDir;
+
+fn vdyn() -> Command {
+    Command::cargo_bin("vdyn").expect("binary built")
+}
+
+fn sweep(dir: &Path, args: &[&str]) -> assert_cmd::assert::Assert {
+    vdyn().current_dir(dir).arg("sweep").args(args).assert()
+}
+
+/// Column `name` of sweep.csv as numbers, in row order.
+fn column(csv: &str, name: &str) -> Vec<f64> {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let k = header
+        .iter()
+        .position(|h| *h == name)
+        .unwrap_or_else(|| panic!("no column {name}"));
+    lines
+        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn jobs_1_and_jobs_2_give_identical_results() {
+    let tmp = TempDir::new().unwrap();
+    let args = ["--stiffness", "0.7..1.3", "--rear-damping", "0.8,1.2", "-q"];
+    sweep(
+        tmp.path(),
+        &[&args[..], &["--jobs", "1", "-o", "j1"]].concat(),
+    )
+    .success();
+    sweep(
+        tmp.path(),
+        &[&args[..], &["--jobs", "2", "-o", "j2"]].concat(),
+    )
+    .success();
+    let a = read(&tmp.path().join("j1/sweep.csv"));
+    assert_eq!(a, read(&tmp.path().join("j2/sweep.csv")));
+    assert_eq!(
+        read(&tmp.path().join("j1/sweep.json")),
+        read(&tmp.path().join("j2/sweep.json"))
+    );
+    assert_eq!(a.lines().count(), 1 + 7 * 2);
+}
+
+#[test]
+fn four_shards_merged_equal_the_unsharded_sweep() {
+    let tmp = TempDir::new().unwrap();
+    let args = [
+        "--damping",
+        "0.7..1.3",
+        "--front-stiffness",
+        "0.9,1.1",
+        "-q",
+    ];
+    sweep(tmp.path(), &[&args[..], &["-o", "whole"]].concat()).success();
+    for k in 0..4 {
+        let shard = format!("{k}/4");
+        sweep(
+            tmp.path(),
+            &[&args[..], &["--shard", &shard, "-o", "shards"]].concat(),
+        )
+        .success();
+    }
+    assert!(
+        !tmp.path().join("shards/sweep.csv").exists(),
+        "a shard is not a whole sweep"
+    );
+    vdyn()
+        .current_dir(tmp.path())
+        .args(["merge", "shards", "-o", "merged"])
+        .assert()
+        .success();
+    assert_eq!(
+        read(&tmp.path().join("whole/sweep.csv")),
+        read(&tmp.path().join("merged/sweep.csv"))
+    );
+    assert_eq!(
+        read(&tmp.path().join("whole/sweep.json")),
+        read(&tmp.path().join("merged/sweep.json"))
+    );
+    // Three of four shards are not a sweep.
+    std::fs::remove_file(tmp.path().join("shards/shard-2-of-4.json")).unwrap();
+    vdyn()
+        .current_dir(tmp.path())
+        .args(["merge", "shards", "-o", "bad"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("missing"));
+}
+
+/// A sweep case is the same computation as `vdyn run` with that factor in the scenario:
+/// identical amplitudes, to the last bit.
+#[test]
+fn a_sweep_case_equals_the_corresponding_run() {
+    let tmp = TempDir::new().unwrap();
+    sweep(tmp.path(), &["--stiffness", "1.2", "-q", "-o", "s"]).success();
+    let text = std::fs::read_to_string(shipped("hole_loaded.toml"))
+        .unwrap()
+        .replace(
+            "model = \"nonlinear\"",
+            "model = \"nonlinear\"\nstiffness_factor = 1.2",
+        );
+    std::fs::write(tmp.path().join("h12.toml"), text).unwrap();
+    vdyn()
+        .current_dir(tmp.path())
+        .args(["run", "h12.toml", "-q", "-o", "r"])
+        .assert()
+        .success();
+    let summary: serde_json::Value =
+        serde_json::from_str(&read(&tmp.path().join("r/hole_loaded/summary.json"))).unwrap();
+    let csv = read(&tmp.path().join("s/sweep.csv"));
+    for dof in vdyn::DOF_NAMES {
+        let from_run = summary["dofs"][dof]["amplitude"].as_f64().unwrap();
+        assert_eq!(
+            column(&csv, &format!("{dof}_amplitude")),
+            vec![from_run],
+            "{dof}"
+        );
+    }
+}
+
+/// Paper Fig. 9: increasing the stiffness increases the amplitudes of x1, x2 and theta1 and
+/// reduces those of x3, x4 and (considerably) xp, and slightly reduces theta2.
+#[test]
+fn stiffness_sweep_follows_the_papers_trends() {
+    let tmp = TempDir::new().unwrap();
+    sweep(tmp.path(), &["--stiffness", "0.7..1.3", "-q", "-o", "s"]).success();
+    let csv = read(&tmp.path().join("s/sweep.csv"));
+    assert_eq!(
+        column(&csv, "stiffness"),
+        vec![0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3]
+    );
+    let amp = |d: &str| column(&csv, &format!("{d}_amplitude"));
+    let increasing = |v: &[f64]| v.windows(2).all(|w| w[1] > w[0]);
+    let decreasing = |v: &[f64]| v.windows(2).all(|w| w[1] < w[0]);
+    for d in ["x1", "x2", "theta1"] {
+        assert!(increasing(&amp(d)), "{d}: {:?}", amp(d));
+    }
+    for d in ["x3", "x4", "xp"] {
+        assert!(decreasing(&amp(d)), "{d}: {:?}", amp(d));
+    }
+    let (xp, x3, th2) = (amp("xp"), amp("x3"), amp("theta2"));
+    // "considerable" for bounce, "slight" for the right wheels and roll.
+    assert!(xp[0] / xp[6] > 1.2, "xp {xp:?}");
+    assert!(x3[0] / x3[6] < 1.1, "x3 {x3:?}");
+    assert!(th2[6] < th2[0] && th2[0] / th2[6] < 1.1, "theta2 {th2:?}");
+}
+
+/// Paper Fig. 10, the part the representative curves reproduce: more damping, larger x1 and
+/// smaller right-wheel (x3, x4) amplitudes.
+#[test]
+fn damping_sweep_follows_the_papers_wheel_trends() {
+    let tmp = TempDir::new().unwrap();
+    sweep(tmp.path(), &["--damping", "0.7..1.3", "-q", "-o", "s"]).success();
+    let csv = read(&tmp.path().join("s/sweep.csv"));
+    let amp = |d: &str| column(&csv, &format!("{d}_amplitude"));
+    assert!(amp("x1").windows(2).all(|w| w[1] > w[0]), "{:?}", amp("x1"));
+    for d in ["x3", "x4"] {
+        assert!(amp(d).windows(2).all(|w| w[1] < w[0]), "{d}: {:?}", amp(d));
+    }
+}
+
+/// A case that cannot run (a damping factor that puts the step past the stability limit) is
+/// recorded with its status and message; the others run; the command exits 1.
+#[test]
+fn a_failed_case_is_recorded_and_the_others_still_run() {
+    let tmp = TempDir::new().unwrap();
+    sweep(tmp.path(), &["--damping", "1,1000", "-q", "-o", "s"])
+        .code(1)
+        .stderr(predicate::str::contains("case 1 failed"))
+        .stderr(predicate::str::contains("stability limit"));
+    let csv = read(&tmp.path().join("s/sweep.csv"));
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert!(rows[0].starts_with("0,1.0,ok,,"), "{}", rows[0]);
+    assert!(rows[1].starts_with("1,1000.0,failed,"), "{}", rows[1]);
+    assert!(
+        rows[1].contains("stability limit") && rows[1].ends_with(",,,,"),
+        "{}",
+        rows[1]
+    );
+}
+
+#[test]
+fn bad_ranges_and_arguments_are_exit_2() {
+    let tmp = TempDir::new().unwrap();
+    let cases: [(&[&str], &str); 9] = [
+        (&["--stiffness", "1.3..0.7"], "empty"),
+        (&["--stiffness", "0.7..1.3:0"], "step must be > 0"),
+        (&["--damping", "0,1"], "must be > 0"),
+        (&["--damping", "0.5..x"], "not a number"),
+        (
+            &[
+                "--stiffness",
+                "0.001..1000:0.001",
+                "--damping",
+                "0.001..1000:0.001",
+            ],
+            "1000000",
+        ),
+        (&[], "no sweep axis"),
+        (&["--stiffness", "1", "--shard", "4/4"], "K/N"),
+        (&["--stiffness", "1", "--jobs", "0"], "--jobs"),
+        (&["--stiffness", "1", "--step", "0"], "--step"),
+    ];
+    for (args, needle) in cases {
+        sweep(tmp.path(), &[args, &["-o", "out"]].concat())
+            .code(2)
+            .stderr(predicate::str::contains(needle));
+    }
+    assert!(!tmp.path().join("out").exists());
+    sweep(tmp.path(), &["missing.toml", "--stiffness", "1"]).code(2);
+}
+
+/// The default scenario is built in: the documented command works in an empty directory, and
+/// the progress bar stays off when stderr is not a terminal.
+#[test]
+fn default_sweep_runs_from_any_directory() {
+    let tmp = TempDir::new().unwrap();
+    sweep(tmp.path(), &["--stiffness", "0.9..1.1", "--keep-histories"])
+        .success()
+        .stderr("")
+        .stdout(predicate::str::contains("3 of 3 cases (0 failed)"));
+    assert!(tmp.path().join("out/sweep/sweep.csv").exists());
+    for c in 0..3 {
+        assert!(tmp
+            .path()
+            .join(format!("out/sweep/cases/{c}/history.csv"))
+            .exists());
+    }
+}
