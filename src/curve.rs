@@ -19,9 +19,19 @@ pub const DAMPER_HEADER: [&str; 2] = ["velocity_m_s", "force_n"];
 pub struct Curve {
     x: Vec<f64>,
     y: Vec<f64>,
-    /// `slope[i]`, `intercept[i]`: the line through points i and i+1 (`y = intercept + slope x`).
-    slope: Vec<f64>,
-    intercept: Vec<f64>,
+    /// `segments[i]`: the line through points i and i+1, valid on `[lo, hi)`; the first
+    /// segment reaches down to -inf and the last up to +inf (linear extension), so a search
+    /// always stops inside the table.
+    segments: Vec<Segment>,
+}
+
+/// One interpolation segment, `y = intercept + slope x` on `[lo, hi)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Segment {
+    lo: f64,
+    hi: f64,
+    slope: f64,
+    intercept: f64,
 }
 
 impl Curve {
@@ -41,22 +51,24 @@ impl Curve {
     }
 
     fn from_validated(x: Vec<f64>, y: Vec<f64>) -> Curve {
-        let slope: Vec<f64> = x
-            .windows(2)
-            .zip(y.windows(2))
-            .map(|(xs, ys)| (ys[1] - ys[0]) / (xs[1] - xs[0]))
+        let last = x.len() - 2;
+        let segments = (0..=last)
+            .map(|i| {
+                let slope = (y[i + 1] - y[i]) / (x[i + 1] - x[i]);
+                Segment {
+                    lo: if i == 0 { f64::NEG_INFINITY } else { x[i] },
+                    hi: if i == last { f64::INFINITY } else { x[i + 1] },
+                    slope,
+                    intercept: y[i] - slope * x[i],
+                }
+            })
             .collect();
-        let intercept = slope
-            .iter()
-            .zip(x.iter().zip(&y))
-            .map(|(m, (x0, y0))| y0 - m * x0)
-            .collect();
-        Curve {
-            x,
-            y,
-            slope,
-            intercept,
-        }
+        Curve { x, y, segments }
+    }
+
+    /// Index of the segment holding `q` (binary search).
+    fn segment_of(&self, q: f64) -> usize {
+        self.x[1..self.x.len() - 1].partition_point(|&xi| xi <= q)
     }
 
     /// The tabulated abscissae.
@@ -90,14 +102,13 @@ impl Curve {
 
     /// Evaluate at `q` by binary search.
     pub fn eval(&self, q: f64) -> f64 {
-        let i = self.x[1..self.x.len() - 1].partition_point(|&xi| xi <= q);
-        self.intercept[i] + self.slope[i] * q
+        let s = &self.segments[self.segment_of(q)];
+        s.intercept + s.slope * q
     }
 
     /// Local slope (tangent) at `q`; at a tabulated point, the slope of the segment to its right.
     pub fn slope_at(&self, q: f64) -> f64 {
-        let i = self.x[1..self.x.len() - 1].partition_point(|&xi| xi <= q);
-        self.slope[i]
+        self.segments[self.segment_of(q)].slope
     }
 
     /// Evaluate at `q`, starting the segment search at `*segment` and leaving there the segment
@@ -106,16 +117,19 @@ impl Curve {
     /// index (`< number of points - 1`); 0 always is.
     #[inline(always)]
     pub fn eval_from(&self, q: f64, segment: &mut usize) -> f64 {
-        let last = self.slope.len() - 1;
-        let mut i = (*segment).min(last);
-        while i > 0 && q < self.x[i] {
+        let segs = self.segments.as_slice();
+        let mut i = (*segment).min(segs.len() - 1);
+        // The end segments are unbounded, so both walks stop inside the table. A NaN `q`
+        // compares false and leaves the segment as it was.
+        while q < segs[i].lo {
             i -= 1;
         }
-        while i < last && q >= self.x[i + 1] {
+        while q >= segs[i].hi {
             i += 1;
         }
         *segment = i;
-        self.intercept[i] + self.slope[i] * q
+        let s = &segs[i];
+        s.intercept + s.slope * q
     }
 }
 

@@ -148,25 +148,30 @@ impl Model {
     }
 
     /// Corner displacement `u_i` and the kinematic Jacobian row `(du/dtheta1, du/dtheta2)`
-    /// (`du/dxp` = 1), paper Eq. (2).
+    /// (`du/dxp` = 1), paper Eq. (2). `trig` holds `(sin, cos)` of theta1 and theta2 for the
+    /// exact form; `EXACT` is a compile-time choice so that the small-angle path carries no
+    /// trigonometry at all (a run-time match let the optimiser compute `sin_cos` speculatively).
     #[inline(always)]
-    fn corner(&self, i: usize, q: &[f64]) -> (f64, f64, f64) {
-        let (xp, th1, th2) = (q[4], q[5], q[6]);
-        match self.kinematics {
-            Kinematics::SmallAngle => (
-                xp + self.lever[i] * th1 + self.half_track[i] * th2,
+    fn corner<const EXACT: bool>(
+        &self,
+        i: usize,
+        q: &[f64],
+        trig: [(f64, f64); 2],
+    ) -> (f64, f64, f64) {
+        let xp = q[4];
+        if EXACT {
+            let [(s1, c1), (s2, c2)] = trig;
+            (
+                xp + self.lever[i] * s1 + self.half_track[i] * c1 * s2,
+                self.lever[i] * c1 - self.half_track[i] * s1 * s2,
+                self.half_track[i] * c1 * c2,
+            )
+        } else {
+            (
+                xp + self.lever[i] * q[5] + self.half_track[i] * q[6],
                 self.lever[i],
                 self.half_track[i],
-            ),
-            Kinematics::Exact => {
-                let (s1, c1) = th1.sin_cos();
-                let (s2, c2) = th2.sin_cos();
-                (
-                    xp + self.lever[i] * s1 + self.half_track[i] * c1 * s2,
-                    self.lever[i] * c1 - self.half_track[i] * s1 * s2,
-                    self.half_track[i] * c1 * c2,
-                )
-            }
+            )
         }
     }
 
@@ -184,7 +189,27 @@ impl Model {
         scratch: &mut Scratch,
         rec: &mut CornerRecord,
     ) {
+        match self.kinematics {
+            Kinematics::SmallAngle => self.deriv_impl::<RECORD, false>(t, y, dy, scratch, rec),
+            Kinematics::Exact => self.deriv_impl::<RECORD, true>(t, y, dy, scratch, rec),
+        }
+    }
+
+    #[inline(always)]
+    fn deriv_impl<const RECORD: bool, const EXACT: bool>(
+        &self,
+        t: f64,
+        y: &State,
+        dy: &mut State,
+        scratch: &mut Scratch,
+        rec: &mut CornerRecord,
+    ) {
         let (q, qd) = y.split_at(DOF);
+        let trig = if EXACT {
+            [q[5].sin_cos(), q[6].sin_cos()]
+        } else {
+            [(0.0, 1.0); 2]
+        };
         let (z, zd) = self
             .road
             .inputs(t, self.speed, self.wheelbase, &mut scratch.road);
@@ -192,7 +217,7 @@ impl Model {
         let mut pitch_terms = [0.0; 4];
         let mut roll_terms = [0.0; 4];
         for i in 0..4 {
-            let (u, j1, j2) = self.corner(i, q);
+            let (u, j1, j2) = self.corner::<EXACT>(i, q, trig);
             let ud = qd[4] + j1 * qd[5] + j2 * qd[6];
             let defl = u - q[i];
             let vel = ud - qd[i];

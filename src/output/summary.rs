@@ -224,7 +224,7 @@ fn widen(range: &mut (f64, f64), v: f64) {
 }
 
 impl Observer for SummaryBuilder {
-    #[inline]
+    #[inline(always)]
     fn observe(&mut self, n: u64, t: f64, y: &State, dy: &State, rec: &CornerRecord) -> Result<()> {
         // Divergence: not finite, or beyond any physical scale (1e6 m, rad, m/s or rad/s); an
         // unstable explicit integration grows geometrically and passes this long before
