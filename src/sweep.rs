@@ -7,6 +7,7 @@
 
 use crate::error::{Error, Result};
 use crate::output::{DofStats, HistoryWriter, Summary};
+
 use crate::scenario::{Factors, Scenario};
 use crate::sim::Simulation;
 use rayon::prelude::*;
@@ -298,15 +299,20 @@ impl Sweep {
         }
     }
 
-    /// Run this shard's cases on a pool of `jobs` threads, calling `progress` after each case.
-    /// Results are in case order and do not depend on `jobs`.
-    pub fn run(&self, jobs: usize, progress: &(dyn Fn() + Sync)) -> Result<Vec<CaseResult>> {
+    /// Run this shard's cases on a pool of `jobs` threads. Results reach `sink` in case order,
+    /// a block at a time, so memory does not grow with the number of cases; `progress` is
+    /// called after each case. Results do not depend on `jobs`. Returns (cases run, failed).
+    pub fn run(
+        &self,
+        jobs: usize,
+        progress: &(dyn Fn() + Sync),
+        sink: &mut dyn FnMut(&CaseResult) -> Result<()>,
+    ) -> Result<(usize, usize)> {
         let total = case_count(&self.axes).map_err(|e| Error::Invalid {
             file: self.base.source.clone(),
             key: "sweep axes".into(),
             message: e.0,
         })?;
-        let indices: Vec<usize> = self.shard.indices(total).collect();
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(jobs.max(1))
             .build()
@@ -315,18 +321,33 @@ impl Sweep {
                 key: "--jobs".into(),
                 message: format!("cannot start {jobs} threads: {e}"),
             })?;
-        Ok(pool.install(|| {
-            indices
-                .par_iter()
-                .map(|&i| {
-                    let r = self.run_case(&case(&self.axes, i));
-                    progress();
-                    r
-                })
-                .collect()
-        }))
+        let indices: Vec<usize> = self.shard.indices(total).collect();
+        let (mut done, mut failed) = (0, 0);
+        // Blocks are large enough to keep every thread busy and small enough that their
+        // results take well under a megabyte.
+        for block in indices.chunks(BLOCK) {
+            let results: Vec<CaseResult> = pool.install(|| {
+                block
+                    .par_iter()
+                    .map(|&i| {
+                        let r = self.run_case(&case(&self.axes, i));
+                        progress();
+                        r
+                    })
+                    .collect()
+            });
+            for r in &results {
+                done += 1;
+                failed += usize::from(r.status == CaseStatus::Failed);
+                sink(r)?;
+            }
+        }
+        Ok((done, failed))
     }
 }
+
+/// Cases per parallel block of [`Sweep::run`].
+const BLOCK: usize = 1024;
 
 fn run_with_history(sim: &Simulation, dir: &std::path::Path) -> Result<Summary> {
     std::fs::create_dir_all(dir).map_err(|error| Error::Write {
@@ -372,41 +393,165 @@ pub fn csv_header(axes: &[Axis]) -> Vec<String> {
     h
 }
 
-/// `sweep.csv` text for results in case order.
-pub fn to_csv(axes: &[Axis], results: &[CaseResult]) -> Result<String> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let csv_err = |e: csv::Error| Error::Write {
-        path: PathBuf::from("sweep.csv"),
-        error: std::io::Error::other(e),
-    };
-    w.write_record(csv_header(axes)).map_err(csv_err)?;
-    let mut fmt = ryu::Buffer::new();
-    for r in results {
-        let mut rec: Vec<String> = vec![r.case.to_string()];
-        rec.extend(r.values.iter().map(|v| fmt.format(*v).to_string()));
-        rec.push(
-            match r.status {
-                CaseStatus::Ok => "ok",
-                CaseStatus::Failed => "failed",
-            }
-            .into(),
-        );
-        rec.push(r.message.clone());
-        for k in 0..crate::model::DOF {
-            for s in SWEEP_STATS {
-                rec.push(match &r.dofs {
-                    Some(d) => fmt.format(stat(&d[k], s)).to_string(),
-                    None => String::new(),
-                });
-            }
+/// One `sweep.csv` row.
+fn csv_row(r: &CaseResult, fmt: &mut zmij::Buffer) -> Vec<String> {
+    let mut rec: Vec<String> = vec![r.case.to_string()];
+    rec.extend(r.values.iter().map(|v| fmt.format(*v).to_string()));
+    rec.push(
+        match r.status {
+            CaseStatus::Ok => "ok",
+            CaseStatus::Failed => "failed",
         }
-        w.write_record(&rec).map_err(csv_err)?;
+        .into(),
+    );
+    rec.push(r.message.clone());
+    for k in 0..crate::model::DOF {
+        for s in SWEEP_STATS {
+            rec.push(match &r.dofs {
+                Some(d) => fmt.format(stat(&d[k], s)).to_string(),
+                None => String::new(),
+            });
+        }
     }
-    let bytes = w.into_inner().map_err(|e| csv_err(e.into_error().into()))?;
-    Ok(String::from_utf8_lossy(&bytes).into_owned())
+    rec
 }
 
-/// `sweep.json` (and shard files): the base scenario's text, the axes, and the results.
+/// The header of a sweep file: everything but the cases.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepHeader {
+    /// Base scenario name.
+    pub scenario: String,
+    /// The base scenario's TOML text.
+    pub scenario_toml: String,
+    /// The axes.
+    pub axes: Vec<Axis>,
+    /// Cases in the whole sweep.
+    pub total_cases: usize,
+    /// Which shard.
+    pub shard: Shard,
+}
+
+/// Streams a sweep's results, in case order, to `sweep.csv` and `sweep.json` (a whole sweep) or
+/// to `shard-K-of-N.json` (a shard). Files appear under their final names only on
+/// [`SweepWriter::finish`].
+pub struct SweepWriter {
+    csv: Option<(crate::output::AtomicFile, zmij::Buffer)>,
+    json: crate::output::AtomicFile,
+    first: bool,
+}
+
+fn io_err(path: &std::path::Path, e: impl Into<std::io::Error>) -> Error {
+    Error::Write {
+        path: path.to_path_buf(),
+        error: e.into(),
+    }
+}
+
+impl SweepWriter {
+    /// The file names this header writes under `dir`.
+    pub fn paths(header: &SweepHeader, dir: &std::path::Path) -> Vec<PathBuf> {
+        if header.shard.count > 1 {
+            vec![dir.join(format!(
+                "shard-{}-of-{}.json",
+                header.shard.index, header.shard.count
+            ))]
+        } else {
+            vec![dir.join("sweep.csv"), dir.join("sweep.json")]
+        }
+    }
+
+    /// Start writing into `dir`.
+    pub fn create(header: &SweepHeader, dir: &std::path::Path) -> Result<SweepWriter> {
+        use std::io::Write;
+        let paths = Self::paths(header, dir);
+        let (csv, json_path) = if paths.len() == 2 {
+            let mut f = crate::output::AtomicFile::create(&paths[0])?;
+            let mut w = csv::Writer::from_writer(f.writer());
+            w.write_record(csv_header(&header.axes))
+                .and_then(|_| w.flush().map_err(csv::Error::from))
+                .map_err(|e| io_err(&paths[0], std::io::Error::other(e)))?;
+            drop(w);
+            (Some((f, zmij::Buffer::new())), &paths[1])
+        } else {
+            (None, &paths[0])
+        };
+        let mut json = crate::output::AtomicFile::create(json_path)?;
+        let j = |v: &dyn erased_json::Erased| v.text(json_path);
+        let head = format!(
+            "{{\"scenario\":{},\"scenario_toml\":{},\"axes\":{},\"total_cases\":{},\"shard\":{},\"cases\":[",
+            j(&header.scenario)?,
+            j(&header.scenario_toml)?,
+            j(&header.axes)?,
+            header.total_cases,
+            j(&header.shard)?,
+        );
+        json.writer()
+            .write_all(head.as_bytes())
+            .map_err(|e| io_err(json_path, e))?;
+        Ok(SweepWriter {
+            csv,
+            json,
+            first: true,
+        })
+    }
+
+    /// Append one result (in case order).
+    pub fn push(&mut self, r: &CaseResult) -> Result<()> {
+        use std::io::Write;
+        if let Some((f, fmt)) = &mut self.csv {
+            let path = f.target().to_path_buf();
+            let row = csv_row(r, fmt);
+            let mut w = csv::WriterBuilder::new()
+                .has_headers(false)
+                .from_writer(f.writer());
+            w.write_record(&row)
+                .and_then(|_| w.flush().map_err(csv::Error::from))
+                .map_err(|e| io_err(&path, std::io::Error::other(e)))?;
+        }
+        let path = self.json.target().to_path_buf();
+        let sep = if self.first { "\n" } else { ",\n" };
+        self.first = false;
+        let text = serde_json::to_string(r).map_err(|e| io_err(&path, std::io::Error::other(e)))?;
+        let w = self.json.writer();
+        w.write_all(sep.as_bytes())
+            .and_then(|_| w.write_all(text.as_bytes()))
+            .map_err(|e| io_err(&path, e))
+    }
+
+    /// Close the JSON and move the files into place.
+    pub fn finish(mut self) -> Result<()> {
+        use std::io::Write;
+        let path = self.json.target().to_path_buf();
+        self.json
+            .writer()
+            .write_all(b"\n]}\n")
+            .map_err(|e| io_err(&path, e))?;
+        self.json.commit()?;
+        if let Some((f, _)) = self.csv {
+            f.commit()?;
+        }
+        Ok(())
+    }
+}
+
+/// JSON text of header values of different types through one closure.
+mod erased_json {
+    use crate::error::Result;
+    use std::path::Path;
+
+    pub trait Erased {
+        fn text(&self, path: &Path) -> Result<String>;
+    }
+
+    impl<T: serde::Serialize> Erased for T {
+        fn text(&self, path: &Path) -> Result<String> {
+            serde_json::to_string(self).map_err(|e| super::io_err(path, std::io::Error::other(e)))
+        }
+    }
+}
+
+/// A whole `sweep.json` or shard file read back (for `vdyn merge`): the base scenario's text,
+/// the axes, and the results.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SweepFile {
     /// Base scenario name.

@@ -9,8 +9,9 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
-use vdyn::output::write_atomic;
-use vdyn::sweep::{self, Axis, AxisKind, CaseStatus, Shard, Sweep, SweepFile};
+use vdyn::sweep::{
+    self, Axis, AxisKind, CaseResult, CaseStatus, Shard, Sweep, SweepFile, SweepHeader, SweepWriter,
+};
 use vdyn::{Scenario, Simulation, DOF_NAMES};
 
 fn usage<E: std::fmt::Display>(e: E) -> anyhow::Error {
@@ -84,42 +85,38 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
         )
     };
-    let started = Instant::now();
-    let results = sw.run(jobs, &|| bar.inc(1))?;
-    bar.finish_and_clear();
-    let seconds = started.elapsed().as_secs_f64();
-    let failed = results
-        .iter()
-        .filter(|r| r.status == CaseStatus::Failed)
-        .count();
-    let out = SweepFile {
+    let header = SweepHeader {
         scenario: sw.base.name.clone(),
         scenario_toml: text,
         axes: sw.axes.clone(),
         total_cases: total,
         shard,
-        cases: results,
     };
-    let written = if shard.count > 1 {
-        let path = args
-            .output
-            .join(format!("shard-{}-of-{}.json", shard.index, shard.count));
-        write_atomic(&path, (serde_json::to_string(&out)? + "\n").as_bytes())?;
-        vec![path]
-    } else {
-        write_sweep(&out, &args.output)?
-    };
+    let written = SweepWriter::paths(&header, &args.output);
+    let mut writer = SweepWriter::create(&header, &args.output)?;
+    // Only small sweeps are printed as a table; results are not otherwise kept in memory.
+    let keep = !args.quiet && n_run <= 50 && shard.count == 1;
+    let mut shown = Vec::new();
+    let mut failures = Vec::new();
+    let started = Instant::now();
+    let (done, failed) = sw.run(jobs, &|| bar.inc(1), &mut |r| {
+        if keep {
+            shown.push(r.clone());
+        }
+        if r.status == CaseStatus::Failed && failures.len() < 20 {
+            failures.push(format!("case {} failed: {}", r.case, r.message));
+        }
+        writer.push(r)
+    })?;
+    writer.finish()?;
+    bar.finish_and_clear();
+    let seconds = started.elapsed().as_secs_f64();
     if !args.quiet {
-        if out.cases.len() <= 50 && shard.count == 1 {
-            print_table(&out);
+        if keep {
+            print_table(&sw.axes, &shown);
         }
         println!(
-            "{} of {} cases ({} failed) in {:.2} s on {} thread(s) -> {}",
-            out.cases.len(),
-            total,
-            failed,
-            seconds,
-            jobs,
+            "{done} of {total} cases ({failed} failed) in {seconds:.2} s on {jobs} thread(s) -> {}",
             written
                 .iter()
                 .map(|p| p.display().to_string())
@@ -127,8 +124,14 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
                 .join(", ")
         );
     }
-    for r in out.cases.iter().filter(|r| r.status == CaseStatus::Failed) {
-        eprintln!("case {} failed: {}", r.case, r.message);
+    for f in &failures {
+        eprintln!("{f}");
+    }
+    if failed > failures.len() {
+        eprintln!(
+            "... and {} more failed cases (see the status column)",
+            failed - failures.len()
+        );
     }
     Ok(if failed > 0 {
         ExitCode::from(1)
@@ -137,28 +140,33 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     })
 }
 
-/// Write `sweep.csv` and `sweep.json` of a whole sweep.
+/// Write `sweep.csv` and `sweep.json` of a whole (merged) sweep.
 fn write_sweep(out: &SweepFile, dir: &Path) -> Result<Vec<PathBuf>> {
-    let csv_path = dir.join("sweep.csv");
-    let json_path = dir.join("sweep.json");
-    write_atomic(
-        &json_path,
-        (serde_json::to_string_pretty(out)? + "\n").as_bytes(),
-    )?;
-    write_atomic(&csv_path, sweep::to_csv(&out.axes, &out.cases)?.as_bytes())?;
-    Ok(vec![csv_path, json_path])
+    let header = SweepHeader {
+        scenario: out.scenario.clone(),
+        scenario_toml: out.scenario_toml.clone(),
+        axes: out.axes.clone(),
+        total_cases: out.total_cases,
+        shard: Shard::ALL,
+    };
+    let mut w = SweepWriter::create(&header, dir)?;
+    for r in &out.cases {
+        w.push(r)?;
+    }
+    w.finish()?;
+    Ok(SweepWriter::paths(&header, dir))
 }
 
-fn print_table(out: &SweepFile) {
+fn print_table(axes: &[Axis], cases: &[CaseResult]) {
     let mut head = String::from("  case");
-    for a in &out.axes {
+    for a in axes {
         head += &format!(" {:>15}", a.kind.name());
     }
     for d in DOF_NAMES {
         head += &format!(" {:>10}", format!("{d}_amp"));
     }
     println!("{head}");
-    for r in &out.cases {
+    for r in cases {
         let mut line = format!("  {:>4}", r.case);
         for v in &r.values {
             line += &format!(" {v:>15}");

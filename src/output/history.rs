@@ -72,7 +72,7 @@ pub struct HistoryWriter<W: Write> {
     stride: u64,
     path: PathBuf,
     line: Vec<u8>,
-    fmt: ryu::Buffer,
+    fmt: zmij::Buffer,
 }
 
 impl<W: Write> HistoryWriter<W> {
@@ -89,7 +89,7 @@ impl<W: Write> HistoryWriter<W> {
             stride: stride.max(1),
             path,
             line: Vec::with_capacity(NCOLS * 24),
-            fmt: ryu::Buffer::new(),
+            fmt: zmij::Buffer::new(),
         })
     }
 
