@@ -37,6 +37,15 @@ pub enum Command {
     /// Merge sweep shards (directories written with --shard) into one sweep.csv and sweep.json.
     #[command(after_help = "Example:\n  vdyn merge shard0 shard1 shard2 shard3 -o merged")]
     Merge(MergeArgs),
+    /// Natural frequencies, damping ratios and mode shapes of the model linearised at its
+    /// static equilibrium.
+    #[command(after_help = "Example:\n  vdyn modes scenarios/hole_loaded.toml --json modes.json")]
+    Modes(ModesArgs),
+    /// Frequency response of the linearised model from road elevation to the DOFs, suspension
+    /// deflections, tyre forces and the chassis acceleration at `[comfort] point`.
+    #[command(after_help = "Examples:\n  vdyn frf scenarios/hole_loaded.toml\n  \
+        vdyn frf scenarios/hole_loaded.toml --input wheel3 --fmin 0.5 --fmax 30 --points 200")]
+    Frf(FrfArgs),
 }
 
 #[derive(Debug, Args)]
@@ -111,5 +120,40 @@ pub struct MergeArgs {
     pub shards: Vec<PathBuf>,
     /// Output directory.
     #[arg(short, long, value_name = "DIR", default_value = "out/sweep")]
+    pub output: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct ModesArgs {
+    /// Scenario TOML file (its vehicle and suspension; the road is ignored).
+    #[arg(value_name = "SCENARIO")]
+    pub scenario: PathBuf,
+    /// Also write the modes as JSON to this file.
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct FrfArgs {
+    /// Scenario TOML file (vehicle, suspension, speed and `[comfort] point`).
+    #[arg(value_name = "SCENARIO")]
+    pub scenario: PathBuf,
+    /// Lowest frequency, Hz.
+    #[arg(long, default_value_t = 0.1)]
+    pub fmin: f64,
+    /// Highest frequency, Hz.
+    #[arg(long, default_value_t = 50.0)]
+    pub fmax: f64,
+    /// Number of log-spaced frequencies.
+    #[arg(long, default_value_t = 400)]
+    pub points: usize,
+    /// `road` (both tracks in phase, rear delayed by wheelbase / speed) or wheel1 .. wheel4.
+    #[arg(long, default_value = "road")]
+    pub input: String,
+    /// With `--input road`: no wheelbase delay (all four wheels in phase).
+    #[arg(long)]
+    pub no_delay: bool,
+    /// Output directory; writes DIR/<name>/frf.csv.
+    #[arg(short, long, value_name = "DIR", default_value = "out")]
     pub output: PathBuf,
 }

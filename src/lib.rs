@@ -34,8 +34,10 @@
 pub mod analysis;
 pub mod curve;
 pub mod error;
+pub mod frf;
 pub mod integrate;
 pub mod model;
+pub mod modes;
 pub mod output;
 pub mod scenario;
 pub mod sim;

@@ -1,6 +1,8 @@
 //! One module per subcommand: orchestration, file I/O and terminal output.
 
 mod check;
+mod frf;
+mod modes;
 mod run;
 mod sweep;
 
@@ -19,6 +21,8 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Check(args) => check::run(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Merge(args) => sweep::merge(&args),
+        Command::Modes(args) => modes::run(&args),
+        Command::Frf(args) => frf::run(&args),
     }
 }
 

@@ -120,6 +120,9 @@ pub struct Scenario {
     pub road: Road,
     /// Run settings.
     pub run: RunSettings,
+    /// `[comfort] point`: `[x, y]` in chassis coordinates (m, x forward from the centre of
+    /// mass, y to the left) where `vdyn frf` reports the vertical acceleration.
+    pub comfort_point: [f64; 2],
 }
 
 struct Ctx<'a> {
@@ -573,7 +576,15 @@ impl Scenario {
         if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." {
             return Err(cx.invalid("name", format!("`{name}` cannot name an output directory")));
         }
+        let comfort_point = match raw.comfort.point {
+            Some([x, y]) => [
+                cx.finite("comfort.point", x, "m")?,
+                cx.finite("comfort.point", y, "m")?,
+            ],
+            None => [0.0, 0.0],
+        };
         Ok(Scenario {
+            comfort_point,
             name,
             description: raw.description,
             source: file.to_path_buf(),

@@ -19,6 +19,14 @@ pub struct RawScenario {
     pub road: RawRoad,
     #[serde(default)]
     pub run: RawRun,
+    #[serde(default)]
+    pub comfort: RawComfort,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawComfort {
+    pub point: Option<[f64; 2]>,
 }
 
 #[derive(Debug, Default, Deserialize)]

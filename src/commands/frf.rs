@@ -1,0 +1,99 @@
+//! `vdyn frf`: frequency response of the linearised model to road input.
+
+use super::UsageError;
+use crate::cli::FrfArgs;
+use anyhow::{Context, Result};
+use std::fmt::Write as _;
+use std::process::ExitCode;
+use vdyn::frf::{self, FrfInput};
+use vdyn::output::write_atomic;
+use vdyn::{Scenario, Simulation};
+
+fn parse_input(text: &str, delay: f64) -> Result<FrfInput> {
+    match text {
+        "road" => Ok(FrfInput::Road { delay }),
+        w => match w
+            .strip_prefix("wheel")
+            .and_then(|n| n.parse::<usize>().ok())
+        {
+            Some(n @ 1..=4) => Ok(FrfInput::Wheel(n - 1)),
+            _ => Err(UsageError(format!(
+                "--input `{text}`: expected `road` or wheel1 .. wheel4"
+            ))
+            .into()),
+        },
+    }
+}
+
+pub fn run(args: &FrfArgs) -> Result<ExitCode> {
+    let sim = Simulation::prepare(Scenario::from_file(&args.scenario)?)?;
+    let bad = |m: String| -> anyhow::Error { UsageError(m).into() };
+    if !(args.fmin > 0.0 && args.fmax > args.fmin && args.fmax.is_finite()) {
+        return Err(bad(format!(
+            "--fmin {} / --fmax {}: expected 0 < fmin < fmax",
+            args.fmin, args.fmax
+        )));
+    }
+    if args.points < 2 || args.points > 1_000_000 {
+        return Err(bad(format!(
+            "--points {}: expected 2 .. 1000000",
+            args.points
+        )));
+    }
+    let v = sim.model.speed();
+    let delay = if args.no_delay || v == 0.0 {
+        0.0
+    } else {
+        sim.model.vehicle().wheelbase() / v
+    };
+    if !args.no_delay && v == 0.0 && args.input == "road" {
+        return Err(bad(
+            "the scenario's speed is 0, so the wheelbase delay is undefined: \
+             give a speed or --no-delay"
+                .into(),
+        ));
+    }
+    let input = parse_input(&args.input, delay)?;
+    let freqs = frf::log_frequencies(args.fmin, args.fmax, args.points);
+    let resp = frf::response(
+        &sim.model,
+        &sim.equilibrium,
+        input,
+        sim.scenario.comfort_point,
+        &freqs,
+    );
+    let names = frf::output_names();
+    let mut csv = String::from("f_hz");
+    for n in &names {
+        write!(csv, ",{n}_mag,{n}_phase_deg")?;
+    }
+    csv.push('\n');
+    let mut fmt = zmij::Buffer::new();
+    for (f, row) in freqs.iter().zip(&resp) {
+        csv += fmt.format(*f);
+        for c in row {
+            csv.push(',');
+            csv += fmt.format(c.norm());
+            csv.push(',');
+            csv += fmt.format(c.arg().to_degrees());
+        }
+        csv.push('\n');
+    }
+    let dir = args.output.join(&sim.scenario.name);
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let path = dir.join("frf.csv");
+    write_atomic(&path, csv.as_bytes())?;
+    println!(
+        "{}: frequency response ({}) {} .. {} Hz, {} points -> {}",
+        sim.scenario.name,
+        match input {
+            FrfInput::Road { delay } => format!("both tracks, rear delayed {delay:.4} s"),
+            FrfInput::Wheel(n) => format!("wheel {} alone", n + 1),
+        },
+        args.fmin,
+        args.fmax,
+        args.points,
+        path.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,58 @@
+//! `vdyn modes`: natural frequencies, damping ratios and mode shapes at static equilibrium.
+
+use crate::cli::ModesArgs;
+use anyhow::Result;
+use std::process::ExitCode;
+use vdyn::output::write_atomic;
+use vdyn::{Scenario, Simulation, DOF_NAMES};
+
+pub fn run(args: &ModesArgs) -> Result<ExitCode> {
+    let sim = Simulation::prepare(Scenario::from_file(&args.scenario)?)?;
+    let modes = vdyn::modes::modes(&sim.model, &sim.equilibrium);
+    println!(
+        "{}: modes of the model linearised at static equilibrium ({:?} suspension)",
+        sim.scenario.name, sim.scenario.suspension.model
+    );
+    let mut head = format!(
+        "  {:<28} {:>9} {:>9} {:>8}",
+        "mode", "fn (Hz)", "fd (Hz)", "zeta"
+    );
+    for d in DOF_NAMES {
+        head += &format!(" {d:>7}");
+    }
+    println!("{head}");
+    for m in &modes {
+        let mut line = format!(
+            "  {:<28} {:>9.4} {:>9.4} {:>8.4}",
+            m.name, m.natural_frequency_hz, m.damped_frequency_hz, m.damping_ratio
+        );
+        for s in m.shape {
+            line += &format!(" {s:>7.3}");
+        }
+        println!("{line}");
+    }
+    let eig = vdyn::modes::state_eigenvalues(&sim.model, &sim.equilibrium);
+    println!("  damping ratios are modal projections; exact state-matrix eigenvalues (1/s):");
+    for pair in eig.chunks(4) {
+        let cells: Vec<String> = pair
+            .iter()
+            .map(|l| format!("{:>10.3} {:+10.3}i", l.re, l.im))
+            .collect();
+        println!("    {}", cells.join("   "));
+    }
+    if let Some(path) = &args.json {
+        let doc = serde_json::json!({
+            "scenario": sim.scenario.name,
+            "equilibrium": sim.equilibrium,
+            "dofs": DOF_NAMES,
+            "modes": modes,
+            "state_eigenvalues": eig.iter().map(|l| [l.re, l.im]).collect::<Vec<_>>(),
+        });
+        write_atomic(
+            path,
+            (serde_json::to_string_pretty(&doc)? + "\n").as_bytes(),
+        )?;
+        println!("-> {}", path.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,105 @@
+//! Frequency response of the model linearised at its static equilibrium, from road elevation
+//! to the DOFs, suspension deflections, tyre forces and the vertical acceleration of a chassis
+//! point.
+//!
+//! With `K`, `C` the tangent stiffness and damping (tyres included) and `M` the mass matrix,
+//! a harmonic road input `z_i = Z_i e^{i w t}` gives `(K - w^2 M + i w C) Q = F`, with tyre
+//! forcing `F_i = (k_i1 + i w c_i1) Z_i` on wheel `i`. Responses are per metre of road
+//! elevation amplitude.
+
+use crate::analysis::{self, Difference};
+use crate::model::{Model, DOF, DOF_NAMES};
+use nalgebra::{Complex, SMatrix, SVector};
+
+/// Road input of a frequency response.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FrfInput {
+    /// Both tracks in phase; the rear wheels see the front input `delay` seconds later
+    /// (the wheelbase divided by the speed; 0 for the whole vehicle in phase).
+    Road { delay: f64 },
+    /// One wheel alone (0 FL, 1 RL, 2 FR, 3 RR).
+    Wheel(usize),
+}
+
+/// Number of FRF outputs.
+pub const NOUT: usize = DOF + 4 + 4 + 1;
+
+/// FRF output names, in order; units per metre of road input: m/m and rad/m for the DOFs,
+/// m/m for deflections, N/m for tyre forces, (m/s^2)/m for the acceleration.
+pub fn output_names() -> Vec<String> {
+    let mut v: Vec<String> = DOF_NAMES.iter().map(|s| s.to_string()).collect();
+    v.extend((1..=4).map(|i| format!("susp_defl{i}")));
+    v.extend((1..=4).map(|i| format!("tire_force{i}")));
+    v.push("accel_point".into());
+    v
+}
+
+/// Complex responses at frequency `f_hz`. `point` is `[x, y]` in chassis coordinates (m,
+/// x forward from the centre of mass, y to the left).
+pub fn response(
+    model: &Model,
+    q_eq: &[f64; DOF],
+    input: FrfInput,
+    point: [f64; 2],
+    f_hz: &[f64],
+) -> Vec<[Complex<f64>; NOUT]> {
+    let a = analysis::jacobian(model, 0.0, &analysis::rest_state(q_eq), Difference::Central);
+    let m = model.mass_diagonal();
+    let k = SMatrix::<f64, DOF, DOF>::from_fn(|i, j| -m[i] * a[(DOF + i, j)]);
+    let c = SMatrix::<f64, DOF, DOF>::from_fn(|i, j| -m[i] * a[(DOF + i, DOF + j)]);
+    let v = model.vehicle();
+    let kt: [f64; 4] = std::array::from_fn(|i| v.axle(i).tire_stiffness);
+    let ct: [f64; 4] = std::array::from_fn(|i| v.axle(i).tire_damping);
+    let lever = [-v.cg_to_front, v.cg_to_rear, -v.cg_to_front, v.cg_to_rear];
+    let h = v.track / 2.0;
+    let side = [h, h, -h, -h];
+    f_hz.iter()
+        .map(|&f| {
+            let w = 2.0 * std::f64::consts::PI * f;
+            let z: [Complex<f64>; 4] = match input {
+                FrfInput::Road { delay } => {
+                    let rear = Complex::from_polar(1.0, -w * delay);
+                    [Complex::new(1.0, 0.0), rear, Complex::new(1.0, 0.0), rear]
+                }
+                FrfInput::Wheel(n) => {
+                    std::array::from_fn(|i| Complex::new(f64::from(u8::from(i == n)), 0.0))
+                }
+            };
+            let tyre: [Complex<f64>; 4] = std::array::from_fn(|i| Complex::new(kt[i], w * ct[i]));
+            let dyn_k = SMatrix::<Complex<f64>, DOF, DOF>::from_fn(|i, j| {
+                Complex::new(
+                    k[(i, j)] - if i == j { w * w * m[i] } else { 0.0 },
+                    w * c[(i, j)],
+                )
+            });
+            let rhs = SVector::<Complex<f64>, DOF>::from_fn(|i, _| {
+                if i < 4 {
+                    tyre[i] * z[i]
+                } else {
+                    Complex::new(0.0, 0.0)
+                }
+            });
+            let q = dyn_k.lu().solve(&rhs).unwrap_or_else(SVector::zeros);
+            let mut out = [Complex::new(0.0, 0.0); NOUT];
+            out[..DOF].copy_from_slice(q.as_slice());
+            for i in 0..4 {
+                out[DOF + i] = q[4] + q[5] * lever[i] + q[6] * side[i] - q[i];
+                out[DOF + 4 + i] = tyre[i] * (q[i] - z[i]);
+            }
+            let u = q[4] - q[5] * point[0] + q[6] * point[1];
+            out[NOUT - 1] = u * (-w * w);
+            out
+        })
+        .collect()
+}
+
+/// `n` frequencies spaced logarithmically from `fmin` to `fmax` (both included).
+pub fn log_frequencies(fmin: f64, fmax: f64, n: usize) -> Vec<f64> {
+    if n == 1 {
+        return vec![fmin];
+    }
+    let (a, b) = (fmin.ln(), fmax.ln());
+    (0..n)
+        .map(|i| (a + (b - a) * i as f64 / (n - 1) as f64).exp())
+        .collect()
+}

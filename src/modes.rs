@@ -1,0 +1,103 @@
+//! Modal analysis of the model linearised at its static equilibrium: undamped natural
+//! frequencies and mode shapes (symmetric eigenproblem), and damped frequencies and damping
+//! ratios from the eigenvalues of the 14 x 14 state matrix, each mode named by its dominant
+//! motion.
+
+use crate::analysis::{self, Difference, UndampedMode};
+use crate::model::{Model, DOF};
+use nalgebra::{Complex, SMatrix, SVector};
+use serde::Serialize;
+use std::f64::consts::PI;
+
+/// One mode of the damped, linearised model.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Mode {
+    /// Dominant motion, e.g. `bounce`, `pitch`, `roll`, `front axle hop (in phase)`.
+    pub name: String,
+    /// Undamped natural frequency, Hz.
+    pub natural_frequency_hz: f64,
+    /// Damped natural frequency, Hz (0 for an overdamped mode).
+    pub damped_frequency_hz: f64,
+    /// Damping ratio (>= 1: overdamped).
+    pub damping_ratio: f64,
+    /// Undamped mode shape, DOF order, largest component 1.
+    pub shape: [f64; DOF],
+    /// Share of the mode's kinetic energy in each DOF (sums to 1).
+    pub energy_share: [f64; DOF],
+}
+
+/// Name a mode by the DOF group that holds most of its kinetic energy.
+fn name_of(shape: &[f64; DOF], share: &[f64; DOF]) -> String {
+    let groups = [
+        ("front axle", share[0] + share[2]),
+        ("rear axle", share[1] + share[3]),
+        ("bounce", share[4]),
+        ("pitch", share[5]),
+        ("roll", share[6]),
+    ];
+    let (name, _) = groups
+        .iter()
+        .copied()
+        .fold(("", -1.0), |a, b| if b.1 > a.1 { b } else { a });
+    let phase = |a: f64, b: f64| {
+        if a * b >= 0.0 {
+            "in phase"
+        } else {
+            "anti-phase"
+        }
+    };
+    match name {
+        "front axle" => format!("front axle hop ({})", phase(shape[0], shape[2])),
+        "rear axle" => format!("rear axle hop ({})", phase(shape[1], shape[3])),
+        other => other.to_string(),
+    }
+}
+
+/// Modes at displacements `q` (normally the static equilibrium), sorted by natural frequency.
+///
+/// Frequencies and shapes are those of the undamped problem `K phi = w^2 M phi`. The damping
+/// ratio of each is its modal projection `zeta = phi^T C phi / (2 w phi^T M phi)`, exact when
+/// damping is proportional and the classical approximation otherwise; the damped frequency is
+/// `f_n sqrt(1 - zeta^2)` (0 when overdamped). The exact eigenvalues of the state matrix are
+/// given by [`state_eigenvalues`].
+pub fn modes(model: &Model, q: &[f64; DOF]) -> Vec<Mode> {
+    let a = analysis::jacobian(model, 0.0, &analysis::rest_state(q), Difference::Central);
+    let m = model.mass_diagonal();
+    let c = SMatrix::<f64, DOF, DOF>::from_fn(|i, j| -m[i] * a[(DOF + i, DOF + j)]);
+    analysis::undamped_modes(model, q)
+        .into_iter()
+        .map(
+            |UndampedMode {
+                 frequency_hz,
+                 shape,
+             }| {
+                let phi = SVector::<f64, DOF>::from_column_slice(&shape);
+                let w = 2.0 * PI * frequency_hz;
+                let mass: f64 = (0..DOF).map(|i| m[i] * shape[i] * shape[i]).sum();
+                let zeta = (phi.transpose() * c * phi)[(0, 0)] / (2.0 * w * mass);
+                let e: [f64; DOF] = std::array::from_fn(|i| m[i] * shape[i] * shape[i] / mass);
+                Mode {
+                    name: name_of(&shape, &e),
+                    natural_frequency_hz: frequency_hz,
+                    damped_frequency_hz: if zeta < 1.0 {
+                        frequency_hz * (1.0 - zeta * zeta).sqrt()
+                    } else {
+                        0.0
+                    },
+                    damping_ratio: zeta,
+                    shape,
+                    energy_share: e,
+                }
+            },
+        )
+        .collect()
+}
+
+/// Eigenvalues `lambda` (1/s) of the 14 x 14 state matrix at `q`, sorted by modulus: complex
+/// pairs `-zeta w_n +- i w_d` for oscillating modes, real for overdamped motions.
+pub fn state_eigenvalues(model: &Model, q: &[f64; DOF]) -> Vec<Complex<f64>> {
+    let a = analysis::jacobian(model, 0.0, &analysis::rest_state(q), Difference::Central);
+    let mut l: Vec<Complex<f64>> = a.complex_eigenvalues().iter().copied().collect();
+    l.sort_by(|x, y| x.norm().total_cmp(&y.norm()).then(x.im.total_cmp(&y.im)));
+    l
+}

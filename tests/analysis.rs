@@ -1,0 +1,262 @@
+//! Modal analysis and frequency response against analytic solutions and time integration.
+
+mod common;
+
+use assert_cmd::Command;
+use common::{sim, trajectory};
+use predicates::prelude::*;
+use vdyn::frf::{self, FrfInput};
+use vdyn::modes::modes;
+
+/// A truck reduced to four identical quarter cars: centre of mass midway, identical linear
+/// axles, no damping. Its bounce and in-phase wheel-hop frequencies are those of the 2-DOF
+/// quarter car with sprung mass m_p / 4.
+fn quarter_car_toml(mp: f64, mu: f64, ks: f64, kt: f64) -> String {
+    format!(
+        "[vehicle]\nsprung_mass = {mp}\ncg_to_front = 1.5\ncg_to_rear = 1.5\ntrack = 1.6\n\
+         roll_inertia = 900.0\npitch_inertia = 2500.0\n\
+         front = {{ unsprung_mass = {mu}, tire_stiffness = {kt}, tire_damping = 0.0, spring = {ks}, damper = 0.0 }}\n\
+         rear = {{ unsprung_mass = {mu}, tire_stiffness = {kt}, tire_damping = 0.0, spring = {ks}, damper = 0.0 }}\n\
+         [run]\nspeed_kmh = 0.0\nduration = 1.0\n"
+    )
+}
+
+/// Analytic quarter car: ms mu w^4 - (ms (ks + kt) + mu ks) w^2 + ks kt = 0.
+fn quarter_car_hz(ms: f64, mu: f64, ks: f64, kt: f64) -> (f64, f64) {
+    let a = ms * mu;
+    let b = -(ms * (ks + kt) + mu * ks);
+    let c = ks * kt;
+    let disc = (b * b - 4.0 * a * c).sqrt();
+    let to_hz = |w2: f64| w2.sqrt() / (2.0 * std::f64::consts::PI);
+    (
+        to_hz((-b - disc) / (2.0 * a)),
+        to_hz((-b + disc) / (2.0 * a)),
+    )
+}
+
+#[test]
+fn quarter_car_frequencies_match_the_analytic_two_dof_solution() {
+    let (mp, mu, ks, kt) = (1600.0, 40.0, 30_000.0, 200_000.0);
+    let s = sim(&quarter_car_toml(mp, mu, ks, kt));
+    let ms = modes(&s.model, &s.equilibrium);
+    let (f1, f2) = quarter_car_hz(mp / 4.0, mu, ks, kt);
+    let bounce = ms
+        .iter()
+        .find(|m| m.name == "bounce")
+        .expect("a bounce mode");
+    assert!(
+        (bounce.natural_frequency_hz / f1 - 1.0).abs() < 1e-9,
+        "{} vs {f1}",
+        bounce.natural_frequency_hz
+    );
+    let hop = ms
+        .iter()
+        .filter(|m| m.name.contains("in phase"))
+        .map(|m| m.natural_frequency_hz)
+        .min_by(|a, b| (a - f2).abs().total_cmp(&(b - f2).abs()))
+        .unwrap();
+    assert!((hop / f2 - 1.0).abs() < 1e-9, "{hop} vs {f2}");
+    // Undamped: zero damping ratios.
+    assert!(ms.iter().all(|m| m.damping_ratio.abs() < 1e-12));
+}
+
+/// The truck is left-right symmetric: its roll mode has no bounce or pitch, and the bounce and
+/// pitch modes have no roll.
+#[test]
+fn truck_roll_mode_is_decoupled_from_bounce_and_pitch() {
+    for preset in ["light-truck-loaded", "light-truck-unloaded"] {
+        let s = sim(&format!(
+            "[vehicle]\npreset = \"{preset}\"\n[run]\nspeed_kmh = 40\nduration = 1\n"
+        ));
+        let ms = modes(&s.model, &s.equilibrium);
+        let names: Vec<&str> = ms.iter().map(|m| m.name.as_str()).collect();
+        for want in ["bounce", "pitch", "roll"] {
+            assert_eq!(
+                names.iter().filter(|n| **n == want).count(),
+                1,
+                "{preset}: {names:?}"
+            );
+        }
+        let roll = ms.iter().find(|m| m.name == "roll").unwrap();
+        assert!(
+            roll.shape[4].abs() < 1e-9 && roll.shape[5].abs() < 1e-9,
+            "{preset} roll {:?}",
+            roll.shape
+        );
+        for m in ms
+            .iter()
+            .filter(|m| m.name == "bounce" || m.name == "pitch")
+        {
+            assert!(
+                m.shape[6].abs() < 1e-9,
+                "{preset} {}: {:?}",
+                m.name,
+                m.shape
+            );
+        }
+        assert!(ms
+            .iter()
+            .all(|m| m.damping_ratio > 0.0 && m.natural_frequency_hz > 0.5));
+    }
+}
+
+/// The modes' frequencies equal the oscillation frequency of a simulated free response of the
+/// undamped linear truck started along the bounce and roll shapes, to 0.5 %.
+#[test]
+fn mode_frequencies_match_simulated_free_response() {
+    let base = "[vehicle]\npreset = \"light-truck-loaded\"\nfront.tire_damping = 0.0\nrear.tire_damping = 0.0\n\
+        front.damper = 0.0\nrear.damper = 0.0\n[suspension]\nmodel = \"linear\"\n";
+    let s = sim(&format!("{base}[run]\nspeed_kmh = 0\nduration = 1\n"));
+    for m in modes(&s.model, &s.equilibrium)
+        .iter()
+        .filter(|m| m.name == "bounce" || m.name == "roll")
+    {
+        let q: Vec<String> = (0..7)
+            .map(|i| format!("{:e}", s.equilibrium[i] + 1e-3 * m.shape[i]))
+            .collect();
+        let run = sim(&format!(
+            "{base}[run]\nspeed_kmh = 0\nduration = 8.0\ninitial = [{}]\n",
+            q.join(", ")
+        ));
+        let k = if m.name == "bounce" { 4 } else { 6 };
+        let x: Vec<(f64, f64)> = trajectory(&run)
+            .iter()
+            .map(|(t, y)| (*t, y[k] - s.equilibrium[k]))
+            .collect();
+        let ups: Vec<f64> = x
+            .windows(2)
+            .filter(|w| w[0].1 < 0.0 && w[1].1 >= 0.0)
+            .map(|w| w[0].0 + (w[1].0 - w[0].0) * (-w[0].1) / (w[1].1 - w[0].1))
+            .collect();
+        let measured = (ups.len() - 1) as f64 / (ups[ups.len() - 1] - ups[0]);
+        assert!(
+            (measured / m.natural_frequency_hz - 1.0).abs() < 5e-3,
+            "{}: {measured} vs {}",
+            m.name,
+            m.natural_frequency_hz
+        );
+    }
+}
+
+#[test]
+fn bounce_transmissibility_is_one_at_zero_frequency() {
+    let s =
+        sim("[vehicle]\npreset = \"light-truck-loaded\"\n[run]\nspeed_kmh = 40\nduration = 1\n");
+    let r = frf::response(
+        &s.model,
+        &s.equilibrium,
+        FrfInput::Road { delay: 0.0 },
+        [0.0, 0.0],
+        &[1e-4],
+    );
+    let row = &r[0];
+    assert!(
+        (row[4].norm() - 1.0).abs() < 1e-6,
+        "xp gain {}",
+        row[4].norm()
+    );
+    for i in 0..4 {
+        assert!(
+            (row[i].norm() - 1.0).abs() < 1e-6,
+            "wheel {i} gain {}",
+            row[i].norm()
+        );
+    }
+    assert!(
+        row[5].norm() < 1e-6 && row[6].norm() < 1e-6,
+        "pitch/roll {} {}",
+        row[5],
+        row[6]
+    );
+}
+
+/// At three frequencies the FRF magnitude equals the steady-state amplitude of a long sine road
+/// run (wavelength 5 m at the matching speed, rear wheels delayed by the wheelbase), to 1 %.
+#[test]
+fn frf_matches_steady_state_sine_runs() {
+    let amplitude = 0.005;
+    let wavelength = 5.0;
+    for f in [0.8, 1.5, 3.0] {
+        let v = f * wavelength;
+        let toml = format!(
+            "[vehicle]\npreset = \"light-truck-loaded\"\n[suspension]\nmodel = \"linear\"\n\
+             [road]\nkind = \"sine\"\namplitude = {amplitude}\nwavelength = {wavelength}\nstart = 0.0\n\
+             [run]\nspeed_kmh = {}\nduration = 25.0\noutput_step = 0.01\n",
+            v * 3.6
+        );
+        let s = sim(&toml);
+        let delay = s.model.vehicle().wheelbase() / s.model.speed();
+        let h = frf::response(
+            &s.model,
+            &s.equilibrium,
+            FrfInput::Road { delay },
+            [0.0, 0.0],
+            &[f],
+        );
+        let traj = trajectory(&s);
+        let tail = &traj[traj.len() - (5.0 / f / 1e-4) as usize..];
+        for (k, name) in [(4, "xp"), (5, "theta1")] {
+            let (lo, hi) = tail
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (_, y)| {
+                    (a.min(y[k]), b.max(y[k]))
+                });
+            let measured = (hi - lo) / 2.0;
+            let predicted = h[0][k].norm() * amplitude;
+            assert!(
+                (measured / predicted - 1.0).abs() < 0.01,
+                "{f} Hz {name}: run {measured:e} vs FRF {predicted:e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn modes_and_frf_commands_work_and_reject_bad_arguments() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    let scenario = common::shipped("hole_loaded.toml");
+    Command::cargo_bin("vdyn")
+        .unwrap()
+        .args(["modes"])
+        .arg(&scenario)
+        .arg("--json")
+        .arg(tmp.path().join("m.json"))
+        .assert()
+        .success()
+        .stdout(
+            predicate::str::contains("bounce")
+                .and(predicate::str::contains("roll"))
+                .and(predicate::str::contains("front axle hop")),
+        );
+    let m: serde_json::Value =
+        serde_json::from_str(&common::read(&tmp.path().join("m.json"))).unwrap();
+    assert_eq!(m["modes"].as_array().unwrap().len(), 7);
+    Command::cargo_bin("vdyn")
+        .unwrap()
+        .args(["frf"])
+        .arg(&scenario)
+        .args(["--points", "50", "-o"])
+        .arg(tmp.path())
+        .assert()
+        .success();
+    let csv = common::read(&tmp.path().join("hole_loaded/frf.csv"));
+    assert_eq!(csv.lines().count(), 51);
+    assert!(csv.starts_with("f_hz,x1_mag,x1_phase_deg"));
+    for bad in [
+        &["--fmin", "0"][..],
+        &["--fmin", "10", "--fmax", "5"],
+        &["--points", "1"],
+        &["--input", "wheel9"],
+    ] {
+        Command::cargo_bin("vdyn")
+            .unwrap()
+            .arg("frf")
+            .arg(&scenario)
+            .args(bad)
+            .arg("-o")
+            .arg(tmp.path().join("bad"))
+            .assert()
+            .code(2);
+    }
+    assert!(!tmp.path().join("bad").exists());
+}
