@@ -155,12 +155,8 @@ fn bounce_transmissibility_is_one_at_zero_frequency() {
         "xp gain {}",
         row[4].norm()
     );
-    for i in 0..4 {
-        assert!(
-            (row[i].norm() - 1.0).abs() < 1e-6,
-            "wheel {i} gain {}",
-            row[i].norm()
-        );
+    for (i, x) in row[..4].iter().enumerate() {
+        assert!((x.norm() - 1.0).abs() < 1e-6, "wheel {i} gain {}", x.norm());
     }
     assert!(
         row[5].norm() < 1e-6 && row[6].norm() < 1e-6,
