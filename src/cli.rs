@@ -46,6 +46,66 @@ pub enum Command {
     #[command(after_help = "Examples:\n  vdyn frf scenarios/hole_loaded.toml\n  \
         vdyn frf scenarios/hole_loaded.toml --input wheel3 --fmin 0.5 --fmax 30 --points 200")]
     Frf(FrfArgs),
+    /// Figures (PNG and SVG) of runs, sweeps and suspension curves.
+    #[command(
+        subcommand,
+        after_help = "Examples:\n  vdyn plot compare out/cobblestone_loaded_linear out/cobblestone_loaded_nonlinear\n  \
+            vdyn plot sweep out/sweep\n  vdyn plot curves scenarios/hole_loaded.toml"
+    )]
+    Plot(PlotCommand),
+}
+
+#[derive(Debug, Subcommand)]
+pub enum PlotCommand {
+    /// Overlay the histories of several runs (e.g. linear vs nonlinear, unloaded vs loaded).
+    #[command(
+        after_help = "Example:\n  vdyn run scenarios/speed_bump_unloaded.toml scenarios/speed_bump_loaded.toml\n  \
+        vdyn plot compare out/speed_bump_unloaded out/speed_bump_loaded -o out/compare"
+    )]
+    Compare(PlotCompareArgs),
+    /// Amplitude of every DOF against the swept factor.
+    #[command(
+        after_help = "Example:\n  vdyn sweep --stiffness 0.7..1.3 -o out/sweep\n  vdyn plot sweep out/sweep"
+    )]
+    Sweep(PlotSweepArgs),
+    /// The spring and damper curves with their linear fits and scaled copies.
+    #[command(
+        after_help = "Example:\n  vdyn plot curves scenarios/hole_loaded.toml --factors 0.7,1.3"
+    )]
+    Curves(PlotCurvesArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct PlotCompareArgs {
+    /// Run directories (each with a history.csv).
+    #[arg(required = true, num_args = 2.., value_name = "RUN_DIR")]
+    pub runs: Vec<PathBuf>,
+    /// Output directory.
+    #[arg(short, long, value_name = "DIR", default_value = "out/compare")]
+    pub output: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotSweepArgs {
+    /// Sweep directory (with sweep.json).
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
+    /// Output directory (default: the sweep directory).
+    #[arg(short, long, value_name = "DIR")]
+    pub output: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotCurvesArgs {
+    /// Scenario TOML file.
+    #[arg(value_name = "SCENARIO")]
+    pub scenario: PathBuf,
+    /// Also draw the curves scaled by these factors (comma list).
+    #[arg(long, value_name = "LIST", default_value = "0.7,1.3")]
+    pub factors: String,
+    /// Output directory; writes DIR/<name>/springs.* and dampers.*.
+    #[arg(short, long, value_name = "DIR", default_value = "out")]
+    pub output: PathBuf,
 }
 
 #[derive(Debug, Args)]
@@ -59,6 +119,9 @@ pub struct RunArgs {
     /// Print nothing but errors.
     #[arg(short, long)]
     pub quiet: bool,
+    /// Also draw figures (PNG and SVG) next to history.csv.
+    #[arg(long)]
+    pub plot: bool,
 }
 
 #[derive(Debug, Args)]
@@ -111,6 +174,9 @@ pub struct SweepArgs {
     /// No progress bar and no table.
     #[arg(short, long)]
     pub quiet: bool,
+    /// Also draw amplitude vs factor (whole sweeps with 1 or 2 axes).
+    #[arg(long)]
+    pub plot: bool,
 }
 
 #[derive(Debug, Args)]
@@ -153,6 +219,9 @@ pub struct FrfArgs {
     /// With `--input road`: no wheelbase delay (all four wheels in phase).
     #[arg(long)]
     pub no_delay: bool,
+    /// Also draw a Bode figure next to frf.csv.
+    #[arg(long)]
+    pub plot: bool,
     /// Output directory; writes DIR/<name>/frf.csv.
     #[arg(short, long, value_name = "DIR", default_value = "out")]
     pub output: PathBuf,

@@ -34,11 +34,13 @@
 pub mod analysis;
 pub mod curve;
 pub mod error;
+pub mod figures;
 pub mod frf;
 pub mod integrate;
 pub mod model;
 pub mod modes;
 pub mod output;
+pub mod plot;
 pub mod scenario;
 pub mod sim;
 pub mod sweep;

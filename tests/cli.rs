@@ -111,7 +111,7 @@ fn check_prints_equilibrium_rates_and_stability() {
 
 #[test]
 fn every_subcommand_has_help_with_an_example() {
-    for sub in ["run", "check", "sweep", "merge"] {
+    for sub in ["run", "check", "sweep", "merge", "modes", "frf", "plot"] {
         vdyn()
             .args([sub, "--help"])
             .assert()

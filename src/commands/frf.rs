@@ -83,6 +83,9 @@ pub fn run(args: &FrfArgs) -> Result<ExitCode> {
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let path = dir.join("frf.csv");
     write_atomic(&path, csv.as_bytes())?;
+    if args.plot {
+        vdyn::figures::bode_figure(&sim.scenario.name, &freqs, &resp, &dir)?;
+    }
     println!(
         "{}: frequency response ({}) {} .. {} Hz, {} points -> {}",
         sim.scenario.name,

@@ -3,6 +3,7 @@
 mod check;
 mod frf;
 mod modes;
+mod plot;
 mod run;
 mod sweep;
 
@@ -23,6 +24,7 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Merge(args) => sweep::merge(&args),
         Command::Modes(args) => modes::run(&args),
         Command::Frf(args) => frf::run(&args),
+        Command::Plot(cmd) => plot::run(&cmd),
     }
 }
 

@@ -33,6 +33,9 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
         let started = Instant::now();
         let summary =
             run_one(sim, &dir).with_context(|| format!("scenario `{}`", sim.scenario.name))?;
+        if args.plot {
+            vdyn::figures::run_figures(&sim.scenario.name, &dir.join("history.csv"), &dir)?;
+        }
         if !args.quiet {
             print_table(&summary, &dir, started.elapsed().as_secs_f64());
         }

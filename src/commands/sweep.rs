@@ -124,6 +124,9 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
                 .join(", ")
         );
     }
+    if args.plot && shard.count == 1 {
+        super::plot::sweep_dir(&args.output, &args.output)?;
+    }
     for f in &failures {
         eprintln!("{f}");
     }

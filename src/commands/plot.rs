@@ -1,0 +1,69 @@
+//! `vdyn plot`: figures of finished runs and sweeps, and of a scenario's curves.
+
+use super::UsageError;
+use crate::cli::PlotCommand;
+use anyhow::{Context, Result};
+use std::path::Path;
+use std::process::ExitCode;
+use vdyn::sweep::{self, SweepFile};
+use vdyn::{figures, Scenario};
+
+/// Draw the amplitude figure of the sweep in `dir` into `out`.
+pub fn sweep_dir(dir: &Path, out: &Path) -> Result<()> {
+    let path = dir.join("sweep.json");
+    let text = std::fs::read_to_string(&path).map_err(|error| vdyn::Error::Read {
+        path: path.clone(),
+        error,
+    })?;
+    let s: SweepFile = serde_json::from_str(&text)
+        .map_err(|e| UsageError(format!("{}: not a sweep.json: {e}", path.display())))?;
+    if s.shard.count > 1 {
+        return Err(UsageError(format!(
+            "{}: a shard; merge the shards first",
+            path.display()
+        ))
+        .into());
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    figures::sweep_figure(&s.scenario, &s.axes, &s.cases, out).map_err(|e| match e {
+        vdyn::Error::Invalid { message, .. } => UsageError(message).into(),
+        other => anyhow::Error::from(other),
+    })?;
+    Ok(())
+}
+
+pub fn run(cmd: &PlotCommand) -> Result<ExitCode> {
+    let written = match cmd {
+        PlotCommand::Compare(a) => {
+            for r in &a.runs {
+                if !r.join("history.csv").is_file() {
+                    return Err(UsageError(format!(
+                        "{}: no history.csv (expected a run directory written by `vdyn run`)",
+                        r.display()
+                    ))
+                    .into());
+                }
+            }
+            std::fs::create_dir_all(&a.output)
+                .with_context(|| format!("creating {}", a.output.display()))?;
+            figures::compare_figures(&a.runs, &a.output)?;
+            a.output.clone()
+        }
+        PlotCommand::Sweep(a) => {
+            let out = a.output.clone().unwrap_or_else(|| a.dir.clone());
+            sweep_dir(&a.dir, &out)?;
+            out
+        }
+        PlotCommand::Curves(a) => {
+            let s = Scenario::from_file(&a.scenario)?;
+            let factors = sweep::parse_range(&a.factors, 0.1)
+                .map_err(|e| UsageError(format!("--factors: {e}")))?;
+            let out = a.output.join(&s.name);
+            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+            figures::curve_figures(&s, &factors, &out)?;
+            out
+        }
+    };
+    println!("figures -> {}", written.display());
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,215 @@
+//! Figures: line charts written as PNG and SVG with an embedded font (no system fonts).
+//!
+//! One figure is a column of panels sharing an x axis; each panel has its own y axis and
+//! series. Every figure has a title, axis labels with units and a legend.
+
+use crate::error::{Error, Result};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+
+/// Pixel size of the PNG figures (the SVGs use the same units).
+pub const WIDTH: u32 = 1200;
+/// Height of one panel, px.
+pub const PANEL_HEIGHT: u32 = 340;
+const TITLE_HEIGHT: u32 = 50;
+
+/// One line of a panel.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend entry.
+    pub name: String,
+    /// Points (x, y).
+    pub points: Vec<(f64, f64)>,
+}
+
+/// One panel of a figure.
+#[derive(Debug, Clone)]
+pub struct Panel {
+    /// Y axis label, with its unit.
+    pub y_label: String,
+    /// Lines.
+    pub series: Vec<Series>,
+    /// Logarithmic y axis.
+    pub log_y: bool,
+}
+
+/// A figure: panels stacked vertically over a shared x axis.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// Title (names the scenario).
+    pub title: String,
+    /// X axis label, with its unit.
+    pub x_label: String,
+    /// Logarithmic x axis.
+    pub log_x: bool,
+    /// Panels, top to bottom.
+    pub panels: Vec<Panel>,
+}
+
+static FONT: Once = Once::new();
+
+fn register_font() {
+    FONT.call_once(|| {
+        // The embedded DejaVu Sans is a valid font; an error here would be a build defect,
+        // and text would then be missing rather than the program failing.
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
+    });
+}
+
+const COLOURS: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite() && (!log || *v > 0.0))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    if !lo.is_finite() {
+        return if log { (0.1, 10.0) } else { (-1.0, 1.0) };
+    }
+    if log {
+        let (lo, hi) = if hi <= lo {
+            (lo / 2.0, hi * 2.0)
+        } else {
+            (lo, hi)
+        };
+        return (lo / 1.2, hi * 1.2);
+    }
+    let span = hi - lo;
+    let pad = if span > 0.0 {
+        0.05 * span
+    } else {
+        0.05 * lo.abs().max(1e-9)
+    };
+    (lo - pad, hi + pad)
+}
+
+/// A readable tick label: plain decimals for ordinary magnitudes, otherwise scientific.
+fn tick(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 {
+        "0".into()
+    } else if (1e-3..1e5).contains(&a) {
+        let s = format!("{v:.4}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    } else {
+        format!("{v:.2e}")
+    }
+}
+
+/// Draw a figure to `<stem>.png` and `<stem>.svg`; returns both paths.
+pub fn draw(fig: &Figure, stem: &Path) -> Result<Vec<PathBuf>> {
+    register_font();
+    let height = TITLE_HEIGHT + PANEL_HEIGHT * fig.panels.len().max(1) as u32;
+    let png = stem.with_extension("png");
+    let svg = stem.with_extension("svg");
+    let fail = |path: &Path, e: String| Error::Write {
+        path: path.to_path_buf(),
+        error: std::io::Error::other(e),
+    };
+    {
+        let root = BitMapBackend::new(&png, (WIDTH, height)).into_drawing_area();
+        render(fig, &root).map_err(|e| fail(&png, e))?;
+        root.present().map_err(|e| fail(&png, e.to_string()))?;
+    }
+    {
+        let root = SVGBackend::new(&svg, (WIDTH, height)).into_drawing_area();
+        render(fig, &root).map_err(|e| fail(&svg, e))?;
+        root.present().map_err(|e| fail(&svg, e.to_string()))?;
+    }
+    Ok(vec![png, svg])
+}
+
+fn render<DB: DrawingBackend>(
+    fig: &Figure,
+    root: &DrawingArea<DB, Shift>,
+) -> std::result::Result<(), String> {
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let root = root
+        .titled(&fig.title, ("sans-serif", 26).into_font())
+        .map_err(e)?;
+    let areas = root.split_evenly((fig.panels.len().max(1), 1));
+    let (x0, x1) = range(
+        fig.panels
+            .iter()
+            .flat_map(|p| p.series.iter().flat_map(|s| s.points.iter().map(|q| q.0))),
+        fig.log_x,
+    );
+    for (area, panel) in areas.iter().zip(&fig.panels) {
+        let (y0, y1) = range(
+            panel
+                .series
+                .iter()
+                .flat_map(|s| s.points.iter().map(|q| q.1)),
+            panel.log_y,
+        );
+        macro_rules! chart {
+            ($xr:expr, $yr:expr) => {{
+                let mut chart = ChartBuilder::on(area)
+                    .margin(12)
+                    .x_label_area_size(46)
+                    .y_label_area_size(96)
+                    .build_cartesian_2d($xr, $yr)
+                    .map_err(e)?;
+                chart
+                    .configure_mesh()
+                    .x_desc(fig.x_label.as_str())
+                    .y_desc(panel.y_label.as_str())
+                    .label_style(("sans-serif", 16))
+                    .axis_desc_style(("sans-serif", 18))
+                    .y_label_formatter(&|v| tick(*v))
+                    .x_label_formatter(&|v| tick(*v))
+                    .draw()
+                    .map_err(e)?;
+                for (k, s) in panel.series.iter().enumerate() {
+                    let colour = COLOURS[k % COLOURS.len()];
+                    let pts = s.points.iter().copied().filter(|(x, y)| {
+                        x.is_finite()
+                            && y.is_finite()
+                            && (!panel.log_y || *y > 0.0)
+                            && (!fig.log_x || *x > 0.0)
+                    });
+                    chart
+                        .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
+                        .map_err(e)?
+                        .label(s.name.as_str())
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(3))
+                        });
+                }
+                chart
+                    .configure_series_labels()
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(BLACK)
+                    .label_font(("sans-serif", 16))
+                    .position(SeriesLabelPosition::UpperRight)
+                    .draw()
+                    .map_err(e)?;
+            }};
+        }
+        match (fig.log_x, panel.log_y) {
+            (false, false) => chart!(x0..x1, y0..y1),
+            (true, false) => chart!((x0..x1).log_scale(), y0..y1),
+            (false, true) => chart!(x0..x1, (y0..y1).log_scale()),
+            (true, true) => chart!((x0..x1).log_scale(), (y0..y1).log_scale()),
+        }
+    }
+    Ok(())
+}
