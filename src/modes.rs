@@ -20,6 +20,9 @@ pub struct Mode {
     pub damped_frequency_hz: f64,
     /// Damping ratio (>= 1: overdamped).
     pub damping_ratio: f64,
+    /// Where the damped values come from: `state matrix` (its eigenvalue) or
+    /// `modal projection` (overdamped or unmatched modes).
+    pub damping_source: &'static str,
     /// Undamped mode shape, DOF order, largest component 1.
     pub shape: [f64; DOF],
     /// Share of the mode's kinetic energy in each DOF (sums to 1).
@@ -55,15 +58,19 @@ fn name_of(shape: &[f64; DOF], share: &[f64; DOF]) -> String {
 
 /// Modes at displacements `q` (normally the static equilibrium), sorted by natural frequency.
 ///
-/// Frequencies and shapes are those of the undamped problem `K phi = w^2 M phi`. The damping
-/// ratio of each is its modal projection `zeta = phi^T C phi / (2 w phi^T M phi)`, exact when
-/// damping is proportional and the classical approximation otherwise; the damped frequency is
-/// `f_n sqrt(1 - zeta^2)` (0 when overdamped). The exact eigenvalues of the state matrix are
-/// given by [`state_eigenvalues`].
+/// Frequencies, shapes and names are those of the undamped problem `K phi = w^2 M phi`. The
+/// damped frequency and damping ratio come from the eigenvalues of the 14 x 14 state matrix:
+/// each mode takes the complex eigenvalue nearest to the one its modal damping
+/// `zeta_p = phi^T C phi / (2 w phi^T M phi)` predicts, `w (-zeta_p + i sqrt(1 - zeta_p^2))`.
+/// A mode whose prediction is overdamped, or that has no complex eigenvalue within half its
+/// predicted modulus, keeps the modal values (`damped_frequency_hz` 0 when overdamped), and its
+/// `damping_source` says so.
 pub fn modes(model: &Model, q: &[f64; DOF]) -> Vec<Mode> {
     let a = analysis::jacobian(model, 0.0, &analysis::rest_state(q), Difference::Central);
     let m = model.mass_diagonal();
     let c = SMatrix::<f64, DOF, DOF>::from_fn(|i, j| -m[i] * a[(DOF + i, DOF + j)]);
+    let eig = state_eigenvalues(model, q);
+    let mut taken = vec![false; eig.len()];
     analysis::undamped_modes(model, q)
         .into_iter()
         .map(
@@ -74,17 +81,37 @@ pub fn modes(model: &Model, q: &[f64; DOF]) -> Vec<Mode> {
                 let phi = SVector::<f64, DOF>::from_column_slice(&shape);
                 let w = 2.0 * PI * frequency_hz;
                 let mass: f64 = (0..DOF).map(|i| m[i] * shape[i] * shape[i]).sum();
-                let zeta = (phi.transpose() * c * phi)[(0, 0)] / (2.0 * w * mass);
+                let zeta_p = (phi.transpose() * c * phi)[(0, 0)] / (2.0 * w * mass);
                 let e: [f64; DOF] = std::array::from_fn(|i| m[i] * shape[i] * shape[i] / mass);
+                let mut damped_hz = if zeta_p < 1.0 {
+                    frequency_hz * (1.0 - zeta_p * zeta_p).sqrt()
+                } else {
+                    0.0
+                };
+                let mut zeta = zeta_p;
+                let mut source = "modal projection";
+                if zeta_p < 1.0 {
+                    let predicted = Complex::new(-zeta_p * w, w * (1.0 - zeta_p * zeta_p).sqrt());
+                    let nearest = (0..eig.len())
+                        .filter(|&k| !taken[k] && eig[k].im > 1e-9 * eig[k].norm())
+                        .min_by(|&x, &y| {
+                            (eig[x] - predicted)
+                                .norm()
+                                .total_cmp(&(eig[y] - predicted).norm())
+                        });
+                    if let Some(k) = nearest.filter(|&k| (eig[k] - predicted).norm() < 0.5 * w) {
+                        taken[k] = true;
+                        damped_hz = eig[k].im / (2.0 * PI);
+                        zeta = -eig[k].re / eig[k].norm();
+                        source = "state matrix";
+                    }
+                }
                 Mode {
                     name: name_of(&shape, &e),
                     natural_frequency_hz: frequency_hz,
-                    damped_frequency_hz: if zeta < 1.0 {
-                        frequency_hz * (1.0 - zeta * zeta).sqrt()
-                    } else {
-                        0.0
-                    },
+                    damped_frequency_hz: damped_hz,
                     damping_ratio: zeta,
+                    damping_source: source,
                     shape,
                     energy_share: e,
                 }

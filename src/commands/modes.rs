@@ -22,8 +22,13 @@ pub fn run(args: &ModesArgs) -> Result<ExitCode> {
     }
     println!("{head}");
     for m in &modes {
+        let star = if m.damping_source == "state matrix" {
+            " "
+        } else {
+            "*"
+        };
         let mut line = format!(
-            "  {:<28} {:>9.4} {:>9.4} {:>8.4}",
+            "  {:<28} {:>9.4} {:>9.4} {:>7.4}{star}",
             m.name, m.natural_frequency_hz, m.damped_frequency_hz, m.damping_ratio
         );
         for s in m.shape {
@@ -32,7 +37,10 @@ pub fn run(args: &ModesArgs) -> Result<ExitCode> {
         println!("{line}");
     }
     let eig = vdyn::modes::state_eigenvalues(&sim.model, &sim.equilibrium);
-    println!("  damping ratios are modal projections; exact state-matrix eigenvalues (1/s):");
+    if modes.iter().any(|m| m.damping_source != "state matrix") {
+        println!("  (*: damping from the modal projection; the mode is overdamped or unmatched)");
+    }
+    println!("  state-matrix eigenvalues (1/s):");
     for pair in eig.chunks(4) {
         let cells: Vec<String> = pair
             .iter()
