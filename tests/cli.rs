@@ -109,6 +109,18 @@ fn check_prints_equilibrium_rates_and_stability() {
         .stdout(predicate::str::contains("RK4 step limit"));
 }
 
+/// The measurement scenarios in benches/ stay valid as the format evolves.
+#[test]
+fn benchmark_scenarios_are_valid() {
+    for name in ["hole_loaded_300s.toml", "one_hour.toml"] {
+        vdyn()
+            .arg("check")
+            .arg(root().join("benches").join(name))
+            .assert()
+            .success();
+    }
+}
+
 #[test]
 fn every_subcommand_has_help_with_an_example() {
     for sub in ["run", "check", "sweep", "merge", "modes", "frf", "plot"] {
