@@ -48,6 +48,11 @@ fn shipped_scenarios_run_and_write_consistent_outputs() {
         assert_eq!(rows.len() as f64, (duration / 1e-3).round() + 1.0, "{name}");
         assert!(rows.iter().all(|r| r.len() == header.len()));
         assert!((rows.last().unwrap()[0] - duration).abs() < 1e-12);
+        // Sample times are the correctly rounded k / 1000 s, so they print as written.
+        for (k, r) in rows.iter().enumerate() {
+            assert_eq!(r[0], k as f64 / 1000.0, "{name}: row {k}");
+        }
+        assert!(history.lines().nth(10).unwrap().starts_with("0.009,"));
         // The summary covers every step, the history every tenth: its extremes bracket the
         // history's and its initial value is the first row's.
         for (k, dof) in vdyn::DOF_NAMES.iter().enumerate() {

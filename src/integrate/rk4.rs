@@ -2,7 +2,7 @@
 //!
 //! The workspace (four stage derivatives and one stage state) lives on the stack and is reused
 //! for every step; the loop neither allocates nor validates. Time is `t = n * step`, never
-//! accumulated. The first stage derivative `k1 = f(t_n, y_n)` is exactly the derivative at the
+//! accumulated (see [`integrate`] for its rounding). The first stage derivative `k1 = f(t_n, y_n)` is exactly the derivative at the
 //! state the step starts from, so it is handed to the observer together with the corner record
 //! of that evaluation: outputs cost no extra evaluation of the equations of motion.
 
@@ -37,8 +37,20 @@ pub fn integrate<O: Observer + ?Sized>(
     let mut unused = CornerRecord::default();
     let half = 0.5 * step;
     let sixth = step / 6.0;
+    // t_n = n * step, never accumulated. When the step is the reciprocal of a whole number
+    // (1e-4 = 1 / 10 000) it is computed as n / 10 000 instead: the same time to within an ulp,
+    // but correctly rounded, so that outputs read 0.009 rather than 0.009000000000000001.
+    let rate = (1.0 / step).round();
+    let whole_rate = rate >= 1.0 && (rate * step - 1.0).abs() < 1e-12;
+    let time = |n: u64| {
+        if whole_rate {
+            n as f64 / rate
+        } else {
+            n as f64 * step
+        }
+    };
     for n in 0..steps {
-        let t = n as f64 * step;
+        let t = time(n);
         model.deriv::<true>(t, &y, &mut k1, &mut scratch, &mut rec);
         observer.observe(n, t, &y, &k1, &rec)?;
         for i in 0..NSTATE {
@@ -57,7 +69,7 @@ pub fn integrate<O: Observer + ?Sized>(
             y[i] += sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
     }
-    let t = steps as f64 * step;
+    let t = time(steps);
     model.deriv::<true>(t, &y, &mut k1, &mut scratch, &mut rec);
     observer.observe(steps, t, &y, &k1, &rec)?;
     Ok(y)
