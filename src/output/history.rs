@@ -70,6 +70,8 @@ pub fn row(t: f64, y: &State, dy: &State, rec: &CornerRecord) -> [f64; NCOLS] {
 pub struct HistoryWriter<W: Write> {
     out: W,
     stride: u64,
+    /// Steps until the next row is due (a countdown instead of `n % stride` every step).
+    countdown: u64,
     path: PathBuf,
     line: Vec<u8>,
     fmt: zmij::Buffer,
@@ -87,6 +89,7 @@ impl<W: Write> HistoryWriter<W> {
         Ok(HistoryWriter {
             out,
             stride: stride.max(1),
+            countdown: 0,
             path,
             line: Vec::with_capacity(NCOLS * 24),
             fmt: zmij::Buffer::new(),
@@ -102,9 +105,14 @@ impl<W: Write> HistoryWriter<W> {
 impl<W: Write> Observer for HistoryWriter<W> {
     #[inline]
     fn observe(&mut self, n: u64, t: f64, y: &State, dy: &State, rec: &CornerRecord) -> Result<()> {
-        if !n.is_multiple_of(self.stride) {
+        if n == 0 {
+            self.countdown = 0;
+        }
+        if self.countdown > 0 {
+            self.countdown -= 1;
             return Ok(());
         }
+        self.countdown = self.stride - 1;
         self.line.clear();
         for (k, v) in row(t, y, dy, rec).iter().enumerate() {
             if k > 0 {
