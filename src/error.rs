@@ -86,6 +86,14 @@ pub enum Error {
     },
 }
 
+/// Read a whole text file, with the path in the error.
+pub fn read_text(path: &std::path::Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|error| Error::Read {
+        path: path.to_path_buf(),
+        error,
+    })
+}
+
 impl Error {
     /// True when the error is the input's fault (the binary exits with code 2), false for
     /// failures of a valid run (code 1).

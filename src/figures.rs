@@ -30,10 +30,7 @@ impl History {
             row: None,
             message: m,
         };
-        let text = std::fs::read_to_string(path).map_err(|error| Error::Read {
-            path: path.to_path_buf(),
-            error,
-        })?;
+        let text = crate::error::read_text(path)?;
         let total = text.lines().count().saturating_sub(1);
         let every = total.div_ceil(MAX_POINTS).max(1);
         let mut r = csv::Reader::from_reader(text.as_bytes());

@@ -11,10 +11,7 @@ use vdyn::{figures, Scenario};
 /// Draw the amplitude figure of the sweep in `dir` into `out`.
 pub fn sweep_dir(dir: &Path, out: &Path) -> Result<()> {
     let path = dir.join("sweep.json");
-    let text = std::fs::read_to_string(&path).map_err(|error| vdyn::Error::Read {
-        path: path.clone(),
-        error,
-    })?;
+    let text = vdyn::error::read_text(&path)?;
     let s: SweepFile = serde_json::from_str(&text)
         .map_err(|e| UsageError(format!("{}: not a sweep.json: {e}", path.display())))?;
     if s.shard.count > 1 {

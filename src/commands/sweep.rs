@@ -21,10 +21,7 @@ fn usage<E: std::fmt::Display>(e: E) -> anyhow::Error {
 pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     let (text, file, dir) = match &args.scenario {
         Some(p) => (
-            std::fs::read_to_string(p).map_err(|error| vdyn::Error::Read {
-                path: p.clone(),
-                error,
-            })?,
+            vdyn::error::read_text(p)?,
             p.clone(),
             p.parent().unwrap_or(Path::new(".")).to_path_buf(),
         ),
@@ -218,10 +215,7 @@ pub fn merge(args: &MergeArgs) -> Result<ExitCode> {
     let mut shards = Vec::new();
     for p in &args.shards {
         for f in shard_files(p)? {
-            let text = std::fs::read_to_string(&f).map_err(|error| vdyn::Error::Read {
-                path: f.clone(),
-                error,
-            })?;
+            let text = vdyn::error::read_text(&f)?;
             let s: SweepFile = serde_json::from_str(&text)
                 .map_err(|e| usage(format!("{}: not a sweep shard: {e}", f.display())))?;
             shards.push(s);

@@ -178,10 +178,7 @@ impl Ctx<'_> {
 
     fn read(&self, rel: &str) -> Result<(String, String)> {
         let path = self.dir.join(rel);
-        let text = std::fs::read_to_string(&path).map_err(|source| Error::Read {
-            path: path.clone(),
-            error: source,
-        })?;
+        let text = crate::error::read_text(&path)?;
         Ok((path.display().to_string(), text))
     }
 
@@ -399,10 +396,7 @@ fn multiple_of(value: f64, step: f64) -> bool {
 impl Scenario {
     /// Read and validate a scenario file.
     pub fn from_file(path: &Path) -> Result<Scenario> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-            path: path.to_path_buf(),
-            error: source,
-        })?;
+        let text = crate::error::read_text(path)?;
         let dir = path.parent().unwrap_or(Path::new("."));
         Scenario::from_toml(&text, path, dir)
     }
