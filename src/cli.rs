@@ -2,6 +2,7 @@
 
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
+use vdyn::output::HistoryFormat;
 
 /// Ride (vertical) dynamics of road vehicles: the 7-DOF full-vehicle model with nonlinear
 /// suspension curves, over road obstacles.
@@ -119,9 +120,13 @@ pub struct RunArgs {
     /// Print nothing but errors.
     #[arg(short, long)]
     pub quiet: bool,
-    /// Also draw figures (PNG and SVG) next to history.csv.
+    /// Also draw figures (PNG and SVG) next to the history.
     #[arg(long)]
     pub plot: bool,
+    /// History file format, overriding the scenarios' `run.history_format`: csv
+    /// (history.csv) or npy (history.npy, a NumPy structured array; much faster to write).
+    #[arg(long, value_name = "FORMAT", value_parser = clap::value_parser!(HistoryFormat))]
+    pub history_format: Option<HistoryFormat>,
 }
 
 #[derive(Debug, Args)]

@@ -14,7 +14,8 @@ use std::path::{Path, PathBuf};
 /// Largest number of points drawn per line; longer histories are decimated evenly.
 const MAX_POINTS: usize = 20_000;
 
-/// The columns of a `history.csv`, decimated to at most [`MAX_POINTS`] rows.
+/// The columns of a history (`history.csv` or `history.npy`), decimated to at most
+/// [`MAX_POINTS`] rows.
 pub struct History {
     /// Column names.
     pub names: Vec<String>,
@@ -23,16 +24,51 @@ pub struct History {
 }
 
 impl History {
-    /// Read `path`, keeping every n-th row so that at most [`MAX_POINTS`] remain.
+    /// Read `path` (`.npy` by its extension, CSV otherwise), keeping every n-th row so that at
+    /// most [`MAX_POINTS`] remain.
     pub fn read(path: &Path) -> Result<History> {
         let err = |m: String| Error::Table {
             source_name: path.display().to_string(),
             row: None,
             message: m,
         };
+        let (names, rows) = if path.extension().is_some_and(|e| e == "npy") {
+            Self::read_npy(path).map_err(err)?
+        } else {
+            Self::read_csv(path, &err)?
+        };
+        if rows.is_empty() || names.first().map(String::as_str) != Some("t") {
+            return Err(err("not a vdyn history (no rows, or no `t` column)".into()));
+        }
+        Ok(History { names, rows })
+    }
+
+    fn keep(k: usize, total: usize) -> bool {
+        let every = total.div_ceil(MAX_POINTS).max(1);
+        k.is_multiple_of(every) || k + 1 == total
+    }
+
+    fn read_npy(path: &Path) -> std::result::Result<(Vec<String>, Vec<Vec<f64>>), String> {
+        let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+        let h = crate::output::parse_npy(&bytes)?;
+        let ncols = h.names.len();
+        let total = h.values.len() / ncols;
+        let rows = h
+            .values
+            .chunks_exact(ncols)
+            .enumerate()
+            .filter(|(k, _)| Self::keep(*k, total))
+            .map(|(_, r)| r.to_vec())
+            .collect();
+        Ok((h.names, rows))
+    }
+
+    fn read_csv(
+        path: &Path,
+        err: &dyn Fn(String) -> Error,
+    ) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
         let text = crate::error::read_text(path)?;
         let total = text.lines().count().saturating_sub(1);
-        let every = total.div_ceil(MAX_POINTS).max(1);
         let mut r = csv::Reader::from_reader(text.as_bytes());
         let names: Vec<String> = r
             .headers()
@@ -43,16 +79,11 @@ impl History {
         let mut rows = Vec::new();
         for (k, rec) in r.records().enumerate() {
             let rec = rec.map_err(|e| err(e.to_string()))?;
-            if k % every == 0 || k + 1 == total {
+            if Self::keep(k, total) {
                 rows.push(rec.iter().map(|c| c.parse().unwrap_or(f64::NAN)).collect());
             }
         }
-        if rows.is_empty() || names.first().map(String::as_str) != Some("t") {
-            return Err(err(
-                "not a vdyn history.csv (no rows, or no `t` column)".into()
-            ));
-        }
-        Ok(History { names, rows })
+        Ok((names, rows))
     }
 
     /// Time series of column `name` (empty if absent).
@@ -141,7 +172,7 @@ pub fn run_figures(name: &str, history: &Path, dir: &Path) -> Result<Vec<PathBuf
     Ok(out)
 }
 
-/// Overlay runs (each a directory with a history.csv): wheels, and bounce/pitch/roll.
+/// Overlay runs (each a directory with a history file): wheels, and bounce/pitch/roll.
 pub fn compare_figures(runs: &[PathBuf], dir: &Path) -> Result<Vec<PathBuf>> {
     let mut hs = Vec::new();
     for r in runs {
@@ -149,7 +180,8 @@ pub fn compare_figures(runs: &[PathBuf], dir: &Path) -> Result<Vec<PathBuf>> {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|| r.display().to_string());
-        hs.push((label, History::read(&r.join("history.csv"))?));
+        let path = crate::output::find_history(r).unwrap_or_else(|| r.join("history.csv"));
+        hs.push((label, History::read(&path)?));
     }
     let names: Vec<&str> = hs.iter().map(|(l, _)| l.as_str()).collect();
     let title = names.join(" vs ");

@@ -6,7 +6,7 @@ use crate::analysis::{self, RK4_STABILITY_BOUND};
 use crate::error::{Error, Result};
 use crate::integrate::{integrate, Observer};
 use crate::model::{Model, State, DOF};
-use crate::output::{Summary, SummaryBuilder};
+use crate::output::{AtomicFile, HistoryWriter, Summary, SummaryBuilder};
 use crate::scenario::{Initial, Scenario};
 
 /// A validated, ready-to-run scenario.
@@ -83,6 +83,25 @@ impl Simulation {
                 .finish(&self.scenario.name, self.scenario.run.step),
             last,
         ))
+    }
+
+    /// Run, streaming the history into `dir` in the scenario's `history_format`. The history
+    /// file is returned uncommitted: [`AtomicFile::commit`] renames it into place (call
+    /// [`crate::output::remove_other_histories`] after), dropping it removes it, so a failed run
+    /// leaves no history behind.
+    pub fn run_to_history(&self, dir: &std::path::Path) -> Result<(Summary, AtomicFile)> {
+        let run = &self.scenario.run;
+        let path = dir.join(run.history_format.file_name());
+        let file = AtomicFile::create(&path)?;
+        let mut history = HistoryWriter::new(
+            file,
+            run.history_format,
+            run.output_stride(),
+            run.steps(),
+            path,
+        )?;
+        let (summary, _) = self.run_observed(&mut history)?;
+        Ok((summary, history.finish()?))
     }
 
     /// Run for the summary only.

@@ -6,7 +6,7 @@
 //! bit-identical whatever the number of threads; they are returned in case order.
 
 use crate::error::{Error, Result};
-use crate::output::{DofStats, HistoryWriter, Summary};
+use crate::output::{DofStats, Summary};
 
 use crate::scenario::{Factors, Scenario};
 use crate::sim::Simulation;
@@ -354,16 +354,9 @@ fn run_with_history(sim: &Simulation, dir: &std::path::Path) -> Result<Summary> 
         path: dir.to_path_buf(),
         error,
     })?;
-    let path = dir.join("history.csv");
-    let mut file = crate::output::AtomicFile::create(&path)?;
-    let mut w = HistoryWriter::new(
-        file.writer(),
-        sim.scenario.run.output_stride(),
-        path.clone(),
-    )?;
-    let (summary, _) = sim.run_observed(&mut w)?;
-    drop(w);
+    let (summary, file) = sim.run_to_history(dir)?;
     file.commit()?;
+    crate::output::remove_other_histories(dir, sim.scenario.run.history_format);
     Ok(summary)
 }
 

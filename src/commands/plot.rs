@@ -33,9 +33,9 @@ pub fn run(cmd: &PlotCommand) -> Result<ExitCode> {
     let written = match cmd {
         PlotCommand::Compare(a) => {
             for r in &a.runs {
-                if !r.join("history.csv").is_file() {
+                if vdyn::output::find_history(r).is_none() {
                     return Err(UsageError(format!(
-                        "{}: no history.csv (expected a run directory written by `vdyn run`)",
+                        "{}: no history.csv or history.npy (expected a run directory written by `vdyn run`)",
                         r.display()
                     ))
                     .into());

@@ -7,7 +7,7 @@ use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
-use vdyn::output::{write_atomic, AtomicFile, HistoryWriter, Summary, DOF_STAT_COLUMNS};
+use vdyn::output::{remove_other_histories, write_atomic, Summary, DOF_STAT_COLUMNS};
 use vdyn::{Scenario, Simulation, DOF_NAMES};
 
 /// Load and prepare every scenario first, so that bad input anywhere stops the command before
@@ -16,7 +16,10 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     let mut sims = Vec::new();
     let mut names = HashSet::new();
     for path in &args.scenarios {
-        let scenario = Scenario::from_file(path)?;
+        let mut scenario = Scenario::from_file(path)?;
+        if let Some(format) = args.history_format {
+            scenario.run.history_format = format;
+        }
         if !names.insert(scenario.name.clone()) {
             return Err(UsageError(format!(
                 "{}: scenario name `{}` is used by another scenario of this command; \
@@ -34,7 +37,8 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
         let summary =
             run_one(sim, &dir).with_context(|| format!("scenario `{}`", sim.scenario.name))?;
         if args.plot {
-            vdyn::figures::run_figures(&sim.scenario.name, &dir.join("history.csv"), &dir)?;
+            let history = dir.join(sim.scenario.run.history_format.file_name());
+            vdyn::figures::run_figures(&sim.scenario.name, &history, &dir)?;
         }
         if !args.quiet {
             print_table(&summary, &dir, started.elapsed().as_secs_f64());
@@ -56,20 +60,16 @@ fn run_one(sim: &Simulation, dir: &Path) -> Result<Summary> {
 }
 
 fn write_outputs(sim: &Simulation, dir: &Path) -> Result<Summary> {
-    let history_path = dir.join("history.csv");
-    let mut file = AtomicFile::create(&history_path)?;
-    let stride = sim.scenario.run.output_stride();
-    let mut history = HistoryWriter::new(file.writer(), stride, history_path.clone())?;
-    let (summary, _) = sim.run_observed(&mut history)?;
-    drop(history);
+    let (summary, history) = sim.run_to_history(dir)?;
     let json_path = dir.join("summary.json");
     let csv_path = dir.join("summary.csv");
     let json = serde_json::to_string_pretty(&summary)? + "\n";
-    // Write the summaries first and commit the history last: a directory whose history.csv
+    // Write the summaries first and commit the history last: a directory whose history file
     // exists is complete.
     write_atomic(&json_path, json.as_bytes())?;
     write_atomic(&csv_path, summary_csv(&summary).as_bytes())?;
-    file.commit()?;
+    history.commit()?;
+    remove_other_histories(dir, sim.scenario.run.history_format);
     Ok(summary)
 }
 

@@ -1,10 +1,14 @@
-//! `history.csv`: one row per output sample, streamed to disk as the run goes.
+//! The time history: one row per output sample, streamed to disk as the run goes, as
+//! `history.csv` (text) or `history.npy` (binary, the same columns).
 
 use crate::error::{Error, Result};
 use crate::integrate::Observer;
 use crate::model::{CornerRecord, State, DOF};
+use serde::{Deserialize, Serialize};
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{channel, sync_channel, Receiver, Sender, SyncSender};
+use std::thread::JoinHandle;
 
 /// Number of history columns.
 pub const NCOLS: usize = 1 + 4 + 3 * DOF + 4 * 3;
@@ -65,72 +69,438 @@ pub fn row(t: f64, y: &State, dy: &State, rec: &CornerRecord) -> [f64; NCOLS] {
     r
 }
 
-/// Streams history rows to a writer every `stride` steps, with shortest round-trip float
-/// formatting. Memory use does not depend on the run's length.
-pub struct HistoryWriter<W: Write> {
-    out: W,
-    stride: u64,
-    /// Steps until the next row is due (a countdown instead of `n % stride` every step).
-    countdown: u64,
-    path: PathBuf,
-    line: Vec<u8>,
-    fmt: zmij::Buffer,
+/// The file format of the history.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HistoryFormat {
+    /// `history.csv`: a header line and one line per sample, floats in shortest round-trip form.
+    #[default]
+    Csv,
+    /// `history.npy`: a NumPy structured array, one little-endian f64 field per column. Several
+    /// times cheaper to write and read than CSV for histories sampled every step.
+    Npy,
 }
 
-impl<W: Write> HistoryWriter<W> {
-    /// Write the header and return the writer. `path` names the file in errors.
-    pub fn new(mut out: W, stride: u64, path: PathBuf) -> Result<HistoryWriter<W>> {
-        let header = HISTORY_COLUMNS.join(",") + "\n";
-        out.write_all(header.as_bytes())
-            .map_err(|source| Error::Write {
-                path: path.clone(),
-                error: source,
-            })?;
-        Ok(HistoryWriter {
-            out,
+impl HistoryFormat {
+    /// Every format, in the order the docs list them.
+    pub const ALL: [HistoryFormat; 2] = [HistoryFormat::Csv, HistoryFormat::Npy];
+
+    /// The history's file name in a run directory.
+    pub fn file_name(self) -> &'static str {
+        match self {
+            HistoryFormat::Csv => "history.csv",
+            HistoryFormat::Npy => "history.npy",
+        }
+    }
+
+    /// The format's name as written in scenarios and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            HistoryFormat::Csv => "csv",
+            HistoryFormat::Npy => "npy",
+        }
+    }
+}
+
+impl std::str::FromStr for HistoryFormat {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<HistoryFormat, String> {
+        HistoryFormat::ALL
+            .into_iter()
+            .find(|f| f.name() == s)
+            .ok_or_else(|| format!("unknown history format `{s}`, expected `csv` or `npy`"))
+    }
+}
+
+/// The history file of a run directory, whichever format it was written in.
+pub fn find_history(dir: &Path) -> Option<PathBuf> {
+    HistoryFormat::ALL
+        .into_iter()
+        .map(|f| dir.join(f.file_name()))
+        .find(|p| p.is_file())
+}
+
+/// Remove the history files of `dir` in formats other than `kept`, left by earlier runs, so that
+/// the directory holds one history.
+pub fn remove_other_histories(dir: &Path, kept: HistoryFormat) {
+    for f in HistoryFormat::ALL.into_iter().filter(|f| *f != kept) {
+        let _ = std::fs::remove_file(dir.join(f.file_name()));
+    }
+}
+
+/// Which steps are sampled: every `stride`-th, from step 0. A countdown instead of `n % stride`
+/// every step.
+struct Sampler {
+    stride: u64,
+    countdown: u64,
+}
+
+impl Sampler {
+    fn new(stride: u64) -> Sampler {
+        Sampler {
             stride: stride.max(1),
             countdown: 0,
-            path,
-            line: Vec::with_capacity(NCOLS * 24),
-            fmt: zmij::Buffer::new(),
-        })
+        }
     }
 
-    /// The inner writer.
-    pub fn into_inner(self) -> W {
-        self.out
-    }
-}
-
-impl<W: Write> Observer for HistoryWriter<W> {
-    #[inline]
-    fn observe(&mut self, n: u64, t: f64, y: &State, dy: &State, rec: &CornerRecord) -> Result<()> {
+    #[inline(always)]
+    fn due(&mut self, n: u64) -> bool {
         if n == 0 {
             self.countdown = 0;
         }
         if self.countdown > 0 {
             self.countdown -= 1;
-            return Ok(());
+            return false;
         }
         self.countdown = self.stride - 1;
-        self.line.clear();
-        for (k, v) in row(t, y, dy, rec).iter().enumerate() {
-            if k > 0 {
-                self.line.push(b',');
+        true
+    }
+}
+
+/// Rows per block handed from the integrating thread to the encoding thread (1.2 MB).
+const BLOCK_ROWS: usize = 4096;
+/// Blocks in circulation between the two threads; memory use is bounded by this many blocks.
+const BLOCKS: usize = 3;
+
+/// Streams history rows every `stride` steps to a writer, in [`HistoryFormat`]. The observer
+/// only copies each sampled row into a block of [`BLOCK_ROWS`] rows; a second thread encodes
+/// the blocks (CSV text or `.npy` bytes) and writes them, so that formatting and the write
+/// system calls overlap with the integration. Blocks are recycled: nothing is allocated per
+/// row or per block once the run has started, and memory use does not depend on the run's
+/// length. The file's contents do not depend on the threads' timing. Call
+/// [`HistoryWriter::finish`] after the run to get the writer back; dropping the writer instead
+/// stops the encoding thread and drops its writer.
+pub struct HistoryWriter<W: Write + Send + 'static> {
+    sampler: Sampler,
+    block: Vec<f64>,
+    full: Option<SyncSender<Vec<f64>>>,
+    free: Receiver<Vec<f64>>,
+    worker: Option<JoinHandle<Result<W>>>,
+    rows: u64,
+    expected_rows: u64,
+    path: PathBuf,
+}
+
+impl<W: Write + Send + 'static> HistoryWriter<W> {
+    /// Start the encoding thread, which writes the header to `out`. The run has `steps` steps
+    /// (the observer sees steps 0 ..= steps); `path` names the file in errors.
+    pub fn new(
+        out: W,
+        format: HistoryFormat,
+        stride: u64,
+        steps: u64,
+        path: PathBuf,
+    ) -> Result<HistoryWriter<W>> {
+        let stride = stride.max(1);
+        let expected_rows = steps / stride + 1;
+        let (full_tx, full_rx) = sync_channel::<Vec<f64>>(BLOCKS);
+        let (free_tx, free_rx) = channel::<Vec<f64>>();
+        for _ in 0..BLOCKS {
+            free_tx
+                .send(Vec::with_capacity(BLOCK_ROWS * NCOLS))
+                .expect("receiver is alive");
+        }
+        let worker_path = path.clone();
+        let worker = std::thread::Builder::new()
+            .name("history".into())
+            .spawn(move || encode_blocks(out, format, expected_rows, full_rx, free_tx, worker_path))
+            .map_err(|error| Error::Write {
+                path: path.clone(),
+                error,
+            })?;
+        let mut w = HistoryWriter {
+            sampler: Sampler::new(stride),
+            block: Vec::new(),
+            full: Some(full_tx),
+            free: free_rx,
+            worker: Some(worker),
+            rows: 0,
+            expected_rows,
+            path,
+        };
+        w.block = w.next_block()?;
+        Ok(w)
+    }
+
+    /// The encoding thread's result once it has stopped: its error, or `fallback`.
+    fn stopped(&mut self, fallback: &str) -> Error {
+        self.full = None;
+        let result = self.worker.take().map(JoinHandle::join);
+        match result {
+            Some(Ok(Err(e))) => e,
+            _ => Error::Write {
+                path: self.path.clone(),
+                error: std::io::Error::other(fallback.to_string()),
+            },
+        }
+    }
+
+    fn next_block(&mut self) -> Result<Vec<f64>> {
+        match self.free.recv() {
+            Ok(mut b) => {
+                b.clear();
+                Ok(b)
             }
-            if v.is_finite() {
-                self.line
-                    .extend_from_slice(self.fmt.format_finite(*v).as_bytes());
-            } else {
-                self.line.extend_from_slice(b"NaN");
+            Err(_) => Err(self.stopped("the history writer stopped")),
+        }
+    }
+
+    fn send_block(&mut self) -> Result<()> {
+        let next = self.next_block()?;
+        let block = std::mem::replace(&mut self.block, next);
+        let sent = self.full.as_ref().map(|tx| tx.send(block));
+        match sent {
+            Some(Ok(())) => Ok(()),
+            _ => Err(self.stopped("the history writer stopped")),
+        }
+    }
+
+    /// Write the last rows, wait for the encoding thread and return the writer.
+    pub fn finish(mut self) -> Result<W> {
+        if self.rows != self.expected_rows {
+            return Err(Error::Write {
+                path: self.path.clone(),
+                error: std::io::Error::other(format!(
+                    "{} history rows written, {} expected",
+                    self.rows, self.expected_rows
+                )),
+            });
+        }
+        if !self.block.is_empty() {
+            let block = std::mem::take(&mut self.block);
+            if let Some(tx) = &self.full {
+                // A failed send means the thread stopped with an error, returned below.
+                let _ = tx.send(block);
             }
         }
-        self.line.push(b'\n');
-        self.out
-            .write_all(&self.line)
-            .map_err(|source| Error::Write {
+        self.full = None;
+        match self.worker.take().map(JoinHandle::join) {
+            Some(Ok(result)) => result,
+            _ => Err(Error::Write {
                 path: self.path.clone(),
-                error: source,
-            })
+                error: std::io::Error::other("the history writer failed"),
+            }),
+        }
+    }
+}
+
+impl<W: Write + Send + 'static> Drop for HistoryWriter<W> {
+    /// Stop the encoding thread and wait for it, so that its writer (for a run's file, the
+    /// temporary file it removes) is gone when this returns.
+    fn drop(&mut self) {
+        self.full = None;
+        if let Some(worker) = self.worker.take() {
+            let _ = worker.join();
+        }
+    }
+}
+
+impl<W: Write + Send + 'static> Observer for HistoryWriter<W> {
+    #[inline]
+    fn observe(&mut self, n: u64, t: f64, y: &State, dy: &State, rec: &CornerRecord) -> Result<()> {
+        if !self.sampler.due(n) {
+            return Ok(());
+        }
+        self.block.extend_from_slice(&row(t, y, dy, rec));
+        self.rows += 1;
+        if self.block.len() >= BLOCK_ROWS * NCOLS {
+            self.send_block()?;
+        }
+        Ok(())
+    }
+}
+
+/// The encoding thread: header, then each block as it arrives, then flush.
+fn encode_blocks<W: Write>(
+    mut out: W,
+    format: HistoryFormat,
+    rows: u64,
+    full: Receiver<Vec<f64>>,
+    free: Sender<Vec<f64>>,
+    path: PathBuf,
+) -> Result<W> {
+    let err = |error| Error::Write {
+        path: path.clone(),
+        error,
+    };
+    let header = match format {
+        HistoryFormat::Csv => (HISTORY_COLUMNS.join(",") + "\n").into_bytes(),
+        HistoryFormat::Npy => npy_header(rows),
+    };
+    out.write_all(&header).map_err(err)?;
+    let mut bytes: Vec<u8> = Vec::with_capacity(BLOCK_ROWS * NCOLS * 8);
+    let mut fmt = zmij::Buffer::new();
+    for block in full {
+        bytes.clear();
+        match format {
+            HistoryFormat::Csv => {
+                for values in block.chunks_exact(NCOLS) {
+                    for (k, v) in values.iter().enumerate() {
+                        if k > 0 {
+                            bytes.push(b',');
+                        }
+                        if v.is_finite() {
+                            bytes.extend_from_slice(fmt.format_finite(*v).as_bytes());
+                        } else {
+                            bytes.extend_from_slice(b"NaN");
+                        }
+                    }
+                    bytes.push(b'\n');
+                }
+            }
+            HistoryFormat::Npy => {
+                for v in &block {
+                    bytes.extend_from_slice(&v.to_le_bytes());
+                }
+            }
+        }
+        out.write_all(&bytes).map_err(err)?;
+        // The integrating thread may already have stopped; then the block is not needed.
+        let _ = free.send(block);
+    }
+    out.flush().map_err(err)?;
+    Ok(out)
+}
+
+/// The `.npy` (format version 1.0) header of a history of `rows` rows: magic, version, header
+/// length, then the array description padded with spaces so that the data starts at a multiple
+/// of 64 bytes (to the same length whatever the row count).
+fn npy_header(rows: u64) -> Vec<u8> {
+    let dict = |rows: u64| {
+        let fields: Vec<String> = HISTORY_COLUMNS
+            .iter()
+            .map(|c| format!("('{c}', '<f8')"))
+            .collect();
+        format!(
+            "{{'descr': [{}], 'fortran_order': False, 'shape': ({rows},), }}",
+            fields.join(", ")
+        )
+    };
+    // Room for the longest row count; the total length is a multiple of 64 as the format asks.
+    let longest = 10 + dict(u64::MAX).len() + 1;
+    let total = longest.div_ceil(64) * 64;
+    let mut text = dict(rows);
+    text.extend(std::iter::repeat_n(' ', total - 10 - 1 - text.len()));
+    text.push('\n');
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(b"\x93NUMPY\x01\x00");
+    out.extend_from_slice(&(text.len() as u16).to_le_bytes());
+    out.extend_from_slice(text.as_bytes());
+    out
+}
+
+/// A history read back from a `.npy` file written by [`HistoryWriter`].
+pub struct NpyHistory {
+    /// Column names.
+    pub names: Vec<String>,
+    /// Row-major values, `names.len()` per row.
+    pub values: Vec<f64>,
+}
+
+/// Parse a `.npy` history: a one-dimensional structured array whose fields are all
+/// little-endian f64. Errors say what was expected.
+pub fn parse_npy(bytes: &[u8]) -> std::result::Result<NpyHistory, String> {
+    let rest = bytes
+        .strip_prefix(b"\x93NUMPY")
+        .ok_or("not a .npy file (no \\x93NUMPY magic)")?;
+    let (len, rest) = match rest {
+        [1, _, a, b, rest @ ..] => (u16::from_le_bytes([*a, *b]) as usize, rest),
+        [2 | 3, _, a, b, c, d, rest @ ..] => (u32::from_le_bytes([*a, *b, *c, *d]) as usize, rest),
+        _ => return Err("unsupported .npy version (expected 1, 2 or 3)".into()),
+    };
+    if rest.len() < len {
+        return Err("truncated .npy header".into());
+    }
+    let (header, data) = rest.split_at(len);
+    let header = std::str::from_utf8(header).map_err(|_| "the .npy header is not text")?;
+    if !header.contains("'fortran_order': False") {
+        return Err("expected 'fortran_order': False in the .npy header".into());
+    }
+    let descr = header
+        .split_once("'descr': [")
+        .and_then(|(_, d)| d.split_once(']'))
+        .ok_or("expected a structured 'descr': [...] in the .npy header")?
+        .0;
+    let mut names = Vec::new();
+    for field in descr.split("),").map(str::trim).filter(|f| !f.is_empty()) {
+        let f = field.trim_start_matches('(').trim_end_matches(')');
+        let (name, ty) = f
+            .split_once(',')
+            .ok_or_else(|| format!("cannot read the field `{field}`"))?;
+        if ty.trim() != "'<f8'" {
+            return Err(format!(
+                "field {} has type {}, expected '<f8'",
+                name.trim(),
+                ty.trim()
+            ));
+        }
+        names.push(name.trim().trim_matches('\'').to_string());
+    }
+    let rows: usize = header
+        .split_once("'shape': (")
+        .and_then(|(_, s)| s.split_once(",)"))
+        .and_then(|(n, _)| n.trim().parse().ok())
+        .ok_or("expected a one-dimensional 'shape': (N,) in the .npy header")?;
+    let expected = rows
+        .checked_mul(names.len() * 8)
+        .ok_or("the .npy shape is too large")?;
+    if names.is_empty() || data.len() != expected {
+        return Err(format!(
+            "the .npy header promises {rows} rows of {} columns ({expected} bytes), the file holds {} bytes",
+            names.len(),
+            data.len()
+        ));
+    }
+    let values = data
+        .chunks_exact(8)
+        .map(|c| f64::from_le_bytes(c.try_into().expect("8-byte chunk")))
+        .collect();
+    Ok(NpyHistory { names, values })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn npy_header_length_is_a_multiple_of_64_whatever_the_row_count() {
+        let small = npy_header(0);
+        let large = npy_header(u64::MAX);
+        assert_eq!(small.len(), large.len());
+        assert_eq!(small.len() % 64, 0);
+        assert_eq!(*small.last().unwrap(), b'\n');
+        let len = u16::from_le_bytes([small[8], small[9]]) as usize;
+        assert_eq!(len + 10, small.len());
+    }
+
+    #[test]
+    fn npy_history_reads_back_bit_for_bit() {
+        let mut w =
+            HistoryWriter::new(Vec::new(), HistoryFormat::Npy, 2, 4, PathBuf::from("h.npy"))
+                .unwrap();
+        let mut y = [0.0; crate::model::NSTATE];
+        let dy = [0.0; crate::model::NSTATE];
+        let rec = CornerRecord::default();
+        for n in 0..5u64 {
+            y[0] = n as f64 * 0.1 + 1e-17;
+            w.observe(n, n as f64, &y, &dy, &rec).unwrap();
+        }
+        let bytes = w.finish().unwrap();
+        let h = parse_npy(&bytes).unwrap();
+        assert_eq!(h.names, HISTORY_COLUMNS);
+        // steps 0, 2 and 4 are sampled
+        assert_eq!(h.values.len(), 3 * NCOLS);
+        for (k, n) in [0u64, 2, 4].into_iter().enumerate() {
+            assert_eq!(h.values[k * NCOLS], n as f64);
+            assert_eq!(h.values[k * NCOLS + 5], n as f64 * 0.1 + 1e-17);
+        }
+    }
+
+    #[test]
+    fn malformed_npy_is_an_error_not_a_panic() {
+        let good = npy_header(3);
+        for bad in [&b""[..], &b"\x93NUMPY"[..], &good[..20], &good[..]] {
+            assert!(parse_npy(bad).is_err());
+        }
     }
 }

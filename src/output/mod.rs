@@ -3,7 +3,9 @@
 pub mod history;
 pub mod summary;
 
-pub use history::{HistoryWriter, HISTORY_COLUMNS};
+pub use history::{
+    find_history, parse_npy, remove_other_histories, HistoryFormat, HistoryWriter, HISTORY_COLUMNS,
+};
 pub use summary::{DofStats, Summary, SummaryBuilder, DOF_STAT_COLUMNS, WHEEL_NAMES};
 
 use crate::error::{Error, Result};
@@ -18,7 +20,13 @@ pub struct AtomicFile {
     target: PathBuf,
     temp: PathBuf,
     writer: Option<BufWriter<File>>,
+    /// Bytes written since the kernel was last asked to start writing them back.
+    unflushed: usize,
 }
+
+/// Every this many bytes, an [`AtomicFile`] asks the kernel to start writing the file back to
+/// disk, so that the `fsync` of [`AtomicFile::commit`] waits for little more than the tail.
+const WRITEBACK_EVERY: usize = 8 << 20;
 
 impl AtomicFile {
     /// Create `<target>.partial` for writing.
@@ -34,6 +42,7 @@ impl AtomicFile {
             target: target.to_path_buf(),
             temp,
             writer: Some(BufWriter::with_capacity(1 << 16, file)),
+            unflushed: 0,
         })
     }
 
@@ -62,6 +71,39 @@ impl AtomicFile {
         Ok(())
     }
 }
+
+impl Write for AtomicFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.writer().write(buf)?;
+        self.unflushed += n;
+        if self.unflushed >= WRITEBACK_EVERY {
+            self.unflushed = 0;
+            let w = self.writer();
+            w.flush()?;
+            start_writeback(w.get_ref());
+        }
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.writer().flush()
+    }
+}
+
+/// Ask the kernel to start writing `file`'s dirty pages to disk, without waiting for it.
+#[cfg(target_os = "linux")]
+fn start_writeback(file: &File) {
+    use std::os::fd::AsRawFd;
+    // SAFETY: sync_file_range only reads its integer arguments; the descriptor is open for the
+    // lifetime of `file`. It is a hint: a failure only means the later fsync has more to do.
+    unsafe {
+        libc::sync_file_range(file.as_raw_fd(), 0, 0, libc::SYNC_FILE_RANGE_WRITE);
+    }
+}
+
+/// Elsewhere the final fsync does all the work.
+#[cfg(not(target_os = "linux"))]
+fn start_writeback(_file: &File) {}
 
 impl Drop for AtomicFile {
     fn drop(&mut self) {

@@ -11,6 +11,7 @@ use crate::curve::{Curve, Element, DAMPER_HEADER, SPRING_HEADER};
 use crate::error::{Error, Result};
 use crate::model::vehicle::{pitch_inertia_eq5, roll_inertia_eq5};
 use crate::model::{Axle, Feature, Kinematics, Model, Road, Side, Vehicle, DOF};
+use crate::output::HistoryFormat;
 use crate::table;
 use raw::{ElementSpec, InitialName, InitialSpec, RawAxle, RawRoad, RawScenario, RoadKind};
 use std::path::{Path, PathBuf};
@@ -82,6 +83,8 @@ pub struct RunSettings {
     pub output_step: f64,
     /// Initial state.
     pub initial: Initial,
+    /// File format of the history.
+    pub history_format: HistoryFormat,
 }
 
 impl RunSettings {
@@ -592,6 +595,7 @@ impl Scenario {
                 step,
                 output_step,
                 initial,
+                history_format: rr.history_format.unwrap_or_default(),
             },
         })
     }

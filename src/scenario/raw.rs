@@ -166,6 +166,7 @@ pub struct RawRun {
     pub step: Option<f64>,
     pub output_step: Option<f64>,
     pub initial: Option<InitialSpec>,
+    pub history_format: Option<crate::output::HistoryFormat>,
 }
 
 /// `initial = "static" | "zero"` or an explicit displacement vector
