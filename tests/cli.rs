@@ -403,16 +403,19 @@ fn divergence_exits_1_and_leaves_no_history() {
         ),
     )
     .unwrap();
-    vdyn()
-        .current_dir(tmp.path())
-        .args(["run", "case.toml", "-o", "out"])
-        .assert()
-        .code(1)
-        .stderr(predicate::str::contains("diverged at t ="));
-    let dir = tmp.path().join("out/case");
-    assert!(!dir.join("history.csv").exists());
-    assert!(!dir.join("history.csv.partial").exists());
-    assert!(!dir.join("summary.json").exists());
+    for format in ["csv", "npy"] {
+        vdyn()
+            .current_dir(tmp.path())
+            .args(["run", "case.toml", "-o", "out", "--history-format", format])
+            .assert()
+            .code(1)
+            .stderr(predicate::str::contains("diverged at t ="));
+        let dir = tmp.path().join("out/case");
+        let history = format!("history.{format}");
+        assert!(!dir.join(&history).exists(), "{history}");
+        assert!(!dir.join(history + ".partial").exists());
+        assert!(!dir.join("summary.json").exists());
+    }
 }
 
 #[test]

@@ -496,6 +496,77 @@ mod tests {
         }
     }
 
+    /// A writer that fails once it has taken `room` bytes, like a full disk.
+    struct Full {
+        room: usize,
+    }
+
+    impl Write for Full {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            if buf.len() > self.room {
+                return Err(std::io::Error::other("no space left"));
+            }
+            self.room -= buf.len();
+            Ok(buf.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_write_error_on_the_encoding_thread_reaches_the_run() {
+        for format in HistoryFormat::ALL {
+            let steps = 100_000;
+            let mut w =
+                HistoryWriter::new(Full { room: 1 << 20 }, format, 1, steps, "h".into()).unwrap();
+            let y = [0.5; crate::model::NSTATE];
+            let rec = CornerRecord::default();
+            let mut first_error = None;
+            for n in 0..=steps {
+                if let Err(e) = w.observe(n, n as f64, &y, &y, &rec) {
+                    first_error = Some(e);
+                    break;
+                }
+            }
+            // The error surfaces at a later block, or at the latest from finish().
+            let e = match first_error {
+                Some(e) => e,
+                None => w.finish().err().expect("finish reports the error"),
+            };
+            let text = e.to_string();
+            assert!(
+                text.contains("no space left") && text.starts_with("h:"),
+                "{text}"
+            );
+        }
+    }
+
+    #[test]
+    fn csv_rows_across_blocks_are_whole_and_in_order() {
+        let steps = 3 * BLOCK_ROWS as u64 + 17;
+        let mut w =
+            HistoryWriter::new(Vec::new(), HistoryFormat::Csv, 1, steps, "h".into()).unwrap();
+        let mut y = [0.0; crate::model::NSTATE];
+        let rec = CornerRecord::default();
+        for n in 0..=steps {
+            y[4] = n as f64;
+            w.observe(n, n as f64 * 0.5, &y, &y, &rec).unwrap();
+        }
+        let text = String::from_utf8(w.finish().unwrap()).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(lines.next().unwrap(), HISTORY_COLUMNS.join(","));
+        let mut count = 0;
+        for (n, line) in lines.enumerate() {
+            let cells: Vec<f64> = line.split(',').map(|c| c.parse().unwrap()).collect();
+            assert_eq!(cells.len(), NCOLS);
+            assert_eq!(cells[0], n as f64 * 0.5);
+            assert_eq!(cells[9], n as f64);
+            count += 1;
+        }
+        assert_eq!(count, steps + 1);
+    }
+
     #[test]
     fn malformed_npy_is_an_error_not_a_panic() {
         let good = npy_header(3);
