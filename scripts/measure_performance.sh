@@ -15,22 +15,42 @@ echo "== vdyn vs the C reference (300 s hole_loaded, 3 M steps)"
 scripts/bench_vs_c.sh "$src" "$runs"
 
 median() { python3 -c 'import statistics,sys; print(f"{statistics.median(map(float, sys.argv[1:])):.3f}")' "$@"; }
-wall() { /usr/bin/time -f %e "$@" 2>&1 >/dev/null | tail -1; }
+# Wall time of one process, to 0.1 ms.
+wall() {
+    python3 -c 'import subprocess, sys, time
+t = time.perf_counter()
+subprocess.run(sys.argv[1:], check=True, stdout=subprocess.DEVNULL)
+print(f"{time.perf_counter() - t:.4f}")' "$@"
+}
 rss() { /usr/bin/time -f %M "$@" 2>&1 >/dev/null | tail -1; }
 
-echo "== output cost: 30 s hole_loaded, history every step vs only the two end rows"
-sed 's/duration = 300.0/duration = 30.0/; s/output_step = 0.1/output_step = 1.0e-4/; s/hole_loaded_300s/every_step/' \
-    benches/hole_loaded_300s.toml > "$work/every.toml"
+echo "== output cost: 30 s hole_loaded, history every step (csv, npy) vs only the two end rows"
+for f in csv npy; do
+    sed "s/duration = 300.0/duration = 30.0/; s/output_step = 0.1/output_step = 1.0e-4/; s/hole_loaded_300s/every_$f/; s/^initial/history_format = \"$f\"\ninitial/" \
+        benches/hole_loaded_300s.toml > "$work/every_$f.toml"
+done
 sed 's/duration = 300.0/duration = 30.0/; s/output_step = 0.1/output_step = 30.0/; s/hole_loaded_300s/no_output/' \
     benches/hole_loaded_300s.toml > "$work/none.toml"
-te=(); tn=()
-for _ in $(seq "$runs"); do
-    tn+=("$(wall "$bin" run -q "$work/none.toml" -o "$work/out")")
-    te+=("$(wall "$bin" run -q "$work/every.toml" -o "$work/out")")
+# Each run replaces the previous run's files ("rerun"); the fresh-directory figure removes them
+# first (outside the timing).
+for mode in rerun fresh; do
+    tn=(); tc=(); tp=()
+    for _ in $(seq "$runs"); do
+        [ "$mode" = fresh ] && rm -rf "$work/out"
+        tn+=("$(wall "$bin" run -q "$work/none.toml" -o "$work/out")")
+        [ "$mode" = fresh ] && rm -rf "$work/out"
+        tc+=("$(wall "$bin" run -q "$work/every_csv.toml" -o "$work/out")")
+        [ "$mode" = fresh ] && rm -rf "$work/out"
+        tp+=("$(wall "$bin" run -q "$work/every_npy.toml" -o "$work/out")")
+    done
+    mn=$(median "${tn[@]}"); mc=$(median "${tc[@]}"); mp=$(median "${tp[@]}")
+    echo "$mode: no output median $mn s (${tn[*]})"
+    echo "$mode: csv every step median $mc s (${tc[*]}); ratio $(python3 -c "print(f'{$mc/$mn:.2f}')")"
+    echo "$mode: npy every step median $mp s (${tp[*]}); ratio $(python3 -c "print(f'{$mp/$mn:.2f}')")"
 done
-me=$(median "${te[@]}"); mn=$(median "${tn[@]}")
-echo "every step: median $me s (${te[*]}); no output: median $mn s (${tn[*]}); ratio $(python3 -c "print(f'{$me/$mn:.1f}')")"
-ls -l "$work/out/every_step/history.csv" | awk '{print "history.csv written every step:", $5, "bytes"}'
+ls -l "$work/out/every_npy/history.npy" | awk '{print "history.npy written every step:", $5, "bytes"}'
+"$bin" run -q "$work/every_csv.toml" -o "$work/out"
+ls -l "$work/out/every_csv/history.csv" | awk '{print "history.csv written every step:", $5, "bytes"}'
 
 echo "== memory: one hour simulated (36 M steps, 360 001 history rows)"
 echo "peak RSS $(rss "$bin" run -q benches/one_hour.toml -o "$work/out") KiB"

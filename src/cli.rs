@@ -19,10 +19,13 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Simulate scenarios; write history.csv, summary.json and summary.csv per scenario.
+    /// Simulate scenarios; write history.csv (or history.npy), summary.json and summary.csv per
+    /// scenario.
     #[command(
         after_help = "Example:\n  vdyn run scenarios/hole_loaded.toml -o out\n  \
-        writes out/hole_loaded/{history.csv,summary.json,summary.csv}"
+        writes out/hole_loaded/{history.csv,summary.json,summary.csv}\n  \
+        vdyn run --history-format npy scenarios/hole_loaded.toml\n  \
+        writes out/hole_loaded/history.npy instead of history.csv"
     )]
     Run(RunArgs),
     /// Validate a scenario without running it; print the resolved vehicle, equivalent linear
@@ -170,7 +173,8 @@ pub struct SweepArgs {
     /// Run only the cases with index mod N == K and write a shard for `vdyn merge`.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
-    /// Also write each case's history.csv under DIR/cases/<case>/.
+    /// Also write each case's history (in the scenario's run.history_format) under
+    /// DIR/cases/<case>/.
     #[arg(long)]
     pub keep_histories: bool,
     /// Output directory.

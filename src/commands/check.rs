@@ -63,12 +63,13 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
         s.road.start, s.road.side, s.road.right_offset
     );
     println!(
-        "run: {} km/h for {} s, step {} s ({} steps), output every {} s",
+        "run: {} km/h for {} s, step {} s ({} steps), output every {} s to {}",
         s.run.speed_kmh,
         s.run.duration,
         s.run.step,
         s.run.steps(),
-        s.run.output_step
+        s.run.output_step,
+        s.run.history_format.file_name()
     );
     println!("static equilibrium (m, rad):");
     for (name, q) in DOF_NAMES.iter().zip(&sim.equilibrium) {

@@ -157,8 +157,8 @@ impl Sampler {
     }
 }
 
-/// Rows per block handed from the integrating thread to the encoding thread (1.2 MB).
-const BLOCK_ROWS: usize = 4096;
+/// Rows per block handed from the integrating thread to the encoding thread (0.3 MB).
+const BLOCK_ROWS: usize = 1024;
 /// Blocks in circulation between the two threads; memory use is bounded by this many blocks.
 const BLOCKS: usize = 3;
 
@@ -331,9 +331,9 @@ fn encode_blocks<W: Write>(
     let mut bytes: Vec<u8> = Vec::with_capacity(BLOCK_ROWS * NCOLS * 8);
     let mut fmt = zmij::Buffer::new();
     for block in full {
-        bytes.clear();
         match format {
             HistoryFormat::Csv => {
+                bytes.clear();
                 for values in block.chunks_exact(NCOLS) {
                     for (k, v) in values.iter().enumerate() {
                         if k > 0 {
@@ -349,8 +349,11 @@ fn encode_blocks<W: Write>(
                 }
             }
             HistoryFormat::Npy => {
-                for v in &block {
-                    bytes.extend_from_slice(&v.to_le_bytes());
+                // Sized first (a no-op for full blocks after the first), then filled: the loop
+                // compiles to plain 8-byte moves.
+                bytes.resize(block.len() * 8, 0);
+                for (b, v) in bytes.chunks_exact_mut(8).zip(&block) {
+                    b.copy_from_slice(&v.to_le_bytes());
                 }
             }
         }
