@@ -157,24 +157,26 @@ impl Sampler {
     }
 }
 
+/// Bytes of one row: little-endian f64s, the `.npy` row layout.
+const ROW_BYTES: usize = NCOLS * 8;
 /// Rows per block handed from the integrating thread to the encoding thread (0.3 MB).
 const BLOCK_ROWS: usize = 1024;
 /// Blocks in circulation between the two threads; memory use is bounded by this many blocks.
 const BLOCKS: usize = 3;
 
 /// Streams history rows every `stride` steps to a writer, in [`HistoryFormat`]. The observer
-/// only copies each sampled row into a block of [`BLOCK_ROWS`] rows; a second thread encodes
-/// the blocks (CSV text or `.npy` bytes) and writes them, so that formatting and the write
-/// system calls overlap with the integration. Blocks are recycled: nothing is allocated per
+/// only copies each sampled row, as little-endian f64s, into a block of [`BLOCK_ROWS`] rows; a
+/// second thread writes the blocks as they are (`.npy`) or formats them (CSV), so that
+/// formatting and the write system calls overlap with the integration. Blocks are recycled: nothing is allocated per
 /// row or per block once the run has started, and memory use does not depend on the run's
 /// length. The file's contents do not depend on the threads' timing. Call
 /// [`HistoryWriter::finish`] after the run to get the writer back; dropping the writer instead
 /// stops the encoding thread and drops its writer.
 pub struct HistoryWriter<W: Write + Send + 'static> {
     sampler: Sampler,
-    block: Vec<f64>,
-    full: Option<SyncSender<Vec<f64>>>,
-    free: Receiver<Vec<f64>>,
+    block: Vec<u8>,
+    full: Option<SyncSender<Vec<u8>>>,
+    free: Receiver<Vec<u8>>,
     worker: Option<JoinHandle<Result<W>>>,
     rows: u64,
     expected_rows: u64,
@@ -193,11 +195,11 @@ impl<W: Write + Send + 'static> HistoryWriter<W> {
     ) -> Result<HistoryWriter<W>> {
         let stride = stride.max(1);
         let expected_rows = steps / stride + 1;
-        let (full_tx, full_rx) = sync_channel::<Vec<f64>>(BLOCKS);
-        let (free_tx, free_rx) = channel::<Vec<f64>>();
+        let (full_tx, full_rx) = sync_channel::<Vec<u8>>(BLOCKS);
+        let (free_tx, free_rx) = channel::<Vec<u8>>();
         for _ in 0..BLOCKS {
             free_tx
-                .send(Vec::with_capacity(BLOCK_ROWS * NCOLS))
+                .send(Vec::with_capacity(BLOCK_ROWS * ROW_BYTES))
                 .expect("receiver is alive");
         }
         let worker_path = path.clone();
@@ -235,7 +237,7 @@ impl<W: Write + Send + 'static> HistoryWriter<W> {
         }
     }
 
-    fn next_block(&mut self) -> Result<Vec<f64>> {
+    fn next_block(&mut self) -> Result<Vec<u8>> {
         match self.free.recv() {
             Ok(mut b) => {
                 b.clear();
@@ -301,9 +303,13 @@ impl<W: Write + Send + 'static> Observer for HistoryWriter<W> {
         if !self.sampler.due(n) {
             return Ok(());
         }
-        self.block.extend_from_slice(&row(t, y, dy, rec));
+        let mut bytes = [0u8; ROW_BYTES];
+        for (b, v) in bytes.chunks_exact_mut(8).zip(row(t, y, dy, rec)) {
+            b.copy_from_slice(&v.to_le_bytes());
+        }
+        self.block.extend_from_slice(&bytes);
         self.rows += 1;
-        if self.block.len() >= BLOCK_ROWS * NCOLS {
+        if self.block.len() >= BLOCK_ROWS * ROW_BYTES {
             self.send_block()?;
         }
         Ok(())
@@ -315,8 +321,8 @@ fn encode_blocks<W: Write>(
     mut out: W,
     format: HistoryFormat,
     rows: u64,
-    full: Receiver<Vec<f64>>,
-    free: Sender<Vec<f64>>,
+    full: Receiver<Vec<u8>>,
+    free: Sender<Vec<u8>>,
     path: PathBuf,
 ) -> Result<W> {
     let err = |error| Error::Write {
@@ -328,36 +334,31 @@ fn encode_blocks<W: Write>(
         HistoryFormat::Npy => npy_header(rows),
     };
     out.write_all(&header).map_err(err)?;
-    let mut bytes: Vec<u8> = Vec::with_capacity(BLOCK_ROWS * NCOLS * 8);
+    let mut text: Vec<u8> = Vec::new();
     let mut fmt = zmij::Buffer::new();
     for block in full {
-        match format {
+        let bytes = match format {
+            HistoryFormat::Npy => &block,
             HistoryFormat::Csv => {
-                bytes.clear();
-                for values in block.chunks_exact(NCOLS) {
-                    for (k, v) in values.iter().enumerate() {
+                text.clear();
+                for row in block.chunks_exact(ROW_BYTES) {
+                    for (k, b) in row.chunks_exact(8).enumerate() {
                         if k > 0 {
-                            bytes.push(b',');
+                            text.push(b',');
                         }
+                        let v = f64::from_le_bytes(b.try_into().expect("8-byte chunk"));
                         if v.is_finite() {
-                            bytes.extend_from_slice(fmt.format_finite(*v).as_bytes());
+                            text.extend_from_slice(fmt.format_finite(v).as_bytes());
                         } else {
-                            bytes.extend_from_slice(b"NaN");
+                            text.extend_from_slice(b"NaN");
                         }
                     }
-                    bytes.push(b'\n');
+                    text.push(b'\n');
                 }
+                &text
             }
-            HistoryFormat::Npy => {
-                // Sized first (a no-op for full blocks after the first), then filled: the loop
-                // compiles to plain 8-byte moves.
-                bytes.resize(block.len() * 8, 0);
-                for (b, v) in bytes.chunks_exact_mut(8).zip(&block) {
-                    b.copy_from_slice(&v.to_le_bytes());
-                }
-            }
-        }
-        out.write_all(&bytes).map_err(err)?;
+        };
+        out.write_all(bytes).map_err(err)?;
         // The integrating thread may already have stopped; then the block is not needed.
         let _ = free.send(block);
     }
