@@ -69,16 +69,54 @@ fn static_residual(model: &Model, q: &[f64; DOF], scale: &[f64; DOF]) -> SVector
 }
 
 /// Static equilibrium with the road at `t = 0`: the displacements at which every generalised
-/// force balances, found by damped Newton iteration from the undeflected state. Returns the
+/// force balances, found by damped Newton iteration from the undeflected state. Curves with a
+/// kink or a flat stretch at zero deflection (free play, a stop at the free length) can stall
+/// Newton there; then it starts again from the equilibrium of the model with every spring
+/// replaced by its equivalent linear rate, which lies beyond the kink. Returns the
 /// displacements in DOF order or a description of why no equilibrium was found.
 pub fn static_equilibrium(model: &Model) -> Result<[f64; DOF], String> {
+    let scale = residual_scale(model);
+    let first = match newton(model, [0.0; DOF], &scale, Slopes::Central) {
+        Ok(q) => return Ok(q),
+        Err(e) => e,
+    };
+    let mut v = model.vehicle().clone();
+    v.front.spring = v.front.spring.linearised();
+    v.rear.spring = v.rear.spring.linearised();
+    let linear = Model::new(v, model.road().clone(), model.kinematics(), model.speed());
+    newton(&linear, [0.0; DOF], &scale, Slopes::Central)
+        .and_then(|start| newton(model, start, &scale, Slopes::Central))
+        // A very stiff stretch next to zero deflection (a stop at the free length) also
+        // dominates the linear rate. Central differences straddling the kink average the two
+        // slopes and crawl; one-sided slopes taken in the direction Newton is moving see the
+        // soft side and step straight past it.
+        .or_else(|_| newton(model, [0.0; DOF], &scale, Slopes::Directional))
+        .map_err(|_| {
+            format!(
+                "{first}; starting from the equilibrium with linear springs, or with one-sided \
+                 slopes, did not help"
+            )
+        })
+}
+
+/// How [`newton`] differentiates the residual.
+#[derive(Clone, Copy, PartialEq)]
+enum Slopes {
+    /// Central differences.
+    Central,
+    /// One-sided differences in the direction of the previous Newton step (central at first).
+    Directional,
+}
+
+/// Generalised-force scales that make the residual's components comparable (N, N m).
+fn residual_scale(model: &Model) -> [f64; DOF] {
     let v = model.vehicle();
     let weight = (v.sprung_mass + 2.0 * v.front.unsprung_mass + 2.0 * v.rear.unsprung_mass)
         * v.gravity.max(1.0);
     let m = model.mass_diagonal();
     let g = v.gravity.max(1.0);
     let arm = v.wheelbase();
-    let scale: [f64; DOF] = [
+    [
         m[0] * g + weight * 1e-3,
         m[1] * g + weight * 1e-3,
         m[2] * g + weight * 1e-3,
@@ -86,9 +124,20 @@ pub fn static_equilibrium(model: &Model) -> Result<[f64; DOF], String> {
         weight,
         weight * arm,
         weight * v.track,
-    ];
-    let mut q = [0.0; DOF];
-    let mut r = static_residual(model, &q, &scale);
+    ]
+}
+
+/// Damped Newton iteration on the static residual from `q0`, the Jacobian by finite
+/// differences of the residual.
+fn newton(
+    model: &Model,
+    q0: [f64; DOF],
+    scale: &[f64; DOF],
+    slopes: Slopes,
+) -> Result<[f64; DOF], String> {
+    let mut q = q0;
+    let mut direction = [0.0f64; DOF];
+    let mut r = static_residual(model, &q, scale);
     // Converged once the scaled residual is below CONVERGED; then a few more iterations polish
     // it to rounding level, keeping the best iterate (rounding can make the last bits cycle).
     const CONVERGED: f64 = 1e-12;
@@ -111,21 +160,28 @@ pub fn static_equilibrium(model: &Model) -> Result<[f64; DOF], String> {
             let h = perturbation(q[j]);
             let mut qp = q;
             let mut qm = q;
-            qp[j] += h;
-            qm[j] -= h;
-            let col = (static_residual(model, &qp, &scale) - static_residual(model, &qm, &scale))
-                / (2.0 * h);
+            let (ahead, behind) = match (slopes, direction[j]) {
+                (Slopes::Directional, d) if d > 0.0 => (h, 0.0),
+                (Slopes::Directional, d) if d < 0.0 => (0.0, h),
+                _ => (h, h),
+            };
+            qp[j] += ahead;
+            qm[j] -= behind;
+            let col = (static_residual(model, &qp, scale) - static_residual(model, &qm, scale))
+                / (ahead + behind);
             jac.set_column(j, &col);
         }
         let Some(dq) = jac.lu().solve(&(-r)) else {
             return Err("the stiffness matrix is singular (a corner without a spring?)".into());
         };
-        // Backtracking: accept the full Newton step unless it increases the residual.
+        direction = std::array::from_fn(|i| dq[i]);
+        // Backtracking: accept the full Newton step unless it increases the residual's 2-norm
+        // (the Newton direction always decreases it locally; the max-norm need not).
         let mut alpha = 1.0;
         loop {
             let trial: [f64; DOF] = std::array::from_fn(|i| q[i] + alpha * dq[i]);
-            let rt = static_residual(model, &trial, &scale);
-            if rt.amax() <= norm || alpha < 1e-6 || best.0 < CONVERGED {
+            let rt = static_residual(model, &trial, scale);
+            if rt.norm() <= r.norm() || alpha < 1e-6 || best.0 < CONVERGED {
                 q = trial;
                 r = rt;
                 break;

@@ -256,3 +256,72 @@ fn modes_and_frf_commands_work_and_reject_bad_arguments() {
     }
     assert!(!tmp.path().join("bad").exists());
 }
+
+/// The loaded truck's static equilibrium with both axles' springs given as `points`.
+fn equilibrium_with_springs(points: &[(f64, f64)]) -> ([f64; 7], vdyn::model::CornerRecord) {
+    let dir = tempfile::TempDir::new().unwrap();
+    let table: String = points.iter().map(|(d, f)| format!("{d},{f}\n")).collect();
+    std::fs::write(
+        dir.path().join("s.csv"),
+        format!("deflection_m,force_n\n{table}"),
+    )
+    .unwrap();
+    let toml = "[vehicle]\npreset = \"light-truck-loaded\"\nfront.spring = \"s.csv\"\n\
+                rear.spring = \"s.csv\"\n[road]\nkind = \"flat\"\n[run]\nspeed_kmh = 40.0\n\
+                duration = 1.0\n";
+    let file = dir.path().join("case.toml");
+    let scenario = vdyn::Scenario::from_toml(toml, &file, dir.path()).unwrap();
+    let sim = vdyn::Simulation::prepare(scenario).expect("an equilibrium is found");
+    let rec = sim
+        .model
+        .record(0.0, &vdyn::analysis::rest_state(&sim.equilibrium));
+    (sim.equilibrium, rec)
+}
+
+/// Curves with a kink or a flat stretch at zero deflection, where Newton's iteration from the
+/// undeflected state stalls, have the equilibrium of the curve they coincide with over the
+/// compressed range the loaded truck sits in.
+#[test]
+fn equilibrium_is_found_past_free_play_and_past_a_stop_at_the_free_length() {
+    let k = 88_350.0;
+    let cases = [
+        (
+            "free play of +-10 mm",
+            vec![
+                (-0.3, -0.29 * k),
+                (-0.01, 0.0),
+                (0.01, 0.0),
+                (0.3, 0.29 * k),
+            ],
+            vec![(-0.3, -0.29 * k), (0.3, 0.31 * k)],
+            -0.01,
+        ),
+        (
+            "a rigid stop (1e12 N/m) at the free length",
+            vec![
+                (-0.3, -0.3 * k),
+                (0.0, 0.0),
+                (0.001, 1e9),
+                (0.3, 1e9 + 0.299 * k),
+            ],
+            vec![(-0.3, -0.3 * k), (0.3, 0.3 * k)],
+            0.0,
+        ),
+    ];
+    for (what, curve, same_when_compressed, below) in cases {
+        let (q, rec) = equilibrium_with_springs(&curve);
+        let (q_ref, _) = equilibrium_with_springs(&same_when_compressed);
+        for d in rec.susp_defl {
+            assert!(
+                d < below,
+                "{what}: deflection {d} is where the curves coincide"
+            );
+        }
+        for (a, b) in q.iter().zip(&q_ref) {
+            assert!(
+                (a - b).abs() <= 1e-9 * b.abs().max(1e-3),
+                "{what}: {q:?} vs {q_ref:?}"
+            );
+        }
+    }
+}
