@@ -177,6 +177,9 @@ pub struct SweepArgs {
     /// DIR/cases/<case>/.
     #[arg(long)]
     pub keep_histories: bool,
+    /// Format of the kept histories, overriding the scenario's run.history_format: csv or npy.
+    #[arg(long, value_name = "FORMAT", requires = "keep_histories", value_parser = clap::value_parser!(HistoryFormat))]
+    pub history_format: Option<HistoryFormat>,
     /// Output directory.
     #[arg(short, long, value_name = "DIR", default_value = "out/sweep")]
     pub output: PathBuf,

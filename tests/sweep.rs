@@ -238,4 +238,20 @@ fn default_sweep_runs_from_any_directory() {
             .join(format!("out/sweep/cases/{c}/history.csv"))
             .exists());
     }
+    // Kept histories in the binary format; the CSVs of the previous sweep are replaced.
+    let args = [
+        "--stiffness",
+        "0.9..1.1",
+        "--keep-histories",
+        "--history-format",
+        "npy",
+    ];
+    sweep(tmp.path(), &args).success();
+    for c in 0..3 {
+        let case = tmp.path().join(format!("out/sweep/cases/{c}"));
+        assert!(case.join("history.npy").exists());
+        assert!(!case.join("history.csv").exists());
+    }
+    // The format without histories to keep is a usage error.
+    sweep(tmp.path(), &["--stiffness", "1", "--history-format", "npy"]).code(2);
 }

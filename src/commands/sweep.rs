@@ -31,7 +31,10 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
             PathBuf::from("."),
         ),
     };
-    let base = Scenario::from_toml(&text, &file, &dir)?;
+    let mut base = Scenario::from_toml(&text, &file, &dir)?;
+    if let Some(format) = args.history_format {
+        base.run.history_format = format;
+    }
     // The base case must be valid: a broken base makes every case fail.
     Simulation::prepare(base.clone())?;
     if !(args.step > 0.0 && args.step.is_finite()) {
