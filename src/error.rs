@@ -67,6 +67,10 @@ pub enum Error {
         lambda_max: f64,
     },
 
+    /// Shard files that do not make up one whole sweep.
+    #[error("{message}")]
+    Merge { message: String },
+
     /// Newton's method found no static equilibrium.
     #[error("{}: no static equilibrium found: {message}", file.display())]
     NoEquilibrium { file: PathBuf, message: String },
@@ -105,7 +109,8 @@ impl Error {
             | Error::Table { .. }
             | Error::Read { .. }
             | Error::Unstable { .. }
-            | Error::NoEquilibrium { .. } => true,
+            | Error::NoEquilibrium { .. }
+            | Error::Merge { .. } => true,
             Error::Diverged { .. } | Error::Write { .. } => false,
         }
     }

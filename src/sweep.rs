@@ -561,45 +561,246 @@ pub struct SweepFile {
     pub cases: Vec<CaseResult>,
 }
 
-/// Merge shard files into the whole sweep: same scenario and axes, every case exactly once.
-pub fn merge(shards: Vec<SweepFile>) -> std::result::Result<SweepFile, RangeError> {
-    let first = shards
+/// The cases of a sweep or shard file, read one at a time: memory does not grow with the
+/// number of cases. Files as [`SweepWriter`] writes them (one case per line) are streamed; other
+/// valid JSON layouts (a file reformatted by hand) are read whole.
+pub struct CaseReader {
+    path: PathBuf,
+    header: SweepFile,
+    source: CaseSource,
+}
+
+enum CaseSource {
+    Lines {
+        lines: std::io::Lines<std::io::BufReader<std::fs::File>>,
+        line: usize,
+        done: bool,
+    },
+    Memory(std::vec::IntoIter<CaseResult>),
+}
+
+/// The end of the first line of a file written by [`SweepWriter`].
+const CASES_OPEN: &str = "\"cases\":[";
+
+impl CaseReader {
+    /// Open `path` and read its header.
+    pub fn open(path: &std::path::Path) -> Result<CaseReader> {
+        use std::io::BufRead;
+        let read_err = |error| Error::Read {
+            path: path.to_path_buf(),
+            error,
+        };
+        let bad = |row: Option<usize>, e: serde_json::Error| Error::Table {
+            source_name: path.display().to_string(),
+            row,
+            message: format!("not a vdyn sweep or shard file: {e}"),
+        };
+        let file = std::fs::File::open(path).map_err(read_err)?;
+        let mut lines = std::io::BufReader::new(file).lines();
+        let first = lines
+            .next()
+            .transpose()
+            .map_err(read_err)?
+            .unwrap_or_default();
+        if first.ends_with(CASES_OPEN) {
+            let header: SweepFile =
+                serde_json::from_str(&format!("{first}]}}")).map_err(|e| bad(Some(1), e))?;
+            return Ok(CaseReader {
+                path: path.to_path_buf(),
+                header,
+                source: CaseSource::Lines {
+                    lines,
+                    line: 1,
+                    done: false,
+                },
+            });
+        }
+        let mut whole: SweepFile =
+            serde_json::from_str(&crate::error::read_text(path)?).map_err(|e| bad(None, e))?;
+        let cases = std::mem::take(&mut whole.cases);
+        Ok(CaseReader {
+            path: path.to_path_buf(),
+            header: whole,
+            source: CaseSource::Memory(cases.into_iter()),
+        })
+    }
+
+    /// Everything but the cases (its `cases` is empty).
+    pub fn header(&self) -> &SweepFile {
+        &self.header
+    }
+
+    /// The file.
+    pub fn path(&self) -> &std::path::Path {
+        &self.path
+    }
+
+    /// The next case, or `None` after the last. The second value is the line it was read from
+    /// (0 for a file read whole).
+    pub fn next_case(&mut self) -> Result<Option<(CaseResult, usize)>> {
+        match &mut self.source {
+            CaseSource::Memory(cases) => Ok(cases.next().map(|c| (c, 0))),
+            CaseSource::Lines { lines, line, done } => {
+                if *done {
+                    return Ok(None);
+                }
+                let path = &self.path;
+                let bad = |row: usize, message: String| Error::Table {
+                    source_name: path.display().to_string(),
+                    row: Some(row),
+                    message,
+                };
+                *line += 1;
+                let text = match lines.next() {
+                    Some(t) => t.map_err(|error| Error::Read {
+                        path: path.clone(),
+                        error,
+                    })?,
+                    None => return Err(bad(*line, "the file ends inside the case list".into())),
+                };
+                if text.trim() == "]}" {
+                    *done = true;
+                    return Ok(None);
+                }
+                let case = text.strip_suffix(',').unwrap_or(&text);
+                let c: CaseResult = serde_json::from_str(case).map_err(|e| {
+                    // serde counts lines within this one line: keep only its column.
+                    let what = e.to_string();
+                    let what = what.rsplit_once(" at line ").map_or(what.as_str(), |w| w.0);
+                    bad(
+                        *line,
+                        format!("not a sweep case: {what} (column {})", e.column()),
+                    )
+                })?;
+                Ok(Some((c, *line)))
+            }
+        }
+    }
+}
+
+/// What [`merge`] wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Merged {
+    /// Cases in the sweep.
+    pub cases: usize,
+    /// Of which failed.
+    pub failed: usize,
+    /// The files written.
+    pub paths: Vec<PathBuf>,
+}
+
+/// Merge the shard files `paths` (all N shards of one sweep split with `--shard K/N`, each once;
+/// or one whole sweep file) into `sweep.csv` and `sweep.json` under `dir`, identical to the
+/// unsharded sweep's. The shards are read side by side, one case at a time, so memory does not
+/// grow with the sweep. Shards that do not make up one whole sweep are an [`Error::Merge`],
+/// found before anything is written; a malformed case found later leaves no output file.
+pub fn merge(paths: &[PathBuf], dir: &std::path::Path) -> Result<Merged> {
+    let problem = |message: String| Error::Merge { message };
+    let mut readers = paths
+        .iter()
+        .map(|p| CaseReader::open(p))
+        .collect::<Result<Vec<_>>>()?;
+    let first = readers
         .first()
-        .ok_or_else(|| RangeError("no shards to merge".into()))?
+        .ok_or_else(|| problem("no shards to merge".into()))?
+        .header()
         .clone();
-    let mut cases: Vec<Option<CaseResult>> = vec![None; first.total_cases];
-    for s in shards {
-        if s.scenario_toml != first.scenario_toml || s.axes != first.axes {
-            return Err(RangeError(format!(
-                "shard {}/{} belongs to another sweep (its scenario or axes differ)",
-                s.shard.index, s.shard.count
+    let count = first.shard.count;
+    let mut by_index: Vec<Option<usize>> = vec![None; count];
+    for (k, r) in readers.iter().enumerate() {
+        let h = r.header();
+        let name = r.path().display();
+        if h.scenario_toml != first.scenario_toml
+            || h.axes != first.axes
+            || h.total_cases != first.total_cases
+        {
+            return Err(problem(format!(
+                "{name}: shard {}/{} belongs to another sweep (its scenario or axes differ)",
+                h.shard.index, h.shard.count
             )));
         }
-        for c in s.cases {
-            let i = c.case;
-            let slot = cases
-                .get_mut(i)
-                .ok_or_else(|| RangeError(format!("case {i} is beyond the sweep's size")))?;
-            if slot.is_some() {
-                return Err(RangeError(format!(
-                    "case {i} appears in more than one shard"
-                )));
-            }
-            *slot = Some(c);
+        if h.shard.count != count || h.shard.index >= count {
+            return Err(problem(format!(
+                "{name}: shard {}/{} does not belong to a sweep split {count} ways like {}",
+                h.shard.index,
+                h.shard.count,
+                readers[0].path().display()
+            )));
+        }
+        if let Some(other) = by_index[h.shard.index].replace(k) {
+            return Err(problem(format!(
+                "{name}: shard {}/{count} is also {}; each case must appear once",
+                h.shard.index,
+                readers[other].path().display()
+            )));
         }
     }
-    let missing: Vec<usize> = (0..cases.len()).filter(|i| cases[*i].is_none()).collect();
-    if !missing.is_empty() {
-        return Err(RangeError(format!(
-            "{} case(s) missing (first: {}); is a shard absent?",
-            missing.len(),
-            missing[0]
+    let absent: Vec<usize> = (0..count).filter(|k| by_index[*k].is_none()).collect();
+    if !absent.is_empty() {
+        let missing: usize = absent
+            .iter()
+            .map(|k| {
+                Shard { index: *k, count }
+                    .indices(first.total_cases)
+                    .count()
+            })
+            .sum();
+        return Err(problem(format!(
+            "{missing} case(s) missing (first: {}): shard(s) {} of {count} absent",
+            absent[0],
+            absent
+                .iter()
+                .map(|k| k.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
         )));
     }
-    Ok(SweepFile {
+    let header = SweepHeader {
+        scenario: first.scenario.clone(),
+        scenario_toml: first.scenario_toml.clone(),
+        axes: first.axes.clone(),
+        total_cases: first.total_cases,
         shard: Shard::ALL,
-        cases: cases.into_iter().flatten().collect(),
-        ..first
+    };
+    let mut out = SweepWriter::create(&header, dir)?;
+    let mut failed = 0;
+    for i in 0..first.total_cases {
+        let r = &mut readers[by_index[i % count].expect("every shard present")];
+        let Some((c, line)) = r.next_case()? else {
+            return Err(problem(format!(
+                "{}: ends before case {i} of the sweep's {}",
+                r.path().display(),
+                first.total_cases
+            )));
+        };
+        if c.case != i {
+            let place = match line {
+                0 => r.path().display().to_string(),
+                n => format!("{}, line {n}", r.path().display()),
+            };
+            return Err(problem(format!(
+                "{place}: case {} where case {i} was expected",
+                c.case
+            )));
+        }
+        failed += usize::from(c.status == CaseStatus::Failed);
+        out.push(&c)?;
+    }
+    for r in &mut readers {
+        if let Some((c, line)) = r.next_case()? {
+            return Err(problem(format!(
+                "{}, line {line}: case {} is beyond the sweep's {} cases",
+                r.path().display(),
+                c.case,
+                first.total_cases
+            )));
+        }
+    }
+    out.finish()?;
+    Ok(Merged {
+        cases: first.total_cases,
+        failed,
+        paths: SweepWriter::paths(&header, dir),
     })
 }
 

@@ -99,6 +99,120 @@ fn four_shards_merged_equal_the_unsharded_sweep() {
         .stderr(predicate::str::contains("missing"));
 }
 
+/// Shards that do not make up one sweep are refused before anything is written, naming the
+/// file; a file reformatted by hand still merges; a corrupted case leaves no output file.
+#[test]
+fn merge_checks_its_shards_and_writes_nothing_on_error() {
+    let tmp = TempDir::new().unwrap();
+    let base = ["--stiffness", "0.8..1.2", "-q"];
+    for k in 0..3 {
+        let shard = format!("{k}/3");
+        sweep(
+            tmp.path(),
+            &[&base[..], &["--shard", &shard, "-o", "s"]].concat(),
+        )
+        .success();
+    }
+    sweep(tmp.path(), &[&base[..], &["-o", "whole"]].concat()).success();
+    sweep(
+        tmp.path(),
+        &[
+            "--stiffness",
+            "0.8..1.2",
+            "-q",
+            "--shard",
+            "0/2",
+            "-o",
+            "two",
+        ],
+    )
+    .success();
+    sweep(
+        tmp.path(),
+        &[
+            "--damping",
+            "0.8..1.2",
+            "-q",
+            "--shard",
+            "1/3",
+            "-o",
+            "other",
+        ],
+    )
+    .success();
+    let merge = |args: &[&str]| {
+        vdyn()
+            .current_dir(tmp.path())
+            .arg("merge")
+            .args(args)
+            .args(["-o", "m"])
+            .assert()
+    };
+    let refused = [
+        (
+            vec![
+                "s/shard-0-of-3.json",
+                "s/shard-1-of-3.json",
+                "s/shard-1-of-3.json",
+            ],
+            "also",
+        ),
+        (
+            vec![
+                "s/shard-0-of-3.json",
+                "s/shard-1-of-3.json",
+                "two/shard-0-of-2.json",
+            ],
+            "split 3 ways",
+        ),
+        (
+            vec![
+                "s/shard-0-of-3.json",
+                "s/shard-2-of-3.json",
+                "other/shard-1-of-3.json",
+            ],
+            "another sweep",
+        ),
+        (
+            vec!["s/shard-0-of-3.json", "s/shard-2-of-3.json"],
+            "shard(s) 1 of 3 absent",
+        ),
+    ];
+    for (files, why) in refused {
+        merge(&files).code(2).stderr(predicate::str::contains(why));
+        assert!(!tmp.path().join("m").exists(), "{why}: nothing written");
+    }
+
+    // Pretty-printed by hand: read whole, same result.
+    let text = read(&tmp.path().join("s/shard-1-of-3.json"));
+    let value: serde_json::Value = serde_json::from_str(&text).unwrap();
+    std::fs::create_dir(tmp.path().join("pretty")).unwrap();
+    std::fs::write(
+        tmp.path().join("pretty/shard-1-of-3.json"),
+        serde_json::to_string_pretty(&value).unwrap(),
+    )
+    .unwrap();
+    let files = [
+        "s/shard-0-of-3.json",
+        "pretty/shard-1-of-3.json",
+        "s/shard-2-of-3.json",
+    ];
+    merge(&files).success();
+    assert_eq!(
+        read(&tmp.path().join("m/sweep.csv")),
+        read(&tmp.path().join("whole/sweep.csv"))
+    );
+    std::fs::remove_dir_all(tmp.path().join("m")).unwrap();
+
+    // A case line damaged after the headers were checked: the error names file and line.
+    let broken = text.replacen("\"status\":\"ok\"", "\"status\":\"fine\"", 1);
+    std::fs::write(tmp.path().join("s/shard-1-of-3.json"), broken).unwrap();
+    merge(&["s"])
+        .code(2)
+        .stderr(predicate::str::contains("shard-1-of-3.json, line 2"));
+    assert!(!tmp.path().join("m").exists());
+}
+
 /// A sweep case is the same computation as `vdyn run` with that factor in the scenario:
 /// identical amplitudes, to the last bit.
 #[test]

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 use vdyn::sweep::{
-    self, Axis, AxisKind, CaseResult, CaseStatus, Shard, Sweep, SweepFile, SweepHeader, SweepWriter,
+    self, Axis, AxisKind, CaseResult, CaseStatus, Shard, Sweep, SweepHeader, SweepWriter,
 };
 use vdyn::{Scenario, Simulation, DOF_NAMES};
 
@@ -143,23 +143,6 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     })
 }
 
-/// Write `sweep.csv` and `sweep.json` of a whole (merged) sweep.
-fn write_sweep(out: &SweepFile, dir: &Path) -> Result<Vec<PathBuf>> {
-    let header = SweepHeader {
-        scenario: out.scenario.clone(),
-        scenario_toml: out.scenario_toml.clone(),
-        axes: out.axes.clone(),
-        total_cases: out.total_cases,
-        shard: Shard::ALL,
-    };
-    let mut w = SweepWriter::create(&header, dir)?;
-    for r in &out.cases {
-        w.push(r)?;
-    }
-    w.finish()?;
-    Ok(SweepWriter::paths(&header, dir))
-}
-
 fn print_table(axes: &[Axis], cases: &[CaseResult]) {
     let mut head = String::from("  case");
     for a in axes {
@@ -215,31 +198,30 @@ fn shard_files(path: &Path) -> Result<Vec<PathBuf>> {
 }
 
 pub fn merge(args: &MergeArgs) -> Result<ExitCode> {
-    let mut shards = Vec::new();
+    let mut files = Vec::new();
     for p in &args.shards {
-        for f in shard_files(p)? {
-            let text = vdyn::error::read_text(&f)?;
-            let s: SweepFile = serde_json::from_str(&text)
-                .map_err(|e| usage(format!("{}: not a sweep shard: {e}", f.display())))?;
-            shards.push(s);
-        }
+        files.extend(shard_files(p)?);
     }
-    let merged = sweep::merge(shards).map_err(usage)?;
+    let created = !args.output.exists();
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("creating {}", args.output.display()))?;
-    let written = write_sweep(&merged, &args.output)?;
-    let failed = merged
-        .cases
-        .iter()
-        .filter(|r| r.status == CaseStatus::Failed)
-        .count();
+    let merged = match sweep::merge(&files, &args.output) {
+        Ok(m) => m,
+        Err(e) => {
+            if created {
+                // Only removes the directory if nothing else is in it.
+                let _ = std::fs::remove_dir(&args.output);
+            }
+            return Err(e.into());
+        }
+    };
     println!(
         "merged {} cases ({} failed) -> {}",
-        merged.cases.len(),
-        failed,
-        written[0].display()
+        merged.cases,
+        merged.failed,
+        merged.paths[0].display()
     );
-    Ok(if failed > 0 {
+    Ok(if merged.failed > 0 {
         ExitCode::from(1)
     } else {
         ExitCode::SUCCESS
