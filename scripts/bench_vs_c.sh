@@ -9,7 +9,7 @@ src=${1:?path to rk4_ref.c}
 runs=${2:-5}
 curves=curves
 # Same program, final state and peak printed with 12 decimals so they can be compared to 1e-9.
-sed -e "s/%.9f/%.12f/g; s/peak %.6f/peak %.12f/" "$src" > target/rk4_ref.c
+sed -e "s/%.9f/%.12f/g; s/%.9e/%.12e/g; s/peak %.6f/peak %.12f/" "$src" > target/rk4_ref.c
 cc -O3 -march=native -o target/rk4_ref target/rk4_ref.c -lm
 cargo build --release --quiet
 out=$(mktemp -d)
@@ -30,11 +30,13 @@ print(f"vdyn        : median {mv:.3f} s  {steps / mv / 1e6:.2f} Msteps/s  (runs:
 print(f"ratio       : vdyn runs {mc / mv:.2f}x the C program's steps/s")
 f = c_line.split()
 c_xp, c_peak = float(f[f.index("xp") + 1]), float(f[f.index("peak") + 1])
+c_th2 = float(f[f.index("th2") + 1])
 s = json.load(open(f"{out}/hole_loaded_300s/summary.json"))
 with open(f"{out}/hole_loaded_300s/history.csv") as h:
     last = h.readlines()[-1].split(",")
-v_xp = float(last[9])
+v_xp, v_th2 = float(last[9]), float(last[11])
 v_peak = max(abs(s["dofs"]["xp"]["min"]), abs(s["dofs"]["xp"]["max"]))
 print(f"final xp    : C {c_xp:.12f}  vdyn {v_xp:.12f}  |diff| {abs(c_xp - v_xp):.1e} m")
+print(f"final theta2: C {c_th2:.12e}  vdyn {v_th2:.12e}  |diff| {abs(c_th2 - v_th2):.1e} rad")
 print(f"peak |xp|   : C {c_peak:.12f}  vdyn {v_peak:.12f}  |diff| {abs(c_peak - v_peak):.1e} m ")
 PY
