@@ -7,7 +7,8 @@ use crate::model::{CornerRecord, State, DOF};
 use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::mpsc::{channel, sync_channel, Receiver, Sender, SyncSender};
+use std::sync::mpsc::{channel, sync_channel, Receiver, RecvTimeoutError, Sender, SyncSender};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard, PoisonError};
 use std::thread::JoinHandle;
 
 /// Number of history columns.
@@ -159,32 +160,63 @@ impl Sampler {
 
 /// Bytes of one row: little-endian f64s, the `.npy` row layout.
 const ROW_BYTES: usize = NCOLS * 8;
-/// Rows per block handed from the integrating thread to the encoding thread (0.3 MB).
+/// Rows per block handed from the integrating thread to the encoding threads (0.3 MB).
 const BLOCK_ROWS: usize = 1024;
-/// Blocks in circulation between the two threads; memory use is bounded by this many blocks.
-const BLOCKS: usize = 3;
+/// Most CSV encoding threads.
+const MAX_ENCODERS: usize = 8;
+
+/// Encoding threads for `format`: one to write `.npy` blocks as they are; for CSV, whose
+/// formatting costs several times the integration, one per core (the integrating thread mostly
+/// waits for them).
+fn encoders_for(format: HistoryFormat) -> usize {
+    match format {
+        HistoryFormat::Npy => 1,
+        HistoryFormat::Csv => std::thread::available_parallelism()
+            .map_or(1, usize::from)
+            .clamp(1, MAX_ENCODERS),
+    }
+}
+
+/// What the encoding threads share: the writer, the index of the block to be written next
+/// (blocks are written in the order they were filled, whichever thread formatted them), and the
+/// first write error.
+struct Turns<W> {
+    out: Option<W>,
+    next: u64,
+    failed: Option<Error>,
+}
+
+type Shared<W> = Arc<(Mutex<Turns<W>>, Condvar)>;
+
+fn lock<W>(shared: &Shared<W>) -> MutexGuard<'_, Turns<W>> {
+    shared.0.lock().unwrap_or_else(PoisonError::into_inner)
+}
 
 /// Streams history rows every `stride` steps to a writer, in [`HistoryFormat`]. The observer
-/// only copies each sampled row, as little-endian f64s, into a block of [`BLOCK_ROWS`] rows; a
-/// second thread writes the blocks as they are (`.npy`) or formats them (CSV), so that
-/// formatting and the write system calls overlap with the integration. Blocks are recycled: nothing is allocated per
-/// row or per block once the run has started, and memory use does not depend on the run's
-/// length. The file's contents do not depend on the threads' timing. Call
+/// only copies each sampled row, as little-endian f64s, into a block of [`BLOCK_ROWS`] rows;
+/// encoding threads write the blocks as they are (`.npy`) or format them (CSV, block k on
+/// thread k mod n) and write them in block order, so that formatting and the write system calls
+/// overlap with the integration. Blocks are recycled: nothing is allocated per row or per block
+/// once the run has started, and memory use does not depend on the run's length. The file's
+/// contents do not depend on the number of threads or their timing. Call
 /// [`HistoryWriter::finish`] after the run to get the writer back; dropping the writer instead
-/// stops the encoding thread and drops its writer.
+/// stops the threads and drops the writer.
 pub struct HistoryWriter<W: Write + Send + 'static> {
     sampler: Sampler,
     block: Vec<u8>,
-    full: Option<SyncSender<Vec<u8>>>,
+    /// One channel per encoding thread; empty once the threads are told to stop.
+    encoders: Vec<SyncSender<(u64, Vec<u8>)>>,
+    workers: Vec<JoinHandle<()>>,
     free: Receiver<Vec<u8>>,
-    worker: Option<JoinHandle<Result<W>>>,
+    shared: Shared<W>,
+    sent: u64,
     rows: u64,
     expected_rows: u64,
     path: PathBuf,
 }
 
 impl<W: Write + Send + 'static> HistoryWriter<W> {
-    /// Start the encoding thread, which writes the header to `out`. The run has `steps` steps
+    /// Write the header to `out` and start the encoding threads. The run has `steps` steps
     /// (the observer sees steps 0 ..= steps); `path` names the file in errors.
     pub fn new(
         out: W,
@@ -193,71 +225,123 @@ impl<W: Write + Send + 'static> HistoryWriter<W> {
         steps: u64,
         path: PathBuf,
     ) -> Result<HistoryWriter<W>> {
+        Self::with_encoders(out, format, stride, steps, path, encoders_for(format))
+    }
+
+    fn with_encoders(
+        mut out: W,
+        format: HistoryFormat,
+        stride: u64,
+        steps: u64,
+        path: PathBuf,
+        encoders: usize,
+    ) -> Result<HistoryWriter<W>> {
         let stride = stride.max(1);
         let expected_rows = steps / stride + 1;
-        let (full_tx, full_rx) = sync_channel::<Vec<u8>>(BLOCKS);
+        let header = match format {
+            HistoryFormat::Csv => (HISTORY_COLUMNS.join(",") + "\n").into_bytes(),
+            HistoryFormat::Npy => npy_header(expected_rows),
+        };
+        let write_err = |path: &PathBuf, error| Error::Write {
+            path: path.clone(),
+            error,
+        };
+        out.write_all(&header).map_err(|e| write_err(&path, e))?;
+        let shared: Shared<W> = Arc::new((
+            Mutex::new(Turns {
+                out: Some(out),
+                next: 0,
+                failed: None,
+            }),
+            Condvar::new(),
+        ));
+        // Two blocks per thread keep every thread busy while the integration fills the next.
         let (free_tx, free_rx) = channel::<Vec<u8>>();
-        for _ in 0..BLOCKS {
+        for _ in 0..2 * encoders + 1 {
             free_tx
                 .send(Vec::with_capacity(BLOCK_ROWS * ROW_BYTES))
                 .expect("receiver is alive");
         }
-        let worker_path = path.clone();
-        let worker = std::thread::Builder::new()
-            .name("history".into())
-            .spawn(move || encode_blocks(out, format, expected_rows, full_rx, free_tx, worker_path))
-            .map_err(|error| Error::Write {
-                path: path.clone(),
-                error,
-            })?;
         let mut w = HistoryWriter {
             sampler: Sampler::new(stride),
             block: Vec::new(),
-            full: Some(full_tx),
+            encoders: Vec::new(),
+            workers: Vec::new(),
             free: free_rx,
-            worker: Some(worker),
+            shared,
+            sent: 0,
             rows: 0,
             expected_rows,
             path,
         };
+        for e in 0..encoders {
+            let (tx, rx) = sync_channel::<(u64, Vec<u8>)>(2 * encoders + 1);
+            let (free, shared, path) = (free_tx.clone(), w.shared.clone(), w.path.clone());
+            let worker = std::thread::Builder::new()
+                .name(format!("history-{e}"))
+                .spawn(move || encode_blocks(format, rx, free, shared, path))
+                .map_err(|e| write_err(&w.path, e))?;
+            w.encoders.push(tx);
+            w.workers.push(worker);
+        }
+        drop(free_tx);
         w.block = w.next_block()?;
         Ok(w)
     }
 
-    /// The encoding thread's result once it has stopped: its error, or `fallback`.
+    /// Stop the encoding threads, wait for them, and return the first write error, or
+    /// `fallback`.
     fn stopped(&mut self, fallback: &str) -> Error {
-        self.full = None;
-        let result = self.worker.take().map(JoinHandle::join);
-        match result {
-            Some(Ok(Err(e))) => e,
-            _ => Error::Write {
+        self.join();
+        lock(&self.shared)
+            .failed
+            .take()
+            .unwrap_or_else(|| Error::Write {
                 path: self.path.clone(),
                 error: std::io::Error::other(fallback.to_string()),
-            },
+            })
+    }
+
+    fn join(&mut self) {
+        self.encoders.clear();
+        for w in self.workers.drain(..) {
+            let _ = w.join();
         }
     }
 
     fn next_block(&mut self) -> Result<Vec<u8>> {
-        match self.free.recv() {
-            Ok(mut b) => {
-                b.clear();
-                Ok(b)
+        loop {
+            // A thread that failed stops; the others may still wait for blocks and hold the
+            // free channel open, so look for a failure now and then instead of waiting forever.
+            match self.free.recv_timeout(std::time::Duration::from_millis(50)) {
+                Ok(mut b) => {
+                    b.clear();
+                    return Ok(b);
+                }
+                Err(RecvTimeoutError::Timeout) if lock(&self.shared).failed.is_none() => {}
+                Err(_) => return Err(self.stopped("the history writer stopped")),
             }
-            Err(_) => Err(self.stopped("the history writer stopped")),
         }
     }
 
     fn send_block(&mut self) -> Result<()> {
         let next = self.next_block()?;
         let block = std::mem::replace(&mut self.block, next);
-        let sent = self.full.as_ref().map(|tx| tx.send(block));
-        match sent {
-            Some(Ok(())) => Ok(()),
-            _ => Err(self.stopped("the history writer stopped")),
+        let k = self.sent;
+        self.sent += 1;
+        let n = self.encoders.len() as u64;
+        let sent = match self.encoders.get((k % n.max(1)) as usize) {
+            Some(tx) => tx.send((k, block)).is_ok(),
+            None => false,
+        };
+        if sent {
+            Ok(())
+        } else {
+            Err(self.stopped("the history writer stopped"))
         }
     }
 
-    /// Write the last rows, wait for the encoding thread and return the writer.
+    /// Write the last rows, wait for the encoding threads and return the writer.
     pub fn finish(mut self) -> Result<W> {
         if self.rows != self.expected_rows {
             return Err(Error::Write {
@@ -270,30 +354,41 @@ impl<W: Write + Send + 'static> HistoryWriter<W> {
         }
         if !self.block.is_empty() {
             let block = std::mem::take(&mut self.block);
-            if let Some(tx) = &self.full {
-                // A failed send means the thread stopped with an error, returned below.
-                let _ = tx.send(block);
+            let n = self.encoders.len() as u64;
+            if let Some(tx) = self.encoders.get((self.sent % n.max(1)) as usize) {
+                // A failed send means a thread stopped with an error, returned below.
+                let _ = tx.send((self.sent, block));
+                self.sent += 1;
             }
         }
-        self.full = None;
-        match self.worker.take().map(JoinHandle::join) {
-            Some(Ok(result)) => result,
-            _ => Err(Error::Write {
-                path: self.path.clone(),
-                error: std::io::Error::other("the history writer failed"),
-            }),
+        self.join();
+        let mut turns = lock(&self.shared);
+        if let Some(e) = turns.failed.take() {
+            return Err(e);
         }
+        let mut out = match (turns.out.take(), turns.next == self.sent) {
+            (Some(out), true) => out,
+            _ => {
+                return Err(Error::Write {
+                    path: self.path.clone(),
+                    error: std::io::Error::other("the history writer lost blocks"),
+                })
+            }
+        };
+        drop(turns);
+        out.flush().map_err(|error| Error::Write {
+            path: self.path.clone(),
+            error,
+        })?;
+        Ok(out)
     }
 }
 
 impl<W: Write + Send + 'static> Drop for HistoryWriter<W> {
-    /// Stop the encoding thread and wait for it, so that its writer (for a run's file, the
-    /// temporary file it removes) is gone when this returns.
+    /// Stop the encoding threads and wait for them, so that the writer (for a run's file, the
+    /// temporary file it removes) is dropped when this returns.
     fn drop(&mut self) {
-        self.full = None;
-        if let Some(worker) = self.worker.take() {
-            let _ = worker.join();
-        }
+        self.join();
     }
 }
 
@@ -316,34 +411,24 @@ impl<W: Write + Send + 'static> Observer for HistoryWriter<W> {
     }
 }
 
-/// The encoding thread: header, then each block as it arrives, then flush.
+/// An encoding thread: format each block it is given, wait for its turn, write it.
 fn encode_blocks<W: Write>(
-    mut out: W,
     format: HistoryFormat,
-    rows: u64,
-    full: Receiver<Vec<u8>>,
+    blocks: Receiver<(u64, Vec<u8>)>,
     free: Sender<Vec<u8>>,
+    shared: Shared<W>,
     path: PathBuf,
-) -> Result<W> {
-    let err = |error| Error::Write {
-        path: path.clone(),
-        error,
-    };
-    let header = match format {
-        HistoryFormat::Csv => (HISTORY_COLUMNS.join(",") + "\n").into_bytes(),
-        HistoryFormat::Npy => npy_header(rows),
-    };
-    out.write_all(&header).map_err(err)?;
+) {
     let mut text: Vec<u8> = Vec::new();
     let mut fmt = zmij::Buffer::new();
-    for block in full {
+    for (k, block) in blocks {
         let bytes = match format {
             HistoryFormat::Npy => &block,
             HistoryFormat::Csv => {
                 text.clear();
                 for row in block.chunks_exact(ROW_BYTES) {
-                    for (k, b) in row.chunks_exact(8).enumerate() {
-                        if k > 0 {
+                    for (j, b) in row.chunks_exact(8).enumerate() {
+                        if j > 0 {
                             text.push(b',');
                         }
                         let v = f64::from_le_bytes(b.try_into().expect("8-byte chunk"));
@@ -358,12 +443,35 @@ fn encode_blocks<W: Write>(
                 &text
             }
         };
-        out.write_all(bytes).map_err(err)?;
+        let mut turns = lock(&shared);
+        while turns.next != k && turns.failed.is_none() {
+            turns = shared.1.wait(turns).unwrap_or_else(PoisonError::into_inner);
+        }
+        if turns.failed.is_some() {
+            return;
+        }
+        let written = match turns.out.as_mut() {
+            Some(out) => out.write_all(bytes),
+            None => Err(std::io::Error::other("the history writer was closed")),
+        };
+        match written {
+            Ok(()) => turns.next += 1,
+            Err(error) => {
+                turns.failed = Some(Error::Write {
+                    path: path.clone(),
+                    error,
+                })
+            }
+        }
+        let stop = turns.failed.is_some();
+        drop(turns);
+        shared.1.notify_all();
+        if stop {
+            return;
+        }
         // The integrating thread may already have stopped; then the block is not needed.
         let _ = free.send(block);
     }
-    out.flush().map_err(err)?;
-    Ok(out)
 }
 
 /// The `.npy` (format version 1.0) header of a history of `rows` rows: magic, version, header
@@ -519,11 +627,16 @@ mod tests {
     }
 
     #[test]
-    fn a_write_error_on_the_encoding_thread_reaches_the_run() {
-        for format in HistoryFormat::ALL {
+    fn a_write_error_on_an_encoding_thread_reaches_the_run() {
+        for (format, encoders) in [
+            (HistoryFormat::Npy, 1),
+            (HistoryFormat::Csv, 1),
+            (HistoryFormat::Csv, 3),
+        ] {
             let steps = 100_000;
+            let full = Full { room: 1 << 20 };
             let mut w =
-                HistoryWriter::new(Full { room: 1 << 20 }, format, 1, steps, "h".into()).unwrap();
+                HistoryWriter::with_encoders(full, format, 1, steps, "h".into(), encoders).unwrap();
             let y = [0.5; crate::model::NSTATE];
             let rec = CornerRecord::default();
             let mut first_error = None;
@@ -546,18 +659,40 @@ mod tests {
         }
     }
 
-    #[test]
-    fn csv_rows_across_blocks_are_whole_and_in_order() {
-        let steps = 3 * BLOCK_ROWS as u64 + 17;
-        let mut w =
-            HistoryWriter::new(Vec::new(), HistoryFormat::Csv, 1, steps, "h".into()).unwrap();
+    /// The CSV text of a run of `steps` steps written by `encoders` threads.
+    fn csv_text(steps: u64, encoders: usize) -> String {
+        let mut w = HistoryWriter::with_encoders(
+            Vec::new(),
+            HistoryFormat::Csv,
+            1,
+            steps,
+            "h".into(),
+            encoders,
+        )
+        .unwrap();
         let mut y = [0.0; crate::model::NSTATE];
         let rec = CornerRecord::default();
         for n in 0..=steps {
             y[4] = n as f64;
+            y[6] = (n as f64).sqrt();
             w.observe(n, n as f64 * 0.5, &y, &y, &rec).unwrap();
         }
-        let text = String::from_utf8(w.finish().unwrap()).unwrap();
+        String::from_utf8(w.finish().unwrap()).unwrap()
+    }
+
+    #[test]
+    fn csv_is_the_same_whatever_the_number_of_encoding_threads() {
+        let steps = 7 * BLOCK_ROWS as u64 + 300;
+        let one = csv_text(steps, 1);
+        for n in [2, 3, 5] {
+            assert!(one == csv_text(steps, n), "{n} threads");
+        }
+    }
+
+    #[test]
+    fn csv_rows_across_blocks_are_whole_and_in_order() {
+        let steps = 3 * BLOCK_ROWS as u64 + 17;
+        let text = csv_text(steps, 2);
         let mut lines = text.lines();
         assert_eq!(lines.next().unwrap(), HISTORY_COLUMNS.join(","));
         let mut count = 0;
