@@ -72,7 +72,8 @@ fn static_residual(model: &Model, q: &[f64; DOF], scale: &[f64; DOF]) -> SVector
 /// force balances, found by damped Newton iteration from the undeflected state. Curves with a
 /// kink or a flat stretch at zero deflection (free play, a stop at the free length) can stall
 /// Newton there; then it starts again from the equilibrium of the model with every spring
-/// replaced by its equivalent linear rate, which lies beyond the kink. Returns the
+/// replaced by its equivalent linear rate, which lies beyond the kink, then with one-sided
+/// slopes, and last by dynamic relaxation, which needs no smoothness at all. Returns the
 /// displacements in DOF order or a description of why no equilibrium was found.
 pub fn static_equilibrium(model: &Model) -> Result<[f64; DOF], String> {
     let scale = residual_scale(model);
@@ -91,12 +92,83 @@ pub fn static_equilibrium(model: &Model) -> Result<[f64; DOF], String> {
         // slopes and crawl; one-sided slopes taken in the direction Newton is moving see the
         // soft side and step straight past it.
         .or_else(|_| newton(model, [0.0; DOF], &scale, Slopes::Directional))
+        .or_else(|_| dynamic_relaxation(model, &scale))
         .map_err(|_| {
             format!(
-                "{first}; starting from the equilibrium with linear springs, or with one-sided \
-                 slopes, did not help"
+                "{first}; neither did restarts from the equilibrium with linear springs, with \
+                 one-sided slopes, or by dynamic relaxation"
             )
         })
+}
+
+/// Static equilibrium by dynamic relaxation: the vehicle, with fictitious masses that make
+/// every DOF equally fast, released from the undeflected state and brought to rest by kinetic
+/// damping (velocities zeroed at every peak of kinetic energy). Slower than Newton but it needs
+/// no smoothness: it walks over any number of kinks. The masses are raised whenever the motion
+/// grows (a stiffer segment reached); the result is polished by Newton when it can be.
+fn dynamic_relaxation(model: &Model, scale: &[f64; DOF]) -> Result<[f64; DOF], String> {
+    const ITERATIONS: usize = 500_000;
+    let mut q = [0.0; DOF];
+    let mut masses = [0.0f64; DOF];
+    raise_masses(model, &q, scale, &mut masses);
+    let mut v = [0.0f64; DOF];
+    let mut r = static_residual(model, &q, scale);
+    let mut r_at_masses = r.amax();
+    let mut kinetic = 0.0;
+    for _ in 0..ITERATIONS {
+        let norm = r.amax();
+        if norm < 1e-12 {
+            break;
+        }
+        if norm > 10.0 * r_at_masses {
+            raise_masses(model, &q, scale, &mut masses);
+            r_at_masses = norm;
+            v = [0.0; DOF];
+            kinetic = 0.0;
+        }
+        for i in 0..DOF {
+            v[i] += r[i] / masses[i];
+        }
+        let k: f64 = (0..DOF).map(|i| masses[i] * v[i] * v[i]).sum();
+        if k < kinetic {
+            v = [0.0; DOF];
+            kinetic = 0.0;
+            continue;
+        }
+        kinetic = k;
+        for i in 0..DOF {
+            q[i] += v[i];
+        }
+        r = static_residual(model, &q, scale);
+        if q.iter().any(|x| !x.is_finite()) {
+            return Err("dynamic relaxation diverged".into());
+        }
+    }
+    match newton(model, q, scale, Slopes::Directional) {
+        Ok(polished) => Ok(polished),
+        Err(_) if r.amax() < 1e-10 => Ok(q),
+        Err(e) => Err(e),
+    }
+}
+
+/// Raise `masses` to the Gershgorin bound of the residual's Jacobian at `q` (twice the row's
+/// absolute sum), which keeps the unit-step explicit iteration of [`dynamic_relaxation`] stable.
+fn raise_masses(model: &Model, q: &[f64; DOF], scale: &[f64; DOF], masses: &mut [f64; DOF]) {
+    let mut rows = [0.0f64; DOF];
+    for j in 0..DOF {
+        let h = perturbation(q[j]);
+        let (mut qp, mut qm) = (*q, *q);
+        qp[j] += h;
+        qm[j] -= h;
+        let col =
+            (static_residual(model, &qp, scale) - static_residual(model, &qm, scale)) / (2.0 * h);
+        for i in 0..DOF {
+            rows[i] += col[i].abs();
+        }
+    }
+    for i in 0..DOF {
+        masses[i] = masses[i].max(2.0 * rows[i]).max(f64::MIN_POSITIVE);
+    }
 }
 
 /// How [`newton`] differentiates the residual.
@@ -142,7 +214,9 @@ fn newton(
     // it to rounding level, keeping the best iterate (rounding can make the last bits cycle).
     const CONVERGED: f64 = 1e-12;
     const POLISH: usize = 3;
+    const ROUNDING_FLOOR: f64 = 1e-8;
     let mut best = (r.amax(), q);
+    let mut previous = f64::INFINITY;
     let mut polished = 0;
     for _ in 0..200 {
         let norm = r.amax();
@@ -175,6 +249,15 @@ fn newton(
             return Err("the stiffness matrix is singular (a corner without a spring?)".into());
         };
         direction = std::array::from_fn(|i| dq[i]);
+        // With very stiff tables (1e10 N/m) the forces' own rounding keeps the residual above
+        // CONVERGED; a residual that no longer falls, with a Newton correction at rounding
+        // level, then means there is nothing left to gain.
+        let size = q.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        let stalled = norm > 0.5 * previous && dq.amax() <= 1e-14 * size;
+        if best.0 >= CONVERGED && norm < ROUNDING_FLOOR && stalled {
+            return Ok(best.1);
+        }
+        previous = norm;
         // Backtracking: accept the full Newton step unless it increases the residual's 2-norm
         // (the Newton direction always decreases it locally; the max-norm need not).
         let mut alpha = 1.0;

@@ -278,15 +278,16 @@ fn equilibrium_with_springs(points: &[(f64, f64)]) -> ([f64; 7], vdyn::model::Co
     (sim.equilibrium, rec)
 }
 
-/// Curves with a kink or a flat stretch at zero deflection, where Newton's iteration from the
-/// undeflected state stalls, have the equilibrium of the curve they coincide with over the
-/// compressed range the loaded truck sits in.
+/// Curves where Newton's iteration from the undeflected state stalls (free play or a rigid stop
+/// at zero deflection, a very stiff bump stop already engaged at rest) have the equilibrium of
+/// the curve they coincide with over the range the loaded truck sits in: a straight line, for
+/// which the force balance is linear.
 #[test]
-fn equilibrium_is_found_past_free_play_and_past_a_stop_at_the_free_length() {
+fn equilibrium_is_found_past_free_play_and_stiff_stops() {
     let k = 88_350.0;
-    let cases = [
+    let mut cases = vec![
         (
-            "free play of +-10 mm",
+            "free play of +-10 mm".to_string(),
             vec![
                 (-0.3, -0.29 * k),
                 (-0.01, 0.0),
@@ -297,7 +298,7 @@ fn equilibrium_is_found_past_free_play_and_past_a_stop_at_the_free_length() {
             -0.01,
         ),
         (
-            "a rigid stop (1e12 N/m) at the free length",
+            "a rigid stop (1e12 N/m) at the free length".to_string(),
             vec![
                 (-0.3, -0.3 * k),
                 (0.0, 0.0),
@@ -308,9 +309,25 @@ fn equilibrium_is_found_past_free_play_and_past_a_stop_at_the_free_length() {
             0.0,
         ),
     ];
-    for (what, curve, same_when_compressed, below) in cases {
+    for stop in [1e9, 1e10] {
+        for edge in [0.001, 0.03] {
+            let line = |d: f64| -edge * k + stop * (d + edge);
+            cases.push((
+                format!("a {stop:e} N/m bump stop engaged from {edge} m"),
+                vec![
+                    (-0.3, line(-0.3)),
+                    (-edge, -edge * k),
+                    (0.0, 0.0),
+                    (0.3, 0.3 * k),
+                ],
+                vec![(-0.3, line(-0.3)), (0.3, line(0.3))],
+                -edge,
+            ));
+        }
+    }
+    for (what, curve, same_where_it_rests, below) in cases {
         let (q, rec) = equilibrium_with_springs(&curve);
-        let (q_ref, _) = equilibrium_with_springs(&same_when_compressed);
+        let (q_ref, _) = equilibrium_with_springs(&same_where_it_rests);
         for d in rec.susp_defl {
             assert!(
                 d < below,
