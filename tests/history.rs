@@ -106,21 +106,19 @@ fn scenario_key_selects_npy_and_replaces_an_earlier_csv() {
     let tmp = TempDir::new().unwrap();
     let csv_case = every_step_scenario(tmp.path(), "");
     let out = tmp.path().join("out");
-    vdyn()
-        .args(["run", "-q", "-o"])
-        .arg(&out)
-        .arg(&csv_case)
-        .assert()
-        .success();
+    let run = |out: &Path, scenario: &Path| {
+        vdyn()
+            .args(["run", "-q", "-o"])
+            .arg(out)
+            .arg(scenario)
+            .assert()
+            .success();
+    };
+    run(&out, &csv_case);
     let dir = out.join("every_step");
     assert!(dir.join("history.csv").exists());
     let npy_case = every_step_scenario(tmp.path(), "history_format = \"npy\"");
-    vdyn()
-        .args(["run", "-q", "-o"])
-        .arg(&out)
-        .arg(&npy_case)
-        .assert()
-        .success();
+    run(&out, &npy_case);
     assert!(dir.join("history.npy").exists());
     assert!(
         !dir.join("history.csv").exists(),
@@ -129,12 +127,7 @@ fn scenario_key_selects_npy_and_replaces_an_earlier_csv() {
     assert!(!dir.join("history.npy.partial").exists());
     // The figures read either format: compare the npy run with a csv one.
     let csv_out = tmp.path().join("csv");
-    vdyn()
-        .args(["run", "-q", "-o"])
-        .arg(&csv_out)
-        .arg(&csv_case)
-        .assert()
-        .success();
+    run(&csv_out, &csv_case);
     vdyn()
         .args(["plot", "compare", "-o"])
         .arg(tmp.path().join("figs"))

@@ -17,6 +17,14 @@ fn sweep(dir: &Path, args: &[&str]) -> assert_cmd::assert::Assert {
     vdyn().current_dir(dir).arg("sweep").args(args).assert()
 }
 
+/// Run the sweep of `args` as `n` shards, all writing into `out`.
+fn run_shards(dir: &Path, args: &[&str], n: usize, out: &str) {
+    for k in 0..n {
+        let shard = format!("{k}/{n}");
+        sweep(dir, &[args, &["--shard", &shard, "-o", out]].concat()).success();
+    }
+}
+
 /// Column `name` of sweep.csv as numbers, in row order.
 fn column(csv: &str, name: &str) -> Vec<f64> {
     let mut lines = csv.lines();
@@ -64,14 +72,7 @@ fn four_shards_merged_equal_the_unsharded_sweep() {
         "-q",
     ];
     sweep(tmp.path(), &[&args[..], &["-o", "whole"]].concat()).success();
-    for k in 0..4 {
-        let shard = format!("{k}/4");
-        sweep(
-            tmp.path(),
-            &[&args[..], &["--shard", &shard, "-o", "shards"]].concat(),
-        )
-        .success();
-    }
+    run_shards(tmp.path(), &args, 4, "shards");
     assert!(
         !tmp.path().join("shards/sweep.csv").exists(),
         "a shard is not a whole sweep"
@@ -105,14 +106,7 @@ fn four_shards_merged_equal_the_unsharded_sweep() {
 fn merge_checks_its_shards_and_writes_nothing_on_error() {
     let tmp = TempDir::new().unwrap();
     let base = ["--stiffness", "0.8..1.2", "-q"];
-    for k in 0..3 {
-        let shard = format!("{k}/3");
-        sweep(
-            tmp.path(),
-            &[&base[..], &["--shard", &shard, "-o", "s"]].concat(),
-        )
-        .success();
-    }
+    run_shards(tmp.path(), &base, 3, "s");
     sweep(tmp.path(), &[&base[..], &["-o", "whole"]].concat()).success();
     sweep(
         tmp.path(),
