@@ -154,21 +154,38 @@ fn dynamic_relaxation(model: &Model, scale: &[f64; DOF]) -> Result<[f64; DOF], S
 /// Raise `masses` to the Gershgorin bound of the residual's Jacobian at `q` (twice the row's
 /// absolute sum), which keeps the unit-step explicit iteration of [`dynamic_relaxation`] stable.
 fn raise_masses(model: &Model, q: &[f64; DOF], scale: &[f64; DOF], masses: &mut [f64; DOF]) {
-    let mut rows = [0.0f64; DOF];
+    let jac = static_jacobian(model, q, scale, Slopes::Central, &[0.0; DOF]);
+    for (i, m) in masses.iter_mut().enumerate() {
+        let row: f64 = jac.row(i).iter().map(|x| x.abs()).sum();
+        *m = m.max(2.0 * row).max(f64::MIN_POSITIVE);
+    }
+}
+
+/// Jacobian of the static residual at `q` by finite differences: central, or with
+/// [`Slopes::Directional`] one-sided in the sign of `direction` (central where it is 0).
+fn static_jacobian(
+    model: &Model,
+    q: &[f64; DOF],
+    scale: &[f64; DOF],
+    slopes: Slopes,
+    direction: &[f64; DOF],
+) -> SMatrix<f64, DOF, DOF> {
+    let mut jac = SMatrix::<f64, DOF, DOF>::zeros();
     for j in 0..DOF {
         let h = perturbation(q[j]);
+        let (ahead, behind) = match (slopes, direction[j]) {
+            (Slopes::Directional, d) if d > 0.0 => (h, 0.0),
+            (Slopes::Directional, d) if d < 0.0 => (0.0, h),
+            _ => (h, h),
+        };
         let (mut qp, mut qm) = (*q, *q);
-        qp[j] += h;
-        qm[j] -= h;
-        let col =
-            (static_residual(model, &qp, scale) - static_residual(model, &qm, scale)) / (2.0 * h);
-        for i in 0..DOF {
-            rows[i] += col[i].abs();
-        }
+        qp[j] += ahead;
+        qm[j] -= behind;
+        let col = (static_residual(model, &qp, scale) - static_residual(model, &qm, scale))
+            / (ahead + behind);
+        jac.set_column(j, &col);
     }
-    for i in 0..DOF {
-        masses[i] = masses[i].max(2.0 * rows[i]).max(f64::MIN_POSITIVE);
-    }
+    jac
 }
 
 /// How [`newton`] differentiates the residual.
@@ -229,22 +246,7 @@ fn newton(
             }
             polished += 1;
         }
-        let mut jac = SMatrix::<f64, DOF, DOF>::zeros();
-        for j in 0..DOF {
-            let h = perturbation(q[j]);
-            let mut qp = q;
-            let mut qm = q;
-            let (ahead, behind) = match (slopes, direction[j]) {
-                (Slopes::Directional, d) if d > 0.0 => (h, 0.0),
-                (Slopes::Directional, d) if d < 0.0 => (0.0, h),
-                _ => (h, h),
-            };
-            qp[j] += ahead;
-            qm[j] -= behind;
-            let col = (static_residual(model, &qp, scale) - static_residual(model, &qm, scale))
-                / (ahead + behind);
-            jac.set_column(j, &col);
-        }
+        let jac = static_jacobian(model, &q, scale, slopes, &direction);
         let Some(dq) = jac.lu().solve(&(-r)) else {
             return Err("the stiffness matrix is singular (a corner without a spring?)".into());
         };

@@ -6,7 +6,7 @@ use crate::analysis::{self, RK4_STABILITY_BOUND};
 use crate::error::{Error, Result};
 use crate::integrate::{integrate, Observer};
 use crate::model::{Model, State, DOF};
-use crate::output::{AtomicFile, HistoryWriter, Summary, SummaryBuilder};
+use crate::output::{AtomicFile, HistoryWriter, PendingHistory, Summary, SummaryBuilder};
 use crate::scenario::{Initial, Scenario};
 
 /// A validated, ready-to-run scenario.
@@ -86,10 +86,9 @@ impl Simulation {
     }
 
     /// Run, streaming the history into `dir` in the scenario's `history_format`. The history
-    /// file is returned uncommitted: [`AtomicFile::commit`] renames it into place (call
-    /// [`crate::output::remove_other_histories`] after), dropping it removes it, so a failed run
-    /// leaves no history behind.
-    pub fn run_to_history(&self, dir: &std::path::Path) -> Result<(Summary, AtomicFile)> {
+    /// is returned uncommitted: [`PendingHistory::commit`] puts it in place, dropping it removes
+    /// it, so a failed run leaves no history behind.
+    pub fn run_to_history(&self, dir: &std::path::Path) -> Result<(Summary, PendingHistory)> {
         let run = &self.scenario.run;
         let path = dir.join(run.history_format.file_name());
         let file = AtomicFile::create(&path)?;
@@ -101,7 +100,10 @@ impl Simulation {
             path,
         )?;
         let (summary, _) = self.run_observed(&mut history)?;
-        Ok((summary, history.finish()?))
+        Ok((
+            summary,
+            PendingHistory::new(history.finish()?, run.history_format),
+        ))
     }
 
     /// Run for the summary only.

@@ -356,7 +356,6 @@ fn run_with_history(sim: &Simulation, dir: &std::path::Path) -> Result<Summary> 
     })?;
     let (summary, file) = sim.run_to_history(dir)?;
     file.commit()?;
-    crate::output::remove_other_histories(dir, sim.scenario.run.history_format);
     Ok(summary)
 }
 

@@ -7,7 +7,7 @@ use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
-use vdyn::output::{remove_other_histories, write_atomic, Summary, DOF_STAT_COLUMNS};
+use vdyn::output::{write_atomic, Summary, DOF_STAT_COLUMNS};
 use vdyn::{Scenario, Simulation, DOF_NAMES};
 
 /// Load and prepare every scenario first, so that bad input anywhere stops the command before
@@ -69,7 +69,6 @@ fn write_outputs(sim: &Simulation, dir: &Path) -> Result<Summary> {
     write_atomic(&json_path, json.as_bytes())?;
     write_atomic(&csv_path, summary_csv(&summary).as_bytes())?;
     history.commit()?;
-    remove_other_histories(dir, sim.scenario.run.history_format);
     Ok(summary)
 }
 

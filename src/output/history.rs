@@ -121,11 +121,30 @@ pub fn find_history(dir: &Path) -> Option<PathBuf> {
         .find(|p| p.is_file())
 }
 
-/// Remove the history files of `dir` in formats other than `kept`, left by earlier runs, so that
-/// the directory holds one history.
-pub fn remove_other_histories(dir: &Path, kept: HistoryFormat) {
-    for f in HistoryFormat::ALL.into_iter().filter(|f| *f != kept) {
-        let _ = std::fs::remove_file(dir.join(f.file_name()));
+/// A history written in full but not yet in place: [`PendingHistory::commit`] renames it into
+/// place and removes the other format's file that an earlier run may have left beside it, so
+/// that the directory holds one history; dropping it removes the temporary file.
+pub struct PendingHistory {
+    file: super::AtomicFile,
+    format: HistoryFormat,
+}
+
+impl PendingHistory {
+    /// Wrap the finished file of a history in `format`.
+    pub fn new(file: super::AtomicFile, format: HistoryFormat) -> PendingHistory {
+        PendingHistory { file, format }
+    }
+
+    /// Rename into place; remove a stale history of the other format.
+    pub fn commit(self) -> Result<()> {
+        let dir = self.file.target().parent().map(Path::to_path_buf);
+        self.file.commit()?;
+        if let Some(dir) = dir {
+            for f in HistoryFormat::ALL.into_iter().filter(|f| *f != self.format) {
+                let _ = std::fs::remove_file(dir.join(f.file_name()));
+            }
+        }
+        Ok(())
     }
 }
 

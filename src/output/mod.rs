@@ -4,7 +4,7 @@ pub mod history;
 pub mod summary;
 
 pub use history::{
-    find_history, parse_npy, remove_other_histories, HistoryFormat, HistoryWriter, HISTORY_COLUMNS,
+    find_history, parse_npy, HistoryFormat, HistoryWriter, PendingHistory, HISTORY_COLUMNS,
 };
 pub use summary::{DofStats, Summary, SummaryBuilder, DOF_STAT_COLUMNS, WHEEL_NAMES};
 
