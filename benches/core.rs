@@ -4,8 +4,8 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
 use std::path::Path;
+use vdyn::integrate::NoObserver;
 use vdyn::model::{CornerRecord, Scratch, NSTATE};
-use vdyn::sim::NoObserver;
 use vdyn::sweep::{Axis, AxisKind, Shard, Sweep};
 use vdyn::{Scenario, Simulation};
 

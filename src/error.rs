@@ -53,11 +53,12 @@ pub enum Error {
         error: std::io::Error,
     },
 
-    /// The requested step is past RK4's stability bound for the linearised model.
+    /// The requested step is outside RK4's stability region for a mode of the linearised model.
     #[error(
         "{}: `run.step` = {step:e} s is past the RK4 stability limit of this model \
-         ({limit:e} s: the fastest mode has |lambda| = {lambda_max:.1} 1/s and RK4 needs \
-         |lambda| * step <= 2.8); use a step of at most {limit:e} s",
+         ({limit:e} s: with a larger step, |R(step lambda)| > 1 for a mode lambda of the model \
+         linearised at rest, whose largest |lambda| is {lambda_max:.1} 1/s); use a step of at \
+         most {limit:e} s",
         file.display()
     )]
     Unstable {

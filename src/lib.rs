@@ -4,6 +4,12 @@
 //! nonlinear suspension springs and dampers from tabulated curves, tyres as spring-dampers,
 //! gravity and static preload kept, integrated with fixed-step RK4.
 //!
+//! The pipeline: [`scenario`] (TOML in, validated domain types out) -> [`model`] (geometry, tyre,
+//! suspension, road, equations of motion) -> [`integrate`] (steppers behind one time-based
+//! observer contract, output grid) -> observers ([`metrics`] summaries, [`output`] histories) ->
+//! files. [`analysis`] linearises the model once for equilibrium, modes and frequency response;
+//! [`sweep`] runs many cases in parallel.
+//!
 //! ```
 //! use vdyn::{Scenario, Simulation};
 //! use std::path::Path;
@@ -35,10 +41,9 @@ pub mod analysis;
 pub mod curve;
 pub mod error;
 pub mod figures;
-pub mod frf;
 pub mod integrate;
+pub mod metrics;
 pub mod model;
-pub mod modes;
 pub mod output;
 pub mod plot;
 pub mod scenario;
@@ -48,7 +53,9 @@ pub(crate) mod table;
 
 pub use curve::{Curve, Element};
 pub use error::{Error, Result};
+pub use metrics::{Summary, SummaryBuilder};
 pub use model::{Model, State, DOF, DOF_NAMES};
-pub use output::{Summary, SummaryBuilder};
+// Kept at their former paths for code that has not moved to `crate::analysis` yet.
+pub use analysis::{frf, modes};
 pub use scenario::Scenario;
 pub use sim::Simulation;

@@ -1,12 +1,13 @@
 //! A scenario made ready to run: model assembled, static equilibrium found, step checked
-//! against the RK4 stability limit. Everything that can be wrong with the input is found here,
+//! against RK4's stability region. Everything that can be wrong with the input is found here,
 //! before any output is created.
 
-use crate::analysis::{self, RK4_STABILITY_BOUND};
+use crate::analysis::{self, one_sided_eigenvalues, rest_state};
 use crate::error::{Error, Result};
-use crate::integrate::{integrate, Observer};
+use crate::integrate::{self, rk4, Both, Grid, NoObserver, Observer, OutputGrid};
+use crate::metrics::{Summary, SummaryBuilder};
 use crate::model::{Model, State, DOF};
-use crate::output::{AtomicFile, HistoryWriter, PendingHistory, Summary, SummaryBuilder};
+use crate::output::{AtomicFile, HistoryWriter, PendingHistory};
 use crate::scenario::{Initial, Scenario};
 
 /// A validated, ready-to-run scenario.
@@ -22,7 +23,8 @@ pub struct Simulation {
     pub initial_state: State,
     /// Largest eigenvalue modulus of the model linearised at equilibrium, 1/s.
     pub lambda_max: f64,
-    /// Largest stable RK4 step estimated from `lambda_max`, s.
+    /// Largest step for which RK4 is stable for every mode of the model linearised at
+    /// equilibrium (`|R(step lambda)| <= 1`), s.
     pub step_limit: f64,
 }
 
@@ -40,9 +42,10 @@ impl Simulation {
             Initial::Zero => [0.0; DOF],
             Initial::Displacements(q) => *q,
         };
-        let lambda_max = analysis::spectral_radius(&model, &analysis::rest_state(&equilibrium));
-        let step_limit = RK4_STABILITY_BOUND / lambda_max;
-        if scenario.run.step > step_limit {
+        let eigenvalues = one_sided_eigenvalues(&model, &rest_state(&equilibrium));
+        let lambda_max = eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max);
+        let step_limit = rk4::largest_stable_step(&eigenvalues);
+        if !rk4::is_stable(scenario.run.step, &eigenvalues) {
             return Err(Error::Unstable {
                 file: scenario.source.clone(),
                 step: scenario.run.step,
@@ -51,7 +54,7 @@ impl Simulation {
             });
         }
         Ok(Simulation {
-            initial_state: analysis::rest_state(&initial_q),
+            initial_state: rest_state(&initial_q),
             scenario,
             model,
             equilibrium,
@@ -60,9 +63,15 @@ impl Simulation {
         })
     }
 
-    /// Run, feeding every step to `observer`; return the final state.
+    /// The history's output grid: every `output_step` over the run.
+    pub fn output_grid(&self) -> OutputGrid {
+        OutputGrid::new(self.scenario.run.output_step, self.scenario.run.duration)
+    }
+
+    /// Run, feeding the initial sample and every accepted step to `observer`; return the final
+    /// state.
     pub fn run_with<O: Observer + ?Sized>(&self, observer: &mut O) -> Result<State> {
-        integrate(
+        integrate::integrate(
             &self.model,
             self.initial_state,
             self.scenario.run.step,
@@ -73,14 +82,13 @@ impl Simulation {
 
     /// Run with `extra` observing beside the summary; return the summary and the final state.
     pub fn run_observed<O: Observer + ?Sized>(&self, extra: &mut O) -> Result<(Summary, State)> {
-        let mut both = Pair {
-            summary: SummaryBuilder::new(),
-            extra,
-        };
-        let last = self.run_with(&mut both)?;
+        let mut summary = SummaryBuilder::new();
+        let last = self.run_with(&mut Both {
+            first: &mut summary,
+            second: extra,
+        })?;
         Ok((
-            both.summary
-                .finish(&self.scenario.name, self.scenario.run.step),
+            summary.finish(&self.scenario.name, self.scenario.run.step),
             last,
         ))
     }
@@ -92,14 +100,9 @@ impl Simulation {
         let run = &self.scenario.run;
         let path = dir.join(run.history_format.file_name());
         let file = AtomicFile::create(&path)?;
-        let mut history = HistoryWriter::new(
-            file,
-            run.history_format,
-            run.output_stride(),
-            run.steps(),
-            path,
-        )?;
-        let (summary, _) = self.run_observed(&mut history)?;
+        let grid = self.output_grid();
+        let mut history = HistoryWriter::new(file, run.history_format, grid.count, path)?;
+        let (summary, _) = self.run_observed(&mut Grid::new(&self.model, grid, &mut history))?;
         Ok((
             summary,
             PendingHistory::new(history.finish()?, run.history_format),
@@ -109,42 +112,5 @@ impl Simulation {
     /// Run for the summary only.
     pub fn run_summary(&self) -> Result<(Summary, State)> {
         self.run_observed(&mut NoObserver)
-    }
-}
-
-/// An observer that does nothing.
-pub struct NoObserver;
-
-impl Observer for NoObserver {
-    #[inline(always)]
-    fn observe(
-        &mut self,
-        _: u64,
-        _: f64,
-        _: &State,
-        _: &State,
-        _: &crate::model::CornerRecord,
-    ) -> Result<()> {
-        Ok(())
-    }
-}
-
-struct Pair<'a, O: Observer + ?Sized> {
-    summary: SummaryBuilder,
-    extra: &'a mut O,
-}
-
-impl<O: Observer + ?Sized> Observer for Pair<'_, O> {
-    #[inline(always)]
-    fn observe(
-        &mut self,
-        n: u64,
-        t: f64,
-        y: &State,
-        dy: &State,
-        rec: &crate::model::CornerRecord,
-    ) -> Result<()> {
-        self.summary.observe(n, t, y, dy, rec)?;
-        self.extra.observe(n, t, y, dy, rec)
     }
 }

@@ -5,8 +5,9 @@ mod common;
 use assert_cmd::Command;
 use common::{sim, trajectory};
 use predicates::prelude::*;
-use vdyn::frf::{self, FrfInput};
-use vdyn::modes::modes;
+use vdyn::analysis::frf::{self, FrfInput};
+use vdyn::analysis::modes::modes;
+use vdyn::analysis::Linearisation;
 
 /// A truck reduced to four identical quarter cars: centre of mass midway, identical linear
 /// axles, no damping. Its bounce and in-phase wheel-hop frequencies are those of the 2-DOF
@@ -38,7 +39,7 @@ fn quarter_car_hz(ms: f64, mu: f64, ks: f64, kt: f64) -> (f64, f64) {
 fn quarter_car_frequencies_match_the_analytic_two_dof_solution() {
     let (mp, mu, ks, kt) = (1600.0, 40.0, 30_000.0, 200_000.0);
     let s = sim(&quarter_car_toml(mp, mu, ks, kt));
-    let ms = modes(&s.model, &s.equilibrium);
+    let ms = modes(&Linearisation::at(&s.model, &s.equilibrium));
     let (f1, f2) = quarter_car_hz(mp / 4.0, mu, ks, kt);
     let bounce = ms
         .iter()
@@ -68,7 +69,7 @@ fn truck_roll_mode_is_decoupled_from_bounce_and_pitch() {
         let s = sim(&format!(
             "[vehicle]\npreset = \"{preset}\"\n[run]\nspeed_kmh = 40\nduration = 1\n"
         ));
-        let ms = modes(&s.model, &s.equilibrium);
+        let ms = modes(&Linearisation::at(&s.model, &s.equilibrium));
         let names: Vec<&str> = ms.iter().map(|m| m.name.as_str()).collect();
         for want in ["bounce", "pitch", "roll"] {
             assert_eq!(
@@ -107,7 +108,7 @@ fn mode_frequencies_match_simulated_free_response() {
     let base = "[vehicle]\npreset = \"light-truck-loaded\"\nfront.tire_damping = 0.0\nrear.tire_damping = 0.0\n\
         front.damper = 0.0\nrear.damper = 0.0\n[suspension]\nmodel = \"linear\"\n";
     let s = sim(&format!("{base}[run]\nspeed_kmh = 0\nduration = 1\n"));
-    for m in modes(&s.model, &s.equilibrium)
+    for m in modes(&Linearisation::at(&s.model, &s.equilibrium))
         .iter()
         .filter(|m| m.name == "bounce" || m.name == "roll")
     {
@@ -144,7 +145,7 @@ fn bounce_transmissibility_is_one_at_zero_frequency() {
         sim("[vehicle]\npreset = \"light-truck-loaded\"\n[run]\nspeed_kmh = 40\nduration = 1\n");
     let r = frf::response(
         &s.model,
-        &s.equilibrium,
+        &Linearisation::at(&s.model, &s.equilibrium),
         FrfInput::Road { delay: 0.0 },
         [0.0, 0.0],
         &[1e-4],
@@ -184,7 +185,7 @@ fn frf_matches_steady_state_sine_runs() {
         let delay = s.model.vehicle().wheelbase() / s.model.speed();
         let h = frf::response(
             &s.model,
-            &s.equilibrium,
+            &Linearisation::at(&s.model, &s.equilibrium),
             FrfInput::Road { delay },
             [0.0, 0.0],
             &[f],

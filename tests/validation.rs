@@ -7,7 +7,8 @@ mod common;
 
 use common::{scenario, shipped, sim, trajectory, Each};
 use vdyn::analysis::{self, Difference};
-use vdyn::model::{CornerRecord, DOF, NSTATE};
+use vdyn::integrate::Sample;
+use vdyn::model::{DOF, NSTATE};
 use vdyn::{Scenario, Simulation, State};
 
 fn linear_truck(preset: &str, road_and_run: &str) -> String {
@@ -62,7 +63,8 @@ fn speed_bump_on_both_tracks_has_no_roll() {
     for file in ["speed_bump_loaded.toml", "speed_bump_unloaded.toml"] {
         let s = Simulation::prepare(Scenario::from_file(&shipped(file)).unwrap()).unwrap();
         let mut worst = [0.0_f64; 3];
-        s.run_with(&mut Each(|_, _, y: &State, _: &State, _: &CornerRecord| {
+        s.run_with(&mut Each(|sample: &Sample| {
+            let y = sample.y;
             worst[0] = worst[0].max(y[6].abs());
             worst[1] = worst[1].max((y[0] - y[2]).abs());
             worst[2] = worst[2].max((y[1] - y[3]).abs());
@@ -111,7 +113,7 @@ fn hole_on_the_right_excites_roll() {
 
 fn final_state(toml: &str) -> State {
     let s = sim(toml);
-    s.run_with(&mut vdyn::sim::NoObserver).unwrap()
+    s.run_with(&mut vdyn::integrate::NoObserver).unwrap()
 }
 
 /// Classic RK4 is fourth order: halving the step divides the global error by about 16. A
@@ -197,7 +199,8 @@ fn energy_drift(model: &str, kinematics: &str) {
     let e0 = s.model.energy(0.0, &s.initial_state) - e_static;
     assert!(e0 > 1.0, "vibration energy {e0} J");
     let mut worst = 0.0_f64;
-    s.run_with(&mut Each(|_, t, y: &State, _: &State, _: &CornerRecord| {
+    s.run_with(&mut Each(|sample: &Sample| {
+        let (t, y) = (sample.t, sample.y);
         let e = s.model.energy(t, y) - e_static;
         worst = worst.max(((e - e0) / e0).abs());
     }))
@@ -333,7 +336,7 @@ fn crossing_frequency(samples: &[(f64, f64)]) -> f64 {
 fn eigenfrequencies_match_simulated_free_responses() {
     let q = equilibrium_of_undamped();
     let model_sim = sim(&undamped_linear("\"static\"", 1.0, 1e-4));
-    let modes = analysis::undamped_modes(&model_sim.model, &q);
+    let modes = analysis::modes::undamped_modes(&analysis::Linearisation::at(&model_sim.model, &q));
     assert_eq!(modes.len(), DOF);
     for mode in &modes {
         let f = mode.frequency_hz;

@@ -3,7 +3,6 @@
 use super::UsageError;
 use crate::cli::FrfArgs;
 use anyhow::{Context, Result};
-use std::fmt::Write as _;
 use std::process::ExitCode;
 use vdyn::frf::{self, FrfInput};
 use vdyn::output::write_atomic;
@@ -40,13 +39,13 @@ pub fn run(args: &FrfArgs) -> Result<ExitCode> {
             args.points
         )));
     }
-    let v = sim.model.speed();
-    let delay = if args.no_delay || v == 0.0 {
+    let road_delay = frf::road_delay(&sim.model);
+    let delay = if args.no_delay {
         0.0
     } else {
-        sim.model.vehicle().wheelbase() / v
+        road_delay.unwrap_or(0.0)
     };
-    if !args.no_delay && v == 0.0 && args.input == "road" {
+    if !args.no_delay && road_delay.is_none() && args.input == "road" {
         return Err(bad(
             "the scenario's speed is 0, so the wheelbase delay is undefined: \
              give a speed or --no-delay"
@@ -55,30 +54,9 @@ pub fn run(args: &FrfArgs) -> Result<ExitCode> {
     }
     let input = parse_input(&args.input, delay)?;
     let freqs = frf::log_frequencies(args.fmin, args.fmax, args.points);
-    let resp = frf::response(
-        &sim.model,
-        &sim.equilibrium,
-        input,
-        sim.scenario.comfort_point,
-        &freqs,
-    );
-    let names = frf::output_names();
-    let mut csv = String::from("f_hz");
-    for n in &names {
-        write!(csv, ",{n}_mag,{n}_phase_deg")?;
-    }
-    csv.push('\n');
-    let mut fmt = zmij::Buffer::new();
-    for (f, row) in freqs.iter().zip(&resp) {
-        csv += fmt.format(*f);
-        for c in row {
-            csv.push(',');
-            csv += fmt.format(c.norm());
-            csv.push(',');
-            csv += fmt.format(c.arg().to_degrees());
-        }
-        csv.push('\n');
-    }
+    let lin = vdyn::analysis::Linearisation::at(&sim.model, &sim.equilibrium);
+    let resp = frf::response(&sim.model, &lin, input, sim.scenario.comfort_point, &freqs);
+    let csv = frf::to_csv(&freqs, &resp);
     let dir = args.output.join(&sim.scenario.name);
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let path = dir.join("frf.csv");

@@ -8,7 +8,9 @@ use vdyn::{Scenario, Simulation, DOF_NAMES};
 
 pub fn run(args: &ModesArgs) -> Result<ExitCode> {
     let sim = Simulation::prepare(Scenario::from_file(&args.scenario)?)?;
-    let modes = vdyn::modes::modes(&sim.model, &sim.equilibrium);
+    let lin = vdyn::analysis::Linearisation::at(&sim.model, &sim.equilibrium);
+    let report = vdyn::analysis::modes::ModesReport::new(&sim.scenario.name, &lin);
+    let modes = &report.modes;
     println!(
         "{}: modes of the model linearised at static equilibrium ({:?} suspension)",
         sim.scenario.name, sim.scenario.suspension.model
@@ -21,7 +23,7 @@ pub fn run(args: &ModesArgs) -> Result<ExitCode> {
         head += &format!(" {d:>7}");
     }
     println!("{head}");
-    for m in &modes {
+    for m in modes {
         let star = if m.damping_source == "state matrix" {
             " "
         } else {
@@ -36,7 +38,7 @@ pub fn run(args: &ModesArgs) -> Result<ExitCode> {
         }
         println!("{line}");
     }
-    let eig = vdyn::modes::state_eigenvalues(&sim.model, &sim.equilibrium);
+    let eig = lin.eigenvalues();
     if modes.iter().any(|m| m.damping_source != "state matrix") {
         println!("  (*: damping from the modal projection; the mode is overdamped or unmatched)");
     }
@@ -49,16 +51,9 @@ pub fn run(args: &ModesArgs) -> Result<ExitCode> {
         println!("    {}", cells.join("   "));
     }
     if let Some(path) = &args.json {
-        let doc = serde_json::json!({
-            "scenario": sim.scenario.name,
-            "equilibrium": sim.equilibrium,
-            "dofs": DOF_NAMES,
-            "modes": modes,
-            "state_eigenvalues": eig.iter().map(|l| [l.re, l.im]).collect::<Vec<_>>(),
-        });
         write_atomic(
             path,
-            (serde_json::to_string_pretty(&doc)? + "\n").as_bytes(),
+            (serde_json::to_string_pretty(&report)? + "\n").as_bytes(),
         )?;
         println!("-> {}", path.display());
     }

@@ -7,8 +7,8 @@ use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
-use vdyn::output::{write_atomic, Summary, DOF_STAT_COLUMNS};
-use vdyn::{Scenario, Simulation, DOF_NAMES};
+use vdyn::output::write_atomic;
+use vdyn::{Scenario, Simulation, Summary, DOF_NAMES};
 
 /// Load and prepare every scenario first, so that bad input anywhere stops the command before
 /// any output exists.
@@ -67,25 +67,9 @@ fn write_outputs(sim: &Simulation, dir: &Path) -> Result<Summary> {
     // Write the summaries first and commit the history last: a directory whose history file
     // exists is complete.
     write_atomic(&json_path, json.as_bytes())?;
-    write_atomic(&csv_path, summary_csv(&summary).as_bytes())?;
+    write_atomic(&csv_path, summary.to_csv().as_bytes())?;
     history.commit()?;
     Ok(summary)
-}
-
-/// `summary.csv`: the per-DOF table, one row per DOF.
-pub fn summary_csv(summary: &Summary) -> String {
-    let mut out = String::from("dof,");
-    out += &DOF_STAT_COLUMNS.join(",");
-    out.push('\n');
-    for (name, st) in DOF_NAMES.iter().zip(&summary.dofs.0) {
-        out += name;
-        for v in st.values() {
-            out.push(',');
-            out += &v.to_string();
-        }
-        out.push('\n');
-    }
-    out
 }
 
 fn print_table(summary: &Summary, dir: &Path, seconds: f64) {

@@ -1,5 +1,109 @@
-//! Fixed-step integration and the observer interface through which results stream out.
+//! Time integration behind one observer contract that serves a fixed-step and an adaptive method
+//! alike.
+//!
+//! An integrator hands its [`Observer`] the initial sample and then every accepted step: the
+//! sample at the step's end (time, state, derivative, corner record) and the [`Interval`] the
+//! step covered, with the state and derivative at its start, so that an observer can weigh the
+//! sample by the step's length (time-weighted statistics) or interpolate inside the step. Uniform
+//! output grids (histories, later comfort filters) are built on top of that by [`grid`], whatever
+//! the steps were. The divergence guard is part of every integration.
 
+pub mod grid;
 pub mod rk4;
 
-pub use rk4::{integrate, Observer};
+use crate::error::{Error, Result};
+use crate::model::{CornerRecord, State};
+
+pub use grid::{Grid, GridObserver, OutputGrid};
+pub use rk4::integrate;
+
+/// The solution at one time.
+#[derive(Debug, Clone, Copy)]
+pub struct Sample<'a> {
+    /// Time, s.
+    pub t: f64,
+    /// State.
+    pub y: &'a State,
+    /// Its time derivative `f(t, y)`.
+    pub dy: &'a State,
+    /// Corner quantities at `(t, y)`.
+    pub rec: &'a CornerRecord,
+}
+
+/// The step that ended at a sample.
+#[derive(Debug, Clone, Copy)]
+pub struct Interval<'a> {
+    /// Time the step started at, s.
+    pub t0: f64,
+    /// Its length, s, as the method took it (exactly `step` for fixed-step RK4, whose sample
+    /// times `n * step` are rounded individually).
+    pub h: f64,
+    /// State at the start.
+    pub y0: &'a State,
+    /// Derivative at the start.
+    pub dy0: &'a State,
+}
+
+/// Receives the solution as it is computed. An error stops the integration and is returned.
+pub trait Observer {
+    /// The initial sample (`step` is `None`), then the sample at the end of every accepted step
+    /// with the step it ended.
+    fn observe(&mut self, sample: &Sample, step: Option<&Interval>) -> Result<()>;
+}
+
+/// An observer that does nothing.
+pub struct NoObserver;
+
+impl Observer for NoObserver {
+    #[inline(always)]
+    fn observe(&mut self, _: &Sample, _: Option<&Interval>) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// Two observers fed the same samples, `first` first.
+pub struct Both<'a, A: Observer + ?Sized, B: Observer + ?Sized> {
+    /// Sees every sample first.
+    pub first: &'a mut A,
+    /// Then this one.
+    pub second: &'a mut B,
+}
+
+impl<A: Observer + ?Sized, B: Observer + ?Sized> Observer for Both<'_, A, B> {
+    #[inline(always)]
+    fn observe(&mut self, sample: &Sample, step: Option<&Interval>) -> Result<()> {
+        self.first.observe(sample, step)?;
+        self.second.observe(sample, step)
+    }
+}
+
+/// A state component whose magnitude reaches this is taken as divergence.
+pub const DIVERGENCE_BOUND: f64 = 1e6;
+
+/// The divergence guard: a state that is not finite, or beyond any physical scale (1e6 m, rad,
+/// m/s or rad/s), is [`Error::Diverged`] at time `t`. An unstable explicit integration grows
+/// geometrically and passes this long before overflowing.
+#[inline(always)]
+pub fn check_finite(t: f64, y: &State) -> Result<()> {
+    if y.iter().all(|v| v.abs() < DIVERGENCE_BOUND) {
+        Ok(())
+    } else {
+        Err(Error::Diverged { time: t })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn non_finite_or_huge_state_is_divergence() {
+        for bad in [f64::NAN, f64::INFINITY, -2e6] {
+            let mut y = [0.0; 14];
+            y[9] = bad;
+            let e = check_finite(0.7, &y);
+            assert!(matches!(e, Err(Error::Diverged { time }) if time == 0.7));
+        }
+        assert!(check_finite(0.0, &[9.9e5; 14]).is_ok());
+    }
+}

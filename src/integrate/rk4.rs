@@ -1,24 +1,20 @@
-//! Classic fourth-order Runge-Kutta with a fixed step.
+//! Classic fourth-order Runge-Kutta with a fixed step, and its linear stability test.
 //!
 //! The workspace (four stage derivatives and one stage state) lives on the stack and is reused
 //! for every step; the loop neither allocates nor validates. Time is `t = n * step`, never
-//! accumulated (see [`integrate`] for its rounding). The first stage derivative `k1 = f(t_n, y_n)` is exactly the derivative at the
-//! state the step starts from, so it is handed to the observer together with the corner record
-//! of that evaluation: outputs cost no extra evaluation of the equations of motion.
+//! accumulated (see [`integrate`] for its rounding). The first stage derivative
+//! `k1 = f(t_n, y_n)` of every step is the derivative at the sample the previous step ended at,
+//! so it is handed to the observer together with the corner record of that evaluation: outputs
+//! cost no extra evaluation of the equations of motion.
 
+use super::{check_finite, Interval, Observer, Sample};
 use crate::error::Result;
 use crate::model::{CornerRecord, Model, Scratch, State, NSTATE};
-
-/// Receives every integration step: index `n`, time `t = n * step`, the state `y`, its
-/// derivative `dy` and the corner record at `(t, y)`. Called for `n = 0 ..= steps`. An error
-/// stops the integration and is returned.
-pub trait Observer {
-    /// Observe one step.
-    fn observe(&mut self, n: u64, t: f64, y: &State, dy: &State, rec: &CornerRecord) -> Result<()>;
-}
+use nalgebra::Complex;
 
 /// Integrate `model` from `y0` at `t = 0` for `steps` steps of `step` seconds and return the
-/// final state.
+/// final state. The observer sees the initial sample and the end of every step; a state that
+/// stops being finite is [`crate::Error::Diverged`].
 pub fn integrate<O: Observer + ?Sized>(
     model: &Model,
     y0: State,
@@ -27,7 +23,9 @@ pub fn integrate<O: Observer + ?Sized>(
     observer: &mut O,
 ) -> Result<State> {
     let mut y = y0;
+    let mut start = y0;
     let mut k1 = [0.0; NSTATE];
+    let mut k1_start = [0.0; NSTATE];
     let mut k2 = [0.0; NSTATE];
     let mut k3 = [0.0; NSTATE];
     let mut k4 = [0.0; NSTATE];
@@ -49,10 +47,19 @@ pub fn integrate<O: Observer + ?Sized>(
             n as f64 * step
         }
     };
+    check_finite(0.0, &y)?;
+    model.deriv::<true>(0.0, &y, &mut k1, &mut scratch, &mut rec);
+    let initial = Sample {
+        t: 0.0,
+        y: &y,
+        dy: &k1,
+        rec: &rec,
+    };
+    observer.observe(&initial, None)?;
     for n in 0..steps {
         let t = time(n);
-        model.deriv::<true>(t, &y, &mut k1, &mut scratch, &mut rec);
-        observer.observe(n, t, &y, &k1, &rec)?;
+        start.copy_from_slice(&y);
+        k1_start.copy_from_slice(&k1);
         for i in 0..NSTATE {
             tmp[i] = y[i] + half * k1[i];
         }
@@ -68,9 +75,144 @@ pub fn integrate<O: Observer + ?Sized>(
         for i in 0..NSTATE {
             y[i] += sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
+        let t1 = time(n + 1);
+        check_finite(t1, &y)?;
+        // The next step's first stage, and the derivative the observer sees at this sample.
+        model.deriv::<true>(t1, &y, &mut k1, &mut scratch, &mut rec);
+        let interval = Interval {
+            t0: t,
+            h: step,
+            y0: &start,
+            dy0: &k1_start,
+        };
+        let end = Sample {
+            t: t1,
+            y: &y,
+            dy: &k1,
+            rec: &rec,
+        };
+        observer.observe(&end, Some(&interval))?;
     }
-    let t = time(steps);
-    model.deriv::<true>(t, &y, &mut k1, &mut scratch, &mut rec);
-    observer.observe(steps, t, &y, &k1, &rec)?;
     Ok(y)
+}
+
+/// RK4's stability function `R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24`: one step of the method
+/// multiplies the mode `y' = lambda y` by `R(step lambda)`.
+pub fn stability_function(z: Complex<f64>) -> Complex<f64> {
+    let one = Complex::new(1.0, 0.0);
+    one + z * (one + z * (one / 2.0 + z * (one / 6.0 + z / 24.0)))
+}
+
+/// Growth per step allowed beyond that of the exact solution, for rounding: the eigenvalues of
+/// an undamped model come out of the solver with real parts of rounding size.
+const GROWTH_TOLERANCE: f64 = 1e-9;
+
+/// True when RK4 with `step` does not amplify any of the modes `eigenvalues` beyond what the
+/// exact solution does: `|R(step lambda)| <= max(1, |exp(step lambda)|)` for each (to
+/// [`GROWTH_TOLERANCE`]). For a stable linearisation this is `|R| <= 1`, RK4's region of absolute
+/// stability, which reaches 2.785 on the negative real axis and 2 sqrt 2 on the imaginary axis
+/// but only about 2.6 in between.
+pub fn is_stable(step: f64, eigenvalues: &[Complex<f64>]) -> bool {
+    eigenvalues.iter().all(|&l| {
+        let z = l * step;
+        let exact = z.re.exp();
+        stability_function(z).norm() <= exact.max(1.0) + GROWTH_TOLERANCE
+    })
+}
+
+/// The largest step for which [`is_stable`] holds for `eigenvalues`, s (infinite when there are
+/// none or all are zero). Scans upward from 0 in steps of 1/1000 of `3.2 / max |lambda|` (every
+/// point of RK4's region lies within `|z| < 2.97`) to the first unstable step, then bisects to
+/// the boundary, so that it finds the first loss of stability even if the region were not
+/// star-shaped.
+pub fn largest_stable_step(eigenvalues: &[Complex<f64>]) -> f64 {
+    let max = eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max);
+    if max == 0.0 || !max.is_finite() {
+        return if max == 0.0 { f64::INFINITY } else { 0.0 };
+    }
+    let top = 3.2 / max;
+    const SCAN: u32 = 1000;
+    let mut lo = 0.0;
+    let mut hi = None;
+    for k in 1..=SCAN {
+        let h = top * f64::from(k) / f64::from(SCAN);
+        if is_stable(h, eigenvalues) {
+            lo = h;
+        } else {
+            hi = Some(h);
+            break;
+        }
+    }
+    let Some(mut hi) = hi else {
+        // Only modes that grow faster than RK4 amplifies (positive real parts): any step.
+        return f64::INFINITY;
+    };
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if is_stable(mid, eigenvalues) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::{PI, SQRT_2};
+
+    fn boundary(angle_from_negative_axis: f64) -> f64 {
+        let dir = Complex::from_polar(1.0, PI - angle_from_negative_axis);
+        largest_stable_step(&[dir])
+    }
+
+    #[test]
+    fn region_boundary_matches_the_known_points() {
+        // Negative real axis: the real root of R(z) = -1, z = -2.785293563...
+        assert!(
+            (boundary(0.0) - 2.785_293_563).abs() < 1e-8,
+            "{}",
+            boundary(0.0)
+        );
+        // Imaginary axis: |R(iy)|^2 = 1 - y^6/72 + y^8/576 = 1 at y = 2 sqrt 2.
+        assert!((boundary(PI / 2.0) - 2.0 * SQRT_2).abs() < 1e-6);
+        // In between it is smaller: at zeta = 0.5 (60 degrees from the negative axis) about 2.6,
+        // below the 2.8 that a modulus test assumes.
+        let b = boundary(0.5f64.acos());
+        assert!(b > 2.5 && b < 2.7, "{b}");
+        // Every boundary point lies within |z| < 2.97 (the farthest, about 2.96, near 82
+        // degrees from the negative real axis), which the scan's range covers.
+        for k in 0..=900 {
+            let b = boundary(f64::from(k) * PI / 1800.0);
+            assert!(b < 2.97 && b > 2.5, "{k} deci-degrees: {b}");
+        }
+    }
+
+    #[test]
+    fn stability_function_is_the_taylor_polynomial() {
+        let z = Complex::new(-0.3, 0.7);
+        let taylor = (0..5).fold(
+            (Complex::new(0.0, 0.0), Complex::new(1.0, 0.0)),
+            |(s, t), k| (s + t, t * z / f64::from(k + 1)),
+        );
+        assert!((stability_function(z) - taylor.0).norm() < 1e-15);
+    }
+
+    #[test]
+    fn one_step_of_the_integrator_multiplies_a_mode_by_r() {
+        // The undamped free wheel of a model is not a scalar mode; check R on y' = lambda y by
+        // the same stage formulas.
+        let l = Complex::new(-3.0, 4.0);
+        let h = 0.2;
+        let f = |y: Complex<f64>| l * y;
+        let y0 = Complex::new(1.0, 0.0);
+        let k1 = f(y0);
+        let k2 = f(y0 + k1 * (h / 2.0));
+        let k3 = f(y0 + k2 * (h / 2.0));
+        let k4 = f(y0 + k3 * h);
+        let y1 = y0 + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+        assert!((y1 - stability_function(l * h)).norm() < 1e-15);
+    }
 }

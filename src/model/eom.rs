@@ -1,4 +1,6 @@
 //! Equations of motion, paper Eqs. (1)-(3), evaluated from the element forces at every call.
+//! The forces come from [`super::tyre`] and [`super::suspension`], the corner kinematics from
+//! [`super::geometry`], the wheel inputs from [`super::road`]; this file only assembles them.
 //!
 //! State layout (`NSTATE` = 14): displacements `x1 x2 x3 x4 xp theta1 theta2` (m, m, rad) followed
 //! by their velocities, in the paper's DOF order (1 FL, 2 RL, 3 FR, 4 RR).
@@ -7,9 +9,11 @@
 //! `x_i - z_i` are positive in extension; a positive force is tension. Positive `theta1` lowers the
 //! front corners, positive `theta2` raises the left corners.
 
+use super::geometry::{self, ChassisPoint, Kinematics};
 use super::road::Road;
+use super::suspension::{CornerSuspension, Hints};
+use super::tyre::Tyre;
 use super::vehicle::Vehicle;
-use crate::curve::Element;
 
 /// Number of mechanical degrees of freedom.
 pub const DOF: usize = 7;
@@ -20,17 +24,8 @@ pub type State = [f64; NSTATE];
 /// Names of the DOFs in state order; the output files use these.
 pub const DOF_NAMES: [&str; DOF] = ["x1", "x2", "x3", "x4", "xp", "theta1", "theta2"];
 
-/// Corner kinematics of paper Eq. (2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kinematics {
-    /// The paper's small-rotation form `u_i = xp + l_i theta1 + s_i theta2`.
-    SmallAngle,
-    /// The sin/cos form `u_i = xp + l_i sin(theta1) + s_i cos(theta1) sin(theta2)`.
-    Exact,
-}
-
-/// Per-corner quantities recorded at the first RK4 stage of every step (the state the step
-/// starts from), for outputs and summaries.
+/// Per-corner quantities at one evaluation of the equations of motion, for outputs and
+/// summaries.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct CornerRecord {
     /// Road elevation under each wheel, m.
@@ -55,8 +50,7 @@ pub struct CornerRecord {
 /// segments). Any value is valid; it only makes look-ups faster.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Scratch {
-    spring: [usize; 4],
-    damper: [usize; 4],
+    suspension: [Hints; 4],
     road: [usize; 4],
 }
 
@@ -70,14 +64,9 @@ pub struct Model {
     speed: f64,
     // Derived, per corner (FL, RL, FR, RR):
     inv_mass: [f64; 4],
-    kt: [f64; 4],
-    ct: [f64; 4],
-    /// Longitudinal lever `l_i`: -a1 front, +a2 rear.
-    lever: [f64; 4],
-    /// Lateral half-track `s_i`: +a3/2 left, -a3/2 right.
-    half_track: [f64; 4],
-    springs: [Element; 4],
-    dampers: [Element; 4],
+    tyres: [Tyre; 4],
+    suspensions: [CornerSuspension; 4],
+    corners: [ChassisPoint; 4],
     inv_mp: f64,
     inv_iyy: f64,
     inv_ixx: f64,
@@ -89,18 +78,11 @@ impl Model {
     /// Assemble the model. `speed` is in m/s. Parameters are assumed validated (see
     /// [`crate::scenario`]).
     pub fn new(vehicle: Vehicle, road: Road, kinematics: Kinematics, speed: f64) -> Model {
-        let axle = |i: usize| vehicle.axle(i).clone();
-        let a1 = vehicle.cg_to_front;
-        let a2 = vehicle.cg_to_rear;
-        let h = vehicle.track / 2.0;
         Model {
-            inv_mass: std::array::from_fn(|i| 1.0 / axle(i).unsprung_mass),
-            kt: std::array::from_fn(|i| axle(i).tire_stiffness),
-            ct: std::array::from_fn(|i| axle(i).tire_damping),
-            lever: [-a1, a2, -a1, a2],
-            half_track: [h, h, -h, -h],
-            springs: std::array::from_fn(|i| axle(i).spring),
-            dampers: std::array::from_fn(|i| axle(i).damper),
+            inv_mass: std::array::from_fn(|i| 1.0 / vehicle.axle(i).unsprung_mass),
+            tyres: std::array::from_fn(|i| vehicle.axle(i).tyre()),
+            suspensions: std::array::from_fn(|i| vehicle.axle(i).suspension()),
+            corners: geometry::corners(&vehicle),
             inv_mp: 1.0 / vehicle.sprung_mass,
             inv_iyy: 1.0 / vehicle.pitch_inertia,
             inv_ixx: 1.0 / vehicle.roll_inertia,
@@ -111,6 +93,16 @@ impl Model {
             kinematics,
             speed,
         }
+    }
+
+    /// The same model with every spring replaced by its equivalent linear rate.
+    pub fn with_linear_springs(&self) -> Model {
+        Model::new(
+            self.vehicle.with_linear_springs(),
+            self.road.clone(),
+            self.kinematics,
+            self.speed,
+        )
     }
 
     /// The vehicle the model was built from.
@@ -133,46 +125,19 @@ impl Model {
         self.kinematics
     }
 
-    /// The mass matrix diagonal in DOF order: `m1 m2 m3 m4 m_p I_yy I_xx`.
-    pub fn mass_diagonal(&self) -> [f64; DOF] {
-        let v = &self.vehicle;
-        [
-            v.front.unsprung_mass,
-            v.rear.unsprung_mass,
-            v.front.unsprung_mass,
-            v.rear.unsprung_mass,
-            v.sprung_mass,
-            v.pitch_inertia,
-            v.roll_inertia,
-        ]
+    /// The corners as chassis points (1 FL, 2 RL, 3 FR, 4 RR).
+    pub fn corners(&self) -> &[ChassisPoint; 4] {
+        &self.corners
     }
 
-    /// Corner displacement `u_i` and the kinematic Jacobian row `(du/dtheta1, du/dtheta2)`
-    /// (`du/dxp` = 1), paper Eq. (2). `trig` holds `(sin, cos)` of theta1 and theta2 for the
-    /// exact form; `EXACT` is a compile-time choice so that the small-angle path carries no
-    /// trigonometry at all (a run-time match let the optimiser compute `sin_cos` speculatively).
-    #[inline(always)]
-    fn corner<const EXACT: bool>(
-        &self,
-        i: usize,
-        q: &[f64],
-        trig: [(f64, f64); 2],
-    ) -> (f64, f64, f64) {
-        let xp = q[4];
-        if EXACT {
-            let [(s1, c1), (s2, c2)] = trig;
-            (
-                xp + self.lever[i] * s1 + self.half_track[i] * c1 * s2,
-                self.lever[i] * c1 - self.half_track[i] * s1 * s2,
-                self.half_track[i] * c1 * c2,
-            )
-        } else {
-            (
-                xp + self.lever[i] * q[5] + self.half_track[i] * q[6],
-                self.lever[i],
-                self.half_track[i],
-            )
-        }
+    /// The tyres (1 FL, 2 RL, 3 FR, 4 RR).
+    pub fn tyres(&self) -> &[Tyre; 4] {
+        &self.tyres
+    }
+
+    /// The mass matrix diagonal in DOF order: `m1 m2 m3 m4 m_p I_yy I_xx`.
+    pub fn mass_diagonal(&self) -> [f64; DOF] {
+        self.vehicle.mass_diagonal()
     }
 
     /// Time derivative of the state, paper Eqs. (1)-(3): `dy = f(t, y)`.
@@ -217,14 +182,13 @@ impl Model {
         let mut pitch_terms = [0.0; 4];
         let mut roll_terms = [0.0; 4];
         for i in 0..4 {
-            let (u, j1, j2) = self.corner::<EXACT>(i, q, trig);
+            let (u, j1, j2) = self.corners[i].displacement::<EXACT>(q, trig);
             let ud = qd[4] + j1 * qd[5] + j2 * qd[6];
             let defl = u - q[i];
             let vel = ud - qd[i];
             // Eq. (3): suspension (i2) and tyre (i1) forces.
-            let f2 = self.springs[i].force_from(defl, &mut scratch.spring[i])
-                + self.dampers[i].force_from(vel, &mut scratch.damper[i]);
-            let f1 = self.kt[i] * (q[i] - z[i]) + self.ct[i] * (qd[i] - zd[i]);
+            let f2 = self.suspensions[i].force(defl, vel, &mut scratch.suspension[i]);
+            let f1 = self.tyres[i].force(q[i] - z[i], qd[i] - zd[i]);
             // Eq. (1), unsprung masses: m_i x_i'' = F_i2 - F_i1 - m_i g.
             dy[DOF + i] = (f2 - f1) * self.inv_mass[i] - self.g;
             f2s[i] = f2;
@@ -237,8 +201,8 @@ impl Model {
                 rec.susp_vel[i] = vel;
                 rec.susp_force[i] = f2;
                 rec.tire_force[i] = f1;
-                rec.spring_outside[i] = self.springs[i].is_outside(defl);
-                rec.damper_outside[i] = self.dampers[i].is_outside(vel);
+                (rec.spring_outside[i], rec.damper_outside[i]) =
+                    self.suspensions[i].outside(defl, vel);
             }
         }
         // Left (1, 2) and right (3, 4) corners are summed apart and then added, so that a
@@ -277,8 +241,7 @@ impl Model {
 
     /// Mechanical energy relative to the undeflected state at rest: kinetic, spring and tyre
     /// strain (integrals of the element curves from zero deflection), and gravity potential.
-    /// Conserved when damping and road input are zero. Strain energy of tabulated springs is
-    /// integrated exactly over the piecewise-linear curve.
+    /// Conserved when damping and road input are zero.
     pub fn energy(&self, t: f64, y: &State) -> f64 {
         let (q, qd) = y.split_at(DOF);
         let m = self.mass_diagonal();
@@ -286,40 +249,10 @@ impl Model {
         let rec = self.record(t, y);
         let strain: f64 = (0..4)
             .map(|i| {
-                let d = rec.susp_defl[i];
-                let spring = match &self.springs[i] {
-                    Element::Linear(k) => 0.5 * k * d * d,
-                    Element::Table(c) => integrate_curve(c, d),
-                };
-                let td = q[i] - rec.z[i];
-                spring + 0.5 * self.kt[i] * td * td
+                self.suspensions[i].energy(rec.susp_defl[i]) + self.tyres[i].energy(q[i] - rec.z[i])
             })
             .sum();
         let gravity: f64 = (0..5).map(|i| m[i] * self.g * q[i]).sum();
         kinetic + strain + gravity
-    }
-}
-
-/// `integral_0^d F(x) dx` of a piecewise-linear curve (trapezoids are exact on it).
-fn integrate_curve(c: &crate::curve::Curve, d: f64) -> f64 {
-    // Fine sub-sampling between 0 and d, every sub-interval inside one segment is exact; the
-    // breakpoints are included explicitly.
-    let mut pts: Vec<f64> = c
-        .x()
-        .iter()
-        .copied()
-        .filter(|&x| (x > 0.0_f64.min(d)) && (x < 0.0_f64.max(d)))
-        .collect();
-    pts.push(0.0);
-    pts.push(d);
-    pts.sort_by(f64::total_cmp);
-    let area: f64 = pts
-        .windows(2)
-        .map(|w| 0.5 * (c.eval(w[0]) + c.eval(w[1])) * (w[1] - w[0]))
-        .sum();
-    if d >= 0.0 {
-        area
-    } else {
-        -area
     }
 }

@@ -1,10 +1,16 @@
-//! The 7-DOF full-vehicle model of the paper: vehicle parameters ([`vehicle`]), road inputs
-//! ([`road`]) and the equations of motion ([`eom`]).
+//! The 7-DOF full-vehicle model of the paper, one file per concern: vehicle parameters
+//! ([`vehicle`]), chassis geometry and point kinematics ([`geometry`]), the tyre ([`tyre`]), the
+//! suspension ([`suspension`]), road inputs ([`road`]) and the equations of motion that assemble
+//! them ([`eom`]).
 
 pub mod eom;
+pub mod geometry;
 pub mod road;
+pub mod suspension;
+pub mod tyre;
 pub mod vehicle;
 
-pub use eom::{CornerRecord, Kinematics, Model, Scratch, State, DOF, DOF_NAMES, NSTATE};
+pub use eom::{CornerRecord, Model, Scratch, State, DOF, DOF_NAMES, NSTATE};
+pub use geometry::{ChassisPoint, Kinematics};
 pub use road::{Feature, Road, Side};
 pub use vehicle::{Axle, Vehicle};

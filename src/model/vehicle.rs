@@ -40,10 +40,49 @@ pub struct Vehicle {
     pub rear: Axle,
 }
 
+impl Axle {
+    /// The axle's tyre.
+    pub fn tyre(&self) -> super::tyre::Tyre {
+        super::tyre::Tyre {
+            stiffness: self.tire_stiffness,
+            damping: self.tire_damping,
+        }
+    }
+
+    /// The axle's suspension (one corner's spring and damper).
+    pub fn suspension(&self) -> super::suspension::CornerSuspension {
+        super::suspension::CornerSuspension {
+            spring: self.spring.clone(),
+            damper: self.damper.clone(),
+        }
+    }
+}
+
 impl Vehicle {
     /// Wheelbase `a1 + a2`, m.
     pub fn wheelbase(&self) -> f64 {
         self.cg_to_front + self.cg_to_rear
+    }
+
+    /// The mass matrix diagonal in DOF order: `m1 m2 m3 m4 m_p I_yy I_xx`.
+    pub fn mass_diagonal(&self) -> [f64; super::DOF] {
+        [
+            self.front.unsprung_mass,
+            self.rear.unsprung_mass,
+            self.front.unsprung_mass,
+            self.rear.unsprung_mass,
+            self.sprung_mass,
+            self.pitch_inertia,
+            self.roll_inertia,
+        ]
+    }
+
+    /// The same vehicle with both springs replaced by their equivalent linear rates.
+    pub fn with_linear_springs(&self) -> Vehicle {
+        let mut v = self.clone();
+        v.front.spring = v.front.spring.linearised();
+        v.rear.spring = v.rear.spring.linearised();
+        v
     }
 
     /// The axle of corner `i` (0 FL, 1 RL, 2 FR, 3 RR).

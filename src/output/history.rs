@@ -1,74 +1,16 @@
 //! The time history: one row per output sample, streamed to disk as the run goes, as
 //! `history.csv` (text) or `history.npy` (binary, the same columns).
 
+use super::columns::{row, HISTORY_COLUMNS, NCOLS};
+use super::npy::npy_header;
 use crate::error::{Error, Result};
-use crate::integrate::Observer;
-use crate::model::{CornerRecord, State, DOF};
+use crate::integrate::{GridObserver, Sample};
 use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{channel, sync_channel, Receiver, RecvTimeoutError, Sender, SyncSender};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard, PoisonError};
 use std::thread::JoinHandle;
-
-/// Number of history columns.
-pub const NCOLS: usize = 1 + 4 + 3 * DOF + 4 * 3;
-
-/// The history columns, in file order. [`row`] fills values in the same order.
-pub const HISTORY_COLUMNS: [&str; NCOLS] = [
-    "t",
-    "z1",
-    "z2",
-    "z3",
-    "z4", //
-    "x1",
-    "x2",
-    "x3",
-    "x4",
-    "xp",
-    "theta1",
-    "theta2", //
-    "v_x1",
-    "v_x2",
-    "v_x3",
-    "v_x4",
-    "v_xp",
-    "v_theta1",
-    "v_theta2", //
-    "a_x1",
-    "a_x2",
-    "a_x3",
-    "a_x4",
-    "a_xp",
-    "a_theta1",
-    "a_theta2", //
-    "susp_defl1",
-    "susp_defl2",
-    "susp_defl3",
-    "susp_defl4", //
-    "susp_force1",
-    "susp_force2",
-    "susp_force3",
-    "susp_force4", //
-    "tire_force1",
-    "tire_force2",
-    "tire_force3",
-    "tire_force4",
-];
-
-/// The values of one history row, in [`HISTORY_COLUMNS`] order.
-#[inline]
-pub fn row(t: f64, y: &State, dy: &State, rec: &CornerRecord) -> [f64; NCOLS] {
-    let mut r = [0.0; NCOLS];
-    r[0] = t;
-    r[1..5].copy_from_slice(&rec.z);
-    r[5..19].copy_from_slice(y);
-    r[19..26].copy_from_slice(&dy[DOF..]);
-    r[26..30].copy_from_slice(&rec.susp_defl);
-    r[30..34].copy_from_slice(&rec.susp_force);
-    r[34..38].copy_from_slice(&rec.tire_force);
-    r
-}
 
 /// The file format of the history.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
@@ -125,13 +67,13 @@ pub fn find_history(dir: &Path) -> Option<PathBuf> {
 /// place and removes the other format's file that an earlier run may have left beside it, so
 /// that the directory holds one history; dropping it removes the temporary file.
 pub struct PendingHistory {
-    file: super::AtomicFile,
+    file: super::files::AtomicFile,
     format: HistoryFormat,
 }
 
 impl PendingHistory {
     /// Wrap the finished file of a history in `format`.
-    pub fn new(file: super::AtomicFile, format: HistoryFormat) -> PendingHistory {
+    pub fn new(file: super::files::AtomicFile, format: HistoryFormat) -> PendingHistory {
         PendingHistory { file, format }
     }
 
@@ -145,35 +87,6 @@ impl PendingHistory {
             }
         }
         Ok(())
-    }
-}
-
-/// Which steps are sampled: every `stride`-th, from step 0. A countdown instead of `n % stride`
-/// every step.
-struct Sampler {
-    stride: u64,
-    countdown: u64,
-}
-
-impl Sampler {
-    fn new(stride: u64) -> Sampler {
-        Sampler {
-            stride: stride.max(1),
-            countdown: 0,
-        }
-    }
-
-    #[inline(always)]
-    fn due(&mut self, n: u64) -> bool {
-        if n == 0 {
-            self.countdown = 0;
-        }
-        if self.countdown > 0 {
-            self.countdown -= 1;
-            return false;
-        }
-        self.countdown = self.stride - 1;
-        true
     }
 }
 
@@ -211,7 +124,7 @@ fn lock<W>(shared: &Shared<W>) -> MutexGuard<'_, Turns<W>> {
     shared.0.lock().unwrap_or_else(PoisonError::into_inner)
 }
 
-/// Streams history rows every `stride` steps to a writer, in [`HistoryFormat`]. The observer
+/// Streams history rows (the samples of an output grid) to a writer, in [`HistoryFormat`]. The observer
 /// only copies each sampled row, as little-endian f64s, into a block of [`BLOCK_ROWS`] rows;
 /// encoding threads write the blocks as they are (`.npy`) or format them (CSV, block k on
 /// thread k mod n) and write them in block order, so that formatting and the write system calls
@@ -221,7 +134,6 @@ fn lock<W>(shared: &Shared<W>) -> MutexGuard<'_, Turns<W>> {
 /// [`HistoryWriter::finish`] after the run to get the writer back; dropping the writer instead
 /// stops the threads and drops the writer.
 pub struct HistoryWriter<W: Write + Send + 'static> {
-    sampler: Sampler,
     block: Vec<u8>,
     /// One channel per encoding thread; empty once the threads are told to stop.
     encoders: Vec<SyncSender<(u64, Vec<u8>)>>,
@@ -235,28 +147,24 @@ pub struct HistoryWriter<W: Write + Send + 'static> {
 }
 
 impl<W: Write + Send + 'static> HistoryWriter<W> {
-    /// Write the header to `out` and start the encoding threads. The run has `steps` steps
-    /// (the observer sees steps 0 ..= steps); `path` names the file in errors.
+    /// Write the header of a history of `rows` rows to `out` and start the encoding threads;
+    /// `path` names the file in errors.
     pub fn new(
         out: W,
         format: HistoryFormat,
-        stride: u64,
-        steps: u64,
+        rows: u64,
         path: PathBuf,
     ) -> Result<HistoryWriter<W>> {
-        Self::with_encoders(out, format, stride, steps, path, encoders_for(format))
+        Self::with_encoders(out, format, rows, path, encoders_for(format))
     }
 
     fn with_encoders(
         mut out: W,
         format: HistoryFormat,
-        stride: u64,
-        steps: u64,
+        expected_rows: u64,
         path: PathBuf,
         encoders: usize,
     ) -> Result<HistoryWriter<W>> {
-        let stride = stride.max(1);
-        let expected_rows = steps / stride + 1;
         let header = match format {
             HistoryFormat::Csv => (HISTORY_COLUMNS.join(",") + "\n").into_bytes(),
             HistoryFormat::Npy => npy_header(expected_rows),
@@ -282,7 +190,6 @@ impl<W: Write + Send + 'static> HistoryWriter<W> {
                 .expect("receiver is alive");
         }
         let mut w = HistoryWriter {
-            sampler: Sampler::new(stride),
             block: Vec::new(),
             encoders: Vec::new(),
             workers: Vec::new(),
@@ -411,14 +318,11 @@ impl<W: Write + Send + 'static> Drop for HistoryWriter<W> {
     }
 }
 
-impl<W: Write + Send + 'static> Observer for HistoryWriter<W> {
+impl<W: Write + Send + 'static> GridObserver for HistoryWriter<W> {
     #[inline]
-    fn observe(&mut self, n: u64, t: f64, y: &State, dy: &State, rec: &CornerRecord) -> Result<()> {
-        if !self.sampler.due(n) {
-            return Ok(());
-        }
+    fn sample(&mut self, sample: &Sample) -> Result<()> {
         let mut bytes = [0u8; ROW_BYTES];
-        for (b, v) in bytes.chunks_exact_mut(8).zip(row(t, y, dy, rec)) {
+        for (b, v) in bytes.chunks_exact_mut(8).zip(row(sample)) {
             b.copy_from_slice(&v.to_le_bytes());
         }
         self.block.extend_from_slice(&bytes);
@@ -493,133 +397,32 @@ fn encode_blocks<W: Write>(
     }
 }
 
-/// The `.npy` (format version 1.0) header of a history of `rows` rows: magic, version, header
-/// length, then the array description padded with spaces so that the data starts at a multiple
-/// of 64 bytes (to the same length whatever the row count).
-fn npy_header(rows: u64) -> Vec<u8> {
-    let dict = |rows: u64| {
-        let fields: Vec<String> = HISTORY_COLUMNS
-            .iter()
-            .map(|c| format!("('{c}', '<f8')"))
-            .collect();
-        format!(
-            "{{'descr': [{}], 'fortran_order': False, 'shape': ({rows},), }}",
-            fields.join(", ")
-        )
-    };
-    // Room for the longest row count; the total length is a multiple of 64 as the format asks.
-    let longest = 10 + dict(u64::MAX).len() + 1;
-    let total = longest.div_ceil(64) * 64;
-    let mut text = dict(rows);
-    text.extend(std::iter::repeat_n(' ', total - 10 - 1 - text.len()));
-    text.push('\n');
-    let mut out = Vec::with_capacity(total);
-    out.extend_from_slice(b"\x93NUMPY\x01\x00");
-    out.extend_from_slice(&(text.len() as u16).to_le_bytes());
-    out.extend_from_slice(text.as_bytes());
-    out
-}
-
-/// A history read back from a `.npy` file written by [`HistoryWriter`].
-pub struct NpyHistory {
-    /// Column names.
-    pub names: Vec<String>,
-    /// Row-major values, `names.len()` per row.
-    pub values: Vec<f64>,
-}
-
-/// Parse a `.npy` history: a one-dimensional structured array whose fields are all
-/// little-endian f64. Errors say what was expected.
-pub fn parse_npy(bytes: &[u8]) -> std::result::Result<NpyHistory, String> {
-    let rest = bytes
-        .strip_prefix(b"\x93NUMPY")
-        .ok_or("not a .npy file (no \\x93NUMPY magic)")?;
-    let (len, rest) = match rest {
-        [1, _, a, b, rest @ ..] => (u16::from_le_bytes([*a, *b]) as usize, rest),
-        [2 | 3, _, a, b, c, d, rest @ ..] => (u32::from_le_bytes([*a, *b, *c, *d]) as usize, rest),
-        _ => return Err("unsupported .npy version (expected 1, 2 or 3)".into()),
-    };
-    if rest.len() < len {
-        return Err("truncated .npy header".into());
-    }
-    let (header, data) = rest.split_at(len);
-    let header = std::str::from_utf8(header).map_err(|_| "the .npy header is not text")?;
-    if !header.contains("'fortran_order': False") {
-        return Err("expected 'fortran_order': False in the .npy header".into());
-    }
-    let descr = header
-        .split_once("'descr': [")
-        .and_then(|(_, d)| d.split_once(']'))
-        .ok_or("expected a structured 'descr': [...] in the .npy header")?
-        .0;
-    let mut names = Vec::new();
-    for field in descr.split("),").map(str::trim).filter(|f| !f.is_empty()) {
-        let f = field.trim_start_matches('(').trim_end_matches(')');
-        let (name, ty) = f
-            .split_once(',')
-            .ok_or_else(|| format!("cannot read the field `{field}`"))?;
-        if ty.trim() != "'<f8'" {
-            return Err(format!(
-                "field {} has type {}, expected '<f8'",
-                name.trim(),
-                ty.trim()
-            ));
-        }
-        names.push(name.trim().trim_matches('\'').to_string());
-    }
-    let rows: usize = header
-        .split_once("'shape': (")
-        .and_then(|(_, s)| s.split_once(",)"))
-        .and_then(|(n, _)| n.trim().parse().ok())
-        .ok_or("expected a one-dimensional 'shape': (N,) in the .npy header")?;
-    let expected = rows
-        .checked_mul(names.len() * 8)
-        .ok_or("the .npy shape is too large")?;
-    if names.is_empty() || data.len() != expected {
-        return Err(format!(
-            "the .npy header promises {rows} rows of {} columns ({expected} bytes), the file holds {} bytes",
-            names.len(),
-            data.len()
-        ));
-    }
-    let values = data
-        .chunks_exact(8)
-        .map(|c| f64::from_le_bytes(c.try_into().expect("8-byte chunk")))
-        .collect();
-    Ok(NpyHistory { names, values })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::CornerRecord;
+    use crate::output::npy::parse_npy;
 
-    #[test]
-    fn npy_header_length_is_a_multiple_of_64_whatever_the_row_count() {
-        let small = npy_header(0);
-        let large = npy_header(u64::MAX);
-        assert_eq!(small.len(), large.len());
-        assert_eq!(small.len() % 64, 0);
-        assert_eq!(*small.last().unwrap(), b'\n');
-        let len = u16::from_le_bytes([small[8], small[9]]) as usize;
-        assert_eq!(len + 10, small.len());
+    fn sample<'a>(t: f64, y: &'a [f64; 14], rec: &'a CornerRecord) -> Sample<'a> {
+        Sample { t, y, dy: y, rec }
     }
 
     #[test]
     fn npy_history_reads_back_bit_for_bit() {
         let mut w =
-            HistoryWriter::new(Vec::new(), HistoryFormat::Npy, 2, 4, PathBuf::from("h.npy"))
-                .unwrap();
+            HistoryWriter::new(Vec::new(), HistoryFormat::Npy, 3, PathBuf::from("h.npy")).unwrap();
         let mut y = [0.0; crate::model::NSTATE];
-        let dy = [0.0; crate::model::NSTATE];
         let rec = CornerRecord::default();
-        for n in 0..5u64 {
+        for n in [0u64, 2, 4] {
             y[0] = n as f64 * 0.1 + 1e-17;
-            w.observe(n, n as f64, &y, &dy, &rec).unwrap();
+            let mut s = sample(n as f64, &y, &rec);
+            let dy = [0.0; crate::model::NSTATE];
+            s.dy = &dy;
+            w.sample(&s).unwrap();
         }
         let bytes = w.finish().unwrap();
         let h = parse_npy(&bytes).unwrap();
         assert_eq!(h.names, HISTORY_COLUMNS);
-        // steps 0, 2 and 4 are sampled
         assert_eq!(h.values.len(), 3 * NCOLS);
         for (k, n) in [0u64, 2, 4].into_iter().enumerate() {
             assert_eq!(h.values[k * NCOLS], n as f64);
@@ -654,13 +457,13 @@ mod tests {
         ] {
             let steps = 100_000;
             let full = Full { room: 1 << 20 };
-            let mut w =
-                HistoryWriter::with_encoders(full, format, 1, steps, "h".into(), encoders).unwrap();
+            let mut w = HistoryWriter::with_encoders(full, format, steps + 1, "h".into(), encoders)
+                .unwrap();
             let y = [0.5; crate::model::NSTATE];
             let rec = CornerRecord::default();
             let mut first_error = None;
             for n in 0..=steps {
-                if let Err(e) = w.observe(n, n as f64, &y, &y, &rec) {
+                if let Err(e) = w.sample(&sample(n as f64, &y, &rec)) {
                     first_error = Some(e);
                     break;
                 }
@@ -683,8 +486,7 @@ mod tests {
         let mut w = HistoryWriter::with_encoders(
             Vec::new(),
             HistoryFormat::Csv,
-            1,
-            steps,
+            steps + 1,
             "h".into(),
             encoders,
         )
@@ -694,7 +496,7 @@ mod tests {
         for n in 0..=steps {
             y[4] = n as f64;
             y[6] = (n as f64).sqrt();
-            w.observe(n, n as f64 * 0.5, &y, &y, &rec).unwrap();
+            w.sample(&sample(n as f64 * 0.5, &y, &rec)).unwrap();
         }
         String::from_utf8(w.finish().unwrap()).unwrap()
     }
@@ -723,13 +525,5 @@ mod tests {
             count += 1;
         }
         assert_eq!(count, steps + 1);
-    }
-
-    #[test]
-    fn malformed_npy_is_an_error_not_a_panic() {
-        let good = npy_header(3);
-        for bad in [&b""[..], &b"\x93NUMPY"[..], &good[..20], &good[..]] {
-            assert!(parse_npy(bad).is_err());
-        }
     }
 }

@@ -2,8 +2,7 @@
 #![allow(dead_code)] // each test crate uses its own subset
 
 use std::path::{Path, PathBuf};
-use vdyn::integrate::Observer;
-use vdyn::model::CornerRecord;
+use vdyn::integrate::{Interval, Observer, Sample};
 use vdyn::{Result, Scenario, Simulation, State};
 
 /// The repository root.
@@ -27,12 +26,12 @@ pub fn sim(toml: &str) -> Simulation {
     Simulation::prepare(scenario(toml)).expect("scenario prepares")
 }
 
-/// Calls a closure for every step.
-pub struct Each<F: FnMut(u64, f64, &State, &State, &CornerRecord)>(pub F);
+/// Calls a closure for the initial sample and at the end of every step.
+pub struct Each<F: FnMut(&Sample)>(pub F);
 
-impl<F: FnMut(u64, f64, &State, &State, &CornerRecord)> Observer for Each<F> {
-    fn observe(&mut self, n: u64, t: f64, y: &State, dy: &State, rec: &CornerRecord) -> Result<()> {
-        (self.0)(n, t, y, dy, rec);
+impl<F: FnMut(&Sample)> Observer for Each<F> {
+    fn observe(&mut self, sample: &Sample, _: Option<&Interval>) -> Result<()> {
+        (self.0)(sample);
         Ok(())
     }
 }
@@ -40,10 +39,8 @@ impl<F: FnMut(u64, f64, &State, &State, &CornerRecord)> Observer for Each<F> {
 /// Collect the whole trajectory (every step).
 pub fn trajectory(sim: &Simulation) -> Vec<(f64, State)> {
     let mut out = Vec::new();
-    sim.run_with(&mut Each(|_, t, y: &State, _: &State, _: &CornerRecord| {
-        out.push((t, *y))
-    }))
-    .expect("run succeeds");
+    sim.run_with(&mut Each(|s: &Sample| out.push((s.t, *s.y))))
+        .expect("run succeeds");
     out
 }
 

@@ -4,6 +4,8 @@
 //! The front wheels see `h(v t)`, the rear wheels `h(v t - (a1 + a2))` (the paper's wheelbase
 //! delay). The input rate is `v h'(s)`, with `h'` computed analytically.
 
+mod profile;
+
 use crate::curve::Curve;
 use std::f64::consts::PI;
 
@@ -69,22 +71,6 @@ fn haversine(s: f64, length: f64, amplitude: f64) -> (f64, f64) {
     (amplitude / 2.0 * (1.0 - cos), amplitude / 2.0 * w * sin)
 }
 
-/// Profile value and slope: linear interpolation, end values held (slope 0 outside).
-#[inline]
-fn profile_at(c: &Curve, s: f64, segment: &mut usize) -> (f64, f64) {
-    let x = c.x();
-    let y = c.y();
-    if s <= x[0] {
-        return (y[0], 0.0);
-    }
-    if s >= x[x.len() - 1] {
-        return (y[y.len() - 1], 0.0);
-    }
-    let h = c.eval_from(s, segment);
-    let i = *segment;
-    (h, (y[i + 1] - y[i]) / (x[i + 1] - x[i]))
-}
-
 impl Feature {
     /// Elevation (m) and slope dh/ds of the left (`right == false`) or right track at local
     /// distance `s` from the feature's start. `segment` is a look-up hint for profiles.
@@ -123,10 +109,23 @@ impl Feature {
                 (amplitude * sin, amplitude * w * cos)
             }
             Feature::Profile { left, right: r } => {
-                profile_at(if right { r } else { left }, s, segment)
+                profile::at(if right { r } else { left }, s, segment)
             }
         }
     }
+}
+
+/// Road distance of the rear axle when the front axle is at `s_front`: the rear wheels see the
+/// road `wheelbase` metres later (paper Fig. 4).
+#[inline(always)]
+pub fn rear_distance(s_front: f64, wheelbase: f64) -> f64 {
+    s_front - wheelbase
+}
+
+/// Time (s) by which the rear wheels follow the front ones over the same road point, at `speed`
+/// (m/s); `None` at standstill, where the rear never reaches the front's road.
+pub fn wheelbase_delay(wheelbase: f64, speed: f64) -> Option<f64> {
+    (speed > 0.0).then(|| wheelbase / speed)
 }
 
 impl Road {
@@ -170,7 +169,7 @@ impl Road {
         segments: &mut [usize; 4],
     ) -> ([f64; 4], [f64; 4]) {
         let s_front = v * t;
-        let s_rear = s_front - wheelbase;
+        let s_rear = rear_distance(s_front, wheelbase);
         let [g0, g1, g2, g3] = segments;
         let (z1, d1) = self.track(s_front, false, g0);
         let (z2, d2) = self.track(s_rear, false, g1);

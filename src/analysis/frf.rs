@@ -7,18 +7,24 @@
 //! forcing `F_i = (k_i1 + i w c_i1) Z_i` on wheel `i`. Responses are per metre of road
 //! elevation amplitude.
 
-use crate::analysis::{self, Difference};
-use crate::model::{Model, DOF, DOF_NAMES};
+use super::linear::Linearisation;
+use crate::model::{ChassisPoint, Model, DOF, DOF_NAMES};
 use nalgebra::{Complex, SMatrix, SVector};
 
 /// Road input of a frequency response.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FrfInput {
     /// Both tracks in phase; the rear wheels see the front input `delay` seconds later
-    /// (the wheelbase divided by the speed; 0 for the whole vehicle in phase).
+    /// (the wheelbase divided by the speed, [`road_delay`]; 0 for the whole vehicle in phase).
     Road { delay: f64 },
     /// One wheel alone (0 FL, 1 RL, 2 FR, 3 RR).
     Wheel(usize),
+}
+
+/// The delay of the rear wheels' input behind the front ones for `model` at its speed
+/// (wheelbase / speed, paper Fig. 4); `None` at standstill.
+pub fn road_delay(model: &Model) -> Option<f64> {
+    crate::model::road::wheelbase_delay(model.vehicle().wheelbase(), model.speed())
 }
 
 /// Number of FRF outputs.
@@ -34,25 +40,19 @@ pub fn output_names() -> Vec<String> {
     v
 }
 
-/// Complex responses at frequency `f_hz`. `point` is `[x, y]` in chassis coordinates (m,
-/// x forward from the centre of mass, y to the left).
+/// Complex responses at frequency `f_hz` of `model` linearised by `lin`. `point` is `[x, y]` in
+/// chassis coordinates (m, x forward from the centre of mass, y to the left).
 pub fn response(
     model: &Model,
-    q_eq: &[f64; DOF],
+    lin: &Linearisation,
     input: FrfInput,
     point: [f64; 2],
     f_hz: &[f64],
 ) -> Vec<[Complex<f64>; NOUT]> {
-    let a = analysis::jacobian(model, 0.0, &analysis::rest_state(q_eq), Difference::Central);
-    let m = model.mass_diagonal();
-    let k = SMatrix::<f64, DOF, DOF>::from_fn(|i, j| -m[i] * a[(DOF + i, j)]);
-    let c = SMatrix::<f64, DOF, DOF>::from_fn(|i, j| -m[i] * a[(DOF + i, DOF + j)]);
-    let v = model.vehicle();
-    let kt: [f64; 4] = std::array::from_fn(|i| v.axle(i).tire_stiffness);
-    let ct: [f64; 4] = std::array::from_fn(|i| v.axle(i).tire_damping);
-    let lever = [-v.cg_to_front, v.cg_to_rear, -v.cg_to_front, v.cg_to_rear];
-    let h = v.track / 2.0;
-    let side = [h, h, -h, -h];
+    let (m, k, c) = (lin.m, lin.k, lin.c);
+    let tyres = model.tyres();
+    let corners = model.corners();
+    let point = ChassisPoint::at(point[0], point[1]);
     f_hz.iter()
         .map(|&f| {
             let w = 2.0 * std::f64::consts::PI * f;
@@ -65,7 +65,9 @@ pub fn response(
                     std::array::from_fn(|i| Complex::new(f64::from(u8::from(i == n)), 0.0))
                 }
             };
-            let tyre: [Complex<f64>; 4] = std::array::from_fn(|i| Complex::new(kt[i], w * ct[i]));
+            // The tyre's dynamic stiffness k + i w c (the linear tyre force of model::tyre).
+            let tyre: [Complex<f64>; 4] =
+                std::array::from_fn(|i| Complex::new(tyres[i].stiffness, w * tyres[i].damping));
             let dyn_k = SMatrix::<Complex<f64>, DOF, DOF>::from_fn(|i, j| {
                 Complex::new(
                     k[(i, j)] - if i == j { w * w * m[i] } else { 0.0 },
@@ -82,12 +84,12 @@ pub fn response(
             let q = dyn_k.lu().solve(&rhs).unwrap_or_else(SVector::zeros);
             let mut out = [Complex::new(0.0, 0.0); NOUT];
             out[..DOF].copy_from_slice(q.as_slice());
+            let q: [Complex<f64>; DOF] = std::array::from_fn(|i| q[i]);
             for i in 0..4 {
-                out[DOF + i] = q[4] + q[5] * lever[i] + q[6] * side[i] - q[i];
+                out[DOF + i] = corners[i].linear(&q) - q[i];
                 out[DOF + 4 + i] = tyre[i] * (q[i] - z[i]);
             }
-            let u = q[4] - q[5] * point[0] + q[6] * point[1];
-            out[NOUT - 1] = u * (-w * w);
+            out[NOUT - 1] = point.linear(&q) * (-w * w);
             out
         })
         .collect()
@@ -102,4 +104,26 @@ pub fn log_frequencies(fmin: f64, fmax: f64, n: usize) -> Vec<f64> {
     (0..n)
         .map(|i| (a + (b - a) * i as f64 / (n - 1) as f64).exp())
         .collect()
+}
+
+/// `frf.csv`: `f_hz`, then magnitude and phase (degrees) of every output of [`output_names`].
+pub fn to_csv(f_hz: &[f64], resp: &[[Complex<f64>; NOUT]]) -> String {
+    use std::fmt::Write as _;
+    let mut csv = String::from("f_hz");
+    for n in output_names() {
+        let _ = write!(csv, ",{n}_mag,{n}_phase_deg");
+    }
+    csv.push('\n');
+    let mut fmt = zmij::Buffer::new();
+    for (f, row) in f_hz.iter().zip(resp) {
+        csv += fmt.format(*f);
+        for c in row {
+            csv.push(',');
+            csv += fmt.format(c.norm());
+            csv.push(',');
+            csv += fmt.format(c.arg().to_degrees());
+        }
+        csv.push('\n');
+    }
+    csv
 }

@@ -3,19 +3,16 @@
 //! ratios from the eigenvalues of the 14 x 14 state matrix, each mode named by its dominant
 //! motion.
 
-use crate::analysis::{self, Difference, UndampedMode};
-use crate::model::{Model, DOF};
-use nalgebra::{Complex, SMatrix, SVector};
+use super::linear::Linearisation;
+use crate::model::{DOF, DOF_NAMES};
+use nalgebra::{Complex, SMatrix, SVector, SymmetricEigen};
 use serde::Serialize;
 use std::f64::consts::PI;
 
-/// One mode of the damped, linearised model.
+/// One mode of the damped, linearised model. In the modes JSON its keys appear in alphabetical
+/// order, as the fields are declared.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Mode {
-    /// Dominant motion, e.g. `bounce`, `pitch`, `roll`, `front axle hop (in phase)`.
-    pub name: String,
-    /// Undamped natural frequency, Hz.
-    pub natural_frequency_hz: f64,
     /// Damped natural frequency, Hz (0 for an overdamped mode).
     pub damped_frequency_hz: f64,
     /// Damping ratio (>= 1: overdamped).
@@ -23,10 +20,42 @@ pub struct Mode {
     /// Where the damped values come from: `state matrix` (its eigenvalue) or
     /// `modal projection` (overdamped or unmatched modes).
     pub damping_source: &'static str,
-    /// Undamped mode shape, DOF order, largest component 1.
-    pub shape: [f64; DOF],
     /// Share of the mode's kinetic energy in each DOF (sums to 1).
     pub energy_share: [f64; DOF],
+    /// Dominant motion, e.g. `bounce`, `pitch`, `roll`, `front axle hop (in phase)`.
+    pub name: String,
+    /// Undamped natural frequency, Hz.
+    pub natural_frequency_hz: f64,
+    /// Undamped mode shape, DOF order, largest component 1.
+    pub shape: [f64; DOF],
+}
+
+/// The modes JSON (`vdyn modes --json`): keys in alphabetical order.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModesReport {
+    /// DOF names, the order of `equilibrium` and of every shape.
+    pub dofs: [&'static str; DOF],
+    /// The displacements linearised at, m and rad.
+    pub equilibrium: [f64; DOF],
+    /// The modes, by natural frequency.
+    pub modes: Vec<Mode>,
+    /// Scenario name.
+    pub scenario: String,
+    /// State-matrix eigenvalues as `[re, im]`, 1/s, by modulus.
+    pub state_eigenvalues: Vec<[f64; 2]>,
+}
+
+impl ModesReport {
+    /// The report of scenario `name` from its linearisation.
+    pub fn new(name: &str, lin: &Linearisation) -> ModesReport {
+        ModesReport {
+            dofs: DOF_NAMES,
+            equilibrium: lin.q,
+            modes: modes(lin),
+            scenario: name.to_string(),
+            state_eigenvalues: lin.eigenvalues().iter().map(|l| [l.re, l.im]).collect(),
+        }
+    }
 }
 
 /// Name a mode by the DOF group that holds most of its kinetic energy.
@@ -56,7 +85,7 @@ fn name_of(shape: &[f64; DOF], share: &[f64; DOF]) -> String {
     }
 }
 
-/// Modes at displacements `q` (normally the static equilibrium), sorted by natural frequency.
+/// Modes of a linearisation (normally at the static equilibrium), sorted by natural frequency.
 ///
 /// Frequencies, shapes and names are those of the undamped problem `K phi = w^2 M phi`. The
 /// damped frequency and damping ratio come from the eigenvalues of the 14 x 14 state matrix:
@@ -65,13 +94,11 @@ fn name_of(shape: &[f64; DOF], share: &[f64; DOF]) -> String {
 /// A mode whose prediction is overdamped, or that has no complex eigenvalue within half its
 /// predicted modulus, keeps the modal values (`damped_frequency_hz` 0 when overdamped), and its
 /// `damping_source` says so.
-pub fn modes(model: &Model, q: &[f64; DOF]) -> Vec<Mode> {
-    let a = analysis::jacobian(model, 0.0, &analysis::rest_state(q), Difference::Central);
-    let m = model.mass_diagonal();
-    let c = SMatrix::<f64, DOF, DOF>::from_fn(|i, j| -m[i] * a[(DOF + i, DOF + j)]);
-    let eig = state_eigenvalues(model, q);
+pub fn modes(lin: &Linearisation) -> Vec<Mode> {
+    let (m, c) = (lin.m, lin.c);
+    let eig = lin.eigenvalues();
     let mut taken = vec![false; eig.len()];
-    analysis::undamped_modes(model, q)
+    undamped_modes(lin)
         .into_iter()
         .map(
             |UndampedMode {
@@ -107,24 +134,51 @@ pub fn modes(model: &Model, q: &[f64; DOF]) -> Vec<Mode> {
                     }
                 }
                 Mode {
-                    name: name_of(&shape, &e),
-                    natural_frequency_hz: frequency_hz,
                     damped_frequency_hz: damped_hz,
                     damping_ratio: zeta,
                     damping_source: source,
-                    shape,
                     energy_share: e,
+                    name: name_of(&shape, &e),
+                    natural_frequency_hz: frequency_hz,
+                    shape,
                 }
             },
         )
         .collect()
 }
 
-/// Eigenvalues `lambda` (1/s) of the 14 x 14 state matrix at `q`, sorted by modulus: complex
-/// pairs `-zeta w_n +- i w_d` for oscillating modes, real for overdamped motions.
-pub fn state_eigenvalues(model: &Model, q: &[f64; DOF]) -> Vec<Complex<f64>> {
-    let a = analysis::jacobian(model, 0.0, &analysis::rest_state(q), Difference::Central);
-    let mut l: Vec<Complex<f64>> = a.complex_eigenvalues().iter().copied().collect();
-    l.sort_by(|x, y| x.norm().total_cmp(&y.norm()).then(x.im.total_cmp(&y.im)));
-    l
+/// One undamped mode of the linearised model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UndampedMode {
+    /// Natural frequency, Hz.
+    pub frequency_hz: f64,
+    /// Mode shape in DOF order, scaled to unit largest component.
+    pub shape: [f64; DOF],
+}
+
+/// Undamped modes of a linearisation: the eigenproblem `K phi = omega^2 M phi` with `K` the
+/// tangent stiffness `-M d(qddot)/dq`, solved in the symmetric form `M^-1/2 K M^-1/2`. Sorted
+/// by frequency.
+pub fn undamped_modes(lin: &Linearisation) -> Vec<UndampedMode> {
+    let (a, m) = (&lin.a, lin.m);
+    let sq: [f64; DOF] = std::array::from_fn(|i| m[i].sqrt());
+    let s = SMatrix::<f64, DOF, DOF>::from_fn(|i, j| -sq[i] * a[(DOF + i, j)] / sq[j]);
+    let s = (s + s.transpose()) * 0.5;
+    let eig = SymmetricEigen::new(s);
+    let mut modes: Vec<UndampedMode> = (0..DOF)
+        .map(|k| {
+            let w2 = eig.eigenvalues[k].max(0.0);
+            let raw: [f64; DOF] = std::array::from_fn(|i| eig.eigenvectors[(i, k)] / sq[i]);
+            let big = raw
+                .iter()
+                .copied()
+                .fold(0.0_f64, |acc, x| if x.abs() > acc.abs() { x } else { acc });
+            UndampedMode {
+                frequency_hz: w2.sqrt() / (2.0 * std::f64::consts::PI),
+                shape: raw.map(|x| x / big),
+            }
+        })
+        .collect();
+    modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+    modes
 }

@@ -1,62 +1,9 @@
-//! Linear analysis of the model about a state: static equilibrium (Newton's method on the full
-//! nonlinear force balance), the Jacobian of the equations of motion, its eigenvalues (RK4
-//! stability limit) and the undamped modes.
+//! Static equilibrium: Newton's method on the full nonlinear force balance, with restarts and
+//! dynamic relaxation for curves that defeat it.
 
-use crate::model::{Model, State, DOF, NSTATE};
-use nalgebra::{SMatrix, SVector, SymmetricEigen};
-
-/// The 14x14 state matrix `A = df/dy`.
-pub type StateMatrix = SMatrix<f64, NSTATE, NSTATE>;
-
-/// RK4's stability bound on `|lambda| * step` used for the limit (the true region reaches 2.78
-/// on the imaginary axis and 2.79 on the real axis).
-pub const RK4_STABILITY_BOUND: f64 = 2.8;
-
-/// How the Jacobian is differenced. At a kink of a tabulated curve the one-sided differences
-/// see the slope of one side each; the central difference averages them.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Difference {
-    /// `(f(y + h) - f(y)) / h`
-    Forward,
-    /// `(f(y) - f(y - h)) / h`
-    Backward,
-    /// `(f(y + h) - f(y - h)) / 2h`
-    Central,
-}
-
-fn perturbation(value: f64) -> f64 {
-    1e-7 * (1.0 + value.abs())
-}
-
-/// Jacobian of `f(t, y)` with respect to `y` by finite differences.
-pub fn jacobian(model: &Model, t: f64, y: &State, diff: Difference) -> StateMatrix {
-    let mut a = StateMatrix::zeros();
-    let f0 = model.eval(t, y);
-    for j in 0..NSTATE {
-        let h = perturbation(y[j]);
-        let mut yp = *y;
-        let mut ym = *y;
-        let (fp, fm, width) = match diff {
-            Difference::Forward => {
-                yp[j] += h;
-                (model.eval(t, &yp), f0, h)
-            }
-            Difference::Backward => {
-                ym[j] -= h;
-                (f0, model.eval(t, &ym), h)
-            }
-            Difference::Central => {
-                yp[j] += h;
-                ym[j] -= h;
-                (model.eval(t, &yp), model.eval(t, &ym), 2.0 * h)
-            }
-        };
-        for i in 0..NSTATE {
-            a[(i, j)] = (fp[i] - fm[i]) / width;
-        }
-    }
-    a
-}
+use super::linear::perturbation;
+use crate::model::{Model, DOF, NSTATE};
+use nalgebra::{SMatrix, SVector};
 
 /// Scaled static residual: the generalised forces at rest divided by a weight scale, so that
 /// every entry is dimensionless and of order one when far from equilibrium.
@@ -81,10 +28,7 @@ pub fn static_equilibrium(model: &Model) -> Result<[f64; DOF], String> {
         Ok(q) => return Ok(q),
         Err(e) => e,
     };
-    let mut v = model.vehicle().clone();
-    v.front.spring = v.front.spring.linearised();
-    v.rear.spring = v.rear.spring.linearised();
-    let linear = Model::new(v, model.road().clone(), model.kinematics(), model.speed());
+    let linear = model.with_linear_springs();
     newton(&linear, [0.0; DOF], &scale, Slopes::Central)
         .and_then(|start| newton(model, start, &scale, Slopes::Central))
         // A very stiff stretch next to zero deflection (a stop at the free length) also
@@ -284,64 +228,4 @@ fn newton(
         "Newton's method did not converge in 200 iterations (scaled residual {:e})",
         best.0
     ))
-}
-
-/// The state at rest at the given displacements.
-pub fn rest_state(q: &[f64; DOF]) -> State {
-    let mut y = [0.0; NSTATE];
-    y[..DOF].copy_from_slice(q);
-    y
-}
-
-/// Largest eigenvalue modulus `|lambda|` (1/s) of the model linearised at `y`: the larger of the
-/// forward- and backward-difference Jacobians, so a kink at the linearisation point counts
-/// with its stiffer side.
-pub fn spectral_radius(model: &Model, y: &State) -> f64 {
-    [Difference::Forward, Difference::Backward]
-        .into_iter()
-        .map(|d| {
-            jacobian(model, 0.0, y, d)
-                .complex_eigenvalues()
-                .iter()
-                .map(|l| l.norm())
-                .fold(0.0, f64::max)
-        })
-        .fold(0.0, f64::max)
-}
-
-/// One undamped mode of the linearised model.
-#[derive(Debug, Clone, PartialEq)]
-pub struct UndampedMode {
-    /// Natural frequency, Hz.
-    pub frequency_hz: f64,
-    /// Mode shape in DOF order, scaled to unit largest component.
-    pub shape: [f64; DOF],
-}
-
-/// Undamped modes at displacements `q`: the eigenproblem `K phi = omega^2 M phi` with `K` the
-/// tangent stiffness `-M d(qddot)/dq` from the central-difference Jacobian, solved in the
-/// symmetric form `M^-1/2 K M^-1/2`. Sorted by frequency.
-pub fn undamped_modes(model: &Model, q: &[f64; DOF]) -> Vec<UndampedMode> {
-    let a = jacobian(model, 0.0, &rest_state(q), Difference::Central);
-    let m = model.mass_diagonal();
-    let sq: [f64; DOF] = std::array::from_fn(|i| m[i].sqrt());
-    let s = SMatrix::<f64, DOF, DOF>::from_fn(|i, j| -sq[i] * a[(DOF + i, j)] / sq[j]);
-    let s = (s + s.transpose()) * 0.5;
-    let eig = SymmetricEigen::new(s);
-    let mut modes: Vec<UndampedMode> = (0..DOF)
-        .map(|k| {
-            let w2 = eig.eigenvalues[k].max(0.0);
-            let raw: [f64; DOF] = std::array::from_fn(|i| eig.eigenvectors[(i, k)] / sq[i]);
-            let big = raw
-                .iter()
-                .copied()
-                .fold(0.0_f64, |acc, x| if x.abs() > acc.abs() { x } else { acc });
-            UndampedMode {
-                frequency_hz: w2.sqrt() / (2.0 * std::f64::consts::PI),
-                shape: raw.map(|x| x / big),
-            }
-        })
-        .collect();
-    modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
-    modes
 }

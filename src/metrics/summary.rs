@@ -1,67 +1,20 @@
-//! Run summaries: per-DOF extremes, amplitude and RMS over every integration step, peak
+//! Run summaries: per-DOF extremes, amplitude and RMS over every accepted integration step, peak
 //! platform acceleration, force extremes per wheel, and table extrapolation counts.
+//!
+//! Statistics are time-weighted: each sample stands for the step that ended at it (the initial
+//! sample for the first step), so an adaptive method's short and long steps count by their
+//! length. With equal steps (fixed-step RK4) every weight is exactly 1 and the RMS is the plain
+//! mean over the samples.
 
-use crate::error::{Error, Result};
-use crate::integrate::Observer;
-use crate::model::{CornerRecord, State, DOF, DOF_NAMES};
+use super::dof::{DofStats, DOF_METRICS};
+use crate::error::Result;
+use crate::integrate::{Interval, Observer, Sample};
+use crate::model::{DOF, DOF_NAMES};
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
 
-/// A state component whose magnitude reaches this is taken as divergence.
-pub const DIVERGENCE_BOUND: f64 = 1e6;
-
 /// Wheel names in corner order.
 pub const WHEEL_NAMES: [&str; 4] = ["front_left", "rear_left", "front_right", "rear_right"];
-
-/// Column names of the per-DOF table (`summary.csv` after the `dof` column, and the sweep's
-/// per-DOF columns); [`DofStats::values`] returns values in this order.
-pub const DOF_STAT_COLUMNS: [&str; 8] = [
-    "initial",
-    "min",
-    "max",
-    "peak_to_peak",
-    "amplitude",
-    "rms",
-    "t_min",
-    "t_max",
-];
-
-/// Statistics of one DOF over a run (m or rad; times in s).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
-pub struct DofStats {
-    /// Value at t = 0.
-    pub initial: f64,
-    /// Minimum.
-    pub min: f64,
-    /// Maximum.
-    pub max: f64,
-    /// `max - min`.
-    pub peak_to_peak: f64,
-    /// `max |x - initial|`.
-    pub amplitude: f64,
-    /// RMS of `x - initial`.
-    pub rms: f64,
-    /// Time of the minimum.
-    pub t_min: f64,
-    /// Time of the maximum.
-    pub t_max: f64,
-}
-
-impl DofStats {
-    /// Values in [`DOF_STAT_COLUMNS`] order.
-    pub fn values(&self) -> [f64; 8] {
-        [
-            self.initial,
-            self.min,
-            self.max,
-            self.peak_to_peak,
-            self.amplitude,
-            self.rms,
-            self.t_min,
-            self.t_max,
-        ]
-    }
-}
 
 /// The seven DOFs' statistics, serialised as a map keyed by DOF name in DOF order.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -134,6 +87,12 @@ pub struct Summary {
 #[derive(Debug, Clone)]
 pub struct SummaryBuilder {
     count: u64,
+    /// Weights are step lengths divided by the first step's, so that equal steps weigh exactly 1.
+    unit_step: f64,
+    weight: f64,
+    /// The initial sample's squared deviations are zero by definition; its weight is added with
+    /// the first step.
+    initial_pending: bool,
     last_t: f64,
     initial: [f64; DOF],
     min: [f64; DOF],
@@ -161,6 +120,9 @@ impl SummaryBuilder {
         let empty = (f64::INFINITY, f64::NEG_INFINITY);
         SummaryBuilder {
             count: 0,
+            unit_step: 0.0,
+            weight: 0.0,
+            initial_pending: false,
             last_t: 0.0,
             initial: [0.0; DOF],
             min: [f64::INFINITY; DOF],
@@ -179,7 +141,7 @@ impl SummaryBuilder {
 
     /// The finished summary.
     pub fn finish(&self, scenario: &str, step: f64) -> Summary {
-        let n = self.count.max(1) as f64;
+        let n = if self.weight > 0.0 { self.weight } else { 1.0 };
         let dofs = std::array::from_fn(|i| DofStats {
             initial: self.initial[i],
             min: self.min[i],
@@ -225,16 +187,28 @@ fn widen(range: &mut (f64, f64), v: f64) {
 
 impl Observer for SummaryBuilder {
     #[inline(always)]
-    fn observe(&mut self, n: u64, t: f64, y: &State, dy: &State, rec: &CornerRecord) -> Result<()> {
-        // Divergence: not finite, or beyond any physical scale (1e6 m, rad, m/s or rad/s); an
-        // unstable explicit integration grows geometrically and passes this long before
-        // overflowing.
-        if !y.iter().all(|v| v.abs() < DIVERGENCE_BOUND) {
-            return Err(Error::Diverged { time: t });
-        }
-        if n == 0 {
-            self.initial.copy_from_slice(&y[..DOF]);
-        }
+    fn observe(&mut self, sample: &Sample, step: Option<&Interval>) -> Result<()> {
+        let Sample { t, y, dy, rec } = *sample;
+        let w = match step {
+            None => {
+                self.initial.copy_from_slice(&y[..DOF]);
+                self.initial_pending = true;
+                0.0
+            }
+            Some(s) => {
+                if self.unit_step == 0.0 {
+                    self.unit_step = s.h;
+                }
+                let w = s.h / self.unit_step;
+                if self.initial_pending {
+                    // The initial sample deviates by zero; it only adds its weight.
+                    self.initial_pending = false;
+                    self.weight += w;
+                }
+                w
+            }
+        };
+        self.weight += w;
         for (i, &x) in y[..DOF].iter().enumerate() {
             if x < self.min[i] {
                 self.min[i] = x;
@@ -245,7 +219,7 @@ impl Observer for SummaryBuilder {
                 self.t_max[i] = t;
             }
             let d = x - self.initial[i];
-            self.sum_sq[i] += d * d;
+            self.sum_sq[i] += w * (d * d);
         }
         let a = dy[DOF + 4].abs();
         if a > self.acc.value {
@@ -264,21 +238,66 @@ impl Observer for SummaryBuilder {
     }
 }
 
+impl Summary {
+    /// `summary.csv`: one row per DOF, columns `dof` and [`DOF_METRICS`].
+    pub fn to_csv(&self) -> String {
+        let mut out = String::from("dof");
+        for m in &DOF_METRICS {
+            out.push(',');
+            out += m.name;
+        }
+        out.push('\n');
+        for (name, st) in DOF_NAMES.iter().zip(&self.dofs.0) {
+            out += name;
+            for v in st.values() {
+                out.push(',');
+                out += &v.to_string();
+            }
+            out.push('\n');
+        }
+        out
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::{CornerRecord, State};
+
+    fn feed(b: &mut SummaryBuilder, samples: &[(f64, f64)]) {
+        let rec = CornerRecord::default();
+        let dy = [0.0; 14];
+        let mut prev: Option<(f64, State)> = None;
+        for &(t, x) in samples {
+            let mut y = [0.0; 14];
+            y[4] = x;
+            let sample = Sample {
+                t,
+                y: &y,
+                dy: &dy,
+                rec: &rec,
+            };
+            match &prev {
+                None => b.observe(&sample, None).unwrap(),
+                Some((t0, y0)) => {
+                    let step = Interval {
+                        t0: *t0,
+                        h: t - t0,
+                        y0,
+                        dy0: &dy,
+                    };
+                    b.observe(&sample, Some(&step)).unwrap()
+                }
+            }
+            prev = Some((t, y));
+        }
+    }
 
     /// Statistics of a known sampled signal, computed by hand: x = 1, 3, 0, 2 (initial 1).
     #[test]
     fn statistics_of_a_known_signal() {
         let mut b = SummaryBuilder::new();
-        let rec = CornerRecord::default();
-        for (n, x) in [1.0, 3.0, 0.0, 2.0].into_iter().enumerate() {
-            let mut y = [0.0; 14];
-            y[4] = x;
-            b.observe(n as u64, n as f64 * 0.5, &y, &[0.0; 14], &rec)
-                .unwrap();
-        }
+        feed(&mut b, &[(0.0, 1.0), (0.5, 3.0), (1.0, 0.0), (1.5, 2.0)]);
         let s = b.finish("t", 0.5);
         let xp = s.dofs.0[4];
         assert_eq!(
@@ -286,19 +305,36 @@ mod tests {
             (1.0, 0.0, 3.0, 3.0)
         );
         assert_eq!((xp.t_min, xp.t_max, xp.amplitude), (1.0, 0.5, 2.0));
-        // deviations 0, 2, -1, 1: rms = sqrt(6 / 4)
+        // deviations 0, 2, -1, 1 with equal steps: rms = sqrt(6 / 4)
         assert!((xp.rms - 1.5_f64.sqrt()).abs() < 1e-15);
         assert_eq!((s.steps, s.duration), (3, 1.5));
     }
 
+    /// With unequal steps each sample weighs the step that ended at it: deviations 0, 2, -1
+    /// after steps of 0.5, 0.5 and 2: rms^2 = (0.5 * 0 + 0.5 * 4 + 2 * 1) / 3.
     #[test]
-    fn non_finite_or_huge_state_is_divergence() {
-        let rec = CornerRecord::default();
-        for bad in [f64::NAN, f64::INFINITY, 2e6] {
-            let mut y = [0.0; 14];
-            y[9] = bad;
-            let e = SummaryBuilder::new().observe(7, 0.7, &y, &[0.0; 14], &rec);
-            assert!(matches!(e, Err(Error::Diverged { time }) if time == 0.7));
-        }
+    fn rms_is_time_weighted() {
+        let mut b = SummaryBuilder::new();
+        feed(&mut b, &[(0.0, 1.0), (0.5, 3.0), (2.5, 0.0)]);
+        let xp = b.finish("t", 0.5).dofs.0[4];
+        // weights: initial 0.5 (the first step), 0.5, 2.0; sum of squares 0 + 0.5*4 + 2*1
+        assert!(
+            (xp.rms - (4.0_f64 / 3.0).sqrt()).abs() < 1e-15,
+            "{}",
+            xp.rms
+        );
+    }
+
+    #[test]
+    fn summary_csv_has_the_metric_columns() {
+        let mut b = SummaryBuilder::new();
+        feed(&mut b, &[(0.0, 1.0), (0.5, 3.0)]);
+        let csv = b.finish("t", 0.5).to_csv();
+        let mut lines = csv.lines();
+        assert_eq!(
+            lines.next().unwrap(),
+            "dof,initial,min,max,peak_to_peak,amplitude,rms,t_min,t_max"
+        );
+        assert_eq!(lines.count(), DOF);
     }
 }
