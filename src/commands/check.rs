@@ -53,13 +53,13 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
     }
     let f = s.suspension.factors;
     println!(
-        "suspension: {:?}, {:?} kinematics, stiffness factors front {} rear {}, damping factors front {} rear {}",
+        "suspension: {}, {} kinematics, stiffness factors front {} rear {}, damping factors front {} rear {}",
         s.suspension.model, s.suspension.kinematics, f.front_stiffness, f.rear_stiffness,
         f.front_damping, f.rear_damping
     );
-    println!("road: {:?}", s.road.feature);
+    println!("road: {}", s.road_label());
     println!(
-        "  start {} m, side {:?}, right_offset {} m",
+        "  start {} m, side {}, right_offset {} m",
         s.road.start, s.road.side, s.road.right_offset
     );
     println!(

@@ -10,7 +10,7 @@ pub fn run(args: &ModesArgs) -> Result<ExitCode> {
     let sim = Simulation::prepare(Scenario::from_file(&args.scenario)?)?;
     let modes = vdyn::modes::modes(&sim.model, &sim.equilibrium);
     println!(
-        "{}: modes of the model linearised at static equilibrium ({:?} suspension)",
+        "{}: modes of the model linearised at static equilibrium ({} suspension)",
         sim.scenario.name, sim.scenario.suspension.model
     );
     let mut head = format!(

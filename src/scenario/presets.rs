@@ -1,12 +1,68 @@
 //! The paper's light truck in its two load states (paper Section 3), with the shipped
 //! representative curves embedded in the binary so that a preset scenario runs from anywhere.
+//!
+//! A preset is a `[vehicle]` table written in TOML, exactly as a user would write it. The user's
+//! `[vehicle]` table is laid over it key by key ([`overlay`]) before the result is deserialised
+//! once, so a new vehicle key needs no merge code.
 
-use super::raw::{ElementSpec, RawAxle, RawVehicle};
 use crate::curve::{Curve, DAMPER_HEADER, SPRING_HEADER};
 use crate::error::Result;
 
+/// The keys both load states share: geometry, tyres and the embedded curves.
+const LIGHT_TRUCK: &str = r#"
+track = 1.7
+height = 2.19
+
+[front]
+unsprung_mass = 30.0
+tire_stiffness = 1.0e6
+tire_damping = 500.0
+spring = "builtin:front_spring"
+damper = "builtin:front_damper"
+
+[rear]
+unsprung_mass = 60.0
+tire_stiffness = 2.0e6
+tire_damping = 1000.0
+spring = "builtin:rear_spring"
+damper = "builtin:rear_damper"
+"#;
+
+/// Each preset: its name and the keys it adds to [`LIGHT_TRUCK`]. Inertias are the values the
+/// paper adopts (within 0.4 % of its Eq. (5)).
+const PRESETS: [(&str, &str); 2] = [
+    (
+        "light-truck-unloaded",
+        r#"
+sprung_mass = 3240.0
+cg_to_front = 1.218
+cg_to_rear = 2.682
+roll_inertia = 2084.0
+pitch_inertia = 7138.0
+"#,
+    ),
+    (
+        "light-truck-loaded",
+        r#"
+sprung_mass = 9700.0
+cg_to_front = 2.613
+cg_to_rear = 1.287
+roll_inertia = 6240.0
+pitch_inertia = 20432.0
+"#,
+    ),
+];
+
 /// Names accepted by `vehicle.preset`.
-pub const PRESET_NAMES: [&str; 2] = ["light-truck-unloaded", "light-truck-loaded"];
+pub const PRESET_NAMES: [&str; PRESETS.len()] = {
+    let mut names = [""; PRESETS.len()];
+    let mut i = 0;
+    while i < PRESETS.len() {
+        names[i] = PRESETS[i].0;
+        i += 1;
+    }
+    names
+};
 
 /// Embedded curve tables: (name used in `ElementSpec::File` as `builtin:<name>`, CSV text).
 const BUILTIN_CURVES: [(&str, &str); 4] = [
@@ -22,7 +78,7 @@ const BUILTIN_CURVES: [(&str, &str); 4] = [
     ("rear_damper", include_str!("../../curves/rear_damper.csv")),
 ];
 
-/// Prefix marking an embedded curve in an [`ElementSpec::File`].
+/// Prefix marking an embedded curve in an [`ElementSpec::File`](super::raw::ElementSpec::File).
 pub const BUILTIN_PREFIX: &str = "builtin:";
 
 /// The embedded curve `name` (e.g. `front_spring`), if there is one.
@@ -40,40 +96,90 @@ pub fn builtin_curve(name: &str) -> Option<Result<Curve>> {
         })
 }
 
-fn axle(front: bool) -> RawAxle {
-    let (m, kt, ct, tag) = if front {
-        (30.0, 1.0e6, 500.0, "front")
-    } else {
-        (60.0, 2.0e6, 1000.0, "rear")
+/// The preset's `[vehicle]` table, or `None` for an unknown name. The error (embedded text that
+/// is not TOML) cannot happen in a tested build.
+pub fn preset(name: &str) -> Option<Result<toml::Table, toml::de::Error>> {
+    let (_, own) = PRESETS.iter().find(|(n, _)| *n == name)?;
+    let table = || -> Result<toml::Table, toml::de::Error> {
+        let mut table: toml::Table = LIGHT_TRUCK.parse()?;
+        overlay(&mut table, &own.parse()?);
+        Ok(table)
     };
-    RawAxle {
-        unsprung_mass: Some(m),
-        tire_stiffness: Some(kt),
-        tire_damping: Some(ct),
-        spring: Some(ElementSpec::File(format!("{BUILTIN_PREFIX}{tag}_spring"))),
-        damper: Some(ElementSpec::File(format!("{BUILTIN_PREFIX}{tag}_damper"))),
+    Some(table())
+}
+
+/// Lay `over` on `base` key by key: a key of `over` replaces the same key of `base`, except that
+/// two tables (`front`, `rear`) are overlaid in turn, recursively.
+pub fn overlay(base: &mut toml::Table, over: &toml::Table) {
+    for (key, value) in over {
+        match (base.get_mut(key), value) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => overlay(b, o),
+            _ => {
+                base.insert(key.clone(), value.clone());
+            }
+        }
     }
 }
 
-/// The preset's vehicle table, or `None` for an unknown name. Inertias are the values the paper
-/// adopts (within 0.4 % of its Eq. (5)).
-pub fn preset(name: &str) -> Option<RawVehicle> {
-    let (mp, a1, a2, ixx, iyy) = match name {
-        "light-truck-unloaded" => (3240.0, 1.218, 2.682, 2084.0, 7138.0),
-        "light-truck-loaded" => (9700.0, 2.613, 1.287, 6240.0, 20432.0),
-        _ => return None,
-    };
-    Some(RawVehicle {
-        preset: Some(name.to_string()),
-        sprung_mass: Some(mp),
-        cg_to_front: Some(a1),
-        cg_to_rear: Some(a2),
-        track: Some(1.7),
-        height: Some(2.19),
-        roll_inertia: Some(ixx),
-        pitch_inertia: Some(iyy),
-        gravity: Some(9.81),
-        front: axle(true),
-        rear: axle(false),
-    })
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::raw::{ElementSpec, RawVehicle};
+
+    fn vehicle(table: toml::Table) -> RawVehicle {
+        toml::Value::Table(table).try_into().unwrap()
+    }
+
+    #[test]
+    fn every_preset_is_a_valid_vehicle_table_with_builtin_curves() {
+        for name in PRESET_NAMES {
+            let v = vehicle(preset(name).unwrap().unwrap());
+            for axle in [&v.front, &v.rear] {
+                assert!(axle.unsprung_mass.is_some() && axle.tire_stiffness.is_some());
+                for spec in [&axle.spring, &axle.damper] {
+                    let Some(ElementSpec::File(f)) = spec else {
+                        panic!("{name}: not a file: {spec:?}")
+                    };
+                    let curve = f.strip_prefix(BUILTIN_PREFIX).unwrap();
+                    builtin_curve(curve).unwrap().unwrap();
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn presets_carry_the_papers_numbers() {
+        // Paper Section 3: m_p, a1, a2, I_xx, I_yy of each load state.
+        let want = [
+            (
+                "light-truck-unloaded",
+                [3240.0, 1.218, 2.682, 2084.0, 7138.0],
+            ),
+            (
+                "light-truck-loaded",
+                [9700.0, 2.613, 1.287, 6240.0, 20432.0],
+            ),
+        ];
+        for (name, [mp, a1, a2, ixx, iyy]) in want {
+            let v = vehicle(preset(name).unwrap().unwrap());
+            assert_eq!(v.sprung_mass, Some(mp), "{name}");
+            assert_eq!(v.cg_to_front, Some(a1), "{name}");
+            assert_eq!(v.cg_to_rear, Some(a2), "{name}");
+            assert_eq!(v.roll_inertia, Some(ixx), "{name}");
+            assert_eq!(v.pitch_inertia, Some(iyy), "{name}");
+            assert_eq!((v.track, v.height), (Some(1.7), Some(2.19)), "{name}");
+            assert_eq!(v.front.tire_damping, Some(500.0));
+            assert_eq!(v.rear.tire_stiffness, Some(2.0e6));
+        }
+        assert!(preset("light-truck").is_none());
+    }
+
+    #[test]
+    fn overlay_replaces_leaves_and_merges_tables() {
+        let mut base: toml::Table = "a = 1\n[front]\nx = 1\ny = 2\n".parse().unwrap();
+        let over: toml::Table = "b = 3\n[front]\ny = 5\n".parse().unwrap();
+        overlay(&mut base, &over);
+        let want: toml::Table = "a = 1\nb = 3\n[front]\nx = 1\ny = 5\n".parse().unwrap();
+        assert_eq!(base, want);
+    }
 }

@@ -1,6 +1,6 @@
 //! The serde mirror of the scenario TOML. Every table denies unknown keys; every key is optional
-//! here so that presets and defaults can be merged, and validation (in the parent module) can name
-//! the key path of anything missing or out of range.
+//! here so that presets and defaults can be merged, and validation (in [`super::validate`]) can
+//! name the key path of anything missing or out of range.
 
 use serde::de::{self, Deserializer, Visitor};
 use serde::Deserialize;
@@ -123,6 +123,80 @@ pub enum RoadKind {
     Profile,
 }
 
+/// A road kind as written in the TOML: its `kind = "..."` name and the keys it accepts besides
+/// the keys of every kind (`kind`, `start`, `side`, `right_offset`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RoadKindDef {
+    /// The variant.
+    pub kind: RoadKind,
+    /// The spelling of `road.kind` (the serde name of the variant).
+    pub name: &'static str,
+    /// The kind-specific keys, in the order messages list them.
+    pub keys: &'static [&'static str],
+}
+
+/// The road kinds: the one table of each kind's name and keys.
+pub const ROAD_KINDS: [RoadKindDef; 6] = [
+    RoadKindDef {
+        kind: RoadKind::Flat,
+        name: "flat",
+        keys: &[],
+    },
+    RoadKindDef {
+        kind: RoadKind::SpeedBump,
+        name: "speed_bump",
+        keys: &["length", "height"],
+    },
+    RoadKindDef {
+        kind: RoadKind::Hole,
+        name: "hole",
+        keys: &["length", "depth"],
+    },
+    RoadKindDef {
+        kind: RoadKind::Cobblestone,
+        name: "cobblestone",
+        keys: &["stone_width", "gap", "depth", "length"],
+    },
+    RoadKindDef {
+        kind: RoadKind::Sine,
+        name: "sine",
+        keys: &["amplitude", "wavelength", "cycles"],
+    },
+    RoadKindDef {
+        kind: RoadKind::Profile,
+        name: "profile",
+        keys: &["file"],
+    },
+];
+
+// Row `i` of ROAD_KINDS describes the variant with discriminant `i`, checked at compile time, so
+// that `RoadKind::def` can index.
+const _: () = {
+    let mut i = 0;
+    while i < ROAD_KINDS.len() {
+        assert!(ROAD_KINDS[i].kind as usize == i);
+        i += 1;
+    }
+};
+
+impl RoadKind {
+    /// The kind's row of [`ROAD_KINDS`].
+    pub fn def(self) -> &'static RoadKindDef {
+        &ROAD_KINDS[self as usize]
+    }
+}
+
+/// Every kind-specific road key, each once, in the order of first appearance in [`ROAD_KINDS`].
+pub fn road_kind_keys() -> Vec<&'static str> {
+    let mut all: Vec<&'static str> = Vec::new();
+    for key in ROAD_KINDS.iter().flat_map(|d| d.keys.iter()) {
+        if !all.contains(key) {
+            all.push(key);
+        }
+    }
+    all
+}
+
 #[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum SideName {
@@ -132,7 +206,8 @@ pub enum SideName {
 }
 
 /// One flat table for every road kind, so that a key of another kind gets a message naming the
-/// kind (serde's internally tagged enums would report it as merely unknown).
+/// kind (serde's internally tagged enums would report it as merely unknown). Which kind-specific
+/// keys a kind accepts is [`ROAD_KINDS`]'s business.
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawRoad {
@@ -203,5 +278,43 @@ impl<'de> Deserialize<'de> for InitialSpec {
             }
         }
         d.deserialize_any(V)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_road_kind_name_is_its_serde_spelling() {
+        for def in ROAD_KINDS {
+            let raw: RawRoad = toml::from_str(&format!("kind = \"{}\"", def.name)).unwrap();
+            assert_eq!(raw.kind, Some(def.kind));
+            assert_eq!(def.kind.def(), &def);
+        }
+    }
+
+    #[test]
+    fn every_kind_key_is_a_road_key_and_listed_once() {
+        // The order of first appearance: the order in which the messages check them.
+        assert_eq!(
+            road_kind_keys(),
+            [
+                "length",
+                "height",
+                "depth",
+                "stone_width",
+                "gap",
+                "amplitude",
+                "wavelength",
+                "cycles",
+                "file"
+            ]
+        );
+        for key in road_kind_keys() {
+            let value = if key == "file" { "\"p.csv\"" } else { "1.0" };
+            let raw: Result<RawRoad, _> = toml::from_str(&format!("{key} = {value}"));
+            assert!(raw.is_ok(), "`{key}` is not a field of RawRoad");
+        }
     }
 }

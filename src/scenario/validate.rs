@@ -1,0 +1,434 @@
+//! Validation of the serde mirror ([`super::raw`]) into the domain types: one function per TOML
+//! table, each naming the key path of anything missing or out of range.
+
+use super::raw::{
+    ElementSpec, InitialName, InitialSpec, KinematicsName, RawAxle, RawComfort, RawRoad, RawRun,
+    RawSuspension, RawVehicle, SideName, SuspensionModelName,
+};
+use super::{defaults, presets, Factors, Initial, RunSettings, Suspension, SuspensionModel};
+use crate::curve::{Curve, Element, DAMPER_HEADER, SPRING_HEADER};
+use crate::error::{Error, Result};
+use crate::model::vehicle::{pitch_inertia_eq5, roll_inertia_eq5};
+use crate::model::{Axle, Feature, Kinematics, Road, Side, Vehicle, DOF};
+use crate::table;
+use std::path::{Path, PathBuf};
+
+/// Where a scenario comes from: its file (named in messages) and the directory its relative
+/// paths resolve against.
+pub(super) struct Ctx<'a> {
+    pub file: &'a Path,
+    pub dir: &'a Path,
+}
+
+impl Ctx<'_> {
+    pub fn invalid(&self, key: &str, message: impl Into<String>) -> Error {
+        Error::Invalid {
+            file: self.file.to_path_buf(),
+            key: key.to_string(),
+            message: message.into(),
+        }
+    }
+
+    /// An error in a file named by `key`, tagged with the scenario file and key.
+    fn referenced(&self, key: &str, e: Error) -> Error {
+        Error::Referenced {
+            file: self.file.to_path_buf(),
+            key: key.to_string(),
+            inner: Box::new(e),
+        }
+    }
+
+    fn required(&self, key: &str, v: Option<f64>, what: &str) -> Result<f64> {
+        v.ok_or_else(|| self.invalid(key, format!("missing: expected {what}")))
+    }
+
+    fn positive(&self, key: &str, v: f64, unit: &str) -> Result<f64> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.invalid(key, format!("is {v}, expected a positive value in {unit}")))
+        }
+    }
+
+    fn non_negative(&self, key: &str, v: f64, unit: &str) -> Result<f64> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(self.invalid(key, format!("is {v}, expected a value >= 0 in {unit}")))
+        }
+    }
+
+    fn finite(&self, key: &str, v: f64, unit: &str) -> Result<f64> {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.invalid(key, format!("is {v}, expected a finite value in {unit}")))
+        }
+    }
+
+    /// The path `rel` resolves to.
+    fn path(&self, rel: &str) -> PathBuf {
+        self.dir.join(rel)
+    }
+
+    fn read(&self, rel: &str) -> Result<(String, String)> {
+        let path = self.path(rel);
+        let text = crate::error::read_text(&path)?;
+        Ok((path.display().to_string(), text))
+    }
+
+    fn element(&self, key: &str, spec: &ElementSpec, spring: bool) -> Result<Element> {
+        match spec {
+            ElementSpec::Rate(r) => {
+                if spring {
+                    self.positive(key, *r, "N/m").map(Element::Linear)
+                } else {
+                    self.non_negative(key, *r, "N s/m").map(Element::Linear)
+                }
+            }
+            ElementSpec::File(f) => {
+                if let Some(name) = f.strip_prefix(presets::BUILTIN_PREFIX) {
+                    return presets::builtin_curve(name)
+                        .unwrap_or_else(|| {
+                            Err(self.invalid(key, format!("no built-in curve `{name}`")))
+                        })
+                        .map(Element::Table);
+                }
+                let header = if spring { SPRING_HEADER } else { DAMPER_HEADER };
+                self.read(f)
+                    .and_then(|(name, text)| Curve::from_csv(&name, &text, header))
+                    .map(Element::Table)
+                    .map_err(|e| self.referenced(key, e))
+            }
+        }
+    }
+
+    /// `[vehicle]`, its preset (if any) already merged in.
+    pub fn vehicle(&self, rv: &RawVehicle) -> Result<Vehicle> {
+        let need = |key: &str, v: Option<f64>, unit: &str| -> Result<f64> {
+            let v = self.required(
+                key,
+                v,
+                &format!("a value in {unit} (or a `vehicle.preset`)"),
+            )?;
+            self.positive(key, v, unit)
+        };
+        let sprung_mass = need("vehicle.sprung_mass", rv.sprung_mass, "kg")?;
+        let a1 = need("vehicle.cg_to_front", rv.cg_to_front, "m")?;
+        let a2 = need("vehicle.cg_to_rear", rv.cg_to_rear, "m")?;
+        let track = need("vehicle.track", rv.track, "m")?;
+        let height = |what: &str| -> Result<f64> {
+            let v = self.required(
+                "vehicle.height",
+                rv.height,
+                &format!("a height in m, needed for the Eq. (5) default of {what}"),
+            )?;
+            self.positive("vehicle.height", v, "m")
+        };
+        let roll_inertia = match rv.roll_inertia {
+            Some(v) => self.positive("vehicle.roll_inertia", v, "kg m^2")?,
+            None => roll_inertia_eq5(sprung_mass, track, height("vehicle.roll_inertia")?),
+        };
+        let pitch_inertia = match rv.pitch_inertia {
+            Some(v) => self.positive("vehicle.pitch_inertia", v, "kg m^2")?,
+            None => pitch_inertia_eq5(sprung_mass, a1, a2, height("vehicle.pitch_inertia")?),
+        };
+        if let Some(h) = rv.height {
+            self.positive("vehicle.height", h, "m")?;
+        }
+        Ok(Vehicle {
+            sprung_mass,
+            cg_to_front: a1,
+            cg_to_rear: a2,
+            track,
+            roll_inertia,
+            pitch_inertia,
+            gravity: self.non_negative(
+                "vehicle.gravity",
+                rv.gravity.unwrap_or(defaults::GRAVITY),
+                "m/s^2",
+            )?,
+            front: self.axle("vehicle.front", &rv.front)?,
+            rear: self.axle("vehicle.rear", &rv.rear)?,
+        })
+    }
+
+    /// `[vehicle.front]` or `[vehicle.rear]`, at key path `key`.
+    fn axle(&self, key: &str, raw: &RawAxle) -> Result<Axle> {
+        let k = |s: &str| format!("{key}.{s}");
+        let spec = |s: &str, v: &Option<ElementSpec>| {
+            v.clone().ok_or_else(|| {
+                self.invalid(
+                    &k(s),
+                    "missing: expected a linear rate (number) or a CSV curve path (string)",
+                )
+            })
+        };
+        Ok(Axle {
+            unsprung_mass: self.positive(
+                &k("unsprung_mass"),
+                self.required(&k("unsprung_mass"), raw.unsprung_mass, "a mass in kg")?,
+                "kg",
+            )?,
+            tire_stiffness: self.positive(
+                &k("tire_stiffness"),
+                self.required(
+                    &k("tire_stiffness"),
+                    raw.tire_stiffness,
+                    "a stiffness in N/m",
+                )?,
+                "N/m",
+            )?,
+            tire_damping: self.non_negative(
+                &k("tire_damping"),
+                raw.tire_damping.unwrap_or(defaults::TIRE_DAMPING),
+                "N s/m",
+            )?,
+            spring: self.element(&k("spring"), &spec("spring", &raw.spring)?, true)?,
+            damper: self.element(&k("damper"), &spec("damper", &raw.damper)?, false)?,
+        })
+    }
+
+    /// `[suspension]`.
+    pub fn suspension(&self, rs: &RawSuspension) -> Result<Suspension> {
+        let stiffness = self.positive(
+            "suspension.stiffness_factor",
+            rs.stiffness_factor.unwrap_or(defaults::STIFFNESS_FACTOR),
+            "(a multiplier)",
+        )?;
+        let damping = self.positive(
+            "suspension.damping_factor",
+            rs.damping_factor.unwrap_or(defaults::DAMPING_FACTOR),
+            "(a multiplier)",
+        )?;
+        Ok(Suspension {
+            model: match rs.model {
+                None => defaults::SUSPENSION_MODEL,
+                Some(SuspensionModelName::Nonlinear) => SuspensionModel::Nonlinear,
+                Some(SuspensionModelName::Linear) => SuspensionModel::Linear,
+            },
+            factors: Factors {
+                front_stiffness: stiffness,
+                rear_stiffness: stiffness,
+                front_damping: damping,
+                rear_damping: damping,
+            },
+            kinematics: match rs.kinematics {
+                None => defaults::KINEMATICS,
+                Some(KinematicsName::SmallAngle) => Kinematics::SmallAngle,
+                Some(KinematicsName::Exact) => Kinematics::Exact,
+            },
+        })
+    }
+
+    /// `[road]`; `written` is the table as written, which tells the keys the user gave. Returns
+    /// the road and, for a profile, the path of its file.
+    pub fn road(&self, raw: &RawRoad, written: &toml::Table) -> Result<(Road, Option<PathBuf>)> {
+        let kind = raw.kind.unwrap_or(defaults::ROAD_KIND);
+        let def = kind.def();
+        let kind_name = def.name;
+        for key in super::raw::road_kind_keys() {
+            if written.contains_key(key) && !def.keys.contains(&key) {
+                return Err(self.invalid(
+                    &format!("road.{key}"),
+                    format!(
+                        "is not a key of road kind `{kind_name}` (its keys: {})",
+                        if def.keys.is_empty() {
+                            "none".to_string()
+                        } else {
+                            def.keys.join(", ")
+                        }
+                    ),
+                ));
+            }
+        }
+        let need = |key: &str, v: Option<f64>, unit: &str| -> Result<f64> {
+            let full = format!("road.{key}");
+            let v = self.required(
+                &full,
+                v,
+                &format!("a value in {unit} for road kind `{kind_name}`"),
+            )?;
+            self.positive(&full, v, unit)
+        };
+        let mut file = None;
+        let feature = match kind {
+            super::raw::RoadKind::Flat => Feature::Flat,
+            super::raw::RoadKind::SpeedBump => Feature::SpeedBump {
+                length: need("length", raw.length, "m")?,
+                height: need("height", raw.height, "m")?,
+            },
+            super::raw::RoadKind::Hole => Feature::Hole {
+                length: need("length", raw.length, "m")?,
+                depth: need("depth", raw.depth, "m")?,
+            },
+            super::raw::RoadKind::Cobblestone => Feature::Cobblestone {
+                stone_width: self.positive(
+                    "road.stone_width",
+                    raw.stone_width.unwrap_or(defaults::COBBLESTONE_STONE_WIDTH),
+                    "m",
+                )?,
+                gap: self.positive(
+                    "road.gap",
+                    raw.gap.unwrap_or(defaults::COBBLESTONE_GAP),
+                    "m",
+                )?,
+                depth: self.positive(
+                    "road.depth",
+                    raw.depth.unwrap_or(defaults::COBBLESTONE_DEPTH),
+                    "m",
+                )?,
+                length: match raw.length {
+                    Some(l) => self.positive("road.length", l, "m")?,
+                    None => defaults::COBBLESTONE_LENGTH,
+                },
+            },
+            super::raw::RoadKind::Sine => Feature::Sine {
+                amplitude: self.finite(
+                    "road.amplitude",
+                    self.required(
+                        "road.amplitude",
+                        raw.amplitude,
+                        "a value in m for road kind `sine`",
+                    )?,
+                    "m",
+                )?,
+                wavelength: need("wavelength", raw.wavelength, "m")?,
+                cycles: match raw.cycles {
+                    Some(c) => self.positive("road.cycles", c, "wavelengths")?,
+                    None => defaults::SINE_CYCLES,
+                },
+            },
+            super::raw::RoadKind::Profile => {
+                let rel = raw.file.as_deref().ok_or_else(|| {
+                    self.invalid(
+                        "road.file",
+                        "missing: expected the path of a CSV profile `distance_m,left_m[,right_m]`",
+                    )
+                })?;
+                let load = || -> Result<Feature> {
+                    let (name, text) = self.read(rel)?;
+                    let t = table::parse(&name, &text, &["distance_m", "left_m"], &["right_m"])?;
+                    let x = &t.columns[0];
+                    let left = Curve::new(&name, x.clone(), t.columns[1].clone())?;
+                    let right = match t.columns.get(2) {
+                        Some(r) => Curve::new(&name, x.clone(), r.clone())?,
+                        None => left.clone(),
+                    };
+                    Ok(Feature::Profile { left, right })
+                };
+                let feature = load().map_err(|e| self.referenced("road.file", e))?;
+                file = Some(self.path(rel));
+                feature
+            }
+        };
+        let default_offset = defaults::right_offset(&feature);
+        let road = Road {
+            feature,
+            start: self.finite("road.start", raw.start.unwrap_or(defaults::ROAD_START), "m")?,
+            side: match raw.side {
+                None => defaults::ROAD_SIDE,
+                Some(SideName::Both) => Side::Both,
+                Some(SideName::Left) => Side::Left,
+                Some(SideName::Right) => Side::Right,
+            },
+            right_offset: self.finite(
+                "road.right_offset",
+                raw.right_offset.unwrap_or(default_offset),
+                "m",
+            )?,
+        };
+        Ok((road, file))
+    }
+
+    /// `[run]`.
+    pub fn run(&self, rr: &RawRun) -> Result<RunSettings> {
+        let speed_kmh = self.non_negative(
+            "run.speed_kmh",
+            self.required("run.speed_kmh", rr.speed_kmh, "a speed in km/h")?,
+            "km/h",
+        )?;
+        let duration = self.positive(
+            "run.duration",
+            self.required("run.duration", rr.duration, "a simulated time in s")?,
+            "s",
+        )?;
+        let step = self.positive("run.step", rr.step.unwrap_or(defaults::RUN_STEP), "s")?;
+        let output_step = self.positive(
+            "run.output_step",
+            rr.output_step.unwrap_or(defaults::RUN_OUTPUT_STEP),
+            "s",
+        )?;
+        if !multiple_of(output_step, step) {
+            return Err(self.invalid(
+                "run.output_step",
+                format!("is {output_step} s, expected a whole multiple of run.step = {step} s"),
+            ));
+        }
+        if !multiple_of(duration, step) {
+            return Err(self.invalid(
+                "run.duration",
+                format!("is {duration} s, expected a whole multiple of run.step = {step} s"),
+            ));
+        }
+        let initial = match &rr.initial {
+            None => defaults::RUN_INITIAL,
+            Some(InitialSpec::Named(InitialName::Static)) => Initial::Static,
+            Some(InitialSpec::Named(InitialName::Zero)) => Initial::Zero,
+            Some(InitialSpec::Displacements(v)) => {
+                let arr: [f64; DOF] = v.as_slice().try_into().map_err(|_| {
+                    self.invalid(
+                        "run.initial",
+                        format!(
+                            "has {} values, expected 7: [x1, x2, x3, x4, xp, theta1, theta2]",
+                            v.len()
+                        ),
+                    )
+                })?;
+                for x in arr {
+                    self.finite("run.initial", x, "m or rad")?;
+                }
+                Initial::Displacements(arr)
+            }
+        };
+        Ok(RunSettings {
+            speed_kmh,
+            duration,
+            step,
+            output_step,
+            initial,
+            history_format: rr.history_format.unwrap_or(defaults::HISTORY_FORMAT),
+        })
+    }
+
+    /// `[comfort]`.
+    pub fn comfort(&self, raw: &RawComfort) -> Result<[f64; 2]> {
+        match raw.point {
+            Some([x, y]) => Ok([
+                self.finite("comfort.point", x, "m")?,
+                self.finite("comfort.point", y, "m")?,
+            ]),
+            None => Ok(defaults::COMFORT_POINT),
+        }
+    }
+
+    /// The top-level `name`, by default the scenario file's stem.
+    pub fn name(&self, name: Option<String>) -> Result<String> {
+        let name = name.unwrap_or_else(|| {
+            self.file
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| defaults::NAME_FALLBACK.into())
+        });
+        if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." {
+            return Err(self.invalid("name", format!("`{name}` cannot name an output directory")));
+        }
+        Ok(name)
+    }
+}
+
+/// `value` is `k * step` for a whole `k >= 1` (to a relative 1e-9).
+fn multiple_of(value: f64, step: f64) -> bool {
+    let k = (value / step).round();
+    k >= 1.0 && (k * step - value).abs() <= 1e-9 * value
+}
