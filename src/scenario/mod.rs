@@ -2,7 +2,7 @@
 //!
 //! [`Scenario::from_file`] parses the TOML into the serde mirror of [`raw`], merges the vehicle
 //! preset ([`presets`]), loads the curve and profile tables (paths relative to the scenario file)
-//! and checks every value once ([`validate`]), filling in [`defaults`]. The simulation core never
+//! and checks every value once (`validate`), filling in [`defaults`]. The simulation core never
 //! sees TOML.
 
 pub mod defaults;

@@ -1,5 +1,5 @@
 //! The serde mirror of the scenario TOML. Every table denies unknown keys; every key is optional
-//! here so that presets and defaults can be merged, and validation (in [`super::validate`]) can
+//! here so that presets and defaults can be merged, and validation (in `validate`) can
 //! name the key path of anything missing or out of range.
 
 use serde::de::{self, Deserializer, Visitor};

@@ -2,8 +2,8 @@
 //! table, each naming the key path of anything missing or out of range.
 
 use super::raw::{
-    ElementSpec, InitialName, InitialSpec, KinematicsName, RawAxle, RawComfort, RawRoad, RawRun,
-    RawSuspension, RawVehicle, SideName, SuspensionModelName,
+    road_kind_keys, ElementSpec, InitialName, InitialSpec, KinematicsName, RawAxle, RawComfort,
+    RawRoad, RawRun, RawSuspension, RawVehicle, RoadKind, SideName, SuspensionModelName,
 };
 use super::{defaults, presets, Factors, Initial, RunSettings, Suspension, SuspensionModel};
 use crate::curve::{Curve, Element, DAMPER_HEADER, SPRING_HEADER};
@@ -227,7 +227,7 @@ impl Ctx<'_> {
         let kind = raw.kind.unwrap_or(defaults::ROAD_KIND);
         let def = kind.def();
         let kind_name = def.name;
-        for key in super::raw::road_kind_keys() {
+        for key in road_kind_keys() {
             if written.contains_key(key) && !def.keys.contains(&key) {
                 return Err(self.invalid(
                     &format!("road.{key}"),
@@ -253,16 +253,16 @@ impl Ctx<'_> {
         };
         let mut file = None;
         let feature = match kind {
-            super::raw::RoadKind::Flat => Feature::Flat,
-            super::raw::RoadKind::SpeedBump => Feature::SpeedBump {
+            RoadKind::Flat => Feature::Flat,
+            RoadKind::SpeedBump => Feature::SpeedBump {
                 length: need("length", raw.length, "m")?,
                 height: need("height", raw.height, "m")?,
             },
-            super::raw::RoadKind::Hole => Feature::Hole {
+            RoadKind::Hole => Feature::Hole {
                 length: need("length", raw.length, "m")?,
                 depth: need("depth", raw.depth, "m")?,
             },
-            super::raw::RoadKind::Cobblestone => Feature::Cobblestone {
+            RoadKind::Cobblestone => Feature::Cobblestone {
                 stone_width: self.positive(
                     "road.stone_width",
                     raw.stone_width.unwrap_or(defaults::COBBLESTONE_STONE_WIDTH),
@@ -283,7 +283,7 @@ impl Ctx<'_> {
                     None => defaults::COBBLESTONE_LENGTH,
                 },
             },
-            super::raw::RoadKind::Sine => Feature::Sine {
+            RoadKind::Sine => Feature::Sine {
                 amplitude: self.finite(
                     "road.amplitude",
                     self.required(
@@ -299,7 +299,7 @@ impl Ctx<'_> {
                     None => defaults::SINE_CYCLES,
                 },
             },
-            super::raw::RoadKind::Profile => {
+            RoadKind::Profile => {
                 let rel = raw.file.as_deref().ok_or_else(|| {
                     self.invalid(
                         "road.file",
