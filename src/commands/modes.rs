@@ -12,7 +12,7 @@ pub fn run(args: &ModesArgs) -> Result<ExitCode> {
     let report = vdyn::analysis::modes::ModesReport::new(&sim.scenario.name, &lin);
     let modes = &report.modes;
     println!(
-        "{}: modes of the model linearised at static equilibrium ({:?} suspension)",
+        "{}: modes of the model linearised at static equilibrium ({} suspension)",
         sim.scenario.name, sim.scenario.suspension.model
     );
     let mut head = format!(
