@@ -1,8 +1,10 @@
 //! Command-line interface: subcommands and flags only, no logic.
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Arg, ArgAction, ArgMatches, Args, FromArgMatches, Parser, Subcommand};
 use std::path::PathBuf;
+use std::sync::LazyLock;
 use vdyn::output::HistoryFormat;
+use vdyn::sweep::AxisKind;
 
 /// Ride (vertical) dynamics of road vehicles: the 7-DOF full-vehicle model with nonlinear
 /// suspension curves, over road obstacles.
@@ -145,25 +147,9 @@ pub struct SweepArgs {
     /// 1 m x 0.15 m hole under the right wheels at 40 km/h).
     #[arg(value_name = "SCENARIO")]
     pub scenario: Option<PathBuf>,
-    /// Stiffness factors for both axles: START..END (grid of --step), START..END:STEP, or a
-    /// comma list.
-    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
-    pub stiffness: Option<String>,
-    /// Damping factors for both axles.
-    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
-    pub damping: Option<String>,
-    /// Front stiffness factors (multiply the global ones).
-    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
-    pub front_stiffness: Option<String>,
-    /// Rear stiffness factors.
-    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
-    pub rear_stiffness: Option<String>,
-    /// Front damping factors.
-    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
-    pub front_damping: Option<String>,
-    /// Rear damping factors.
-    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
-    pub rear_damping: Option<String>,
+    // One range per sweep axis: --stiffness, --damping, ...
+    #[command(flatten)]
+    pub axes: AxisRanges,
     /// Grid step of START..END ranges.
     #[arg(long, default_value_t = 0.1)]
     pub step: f64,
@@ -191,9 +177,80 @@ pub struct SweepArgs {
     pub plot: bool,
 }
 
+/// The range given for each sweep axis, in [`AxisKind::ALL`] order: one flag per kind, named after
+/// it (`front_stiffness` is `--front-stiffness RANGE`).
+#[derive(Debug, Clone, Default)]
+pub struct AxisRanges(pub Vec<(AxisKind, String)>);
+
+/// The long flag of an axis kind without its dashes: its name in kebab case (`front-stiffness`).
+fn long_name(kind: AxisKind) -> String {
+    kind.name().replace('_', "-")
+}
+
+/// The flag of an axis kind, for messages (`--front-stiffness`).
+pub fn axis_flag(kind: AxisKind) -> String {
+    format!("--{}", long_name(kind))
+}
+
+impl Args for AxisRanges {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        // clap keeps flag names as `&'static str`: they are made once per process.
+        static LONG_NAMES: LazyLock<[String; AxisKind::ALL.len()]> =
+            LazyLock::new(|| AxisKind::ALL.map(long_name));
+        let flags = AxisKind::ALL.into_iter().zip(LONG_NAMES.iter());
+        flags.fold(cmd, |cmd, (kind, long)| {
+            // The first flag of the list explains the range syntax for all of them.
+            let help = if kind == AxisKind::ALL[0] {
+                format!(
+                    "{}: START..END (grid of --step), START..END:STEP, or a comma list",
+                    kind.description()
+                )
+            } else {
+                kind.description().to_string()
+            };
+            cmd.arg(
+                Arg::new(kind.name())
+                    .long(long.as_str())
+                    .value_name("RANGE")
+                    .allow_hyphen_values(true)
+                    .action(ArgAction::Set)
+                    .help(help),
+            )
+        })
+    }
+
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        Self::augment_args(cmd)
+    }
+}
+
+impl FromArgMatches for AxisRanges {
+    fn from_arg_matches(matches: &ArgMatches) -> Result<Self, clap::Error> {
+        Self::from_arg_matches_mut(&mut matches.clone())
+    }
+
+    fn from_arg_matches_mut(matches: &mut ArgMatches) -> Result<Self, clap::Error> {
+        let mut ranges = Vec::new();
+        for kind in AxisKind::ALL {
+            let range = matches
+                .try_remove_one::<String>(kind.name())
+                .map_err(|e| clap::Error::raw(clap::error::ErrorKind::InvalidValue, e))?;
+            if let Some(range) = range {
+                ranges.push((kind, range));
+            }
+        }
+        Ok(AxisRanges(ranges))
+    }
+
+    fn update_from_arg_matches(&mut self, matches: &ArgMatches) -> Result<(), clap::Error> {
+        *self = Self::from_arg_matches(matches)?;
+        Ok(())
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct MergeArgs {
-    /// Shard directories (each holding a sweep.json written with --shard).
+    /// Shard files, or directories of shard-K-of-N.json files (written with --shard).
     #[arg(required = true, value_name = "DIR")]
     pub shards: Vec<PathBuf>,
     /// Output directory.

@@ -88,6 +88,25 @@ pub enum Error {
         path: PathBuf,
         error: std::io::Error,
     },
+
+    /// Writing a CSV output failed (the CSV writer's own error, which may carry an I/O error).
+    #[error("{}: cannot write: {error}", path.display())]
+    Csv { path: PathBuf, error: csv::Error },
+
+    /// Serialising an output as JSON failed.
+    #[error("{}: cannot write: {error}", path.display())]
+    Json {
+        path: PathBuf,
+        error: serde_json::Error,
+    },
+
+    /// The pool of worker threads could not start; usually more threads than the system
+    /// allows, so it is counted as bad input.
+    #[error("cannot start {threads} threads: {error}")]
+    ThreadPool {
+        threads: usize,
+        error: rayon::ThreadPoolBuildError,
+    },
 }
 
 /// Read a whole text file, with the path in the error.
@@ -110,8 +129,12 @@ impl Error {
             | Error::Read { .. }
             | Error::Unstable { .. }
             | Error::NoEquilibrium { .. }
-            | Error::Merge { .. } => true,
-            Error::Diverged { .. } | Error::Write { .. } => false,
+            | Error::Merge { .. }
+            | Error::ThreadPool { .. } => true,
+            Error::Diverged { .. }
+            | Error::Write { .. }
+            | Error::Csv { .. }
+            | Error::Json { .. } => false,
         }
     }
 }

@@ -2,6 +2,7 @@
 
 mod check;
 mod frf;
+mod merge;
 mod modes;
 mod plot;
 mod run;
@@ -21,7 +22,7 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Run(args) => run::run(&args),
         Command::Check(args) => check::run(&args),
         Command::Sweep(args) => sweep::run(&args),
-        Command::Merge(args) => sweep::merge(&args),
+        Command::Merge(args) => merge::run(&args),
         Command::Modes(args) => modes::run(&args),
         Command::Frf(args) => frf::run(&args),
         Command::Plot(cmd) => plot::run(&cmd),

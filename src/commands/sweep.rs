@@ -1,8 +1,7 @@
-//! `vdyn sweep` and `vdyn merge`: orchestration, progress bar and files; the work is in
-//! `vdyn::sweep`.
+//! `vdyn sweep`: orchestration, progress bar and files; the work is in `vdyn::sweep`.
 
 use super::UsageError;
-use crate::cli::{MergeArgs, SweepArgs};
+use crate::cli::{axis_flag, SweepArgs};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -13,6 +12,11 @@ use vdyn::sweep::{
     self, Axis, AxisKind, CaseResult, CaseStatus, Shard, Sweep, SweepHeader, SweepWriter,
 };
 use vdyn::{Scenario, Simulation, DOF_NAMES};
+
+/// The base scenario of `vdyn sweep` when none is given: the paper's stiffness and damping
+/// study case (loaded truck, nonlinear curves, 1 m x 0.15 m hole under the right wheels at
+/// 40 km/h).
+const DEFAULT_SCENARIO: &str = include_str!("../../scenarios/hole_loaded.toml");
 
 fn usage<E: std::fmt::Display>(e: E) -> anyhow::Error {
     UsageError(e.to_string()).into()
@@ -26,7 +30,7 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
             p.parent().unwrap_or(Path::new(".")).to_path_buf(),
         ),
         None => (
-            sweep::DEFAULT_SCENARIO.to_string(),
+            DEFAULT_SCENARIO.to_string(),
             PathBuf::from("<built-in hole_loaded>"),
             PathBuf::from("."),
         ),
@@ -40,21 +44,17 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     if !(args.step > 0.0 && args.step.is_finite()) {
         return Err(usage(format!("--step must be > 0, got {}", args.step)));
     }
-    let given = [
-        (AxisKind::Stiffness, &args.stiffness),
-        (AxisKind::Damping, &args.damping),
-        (AxisKind::FrontStiffness, &args.front_stiffness),
-        (AxisKind::RearStiffness, &args.rear_stiffness),
-        (AxisKind::FrontDamping, &args.front_damping),
-        (AxisKind::RearDamping, &args.rear_damping),
-    ];
+    if args.axes.0.is_empty() {
+        return Err(usage(no_axis_message()));
+    }
     let mut axes = Vec::new();
-    for (kind, range) in given {
-        if let Some(r) = range {
-            let values = sweep::parse_range(r, args.step)
-                .map_err(|e| usage(format!("--{}: {e}", kind.name().replace('_', "-"))))?;
-            axes.push(Axis { kind, values });
-        }
+    for (kind, range) in &args.axes.0 {
+        let values = sweep::parse_range(range, args.step)
+            .map_err(|e| usage(format!("{}: {e}", axis_flag(*kind))))?;
+        axes.push(Axis {
+            kind: *kind,
+            values,
+        });
     }
     let total = sweep::case_count(&axes).map_err(usage)?;
     let shard = match &args.shard {
@@ -99,15 +99,20 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     let mut shown = Vec::new();
     let mut failures = Vec::new();
     let started = Instant::now();
-    let (done, failed) = sw.run(jobs, &|| bar.inc(1), &mut |r| {
-        if keep {
-            shown.push(r.clone());
-        }
-        if r.status == CaseStatus::Failed && failures.len() < 20 {
-            failures.push(format!("case {} failed: {}", r.case, r.message));
-        }
-        writer.push(r)
-    })?;
+    let (done, failed) = sw
+        .run(jobs, &|| bar.inc(1), &mut |r| {
+            if keep {
+                shown.push(r.clone());
+            }
+            if r.status == CaseStatus::Failed && failures.len() < 20 {
+                failures.push(format!("case {} failed: {}", r.case, r.message));
+            }
+            writer.push(r)
+        })
+        .map_err(|e| match e {
+            vdyn::Error::ThreadPool { .. } => anyhow::Error::from(e).context("--jobs"),
+            other => other.into(),
+        })?;
     writer.finish()?;
     bar.finish_and_clear();
     let seconds = started.elapsed().as_secs_f64();
@@ -169,61 +174,12 @@ fn print_table(axes: &[Axis], cases: &[CaseResult]) {
     }
 }
 
-/// The shard files named by `path`: the file itself, or every `shard-*-of-*.json` in a
-/// directory.
-fn shard_files(path: &Path) -> Result<Vec<PathBuf>> {
-    if !path.is_dir() {
-        return Ok(vec![path.to_path_buf()]);
+/// The message of a sweep without axes: which flags give one.
+fn no_axis_message() -> String {
+    let flags: Vec<String> = AxisKind::ALL.into_iter().map(axis_flag).collect();
+    match flags.split_last() {
+        Some((last, [])) => format!("no sweep axis given: use {last}"),
+        Some((last, rest)) => format!("no sweep axis given: use {} or {last}", rest.join(", ")),
+        None => "no sweep axis given".into(),
     }
-    let mut files: Vec<PathBuf> = std::fs::read_dir(path)
-        .map_err(|error| vdyn::Error::Read {
-            path: path.to_path_buf(),
-            error,
-        })?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.file_name()
-                .and_then(|n| n.to_str())
-                .is_some_and(|n| n.starts_with("shard-") && n.ends_with(".json"))
-        })
-        .collect();
-    files.sort();
-    if files.is_empty() {
-        return Err(usage(format!(
-            "{}: no shard-*-of-*.json files in this directory",
-            path.display()
-        )));
-    }
-    Ok(files)
-}
-
-pub fn merge(args: &MergeArgs) -> Result<ExitCode> {
-    let mut files = Vec::new();
-    for p in &args.shards {
-        files.extend(shard_files(p)?);
-    }
-    let created = !args.output.exists();
-    std::fs::create_dir_all(&args.output)
-        .with_context(|| format!("creating {}", args.output.display()))?;
-    let merged = match sweep::merge(&files, &args.output) {
-        Ok(m) => m,
-        Err(e) => {
-            if created {
-                // Only removes the directory if nothing else is in it.
-                let _ = std::fs::remove_dir(&args.output);
-            }
-            return Err(e.into());
-        }
-    };
-    println!(
-        "merged {} cases ({} failed) -> {}",
-        merged.cases,
-        merged.failed,
-        merged.paths[0].display()
-    );
-    Ok(if merged.failed > 0 {
-        ExitCode::from(1)
-    } else {
-        ExitCode::SUCCESS
-    })
 }

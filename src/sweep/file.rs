@@ -1,0 +1,442 @@
+//! Sweep files: `sweep.csv` and `sweep.json` of a whole sweep, `shard-K-of-N.json` of a shard;
+//! their names, their columns, the streaming writer and the streaming reader.
+//!
+//! A sweep JSON file is a [`SweepFile`] serialised with one case per line:
+//!
+//! ```text
+//! {"scenario":...,"shard":{"index":0,"count":1},"cases":[
+//! {"case":0,...},
+//! {"case":1,...}
+//! ]}
+//! ```
+
+use super::plan::{Axis, Shard};
+use super::run::CaseResult;
+use crate::error::{Error, Result};
+use crate::output::{AtomicFile, DofStats};
+use serde::{Deserialize, Serialize};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The CSV table of a whole sweep: one row per case.
+pub const CSV_NAME: &str = "sweep.csv";
+
+/// The JSON file of a whole sweep: its header and every case.
+pub const JSON_NAME: &str = "sweep.json";
+
+/// Shard file names are `shard-K-of-N.json`: these three parts around K and N.
+const SHARD_NAME: [&str; 3] = ["shard-", "-of-", ".json"];
+
+/// The file name of `shard` (`shard-2-of-4.json`).
+pub fn shard_file_name(shard: Shard) -> String {
+    let [start, of, end] = SHARD_NAME;
+    format!("{start}{}{of}{}{end}", shard.index, shard.count)
+}
+
+/// The shard a file name is the [`shard_file_name`] of, if it is one.
+pub fn shard_of_file_name(name: &str) -> Option<Shard> {
+    let [start, of, end] = SHARD_NAME;
+    let (k, n) = name
+        .strip_prefix(start)?
+        .strip_suffix(end)?
+        .split_once(of)?;
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    if !(digits(k) && digits(n)) {
+        return None;
+    }
+    Shard::new(k.parse().ok()?, n.parse().ok()?)
+}
+
+/// The shard file names as a glob pattern (`shard-*-of-*.json`), for messages.
+pub fn shard_file_pattern() -> String {
+    SHARD_NAME.join("*")
+}
+
+/// A per-DOF statistic: its name and its value.
+type DofColumn = (&'static str, fn(&DofStats) -> f64);
+
+/// The per-DOF statistics of `sweep.csv`, in column order: the column is `<dof>_<name>`.
+const DOF_COLUMNS: [DofColumn; 4] = [
+    ("amplitude", |s| s.amplitude),
+    ("peak_to_peak", |s| s.peak_to_peak),
+    ("min", |s| s.min),
+    ("max", |s| s.max),
+];
+
+/// The header of `sweep.csv` for these axes: `case`, one column per axis, `status`,
+/// `message`, then the statistics of each DOF.
+pub fn csv_header(axes: &[Axis]) -> Vec<String> {
+    let mut h = vec!["case".to_string()];
+    h.extend(axes.iter().map(|a| a.kind.name().to_string()));
+    h.push("status".into());
+    h.push("message".into());
+    for dof in crate::model::DOF_NAMES {
+        for (stat, _) in DOF_COLUMNS {
+            h.push(format!("{dof}_{stat}"));
+        }
+    }
+    h
+}
+
+/// Write one `sweep.csv` row, in the columns of [`csv_header`].
+fn write_csv_row<W: Write>(
+    w: &mut csv::Writer<W>,
+    r: &CaseResult,
+    fmt: &mut zmij::Buffer,
+) -> csv::Result<()> {
+    w.write_field(r.case.to_string())?;
+    for v in &r.values {
+        w.write_field(fmt.format(*v))?;
+    }
+    w.write_field(r.status.name())?;
+    w.write_field(&r.message)?;
+    for k in 0..crate::model::DOF {
+        for (_, value) in DOF_COLUMNS {
+            match &r.dofs {
+                Some(d) => w.write_field(fmt.format(value(&d[k])))?,
+                None => w.write_field("")?,
+            }
+        }
+    }
+    w.write_record(None::<&[u8]>)
+}
+
+/// The header of a sweep file: everything but the cases.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepHeader {
+    /// Base scenario name.
+    pub scenario: String,
+    /// The base scenario's TOML text.
+    pub scenario_toml: String,
+    /// The axes.
+    pub axes: Vec<Axis>,
+    /// Cases in the whole sweep.
+    pub total_cases: usize,
+    /// Which shard.
+    pub shard: Shard,
+}
+
+/// A whole `sweep.json` or shard file read back (for `vdyn merge`): the base scenario's text,
+/// the axes, and the results.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepFile {
+    /// Base scenario name.
+    pub scenario: String,
+    /// The base scenario's TOML text, so the sweep can be reproduced.
+    pub scenario_toml: String,
+    /// The axes.
+    pub axes: Vec<Axis>,
+    /// Cases in the whole sweep.
+    pub total_cases: usize,
+    /// The shard these results are (`{index: 0, count: 1}` for a whole sweep).
+    pub shard: Shard,
+    /// Results, in case order.
+    pub cases: Vec<CaseResult>,
+}
+
+/// The end of the first line of a sweep JSON file, which opens the case list...
+const CASES_OPEN: &str = "\"cases\":[";
+/// ...and what closes that list and the file, on a line of its own.
+const CASES_CLOSE: &str = "]}";
+
+impl SweepHeader {
+    /// The first line of the JSON file: this header as a [`SweepFile`] with its case list
+    /// open. Written through `SweepFile`'s own serialisation, so the two cannot disagree.
+    fn json_head(&self) -> serde_json::Result<String> {
+        let empty = SweepFile {
+            scenario: self.scenario.clone(),
+            scenario_toml: self.scenario_toml.clone(),
+            axes: self.axes.clone(),
+            total_cases: self.total_cases,
+            shard: self.shard,
+            cases: Vec::new(),
+        };
+        let mut text = serde_json::to_string(&empty)?;
+        assert!(
+            text.ends_with(&format!("{CASES_OPEN}{CASES_CLOSE}")),
+            "`cases` is the last field of SweepFile"
+        );
+        text.truncate(text.len() - CASES_CLOSE.len());
+        Ok(text)
+    }
+}
+
+/// Streams a sweep's results, in case order, to `sweep.csv` and `sweep.json` (a whole sweep) or
+/// to `shard-K-of-N.json` (a shard). Files appear under their final names only on
+/// [`SweepWriter::finish`].
+pub struct SweepWriter {
+    csv: Option<(csv::Writer<AtomicFile>, PathBuf, zmij::Buffer)>,
+    json: AtomicFile,
+    first: bool,
+}
+
+fn write_err(path: &Path, error: std::io::Error) -> Error {
+    Error::Write {
+        path: path.to_path_buf(),
+        error,
+    }
+}
+
+fn csv_err(path: &Path, error: csv::Error) -> Error {
+    Error::Csv {
+        path: path.to_path_buf(),
+        error,
+    }
+}
+
+fn json_err(path: &Path, error: serde_json::Error) -> Error {
+    Error::Json {
+        path: path.to_path_buf(),
+        error,
+    }
+}
+
+impl SweepWriter {
+    /// The file names this header writes under `dir`.
+    pub fn paths(header: &SweepHeader, dir: &Path) -> Vec<PathBuf> {
+        if header.shard.count > 1 {
+            vec![dir.join(shard_file_name(header.shard))]
+        } else {
+            vec![dir.join(CSV_NAME), dir.join(JSON_NAME)]
+        }
+    }
+
+    /// Start writing into `dir`.
+    pub fn create(header: &SweepHeader, dir: &Path) -> Result<SweepWriter> {
+        let paths = Self::paths(header, dir);
+        let (csv, json_path) = match paths.as_slice() {
+            [csv_path, json_path] => {
+                let mut w = csv::Writer::from_writer(AtomicFile::create(csv_path)?);
+                w.write_record(csv_header(&header.axes))
+                    .map_err(|e| csv_err(csv_path, e))?;
+                (Some((w, csv_path.clone(), zmij::Buffer::new())), json_path)
+            }
+            [json_path] => (None, json_path),
+            _ => unreachable!("SweepWriter::paths gives one or two files"),
+        };
+        let mut json = AtomicFile::create(json_path)?;
+        let head = header.json_head().map_err(|e| json_err(json_path, e))?;
+        json.write_all(head.as_bytes())
+            .map_err(|e| write_err(json_path, e))?;
+        Ok(SweepWriter {
+            csv,
+            json,
+            first: true,
+        })
+    }
+
+    /// Append one result (in case order).
+    pub fn push(&mut self, r: &CaseResult) -> Result<()> {
+        if let Some((w, path, fmt)) = &mut self.csv {
+            write_csv_row(w, r, fmt).map_err(|e| csv_err(path, e))?;
+        }
+        let path = self.json.target();
+        let text = serde_json::to_string(r).map_err(|e| json_err(path, e))?;
+        let sep = if self.first { "\n" } else { ",\n" };
+        self.first = false;
+        let w = &mut self.json;
+        w.write_all(sep.as_bytes())
+            .and_then(|_| w.write_all(text.as_bytes()))
+            .map_err(|e| write_err(w.target(), e))
+    }
+
+    /// Close the JSON and move the files into place.
+    pub fn finish(mut self) -> Result<()> {
+        let close = format!("\n{CASES_CLOSE}\n");
+        self.json
+            .write_all(close.as_bytes())
+            .map_err(|e| write_err(self.json.target(), e))?;
+        self.json.commit()?;
+        if let Some((w, path, _)) = self.csv {
+            let file = w
+                .into_inner()
+                .map_err(|e| write_err(&path, e.into_error()))?;
+            file.commit()?;
+        }
+        Ok(())
+    }
+}
+
+/// The cases of a sweep or shard file, read one at a time: memory does not grow with the
+/// number of cases. Files as [`SweepWriter`] writes them (one case per line) are streamed; other
+/// valid JSON layouts (a file reformatted by hand) are read whole.
+pub struct CaseReader {
+    path: PathBuf,
+    header: SweepFile,
+    source: CaseSource,
+}
+
+enum CaseSource {
+    Lines {
+        lines: std::io::Lines<std::io::BufReader<std::fs::File>>,
+        line: usize,
+        done: bool,
+    },
+    Memory(std::vec::IntoIter<CaseResult>),
+}
+
+impl CaseReader {
+    /// Open `path` and read its header.
+    pub fn open(path: &Path) -> Result<CaseReader> {
+        use std::io::BufRead;
+        let read_err = |error| Error::Read {
+            path: path.to_path_buf(),
+            error,
+        };
+        let bad = |row: Option<usize>, e: serde_json::Error| Error::Table {
+            source_name: path.display().to_string(),
+            row,
+            message: format!("not a vdyn sweep or shard file: {e}"),
+        };
+        let file = std::fs::File::open(path).map_err(read_err)?;
+        let mut lines = std::io::BufReader::new(file).lines();
+        let first = lines
+            .next()
+            .transpose()
+            .map_err(read_err)?
+            .unwrap_or_default();
+        if first.ends_with(CASES_OPEN) {
+            let header: SweepFile = serde_json::from_str(&format!("{first}{CASES_CLOSE}"))
+                .map_err(|e| bad(Some(1), e))?;
+            return Ok(CaseReader {
+                path: path.to_path_buf(),
+                header,
+                source: CaseSource::Lines {
+                    lines,
+                    line: 1,
+                    done: false,
+                },
+            });
+        }
+        let mut whole: SweepFile =
+            serde_json::from_str(&crate::error::read_text(path)?).map_err(|e| bad(None, e))?;
+        let cases = std::mem::take(&mut whole.cases);
+        Ok(CaseReader {
+            path: path.to_path_buf(),
+            header: whole,
+            source: CaseSource::Memory(cases.into_iter()),
+        })
+    }
+
+    /// Everything but the cases (its `cases` is empty).
+    pub fn header(&self) -> &SweepFile {
+        &self.header
+    }
+
+    /// The file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The next case, or `None` after the last. The second value is the line it was read from
+    /// (0 for a file read whole).
+    pub fn next_case(&mut self) -> Result<Option<(CaseResult, usize)>> {
+        match &mut self.source {
+            CaseSource::Memory(cases) => Ok(cases.next().map(|c| (c, 0))),
+            CaseSource::Lines { lines, line, done } => {
+                if *done {
+                    return Ok(None);
+                }
+                let path = &self.path;
+                let bad = |row: usize, message: String| Error::Table {
+                    source_name: path.display().to_string(),
+                    row: Some(row),
+                    message,
+                };
+                *line += 1;
+                let text = match lines.next() {
+                    Some(t) => t.map_err(|error| Error::Read {
+                        path: path.clone(),
+                        error,
+                    })?,
+                    None => return Err(bad(*line, "the file ends inside the case list".into())),
+                };
+                if text.trim() == CASES_CLOSE {
+                    *done = true;
+                    return Ok(None);
+                }
+                let case = text.strip_suffix(',').unwrap_or(&text);
+                let c: CaseResult = serde_json::from_str(case).map_err(|e| {
+                    // serde counts lines within this one line: keep only its column.
+                    let what = e.to_string();
+                    let what = what.rsplit_once(" at line ").map_or(what.as_str(), |w| w.0);
+                    bad(
+                        *line,
+                        format!("not a sweep case: {what} (column {})", e.column()),
+                    )
+                })?;
+                Ok(Some((c, *line)))
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::plan::AxisKind;
+    use super::*;
+
+    #[test]
+    fn shard_names_are_recognised_and_nothing_else() {
+        let s = Shard { index: 2, count: 4 };
+        assert_eq!(shard_file_name(s), "shard-2-of-4.json");
+        assert_eq!(shard_of_file_name("shard-2-of-4.json"), Some(s));
+        assert_eq!(
+            shard_of_file_name("shard-10-of-12.json"),
+            Some(Shard::new(10, 12).unwrap())
+        );
+        for other in [
+            "shard-4-of-4.json",
+            "shard--of-4.json",
+            "shard-+1-of-4.json",
+            "shard-1-of-4.json.partial",
+            "shard-a-of-4.json",
+            "sweep.json",
+            "shard-1-4.json",
+        ] {
+            assert_eq!(shard_of_file_name(other), None, "{other}");
+        }
+        assert_eq!(shard_file_pattern(), "shard-*-of-*.json");
+    }
+
+    #[test]
+    fn csv_header_names_axes_and_every_dof_statistic() {
+        let axes = [Axis {
+            kind: AxisKind::RearDamping,
+            values: vec![1.0],
+        }];
+        let h = csv_header(&axes);
+        assert_eq!(
+            h[..5],
+            ["case", "rear_damping", "status", "message", "x1_amplitude"]
+        );
+        assert_eq!(h.len(), 4 + 4 * crate::model::DOF);
+        assert_eq!(h.last().map(String::as_str), Some("theta2_max"));
+    }
+
+    /// The first line of the JSON is read back as a `SweepFile` header.
+    #[test]
+    fn json_head_opens_the_case_list_of_a_sweep_file() {
+        let header = SweepHeader {
+            scenario: "s".into(),
+            scenario_toml: "[run]\n".into(),
+            axes: vec![Axis {
+                kind: AxisKind::Damping,
+                values: vec![0.5, 2.0],
+            }],
+            total_cases: 2,
+            shard: Shard { index: 1, count: 2 },
+        };
+        let head = header.json_head().unwrap();
+        assert_eq!(
+            head,
+            "{\"scenario\":\"s\",\"scenario_toml\":\"[run]\\n\",\"axes\":[{\"kind\":\"damping\",\
+             \"values\":[0.5,2.0]}],\"total_cases\":2,\"shard\":{\"index\":1,\"count\":2},\
+             \"cases\":["
+        );
+        let back: SweepFile = serde_json::from_str(&format!("{head}{CASES_CLOSE}")).unwrap();
+        assert_eq!(back.axes, header.axes);
+        assert_eq!(back.shard, header.shard);
+        assert!(back.cases.is_empty());
+    }
+}

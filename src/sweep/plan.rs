@@ -1,0 +1,346 @@
+//! What a sweep runs: its axes, the range syntax of their values, the Cartesian product of cases
+//! and the split of that product into shards.
+
+use crate::scenario::Factors;
+use serde::{Deserialize, Serialize};
+
+/// Largest number of cases a sweep may have.
+pub const MAX_CASES: usize = 1_000_000;
+
+/// A sweep axis: which factors it multiplies.
+///
+/// The serde name of a kind is its [`AxisKind::name`] (a test holds them together).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AxisKind {
+    /// Both springs.
+    Stiffness,
+    /// Both dampers.
+    Damping,
+    /// Front springs.
+    FrontStiffness,
+    /// Rear springs.
+    RearStiffness,
+    /// Front dampers.
+    FrontDamping,
+    /// Rear dampers.
+    RearDamping,
+}
+
+impl AxisKind {
+    /// All kinds, in the order their columns appear (whatever the order they are given in).
+    pub const ALL: [AxisKind; 6] = [
+        AxisKind::Stiffness,
+        AxisKind::Damping,
+        AxisKind::FrontStiffness,
+        AxisKind::RearStiffness,
+        AxisKind::FrontDamping,
+        AxisKind::RearDamping,
+    ];
+
+    /// Name and description of each kind, the one table both come from.
+    fn info(self) -> (&'static str, &'static str) {
+        match self {
+            AxisKind::Stiffness => ("stiffness", "Stiffness factors for both axles"),
+            AxisKind::Damping => ("damping", "Damping factors for both axles"),
+            AxisKind::FrontStiffness => (
+                "front_stiffness",
+                "Front stiffness factors (multiply the global ones)",
+            ),
+            AxisKind::RearStiffness => ("rear_stiffness", "Rear stiffness factors"),
+            AxisKind::FrontDamping => ("front_damping", "Front damping factors"),
+            AxisKind::RearDamping => ("rear_damping", "Rear damping factors"),
+        }
+    }
+
+    /// Name of the kind (`front_stiffness`): its column in `sweep.csv` and its key in
+    /// `sweep.json`.
+    pub fn name(self) -> &'static str {
+        self.info().0
+    }
+
+    /// What the axis values are, in a few words without a final period (`Rear damping
+    /// factors`), for help texts.
+    pub fn description(self) -> &'static str {
+        self.info().1
+    }
+
+    /// Multiply the factors this kind sweeps by `v`.
+    pub(super) fn apply(self, f: &mut Factors, v: f64) {
+        match self {
+            AxisKind::Stiffness => {
+                f.front_stiffness *= v;
+                f.rear_stiffness *= v;
+            }
+            AxisKind::Damping => {
+                f.front_damping *= v;
+                f.rear_damping *= v;
+            }
+            AxisKind::FrontStiffness => f.front_stiffness *= v,
+            AxisKind::RearStiffness => f.rear_stiffness *= v,
+            AxisKind::FrontDamping => f.front_damping *= v,
+            AxisKind::RearDamping => f.rear_damping *= v,
+        }
+    }
+}
+
+/// One axis and its values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Axis {
+    /// What the values multiply.
+    pub kind: AxisKind,
+    /// The factors, > 0.
+    pub values: Vec<f64>,
+}
+
+/// A malformed range or axis (an input error).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct RangeError(pub String);
+
+/// Round to 12 decimals so that grid values print as written (0.7 + 3 * 0.1 is 1, not
+/// 1.0000000000000002); far below any meaningful factor resolution.
+fn tidy(x: f64) -> f64 {
+    (x * 1e12).round() / 1e12
+}
+
+/// Parse a range: `START..END` on a grid of `default_step`, `START..END:STEP`, or a comma list
+/// `a,b,c`. Grid values are `START + i * STEP` (no accumulation), `END` included when it falls on
+/// the grid (to 1e-9 of a step). Every value must be > 0.
+pub fn parse_range(text: &str, default_step: f64) -> Result<Vec<f64>, RangeError> {
+    let err = |m: String| RangeError(format!("range `{text}`: {m}"));
+    let num = |s: &str| -> Result<f64, RangeError> {
+        let v: f64 = s
+            .trim()
+            .parse()
+            .map_err(|_| err(format!("`{}` is not a number", s.trim())))?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(err(format!("`{}` is not finite", s.trim())))
+        }
+    };
+    let values = if let Some((start, rest)) = text.split_once("..") {
+        let (end, step) = match rest.split_once(':') {
+            Some((e, s)) => (num(e)?, num(s)?),
+            None => (num(rest)?, default_step),
+        };
+        let start = num(start)?;
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(err(format!("the step must be > 0, got {step}")));
+        }
+        if end < start {
+            return Err(err(format!("empty: END {end} is below START {start}")));
+        }
+        let n = ((end - start) / step + 1e-9).floor();
+        if n + 1.0 > MAX_CASES as f64 {
+            return Err(err(format!(
+                "{} values, more than the {MAX_CASES} allowed",
+                n + 1.0
+            )));
+        }
+        (0..=n as usize)
+            .map(|i| tidy(start + i as f64 * step))
+            .collect::<Vec<_>>()
+    } else {
+        text.split(',').map(num).collect::<Result<Vec<_>, _>>()?
+    };
+    if values.is_empty() {
+        return Err(err("no values".into()));
+    }
+    if let Some(bad) = values.iter().find(|v| **v <= 0.0) {
+        return Err(err(format!("factors must be > 0, got {bad}")));
+    }
+    Ok(values)
+}
+
+/// One case of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// Index in the full Cartesian product (row-major: the first axis varies slowest).
+    pub index: usize,
+    /// One value per axis.
+    pub values: Vec<f64>,
+}
+
+/// Number of cases of the product of `axes`; an error when there is no axis or past
+/// [`MAX_CASES`].
+pub fn case_count(axes: &[Axis]) -> Result<usize, RangeError> {
+    if axes.is_empty() {
+        return Err(RangeError("no sweep axis given".into()));
+    }
+    let mut n: usize = 1;
+    for a in axes {
+        n = n.saturating_mul(a.values.len());
+    }
+    if n > MAX_CASES {
+        return Err(RangeError(format!(
+            "the axes give {n} cases, more than the {MAX_CASES} allowed"
+        )));
+    }
+    Ok(n)
+}
+
+/// Case `index` of the product of `axes`.
+pub fn case(axes: &[Axis], index: usize) -> Case {
+    let mut rest = index;
+    let mut values = vec![0.0; axes.len()];
+    for (k, a) in axes.iter().enumerate().rev() {
+        values[k] = a.values[rest % a.values.len()];
+        rest /= a.values.len();
+    }
+    Case { index, values }
+}
+
+/// Which cases to run: `index mod count == k`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// This shard, `0 <= index < count`.
+    pub index: usize,
+    /// Number of shards, >= 1.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole sweep.
+    pub const ALL: Shard = Shard { index: 0, count: 1 };
+
+    /// `K/N` as a shard, if `0 <= K < N`.
+    pub fn new(index: usize, count: usize) -> Option<Shard> {
+        (index < count).then_some(Shard { index, count })
+    }
+
+    /// Parse `K/N`.
+    pub fn parse(text: &str) -> Result<Shard, RangeError> {
+        let err = || RangeError(format!("shard `{text}`: expected K/N with 0 <= K < N"));
+        let (k, n) = text.split_once('/').ok_or_else(err)?;
+        let index: usize = k.trim().parse().map_err(|_| err())?;
+        let count: usize = n.trim().parse().map_err(|_| err())?;
+        Shard::new(index, count).ok_or_else(err)
+    }
+
+    /// The case indices of this shard among `total`.
+    pub fn indices(self, total: usize) -> impl Iterator<Item = usize> {
+        (self.index..total).step_by(self.count)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_parse_as_documented() {
+        assert_eq!(
+            parse_range("0.7..1.3", 0.1).unwrap(),
+            vec![0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3]
+        );
+        assert_eq!(
+            parse_range("0.5..1.5:0.25", 0.1).unwrap(),
+            vec![0.5, 0.75, 1.0, 1.25, 1.5]
+        );
+        assert_eq!(
+            parse_range("0.5..1.4:0.25", 0.1).unwrap(),
+            vec![0.5, 0.75, 1.0, 1.25]
+        );
+        assert_eq!(
+            parse_range("0.7,1.0,1.3", 0.1).unwrap(),
+            vec![0.7, 1.0, 1.3]
+        );
+        assert_eq!(parse_range("1..1", 0.1).unwrap(), vec![1.0]);
+        for bad in [
+            "1.3..0.7",
+            "0.7..1.3:0",
+            "0.7..1.3:-0.1",
+            "0..1",
+            "a..b",
+            "1,,2",
+            "-1,2",
+            "0.7..1.3:nan",
+        ] {
+            assert!(parse_range(bad, 0.1).is_err(), "{bad}");
+        }
+        assert!(parse_range("1..2e7:1e-3", 0.1).is_err());
+    }
+
+    #[test]
+    fn product_is_row_major_and_bounded() {
+        let axes = vec![
+            Axis {
+                kind: AxisKind::Stiffness,
+                values: vec![1.0, 2.0],
+            },
+            Axis {
+                kind: AxisKind::Damping,
+                values: vec![3.0, 4.0, 5.0],
+            },
+        ];
+        assert_eq!(case_count(&axes).unwrap(), 6);
+        assert_eq!(case(&axes, 0).values, vec![1.0, 3.0]);
+        assert_eq!(case(&axes, 2).values, vec![1.0, 5.0]);
+        assert_eq!(case(&axes, 4).values, vec![2.0, 4.0]);
+        let big = vec![
+            Axis {
+                kind: AxisKind::Stiffness,
+                values: vec![1.0; 1001]
+            };
+            2
+        ];
+        assert!(case_count(&big).is_err());
+        assert!(case_count(&[]).is_err());
+    }
+
+    #[test]
+    fn shards_partition_the_cases() {
+        let s = Shard::parse("1/4").unwrap();
+        assert_eq!(s.indices(10).collect::<Vec<_>>(), vec![1, 5, 9]);
+        let all: usize = (0..4)
+            .map(|k| Shard { index: k, count: 4 }.indices(10).count())
+            .sum();
+        assert_eq!(all, 10);
+        for bad in ["4/4", "1", "a/2", "0/0", "-1/2"] {
+            assert!(Shard::parse(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn axes_multiply_factors() {
+        let mut f = Factors::ONE;
+        AxisKind::Stiffness.apply(&mut f, 2.0);
+        AxisKind::FrontStiffness.apply(&mut f, 1.5);
+        AxisKind::RearDamping.apply(&mut f, 0.5);
+        assert_eq!(
+            (
+                f.front_stiffness,
+                f.rear_stiffness,
+                f.front_damping,
+                f.rear_damping
+            ),
+            (3.0, 2.0, 1.0, 0.5)
+        );
+    }
+
+    /// The names are written by hand once and derived by serde once: they must agree, be
+    /// distinct, and every kind must be in `ALL` exactly once.
+    #[test]
+    fn axis_names_are_their_serde_names_and_distinct() {
+        let expected = [
+            "stiffness",
+            "damping",
+            "front_stiffness",
+            "rear_stiffness",
+            "front_damping",
+            "rear_damping",
+        ];
+        for (kind, name) in AxisKind::ALL.iter().zip(expected) {
+            assert_eq!(kind.name(), name);
+            assert_eq!(serde_json::to_string(kind).unwrap(), format!("\"{name}\""));
+            let back: AxisKind = serde_json::from_str(&format!("\"{name}\"")).unwrap();
+            assert_eq!(back, *kind);
+            assert!(!kind.description().ends_with('.'));
+        }
+        for (i, a) in AxisKind::ALL.iter().enumerate() {
+            assert!(!AxisKind::ALL[..i].contains(a), "{a:?} twice");
+        }
+    }
+}

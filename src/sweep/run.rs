@@ -1,0 +1,169 @@
+//! Running a sweep: each case prepared and run exactly as `vdyn run` would, in parallel, with the
+//! results delivered in case order.
+
+use super::plan::{case, case_count, Axis, Case, Shard};
+use crate::error::{Error, Result};
+use crate::output::{DofStats, Summary};
+use crate::scenario::Scenario;
+use crate::sim::Simulation;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The outcome of one case.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseResult {
+    /// Case index.
+    pub case: usize,
+    /// Axis values, in axis order.
+    pub values: Vec<f64>,
+    /// `ok` or `failed`.
+    pub status: CaseStatus,
+    /// Why it failed; empty when ok.
+    pub message: String,
+    /// Per-DOF statistics (absent when failed).
+    pub dofs: Option<[DofStats; crate::model::DOF]>,
+}
+
+/// Status of a case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CaseStatus {
+    /// Ran to the end.
+    Ok,
+    /// Bad parameters for this case, or diverged.
+    Failed,
+}
+
+impl CaseStatus {
+    /// `ok` or `failed`, as in `sweep.csv` and `sweep.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            CaseStatus::Ok => "ok",
+            CaseStatus::Failed => "failed",
+        }
+    }
+}
+
+/// Everything a sweep needs.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// The base scenario.
+    pub base: Scenario,
+    /// The axes.
+    pub axes: Vec<Axis>,
+    /// Which cases to run.
+    pub shard: Shard,
+    /// Write each case's history into `histories/<case>/history.csv` under this directory.
+    pub histories: Option<PathBuf>,
+}
+
+/// Cases per parallel block of [`Sweep::run`].
+const BLOCK: usize = 1024;
+
+impl Sweep {
+    /// The base scenario with case `c`'s factors applied.
+    pub fn scenario_for(&self, c: &Case) -> Scenario {
+        let mut s = self.base.clone();
+        for (axis, v) in self.axes.iter().zip(&c.values) {
+            axis.kind.apply(&mut s.suspension.factors, *v);
+        }
+        s.name = format!("{}-case{}", self.base.name, c.index);
+        s
+    }
+
+    /// Run one case; failures become a failed result, not an error.
+    pub fn run_case(&self, c: &Case) -> CaseResult {
+        let outcome =
+            Simulation::prepare(self.scenario_for(c)).and_then(|sim| match &self.histories {
+                None => sim.run_summary().map(|(s, _)| s),
+                Some(dir) => run_with_history(&sim, &dir.join(c.index.to_string())),
+            });
+        match outcome {
+            Ok(summary) => CaseResult {
+                case: c.index,
+                values: c.values.clone(),
+                status: CaseStatus::Ok,
+                message: String::new(),
+                dofs: Some(summary.dofs.0),
+            },
+            Err(e) => CaseResult {
+                case: c.index,
+                values: c.values.clone(),
+                status: CaseStatus::Failed,
+                message: e.to_string(),
+                dofs: None,
+            },
+        }
+    }
+
+    /// Run this shard's cases on a pool of `jobs` threads. Results reach `sink` in case order,
+    /// a block at a time, so memory does not grow with the number of cases; `progress` is
+    /// called after each case. Results do not depend on `jobs`. Returns (cases run, failed).
+    /// A pool that cannot start is an [`Error::ThreadPool`].
+    pub fn run(
+        &self,
+        jobs: usize,
+        progress: &(dyn Fn() + Sync),
+        sink: &mut dyn FnMut(&CaseResult) -> Result<()>,
+    ) -> Result<(usize, usize)> {
+        let total = case_count(&self.axes).map_err(|e| Error::Invalid {
+            file: self.base.source.clone(),
+            key: "sweep axes".into(),
+            message: e.0,
+        })?;
+        let threads = jobs.max(1);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|error| Error::ThreadPool { threads, error })?;
+        let indices: Vec<usize> = self.shard.indices(total).collect();
+        let (mut done, mut failed) = (0, 0);
+        // Blocks are large enough to keep every thread busy and small enough that their
+        // results take well under a megabyte.
+        for block in indices.chunks(BLOCK) {
+            let results: Vec<CaseResult> = pool.install(|| {
+                block
+                    .par_iter()
+                    .map(|&i| {
+                        let r = self.run_case(&case(&self.axes, i));
+                        progress();
+                        r
+                    })
+                    .collect()
+            });
+            for r in &results {
+                done += 1;
+                failed += usize::from(r.status == CaseStatus::Failed);
+                sink(r)?;
+            }
+        }
+        Ok((done, failed))
+    }
+}
+
+fn run_with_history(sim: &Simulation, dir: &Path) -> Result<Summary> {
+    std::fs::create_dir_all(dir).map_err(|error| Error::Write {
+        path: dir.to_path_buf(),
+        error,
+    })?;
+    let (summary, file) = sim.run_to_history(dir)?;
+    file.commit()?;
+    Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn status_names_are_their_serde_names() {
+        for s in [CaseStatus::Ok, CaseStatus::Failed] {
+            assert_eq!(
+                serde_json::to_string(&s).unwrap(),
+                format!("\"{}\"", s.name())
+            );
+        }
+        assert_eq!(CaseStatus::Failed.name(), "failed");
+    }
+}
