@@ -363,3 +363,89 @@ fn default_sweep_runs_from_any_directory() {
     // The format without histories to keep is a usage error.
     sweep(tmp.path(), &["--stiffness", "1", "--history-format", "npy"]).code(2);
 }
+
+/// Every axis has its flag with a help line; the no-axis message names all of them.
+#[test]
+fn every_axis_has_a_flag_with_help_and_is_named_when_none_is_given() {
+    let flags = [
+        (
+            "--stiffness <RANGE>",
+            "Stiffness factors for both axles: START..END",
+        ),
+        ("--damping <RANGE>", "Damping factors for both axles"),
+        ("--front-stiffness <RANGE>", "Front stiffness factors"),
+        ("--rear-stiffness <RANGE>", "Rear stiffness factors"),
+        ("--front-damping <RANGE>", "Front damping factors"),
+        ("--rear-damping <RANGE>", "Rear damping factors"),
+    ];
+    let out = vdyn().args(["sweep", "--help"]).assert().success();
+    let help = String::from_utf8_lossy(&out.get_output().stdout).into_owned();
+    for (flag, text) in flags {
+        let line = help
+            .lines()
+            .find(|l| l.trim_start().starts_with(flag))
+            .unwrap_or_else(|| panic!("no {flag} in\n{help}"));
+        assert!(line.contains(text), "{line}");
+    }
+    let tmp = TempDir::new().unwrap();
+    sweep(tmp.path(), &["-q"])
+        .code(2)
+        .stderr(predicate::str::contains(
+        "no sweep axis given: use --stiffness, --damping, --front-stiffness, --rear-stiffness, \
+         --front-damping or --rear-damping",
+    ));
+}
+
+/// Axis columns follow the fixed axis order, not the order of the flags.
+#[test]
+fn axis_columns_follow_the_axis_order() {
+    let tmp = TempDir::new().unwrap();
+    let args = [
+        "--rear-damping",
+        "1",
+        "--front-stiffness",
+        "1",
+        "--damping",
+        "0.9",
+        "-q",
+        "-o",
+        "s",
+    ];
+    sweep(tmp.path(), &args).success();
+    let csv = read(&tmp.path().join("s/sweep.csv"));
+    assert!(
+        csv.starts_with("case,damping,front_stiffness,rear_damping,status,message,x1_amplitude,"),
+        "{}",
+        csv.lines().next().unwrap_or("")
+    );
+    assert_eq!(column(&csv, "damping"), vec![0.9]);
+}
+
+/// `vdyn merge DIR` takes the shard files of DIR and nothing else found there.
+#[test]
+fn merge_of_a_directory_takes_only_shard_files() {
+    let tmp = TempDir::new().unwrap();
+    let args = ["--stiffness", "0.9,1.1", "-q"];
+    run_shards(tmp.path(), &args, 2, "s");
+    sweep(tmp.path(), &[&args[..], &["-o", "whole"]].concat()).success();
+    for stray in ["shard-notes.json", "shard-2-of-2.json.bak", "sweep.json"] {
+        std::fs::write(tmp.path().join("s").join(stray), "not a shard").unwrap();
+    }
+    vdyn()
+        .current_dir(tmp.path())
+        .args(["merge", "s", "-o", "m"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("merged 2 cases (0 failed)"));
+    assert_eq!(
+        read(&tmp.path().join("m/sweep.json")),
+        read(&tmp.path().join("whole/sweep.json"))
+    );
+    std::fs::create_dir(tmp.path().join("empty")).unwrap();
+    vdyn()
+        .current_dir(tmp.path())
+        .args(["merge", "empty", "-o", "m2"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("no shard-*-of-*.json files"));
+}
