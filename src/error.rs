@@ -88,6 +88,14 @@ pub enum Error {
         path: PathBuf,
         error: std::io::Error,
     },
+
+    /// A history lacks a column that a figure draws. `path` is the history file.
+    #[error("{}: no column `{column}` (a figure draws it)", path.display())]
+    MissingColumn { path: PathBuf, column: String },
+
+    /// The plotting library failed to draw or write the figure at `path`.
+    #[error("{}: cannot draw the figure: {message}", path.display())]
+    Figure { path: PathBuf, message: String },
 }
 
 /// Read a whole text file, with the path in the error.
@@ -112,6 +120,8 @@ impl Error {
             | Error::NoEquilibrium { .. }
             | Error::Merge { .. } => true,
             Error::Diverged { .. } | Error::Write { .. } => false,
+            Error::MissingColumn { .. } => true,
+            Error::Figure { .. } => false,
         }
     }
 }

@@ -40,7 +40,6 @@ pub mod integrate;
 pub mod model;
 pub mod modes;
 pub mod output;
-pub mod plot;
 pub mod scenario;
 pub mod sim;
 pub mod sweep;

@@ -21,10 +21,10 @@ fn check_png(path: &Path, panels: u32) {
         .unwrap();
     let mut buf = vec![0; reader.output_buffer_size()];
     let info = reader.next_frame(&mut buf).unwrap();
-    assert_eq!(info.width, vdyn::plot::WIDTH, "{}", path.display());
+    assert_eq!(info.width, vdyn::figures::plot::WIDTH, "{}", path.display());
     assert_eq!(
         info.height,
-        50 + panels * vdyn::plot::PANEL_HEIGHT,
+        50 + panels * vdyn::figures::plot::PANEL_HEIGHT,
         "{}",
         path.display()
     );

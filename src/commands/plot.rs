@@ -5,27 +5,14 @@ use crate::cli::PlotCommand;
 use anyhow::{Context, Result};
 use std::path::Path;
 use std::process::ExitCode;
-use vdyn::sweep::{self, SweepFile};
-use vdyn::{figures, Scenario};
+use vdyn::figures::{self, SweepResults};
+use vdyn::{sweep, Scenario};
 
 /// Draw the amplitude figure of the sweep in `dir` into `out`.
 pub fn sweep_dir(dir: &Path, out: &Path) -> Result<()> {
-    let path = dir.join("sweep.json");
-    let text = vdyn::error::read_text(&path)?;
-    let s: SweepFile = serde_json::from_str(&text)
-        .map_err(|e| UsageError(format!("{}: not a sweep.json: {e}", path.display())))?;
-    if s.shard.count > 1 {
-        return Err(UsageError(format!(
-            "{}: a shard; merge the shards first",
-            path.display()
-        ))
-        .into());
-    }
+    let sweep = SweepResults::read(&dir.join("sweep.json"))?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    figures::sweep_figure(&s.scenario, &s.axes, &s.cases, out).map_err(|e| match e {
-        vdyn::Error::Invalid { message, .. } => UsageError(message).into(),
-        other => anyhow::Error::from(other),
-    })?;
+    figures::sweep_figure(&sweep, out)?;
     Ok(())
 }
 

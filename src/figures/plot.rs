@@ -1,4 +1,4 @@
-//! Figures: line charts written as PNG and SVG with an embedded font (no system fonts).
+//! Chart drawing: line charts written as PNG and SVG with an embedded font (no system fonts).
 //!
 //! One figure is a column of panels sharing an x axis; each panel has its own y axis and
 //! series. Every figure has a title, axis labels with units and a legend.
@@ -119,9 +119,9 @@ pub fn draw(fig: &Figure, stem: &Path) -> Result<Vec<PathBuf>> {
     let height = TITLE_HEIGHT + PANEL_HEIGHT * fig.panels.len().max(1) as u32;
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
-    let fail = |path: &Path, e: String| Error::Write {
+    let fail = |path: &Path, message: String| Error::Figure {
         path: path.to_path_buf(),
-        error: std::io::Error::other(e),
+        message,
     };
     {
         let root = BitMapBackend::new(&png, (WIDTH, height)).into_drawing_area();

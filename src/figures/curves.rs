@@ -1,0 +1,58 @@
+//! Suspension curves with their least-squares linear fits and scaled versions (paper Figs. 3
+//! and 8).
+
+use super::panel;
+use super::plot::{draw, Figure, Series};
+use crate::curve::Element;
+use crate::error::Result;
+use crate::scenario::Scenario;
+use std::path::{Path, PathBuf};
+
+/// Spring and damper curves of a scenario with their least-squares linear fits and the curves
+/// scaled by `factors` (paper Figs. 3 and 8).
+pub fn curve_figures(s: &Scenario, factors: &[f64], dir: &Path) -> Result<Vec<PathBuf>> {
+    let element_panel = |label: &str, e: &Element, unit: &str, span: f64| {
+        let xs: Vec<f64> = match e {
+            Element::Table(c) => c.x().to_vec(),
+            Element::Linear(_) => vec![-span, 0.0, span],
+        };
+        let mut series = vec![Series {
+            name: format!("{label} curve"),
+            points: xs.iter().map(|&x| (x, e.force(x))).collect(),
+        }];
+        let k = e.equivalent_rate();
+        series.push(Series {
+            name: format!("linear fit {k:.0} {unit}"),
+            points: vec![(xs[0], k * xs[0]), (xs[xs.len() - 1], k * xs[xs.len() - 1])],
+        });
+        for f in factors.iter().filter(|f| (**f - 1.0).abs() > 1e-12) {
+            series.push(Series {
+                name: format!("x {f}"),
+                points: xs.iter().map(|&x| (x, f * e.force(x))).collect(),
+            });
+        }
+        panel(&format!("{label} force (N)"), series)
+    };
+    let v = &s.vehicle;
+    let springs = Figure {
+        title: format!("{}: springs (representative curves, tension +)", s.name),
+        x_label: "deflection (m, extension +)".into(),
+        log_x: false,
+        panels: vec![
+            element_panel("front spring", &v.front.spring, "N/m", 0.3),
+            element_panel("rear spring", &v.rear.spring, "N/m", 0.3),
+        ],
+    };
+    let dampers = Figure {
+        title: format!("{}: dampers (representative curves, tension +)", s.name),
+        x_label: "velocity (m/s, extension +)".into(),
+        log_x: false,
+        panels: vec![
+            element_panel("front damper", &v.front.damper, "N s/m", 1.0),
+            element_panel("rear damper", &v.rear.damper, "N s/m", 1.0),
+        ],
+    };
+    let mut out = draw(&springs, &dir.join("springs"))?;
+    out.extend(draw(&dampers, &dir.join("dampers"))?);
+    Ok(out)
+}

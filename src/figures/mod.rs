@@ -1,0 +1,41 @@
+//! The figures of vdyn's results: run histories (paper Figs. 4-7), comparisons of runs
+//! (Figs. 5-6), sweeps (Figs. 9-10), suspension curves with their linear fits and scaled
+//! versions (Figs. 3 and 8), and Bode plots.
+//!
+//! [`plot`] draws charts; [`history`] reads a history back and picks its series by column
+//! name ([`columns`] says which); one file per kind of figure builds the charts.
+
+pub mod bode;
+pub mod columns;
+pub mod curves;
+pub mod history;
+pub mod plot;
+pub mod run;
+pub mod sweep;
+
+pub use bode::bode_figure;
+pub use curves::curve_figures;
+pub use history::History;
+pub use run::{compare_figures, run_figures};
+pub use sweep::{sweep_figure, SweepResults};
+
+use plot::{Figure, Panel, Series};
+
+/// A linear panel.
+fn panel(y_label: &str, series: Vec<Series>) -> Panel {
+    Panel {
+        y_label: y_label.to_string(),
+        series,
+        log_y: false,
+    }
+}
+
+/// A figure against time.
+fn time_figure(title: String, panels: Vec<Panel>) -> Figure {
+    Figure {
+        title,
+        x_label: "time t (s)".into(),
+        log_x: false,
+        panels,
+    }
+}

@@ -1,0 +1,99 @@
+//! Figures of run histories: one run's road inputs, wheels, bounce, pitch and roll (paper
+//! Figs. 4-7), and several runs overlaid (Figs. 5-6).
+
+use super::columns::{wheel_columns, BOUNCE, PITCH, ROLL};
+use super::history::History;
+use super::plot::{draw, Series};
+use super::{panel, time_figure};
+use crate::error::Result;
+use std::path::{Path, PathBuf};
+
+/// The figures of one run, next to its history: road inputs, wheel displacements, bounce,
+/// pitch and roll. A history that lacks one of their columns is an error naming the column.
+pub fn run_figures(name: &str, history: &Path, dir: &Path) -> Result<Vec<PathBuf>> {
+    let h = History::read(history)?;
+    let each = |prefix: &str| -> Result<Vec<Series>> {
+        wheel_columns(prefix)
+            .iter()
+            .map(|w| h.series(w.column, &format!("{} ({})", w.column, w.wheel_label())))
+            .collect()
+    };
+    let figs = [
+        (
+            "road",
+            time_figure(
+                format!("{name}: road inputs"),
+                vec![panel("elevation z (m)", each("z")?)],
+            ),
+        ),
+        (
+            "wheels",
+            time_figure(
+                format!("{name}: wheel displacements"),
+                vec![panel("displacement x (m)", each("x")?)],
+            ),
+        ),
+        (
+            "bounce",
+            time_figure(
+                format!("{name}: bounce"),
+                vec![panel("bounce xp (m)", vec![h.series(BOUNCE, BOUNCE)?])],
+            ),
+        ),
+        (
+            "pitch_roll",
+            time_figure(
+                format!("{name}: pitch and roll"),
+                vec![
+                    panel("pitch theta1 (rad)", vec![h.series(PITCH, PITCH)?]),
+                    panel("roll theta2 (rad)", vec![h.series(ROLL, ROLL)?]),
+                ],
+            ),
+        ),
+    ];
+    let mut out = Vec::new();
+    for (stem, fig) in figs {
+        out.extend(draw(&fig, &dir.join(stem))?);
+    }
+    Ok(out)
+}
+
+/// Overlay runs (each a directory with a history file): wheels, and bounce/pitch/roll.
+pub fn compare_figures(runs: &[PathBuf], dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut hs = Vec::new();
+    for r in runs {
+        let label = r
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| r.display().to_string());
+        let path = crate::output::find_history(r).unwrap_or_else(|| r.join("history.csv"));
+        hs.push((label, History::read(&path)?));
+    }
+    let names: Vec<&str> = hs.iter().map(|(l, _)| l.as_str()).collect();
+    let title = names.join(" vs ");
+    let over =
+        |col: &str| -> Result<Vec<Series>> { hs.iter().map(|(l, h)| h.series(col, l)).collect() };
+    let wheels = time_figure(
+        format!("{title}: wheel displacements"),
+        wheel_columns("x")
+            .iter()
+            .map(|w| {
+                Ok(panel(
+                    &format!("{}, {} (m)", w.column, w.wheel_label()),
+                    over(w.column)?,
+                ))
+            })
+            .collect::<Result<_>>()?,
+    );
+    let body = time_figure(
+        format!("{title}: chassis"),
+        vec![
+            panel("bounce xp (m)", over(BOUNCE)?),
+            panel("pitch theta1 (rad)", over(PITCH)?),
+            panel("roll theta2 (rad)", over(ROLL)?),
+        ],
+    );
+    let mut out = draw(&wheels, &dir.join("compare_wheels"))?;
+    out.extend(draw(&body, &dir.join("compare_chassis"))?);
+    Ok(out)
+}

@@ -1,0 +1,169 @@
+//! The figure of a sweep: amplitude of every DOF against the factor of the first axis
+//! (paper Figs. 9-10), drawn from a whole (merged) `sweep.json` checked before it is drawn.
+
+use super::panel;
+use super::plot::{draw, Figure, Series};
+use crate::error::{Error, Result};
+use crate::model::DOF_NAMES;
+use crate::sweep::{Axis, CaseReader, CaseResult, Shard, SweepFile};
+use std::path::{Path, PathBuf};
+
+/// The results of a whole sweep that its figure can draw: one or two axes, each with finite
+/// values, and every case with one finite value per axis. Built only by
+/// [`SweepResults::read`] or [`SweepResults::new`], which check all that.
+#[derive(Debug, Clone)]
+pub struct SweepResults {
+    scenario: String,
+    /// The axis along the x axis of the figure.
+    first: Axis,
+    /// The axis whose values make one line each, if any.
+    second: Option<Axis>,
+    cases: Vec<CaseResult>,
+}
+
+impl SweepResults {
+    /// Read and check the sweep file at `path` (a `sweep.json` as `vdyn sweep` or `vdyn merge`
+    /// writes it). Malformed JSON and every failed check are input errors naming the file.
+    pub fn read(path: &Path) -> Result<SweepResults> {
+        let mut reader = CaseReader::open(path)?;
+        let mut cases = Vec::new();
+        while let Some((case, _line)) = reader.next_case()? {
+            cases.push(case);
+        }
+        let h = reader.header();
+        Self::check(path, h.scenario.clone(), h.shard, h.axes.clone(), cases)
+    }
+
+    /// Check the contents of a sweep file; `path` names it in errors.
+    pub fn new(file: SweepFile, path: &Path) -> Result<SweepResults> {
+        Self::check(path, file.scenario, file.shard, file.axes, file.cases)
+    }
+
+    fn check(
+        path: &Path,
+        scenario: String,
+        shard: Shard,
+        axes: Vec<Axis>,
+        cases: Vec<CaseResult>,
+    ) -> Result<SweepResults> {
+        let bad = |key: String, message: String| Error::Invalid {
+            file: path.to_path_buf(),
+            key,
+            message,
+        };
+        if shard.count > 1 {
+            return Err(bad(
+                "shard".into(),
+                format!(
+                    "shard {}/{} of a sweep; merge the shards first",
+                    shard.index, shard.count
+                ),
+            ));
+        }
+        let n = axes.len();
+        for (i, a) in axes.iter().enumerate() {
+            if a.values.is_empty() {
+                return Err(bad(format!("axes[{i}].values"), "no values".into()));
+            }
+            if let Some(v) = a.values.iter().find(|v| !v.is_finite()) {
+                return Err(bad(
+                    format!("axes[{i}].values"),
+                    format!("{v} is not a finite number"),
+                ));
+            }
+        }
+        for (k, c) in cases.iter().enumerate() {
+            let key = || format!("cases[{k}].values");
+            if c.values.len() != n {
+                return Err(bad(
+                    key(),
+                    format!("case {} has {} values for {n} axes", c.case, c.values.len()),
+                ));
+            }
+            if let Some(v) = c.values.iter().find(|v| !v.is_finite()) {
+                return Err(bad(
+                    key(),
+                    format!("case {}: {v} is not a finite number", c.case),
+                ));
+            }
+        }
+        let mut axes = axes.into_iter();
+        let (Some(first), second, None) = (axes.next(), axes.next(), axes.next()) else {
+            return Err(bad(
+                "axes".into(),
+                format!("a sweep figure needs 1 or 2 axes, this sweep has {n}"),
+            ));
+        };
+        Ok(SweepResults {
+            scenario,
+            first,
+            second,
+            cases,
+        })
+    }
+
+    /// Name of the swept scenario.
+    pub fn scenario(&self) -> &str {
+        &self.scenario
+    }
+
+    /// The axis along the figure's x axis.
+    pub fn first_axis(&self) -> &Axis {
+        &self.first
+    }
+
+    /// The second axis, one line per value, if the sweep has two.
+    pub fn second_axis(&self) -> Option<&Axis> {
+        self.second.as_ref()
+    }
+
+    /// The cases, in file order.
+    pub fn cases(&self) -> &[CaseResult] {
+        &self.cases
+    }
+}
+
+/// Amplitude of every DOF against the first axis' factor; with two axes, one line per value of
+/// the second (paper Figs. 9-10). Failed cases are left out.
+pub fn sweep_figure(sweep: &SweepResults, dir: &Path) -> Result<Vec<PathBuf>> {
+    let first = &sweep.first;
+    let groups: Vec<(String, Option<f64>)> = match &sweep.second {
+        Some(b) => b
+            .values
+            .iter()
+            .map(|v| (format!("{} = {v}", b.kind.name()), Some(*v)))
+            .collect(),
+        None => vec![("amplitude".to_string(), None)],
+    };
+    let panels = DOF_NAMES
+        .iter()
+        .enumerate()
+        .map(|(k, dof)| {
+            let unit = if dof.starts_with("theta") { "rad" } else { "m" };
+            let series = groups
+                .iter()
+                .map(|(label, group)| Series {
+                    name: label.clone(),
+                    points: sweep
+                        .cases
+                        .iter()
+                        .filter(|c| group.is_none_or(|v| c.values.get(1) == Some(&v)))
+                        .filter_map(|c| Some((*c.values.first()?, c.dofs?[k].amplitude)))
+                        .collect(),
+                })
+                .collect();
+            panel(&format!("{dof} amplitude ({unit})"), series)
+        })
+        .collect();
+    let fig = Figure {
+        title: format!(
+            "{}: amplitude vs {} factor (representative curves)",
+            sweep.scenario,
+            first.kind.name()
+        ),
+        x_label: format!("{} factor (-)", first.kind.name()),
+        log_x: false,
+        panels,
+    };
+    draw(&fig, &dir.join("sweep_amplitudes"))
+}
