@@ -108,6 +108,14 @@ pub enum Error {
         threads: usize,
         error: rayon::ThreadPoolBuildError,
     },
+
+    /// A history lacks a column that a figure draws. `path` is the history file.
+    #[error("{}: no column `{column}` (a figure draws it)", path.display())]
+    MissingColumn { path: PathBuf, column: String },
+
+    /// The plotting library failed to draw or write the figure at `path`.
+    #[error("{}: cannot draw the figure: {message}", path.display())]
+    Figure { path: PathBuf, message: String },
 }
 
 /// Read a whole text file, with the path in the error.
@@ -131,11 +139,13 @@ impl Error {
             | Error::Unstable { .. }
             | Error::NoEquilibrium { .. }
             | Error::Merge { .. }
-            | Error::ThreadPool { .. } => true,
+            | Error::ThreadPool { .. }
+            | Error::MissingColumn { .. } => true,
             Error::Diverged { .. }
             | Error::Write { .. }
             | Error::Csv { .. }
-            | Error::Json { .. } => false,
+            | Error::Json { .. }
+            | Error::Figure { .. } => false,
         }
     }
 }

@@ -45,7 +45,6 @@ pub mod integrate;
 pub mod metrics;
 pub mod model;
 pub mod output;
-pub mod plot;
 pub mod scenario;
 pub mod sim;
 pub mod sweep;
