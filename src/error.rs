@@ -56,9 +56,9 @@ pub enum Error {
     /// The requested step is outside RK4's stability region for a mode of the linearised model.
     #[error(
         "{}: `run.step` = {step:e} s is past the RK4 stability limit of this model \
-         ({limit:e} s: with a larger step, |R(step lambda)| > 1 for a mode lambda of the model \
+         ({limit:.3e} s: with a larger step, |R(step lambda)| > 1 for a mode lambda of the model \
          linearised at rest, whose largest |lambda| is {lambda_max:.1} 1/s); use a step of at \
-         most {limit:e} s",
+         most {limit:.3e} s",
         file.display()
     )]
     Unstable {

@@ -54,7 +54,6 @@ pub use curve::{Curve, Element};
 pub use error::{Error, Result};
 pub use metrics::{Summary, SummaryBuilder};
 pub use model::{Model, State, DOF, DOF_NAMES};
-// Kept at their former paths for code that has not moved to `crate::analysis` yet.
-pub use analysis::{frf, modes};
+
 pub use scenario::Scenario;
 pub use sim::Simulation;

@@ -2,15 +2,10 @@
 
 mod common;
 
-use assert_cmd::Command;
-use common::{read, root, shipped};
+use common::{read, root, shipped, vdyn};
 use predicates::prelude::*;
 use std::path::Path;
 use tempfile::TempDir;
-
-fn vdyn() -> Command {
-    Command::cargo_bin("vdyn").expect("binary built")
-}
 
 const SHIPPED: [&str; 5] = [
     "cobblestone_loaded_linear",

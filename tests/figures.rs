@@ -3,14 +3,9 @@
 
 mod common;
 
-use assert_cmd::Command;
-use common::shipped;
+use common::{shipped, vdyn};
 use std::path::Path;
 use tempfile::TempDir;
-
-fn vdyn() -> Command {
-    Command::cargo_bin("vdyn").expect("binary built")
-}
 
 /// Decode a PNG; check its width, that its height is a whole number of panels, and that it has
 /// many colours (a blank or single-colour image fails).

@@ -4,15 +4,10 @@
 
 mod common;
 
-use assert_cmd::Command;
-use common::{read, shipped};
+use common::{read, shipped, vdyn};
 use predicates::prelude::*;
 use std::path::Path;
 use tempfile::TempDir;
-
-fn vdyn() -> Command {
-    Command::cargo_bin("vdyn").expect("binary built")
-}
 
 /// hole_loaded for 1 s with a row every step: 10 001 rows, several of the writer's blocks.
 fn every_step_scenario(dir: &Path, extra: &str) -> std::path::PathBuf {

@@ -3,17 +3,12 @@
 
 mod common;
 
-use assert_cmd::Command;
-use common::{root, shipped};
+use common::{root, shipped, vdyn};
 use std::path::Path;
 use tempfile::TempDir;
 use vdyn::model::{Kinematics, Side};
 use vdyn::scenario::{defaults, Initial, SuspensionModel};
 use vdyn::Scenario;
-
-fn vdyn() -> Command {
-    Command::cargo_bin("vdyn").expect("binary built")
-}
 
 // ---- docs/scenarios.md states every default with the code's value ----
 

@@ -3,15 +3,10 @@
 
 mod common;
 
-use assert_cmd::Command;
-use common::{read, shipped};
+use common::{read, shipped, vdyn};
 use predicates::prelude::*;
 use std::path::Path;
 use tempfile::TempDir;
-
-fn vdyn() -> Command {
-    Command::cargo_bin("vdyn").expect("binary built")
-}
 
 fn sweep(dir: &Path, args: &[&str]) -> assert_cmd::assert::Assert {
     vdyn().current_dir(dir).arg("sweep").args(args).assert()

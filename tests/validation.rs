@@ -486,3 +486,69 @@ fn sine_road_steady_state_is_periodic() {
         "not periodic: {diff:e} vs amplitude {amp:e}"
     );
 }
+
+/// A truck whose wheel hop has a damping ratio of about 0.53 (linear elements: unsprung 60 kg,
+/// tyre 2e6 N/m, damper 11 900 N s/m): its fastest eigenvalue lies about 58 degrees from the
+/// negative real axis, where RK4's stability region ends near |z| = 2.6, not 2.8.
+fn zeta_053_truck(step: f64, steps: u32) -> String {
+    let axle = "unsprung_mass = 60.0\ntire_stiffness = 2.0e6\ntire_damping = 0.0\n\
+                spring = 1.0e5\ndamper = 11900.0\n";
+    format!(
+        "[vehicle]\npreset = \"light-truck-loaded\"\n[vehicle.front]\n{axle}[vehicle.rear]\n{axle}\
+         [run]\nspeed_kmh = 40.0\nstep = {step}\noutput_step = {step}\nduration = {}\n\
+         initial = [0.01, 0.01, 0.01, 0.01, 0.0, 0.0, 0.0]\n",
+        step * f64::from(steps)
+    )
+}
+
+/// The stability check tests |R(step lambda)| <= 1 for every eigenvalue: the zeta = 0.53 truck
+/// at 0.0145 s (|lambda| step = 2.71, inside a modulus bound of 2.8) is rejected, and integrating
+/// it there anyway does diverge; a step just below the reported limit runs and decays.
+#[test]
+fn rk4_stability_check_uses_the_whole_stability_region() {
+    let probe = sim(&zeta_053_truck(1e-4, 100));
+    let eig = vdyn::analysis::one_sided_eigenvalues(&probe.model, &probe.initial_state);
+    let fastest = eig
+        .iter()
+        .copied()
+        .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+        .unwrap();
+    let zeta = -fastest.re / fastest.norm();
+    assert!((zeta - 0.53).abs() < 0.02, "zeta {zeta}");
+    assert!(
+        fastest.norm() * 0.0145 < 2.8,
+        "a |lambda| step bound would pass it"
+    );
+    let limit = probe.step_limit;
+    assert!(limit < 0.0145 && limit > 0.0135, "limit {limit}");
+
+    let rejected = Simulation::prepare(scenario(&zeta_053_truck(0.0145, 200)));
+    assert!(
+        matches!(rejected, Err(vdyn::Error::Unstable { limit: l, .. }) if l == limit),
+        "{rejected:?}"
+    );
+    // Past the limit the integration does blow up: the rejection is not over-cautious.
+    let blown = vdyn::integrate::integrate(
+        &probe.model,
+        probe.initial_state,
+        0.0145,
+        400,
+        &mut vdyn::integrate::NoObserver,
+    );
+    assert!(
+        matches!(blown, Err(vdyn::Error::Diverged { .. })),
+        "{blown:?}"
+    );
+
+    // Just below it: runs 400 steps, and the wheels settle towards rest.
+    let below = (limit * 0.999 * 1e6).floor() / 1e6;
+    let s = sim(&zeta_053_truck(below, 400));
+    let y = s.run_with(&mut vdyn::integrate::NoObserver).unwrap();
+    for i in 0..4 {
+        let moved = (y[i] - s.equilibrium[i]).abs();
+        assert!(
+            moved < 1e-3,
+            "wheel {i} is {moved} m from rest after 400 steps"
+        );
+    }
+}

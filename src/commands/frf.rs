@@ -4,7 +4,7 @@ use super::UsageError;
 use crate::cli::FrfArgs;
 use anyhow::{Context, Result};
 use std::process::ExitCode;
-use vdyn::frf::{self, FrfInput};
+use vdyn::analysis::frf::{self, FrfInput};
 use vdyn::output::write_atomic;
 use vdyn::{Scenario, Simulation};
 

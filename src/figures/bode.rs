@@ -3,8 +3,8 @@
 
 use super::panel;
 use super::plot::{draw, Figure, Panel, Series};
+use crate::analysis::frf::{output_names, NOUT};
 use crate::error::{Error, Result};
-use crate::frf::{output_names, NOUT};
 use nalgebra::Complex;
 use std::path::{Path, PathBuf};
 

@@ -1,7 +1,8 @@
 //! The history columns the figures draw, looked up in the history's own schema
 //! ([`HISTORY_COLUMNS`]) rather than spelled again here.
 
-use crate::output::{HISTORY_COLUMNS, WHEEL_NAMES};
+use crate::metrics::WHEEL_NAMES;
+use crate::output::HISTORY_COLUMNS;
 
 /// One per-wheel column of the history.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -13,7 +13,8 @@
 use super::plan::{Axis, Shard};
 use super::run::CaseResult;
 use crate::error::{Error, Result};
-use crate::output::{AtomicFile, DofStats};
+use crate::metrics::{DOF_METRICS, SWEEP_DOF_METRICS};
+use crate::output::AtomicFile;
 use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -52,17 +53,6 @@ pub fn shard_file_pattern() -> String {
     SHARD_NAME.join("*")
 }
 
-/// A per-DOF statistic: its name and its value.
-type DofColumn = (&'static str, fn(&DofStats) -> f64);
-
-/// The per-DOF statistics of `sweep.csv`, in column order: the column is `<dof>_<name>`.
-const DOF_COLUMNS: [DofColumn; 4] = [
-    ("amplitude", |s| s.amplitude),
-    ("peak_to_peak", |s| s.peak_to_peak),
-    ("min", |s| s.min),
-    ("max", |s| s.max),
-];
-
 /// The header of `sweep.csv` for these axes: `case`, one column per axis, `status`,
 /// `message`, then the statistics of each DOF.
 pub fn csv_header(axes: &[Axis]) -> Vec<String> {
@@ -71,8 +61,8 @@ pub fn csv_header(axes: &[Axis]) -> Vec<String> {
     h.push("status".into());
     h.push("message".into());
     for dof in crate::model::DOF_NAMES {
-        for (stat, _) in DOF_COLUMNS {
-            h.push(format!("{dof}_{stat}"));
+        for k in SWEEP_DOF_METRICS {
+            h.push(format!("{dof}_{}", DOF_METRICS[k].name));
         }
     }
     h
@@ -91,9 +81,9 @@ fn write_csv_row<W: Write>(
     w.write_field(r.status.name())?;
     w.write_field(&r.message)?;
     for k in 0..crate::model::DOF {
-        for (_, value) in DOF_COLUMNS {
+        for m in SWEEP_DOF_METRICS {
             match &r.dofs {
-                Some(d) => w.write_field(fmt.format(value(&d[k])))?,
+                Some(d) => w.write_field(fmt.format((DOF_METRICS[m].get)(&d[k])))?,
                 None => w.write_field("")?,
             }
         }

@@ -3,7 +3,7 @@
 
 use super::plan::{case, case_count, Axis, Case, Shard};
 use crate::error::{Error, Result};
-use crate::output::{DofStats, Summary};
+use crate::metrics::{DofStats, Summary};
 use crate::scenario::Scenario;
 use crate::sim::Simulation;
 use rayon::prelude::*;

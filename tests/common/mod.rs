@@ -5,6 +5,11 @@ use std::path::{Path, PathBuf};
 use vdyn::integrate::{Interval, Observer, Sample};
 use vdyn::{Result, Scenario, Simulation, State};
 
+/// The `vdyn` binary of this build, as a command to run.
+pub fn vdyn() -> assert_cmd::Command {
+    assert_cmd::Command::cargo_bin("vdyn").expect("binary built")
+}
+
 /// The repository root.
 pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
