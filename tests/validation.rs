@@ -544,8 +544,8 @@ fn rk4_stability_check_uses_the_whole_stability_region() {
     let below = (limit * 0.999 * 1e6).floor() / 1e6;
     let s = sim(&zeta_053_truck(below, 400));
     let y = s.run_with(&mut vdyn::integrate::NoObserver).unwrap();
-    for i in 0..4 {
-        let moved = (y[i] - s.equilibrium[i]).abs();
+    for (i, (x, rest)) in y.iter().zip(&s.equilibrium).take(4).enumerate() {
+        let moved = (x - rest).abs();
         assert!(
             moved < 1e-3,
             "wheel {i} is {moved} m from rest after 400 steps"
