@@ -12,6 +12,8 @@ use crate::table;
 pub const SPRING_HEADER: [&str; 2] = ["deflection_m", "force_n"];
 /// Column names of a damper table.
 pub const DAMPER_HEADER: [&str; 2] = ["velocity_m_s", "force_n"];
+/// Column names of a travel stop table.
+pub const STOP_HEADER: [&str; 2] = ["penetration_m", "force_n"];
 
 /// A validated piecewise-linear curve: at least two points, x strictly increasing, all finite.
 /// Segment slopes and intercepts are precomputed so that an evaluation is one multiply-add.

@@ -5,7 +5,7 @@
 use crate::analysis::{self, one_sided_eigenvalues, rest_state};
 use crate::error::{Error, Result};
 use crate::integrate::{self, rk4, Both, Grid, NoObserver, Observer, OutputGrid};
-use crate::metrics::{Summary, SummaryBuilder};
+use crate::metrics::{Reference, Summary, SummaryBuilder};
 use crate::model::{Model, State, DOF};
 use crate::output::{AtomicFile, HistoryWriter, PendingHistory};
 use crate::scenario::{Initial, Scenario};
@@ -63,6 +63,12 @@ impl Simulation {
         })
     }
 
+    /// What the wheel figures of a run are measured against: the vehicle at rest in static
+    /// equilibrium.
+    pub fn reference(&self) -> Reference {
+        Reference::at_rest(&self.model, &self.equilibrium)
+    }
+
     /// The history's output grid: every `output_step` over the run.
     pub fn output_grid(&self) -> OutputGrid {
         OutputGrid::new(self.scenario.run.output_step, self.scenario.run.duration)
@@ -82,7 +88,7 @@ impl Simulation {
 
     /// Run with `extra` observing beside the summary; return the summary and the final state.
     pub fn run_observed<O: Observer + ?Sized>(&self, extra: &mut O) -> Result<(Summary, State)> {
-        let mut summary = SummaryBuilder::new();
+        let mut summary = SummaryBuilder::with_reference(self.reference());
         let last = self.run_with(&mut Both {
             first: &mut summary,
             second: extra,

@@ -68,6 +68,17 @@ fn assert_json_contains(golden: &serde_json::Value, new: &serde_json::Value, at:
                 assert_json_contains(a, b, &format!("{at}[{i}]"));
             }
         }
+        // `wheels` was a list in wheel order and is now a map keyed by the wheel number
+        // ("1" .. "4"), so that a flattened summary names its columns `wheels.1.<name>`: the
+        // one documented change of layout. Every value must still be there, under its number.
+        (Value::Array(g), Value::Object(n)) if at.ends_with(".wheels") => {
+            assert_eq!(g.len(), n.len(), "{at}: number of wheels changed");
+            for (i, a) in g.iter().enumerate() {
+                let key = (i + 1).to_string();
+                let b = n.get(&key).unwrap_or_else(|| panic!("{at}.{key} is gone"));
+                assert_json_contains(a, b, &format!("{at}.{key}"));
+            }
+        }
         (a, b) => assert_eq!(a, b, "{at} changed"),
     }
 }

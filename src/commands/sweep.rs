@@ -91,6 +91,7 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
         axes: sw.axes.clone(),
         total_cases: total,
         shard,
+        corner_columns: vdyn::metrics::flat_names(sw.base.vehicle.tire_contact),
     };
     let written = SweepWriter::paths(&header, &args.output);
     let mut writer = SweepWriter::create(&header, &args.output)?;

@@ -4,9 +4,13 @@
 
 pub mod dof;
 pub mod summary;
+pub mod wheel;
 
 pub use dof::{DofStats, DOF_METRICS, SWEEP_DOF_METRICS};
-pub use summary::{Dofs, Peak, Summary, SummaryBuilder, WheelStats, WHEEL_NAMES};
+pub use summary::{ByWheel, Dofs, Peak, Summary, SummaryBuilder, WheelStats, WHEEL_NAMES};
+pub use wheel::{
+    flat_names, Flat, Reference, Travel, Value, WheelLoad, TRAVEL_METRICS, WHEEL_METRICS,
+};
 
 /// The unit of a metric.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

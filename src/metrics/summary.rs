@@ -7,8 +7,12 @@
 //! mean over the samples.
 
 use super::dof::{DofStats, DOF_METRICS};
+use super::wheel::{
+    CornerAccumulator, Reference, Travel, Value, WheelLoad, TRAVEL_METRICS, WHEEL_METRICS,
+};
 use crate::error::Result;
 use crate::integrate::{Interval, Observer, Sample};
+use crate::model::Contact;
 use crate::model::{DOF, DOF_NAMES};
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
@@ -39,8 +43,8 @@ pub struct Peak {
     pub t: f64,
 }
 
-/// Extremes at one wheel, N and m.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// Extremes at one wheel, N and m, and its road holding.
+#[derive(Debug, Clone, PartialEq)]
 pub struct WheelStats {
     /// Wheel name.
     pub wheel: &'static str,
@@ -60,6 +64,54 @@ pub struct WheelStats {
     pub spring_extrapolated_steps: u64,
     /// Steps at which the damper was evaluated outside its table.
     pub damper_extrapolated_steps: u64,
+    /// Road holding.
+    pub load: WheelLoad,
+    /// Contact model (selects the road-holding metrics reported).
+    pub contact: Contact,
+}
+
+impl Serialize for WheelStats {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(None)?;
+        m.serialize_entry("wheel", self.wheel)?;
+        m.serialize_entry("tire_force_min", &self.tire_force_min)?;
+        m.serialize_entry("tire_force_max", &self.tire_force_max)?;
+        m.serialize_entry("susp_force_min", &self.susp_force_min)?;
+        m.serialize_entry("susp_force_max", &self.susp_force_max)?;
+        m.serialize_entry("susp_defl_min", &self.susp_defl_min)?;
+        m.serialize_entry("susp_defl_max", &self.susp_defl_max)?;
+        m.serialize_entry("spring_extrapolated_steps", &self.spring_extrapolated_steps)?;
+        m.serialize_entry("damper_extrapolated_steps", &self.damper_extrapolated_steps)?;
+        for metric in WHEEL_METRICS.iter().filter(|x| x.applies.to(self.contact)) {
+            m.serialize_entry(metric.name, &(metric.value)(&self.load))?;
+        }
+        m.end()
+    }
+}
+
+/// Four per-corner records serialised as a map keyed `"1"` .. `"4"` (the paper's wheel
+/// numbers), as `summary.json` `wheels` and `travel` are.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ByWheel<T>(pub [T; 4]);
+
+impl<T: Serialize> Serialize for ByWheel<T> {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(Some(4))?;
+        for (i, v) in self.0.iter().enumerate() {
+            m.serialize_entry(&(i + 1).to_string(), v)?;
+        }
+        m.end()
+    }
+}
+
+impl Serialize for Travel {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(Some(TRAVEL_METRICS.len()))?;
+        for metric in &TRAVEL_METRICS {
+            m.serialize_entry(metric.name, &(metric.value)(self))?;
+        }
+        m.end()
+    }
 }
 
 /// The summary of one run (`summary.json`).
@@ -77,8 +129,10 @@ pub struct Summary {
     pub dofs: Dofs,
     /// Largest |bounce acceleration| of the platform, m/s^2.
     pub peak_platform_acceleration: Peak,
-    /// Per-wheel extremes and extrapolation counts.
-    pub wheels: Vec<WheelStats>,
+    /// Per-wheel extremes, extrapolation counts and road holding, keyed "1" .. "4".
+    pub wheels: ByWheel<WheelStats>,
+    /// Per-corner suspension travel, keyed "1" .. "4".
+    pub travel: ByWheel<Travel>,
     /// Total steps with any curve evaluated outside its table, summed over elements.
     pub extrapolated_samples: u64,
 }
@@ -106,6 +160,7 @@ pub struct SummaryBuilder {
     defl: [(f64, f64); 4],
     spring_out: [u64; 4],
     damper_out: [u64; 4],
+    corners: CornerAccumulator,
 }
 
 impl Default for SummaryBuilder {
@@ -115,8 +170,14 @@ impl Default for SummaryBuilder {
 }
 
 impl SummaryBuilder {
-    /// An empty accumulator.
+    /// An empty accumulator whose wheel figures are measured against a vehicle with no static
+    /// load (for tests of the DOF statistics).
     pub fn new() -> SummaryBuilder {
+        SummaryBuilder::with_reference(Reference::default())
+    }
+
+    /// An empty accumulator measuring the wheels against `reference`.
+    pub fn with_reference(reference: Reference) -> SummaryBuilder {
         let empty = (f64::INFINITY, f64::NEG_INFINITY);
         SummaryBuilder {
             count: 0,
@@ -136,6 +197,7 @@ impl SummaryBuilder {
             defl: [empty; 4],
             spring_out: [0; 4],
             damper_out: [0; 4],
+            corners: CornerAccumulator::new(reference),
         }
     }
 
@@ -152,19 +214,21 @@ impl SummaryBuilder {
             t_min: self.t_min[i],
             t_max: self.t_max[i],
         });
-        let wheels = (0..4)
-            .map(|i| WheelStats {
-                wheel: WHEEL_NAMES[i],
-                tire_force_min: self.tire[i].0,
-                tire_force_max: self.tire[i].1,
-                susp_force_min: self.susp[i].0,
-                susp_force_max: self.susp[i].1,
-                susp_defl_min: self.defl[i].0,
-                susp_defl_max: self.defl[i].1,
-                spring_extrapolated_steps: self.spring_out[i],
-                damper_extrapolated_steps: self.damper_out[i],
-            })
-            .collect();
+        let (loads, travel) = self.corners.finish();
+        let contact = self.corners.contact();
+        let wheels = std::array::from_fn(|i| WheelStats {
+            wheel: WHEEL_NAMES[i],
+            tire_force_min: self.tire[i].0,
+            tire_force_max: self.tire[i].1,
+            susp_force_min: self.susp[i].0,
+            susp_force_max: self.susp[i].1,
+            susp_defl_min: self.defl[i].0,
+            susp_defl_max: self.defl[i].1,
+            spring_extrapolated_steps: self.spring_out[i],
+            damper_extrapolated_steps: self.damper_out[i],
+            load: loads[i],
+            contact,
+        });
         Summary {
             scenario: scenario.to_string(),
             steps: self.count.saturating_sub(1),
@@ -172,7 +236,8 @@ impl SummaryBuilder {
             duration: self.last_t,
             dofs: Dofs(dofs),
             peak_platform_acceleration: self.acc,
-            wheels,
+            wheels: ByWheel(wheels),
+            travel: ByWheel(travel),
             extrapolated_samples: self.spring_out.iter().sum::<u64>()
                 + self.damper_out.iter().sum::<u64>(),
         }
@@ -232,6 +297,7 @@ impl Observer for SummaryBuilder {
             self.spring_out[i] += rec.spring_outside[i] as u64;
             self.damper_out[i] += rec.damper_outside[i] as u64;
         }
+        self.corners.sample(sample, step, w);
         self.count += 1;
         self.last_t = t;
         Ok(())
@@ -239,23 +305,68 @@ impl Observer for SummaryBuilder {
 }
 
 impl Summary {
-    /// `summary.csv`: one row per DOF, columns `dof` and [`DOF_METRICS`].
+    /// `summary.csv`: one row per DOF, columns `dof` and [`DOF_METRICS`], then the wheel
+    /// ([`WHEEL_METRICS`]) and travel ([`TRAVEL_METRICS`]) figures of this contact model, filled
+    /// on the rows of the wheel DOFs x1 .. x4 and empty on the platform's.
     pub fn to_csv(&self) -> String {
+        let contact = self.wheels.0[0].contact;
+        let wheel_metrics = || WHEEL_METRICS.iter().filter(move |m| m.applies.to(contact));
+        let travel_metrics = || TRAVEL_METRICS.iter().filter(move |m| m.applies.to(contact));
         let mut out = String::from("dof");
-        for m in &DOF_METRICS {
+        for name in DOF_METRICS
+            .iter()
+            .map(|m| m.name)
+            .chain(wheel_metrics().map(|m| m.name))
+            .chain(travel_metrics().map(|m| m.name))
+        {
             out.push(',');
-            out += m.name;
+            out += name;
         }
         out.push('\n');
-        for (name, st) in DOF_NAMES.iter().zip(&self.dofs.0) {
+        for (k, (name, st)) in DOF_NAMES.iter().zip(&self.dofs.0).enumerate() {
             out += name;
             for v in st.values() {
                 out.push(',');
                 out += &v.to_string();
             }
+            let corner = (k < 4).then_some(k);
+            for m in wheel_metrics() {
+                out.push(',');
+                out += &csv_cell(corner.map(|i| (m.value)(&self.wheels.0[i].load)));
+            }
+            for m in travel_metrics() {
+                out.push(',');
+                out += &csv_cell(corner.map(|i| (m.value)(&self.travel.0[i])));
+            }
             out.push('\n');
         }
         out
+    }
+
+    /// The wheel and travel figures, named by [`super::wheel::flat_names`].
+    pub fn corner_values(&self) -> super::wheel::Flat {
+        let loads = std::array::from_fn(|i| self.wheels.0[i].load);
+        let values = super::wheel::flat_values(self.contact(), &loads, &self.travel.0);
+        super::wheel::Flat(
+            super::wheel::flat_names(self.contact())
+                .into_iter()
+                .zip(values)
+                .collect(),
+        )
+    }
+
+    /// The tyres' contact model of the run.
+    pub fn contact(&self) -> Contact {
+        self.wheels.0[0].contact
+    }
+}
+
+/// A `summary.csv` cell: numbers as elsewhere in the file, counts as integers, nothing empty.
+fn csv_cell(v: Option<Value>) -> String {
+    match v {
+        Some(Value::Number(x)) => x.to_string(),
+        Some(Value::Count(n)) => n.to_string(),
+        Some(Value::Missing) | None => String::new(),
     }
 }
 
@@ -331,10 +442,9 @@ mod tests {
         feed(&mut b, &[(0.0, 1.0), (0.5, 3.0)]);
         let csv = b.finish("t", 0.5).to_csv();
         let mut lines = csv.lines();
-        assert_eq!(
-            lines.next().unwrap(),
-            "dof,initial,min,max,peak_to_peak,amplitude,rms,t_min,t_max"
-        );
+        assert!(lines.next().unwrap().starts_with(
+            "dof,initial,min,max,peak_to_peak,amplitude,rms,t_min,t_max,static_load_n,"
+        ));
         assert_eq!(lines.count(), DOF);
     }
 }

@@ -40,6 +40,14 @@ pub struct CornerRecord {
     pub susp_force: [f64; 4],
     /// Tyre force `F_i1`, N (tension +).
     pub tire_force: [f64; 4],
+    /// Tyre deflection `x_i - z_i`, m (extension +; negative in contact).
+    pub tire_defl: [f64; 4],
+    /// The stops' share of `susp_force`, N (tension +).
+    pub stop_force: [f64; 4],
+    /// The bump stop is engaged.
+    pub bump_engaged: [bool; 4],
+    /// The rebound stop is engaged.
+    pub rebound_engaged: [bool; 4],
     /// The spring was evaluated outside its table.
     pub spring_outside: [bool; 4],
     /// The damper was evaluated outside its table.
@@ -80,7 +88,7 @@ impl Model {
     pub fn new(vehicle: Vehicle, road: Road, kinematics: Kinematics, speed: f64) -> Model {
         Model {
             inv_mass: std::array::from_fn(|i| 1.0 / vehicle.axle(i).unsprung_mass),
-            tyres: std::array::from_fn(|i| vehicle.axle(i).tyre()),
+            tyres: std::array::from_fn(|i| vehicle.axle(i).tyre(vehicle.tire_contact)),
             suspensions: std::array::from_fn(|i| vehicle.axle(i).suspension()),
             corners: geometry::corners(&vehicle),
             inv_mp: 1.0 / vehicle.sprung_mass,
@@ -128,6 +136,11 @@ impl Model {
     /// The corners as chassis points (1 FL, 2 RL, 3 FR, 4 RR).
     pub fn corners(&self) -> &[ChassisPoint; 4] {
         &self.corners
+    }
+
+    /// The suspensions (1 FL, 2 RL, 3 FR, 4 RR).
+    pub fn suspensions(&self) -> &[CornerSuspension; 4] {
+        &self.suspensions
     }
 
     /// The tyres (1 FL, 2 RL, 3 FR, 4 RR).
@@ -187,8 +200,9 @@ impl Model {
             let defl = u - q[i];
             let vel = ud - qd[i];
             // Eq. (3): suspension (i2) and tyre (i1) forces.
-            let f2 = self.suspensions[i].force(defl, vel, &mut scratch.suspension[i]);
-            let f1 = self.tyres[i].force(q[i] - z[i], qd[i] - zd[i]);
+            let (f2, stop) = self.suspensions[i].force(defl, vel, &mut scratch.suspension[i]);
+            let tire_defl = q[i] - z[i];
+            let f1 = self.tyres[i].force(tire_defl, qd[i] - zd[i]);
             // Eq. (1), unsprung masses: m_i x_i'' = F_i2 - F_i1 - m_i g.
             dy[DOF + i] = (f2 - f1) * self.inv_mass[i] - self.g;
             f2s[i] = f2;
@@ -201,6 +215,9 @@ impl Model {
                 rec.susp_vel[i] = vel;
                 rec.susp_force[i] = f2;
                 rec.tire_force[i] = f1;
+                rec.tire_defl[i] = tire_defl;
+                rec.stop_force[i] = stop;
+                (rec.bump_engaged[i], rec.rebound_engaged[i]) = self.suspensions[i].engaged(defl);
                 (rec.spring_outside[i], rec.damper_outside[i]) =
                     self.suspensions[i].outside(defl, vel);
             }

@@ -13,4 +13,6 @@ pub mod vehicle;
 pub use eom::{CornerRecord, Model, Scratch, State, DOF, DOF_NAMES, NSTATE};
 pub use geometry::{ChassisPoint, Kinematics};
 pub use road::{Feature, Road, Side};
+pub use suspension::{CornerSuspension, Stop};
+pub use tyre::{Contact, Tyre};
 pub use vehicle::{Axle, Vehicle};

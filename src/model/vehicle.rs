@@ -15,6 +15,12 @@ pub struct Axle {
     pub spring: Element,
     /// Suspension damper, `F(velocity)`; velocity in m/s, positive in extension.
     pub damper: Element,
+    /// Bump stop, if any (not scaled by the stiffness factor, not linearised).
+    pub bump_stop: Option<super::suspension::Stop>,
+    /// Rebound stop, if any.
+    pub rebound_stop: Option<super::suspension::Stop>,
+    /// Tyre radius, m (> 0), for tyre enveloping.
+    pub tire_radius: Option<f64>,
 }
 
 /// The vehicle of paper Fig. 1.
@@ -38,14 +44,17 @@ pub struct Vehicle {
     pub front: Axle,
     /// Rear axle (wheels 2 and 4).
     pub rear: Axle,
+    /// How the tyres meet the road.
+    pub tire_contact: super::tyre::Contact,
 }
 
 impl Axle {
     /// The axle's tyre.
-    pub fn tyre(&self) -> super::tyre::Tyre {
+    pub fn tyre(&self, contact: super::tyre::Contact) -> super::tyre::Tyre {
         super::tyre::Tyre {
             stiffness: self.tire_stiffness,
             damping: self.tire_damping,
+            contact,
         }
     }
 
@@ -54,6 +63,8 @@ impl Axle {
         super::suspension::CornerSuspension {
             spring: self.spring.clone(),
             damper: self.damper.clone(),
+            bump_stop: self.bump_stop.clone(),
+            rebound_stop: self.rebound_stop.clone(),
         }
     }
 }

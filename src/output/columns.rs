@@ -79,8 +79,38 @@ pub const TIRE_FORCE: Group = Group {
     fill: |s, o| o.copy_from_slice(&s.rec.tire_force),
 };
 
+/// Tyre contact.
+pub const CONTACT: Group = Group {
+    names: &["contact1", "contact2", "contact3", "contact4"],
+    unit: "-",
+    doc: "1 while the tyre touches the road (its deflection is compressive), 0 off the road",
+    fill: |s, o| {
+        for (v, d) in o.iter_mut().zip(&s.rec.tire_defl) {
+            *v = f64::from(u8::from(crate::model::Tyre::in_contact(*d)));
+        }
+    },
+};
+/// Stop forces.
+pub const STOP_FORCE: Group = Group {
+    names: &["stop_force1", "stop_force2", "stop_force3", "stop_force4"],
+    unit: "N",
+    doc: "the bump and rebound stops' share of susp_force (tension +)",
+    fill: |s, o| o.copy_from_slice(&s.rec.stop_force),
+};
+/// Tyre loads.
+pub const TIRE_LOAD: Group = Group {
+    names: &["tire_load1", "tire_load2", "tire_load3", "tire_load4"],
+    unit: "N",
+    doc: "tyre load, -tire_force (compression +): the wheel load",
+    fill: |s, o| {
+        for (v, f) in o.iter_mut().zip(&s.rec.tire_force) {
+            *v = -f;
+        }
+    },
+};
+
 /// Every group, in file order.
-pub const GROUPS: [Group; 8] = [
+pub const GROUPS: [Group; 11] = [
     TIME,
     ROAD,
     DISPLACEMENT,
@@ -89,6 +119,9 @@ pub const GROUPS: [Group; 8] = [
     SUSP_DEFL,
     SUSP_FORCE,
     TIRE_FORCE,
+    CONTACT,
+    STOP_FORCE,
+    TIRE_LOAD,
 ];
 
 /// Number of history columns.

@@ -14,6 +14,11 @@ pub const GRAVITY: f64 = 9.81;
 /// N s/m.
 pub const TIRE_DAMPING: f64 = 0.0;
 
+/// `tire.contact`.
+pub const TIRE_CONTACT: crate::model::Contact = crate::model::Contact::Unilateral;
+/// `tire.enveloping`.
+pub const TIRE_ENVELOPING: super::Enveloping = super::Enveloping::None;
+
 /// `suspension.model`.
 pub const SUSPENSION_MODEL: SuspensionModel = SuspensionModel::Nonlinear;
 /// `suspension.stiffness_factor`: multiplier of both springs' forces (dimensionless).

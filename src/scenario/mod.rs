@@ -131,6 +131,19 @@ pub struct Scenario {
     /// `[comfort] point`: `[x, y]` in chassis coordinates (m, x forward from the centre of
     /// mass, y to the left) where `vdyn frf` reports the vertical acceleration.
     pub comfort_point: [f64; 2],
+    /// `[tire] enveloping`.
+    pub enveloping: Enveloping,
+}
+
+/// How a tyre follows the road's shape (`[tire] enveloping`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Enveloping {
+    /// Point contact: the wheel follows the road elevation under it (the paper's).
+    #[default]
+    None,
+    /// The wheel follows the lowest point of a rigid circle of the axle's `tire_radius`
+    /// rolling on its track.
+    RollingCircle,
 }
 
 impl Scenario {
@@ -185,7 +198,8 @@ impl Scenario {
                     })?
             }
         };
-        let vehicle = cx.vehicle(&rv)?;
+        let (contact, enveloping) = cx.tire(&raw.tire)?;
+        let vehicle = cx.vehicle(&rv, contact, enveloping)?;
         let suspension = cx.suspension(&raw.suspension)?;
         let (road, road_file) = cx.road(&raw.road, &table("road"))?;
         let run = cx.run(&raw.run)?;
@@ -193,6 +207,7 @@ impl Scenario {
         let comfort_point = cx.comfort(&raw.comfort)?;
         Ok(Scenario {
             comfort_point,
+            enveloping,
             name,
             description: raw.description,
             source: file.to_path_buf(),

@@ -5,10 +5,16 @@
 //! `[vehicle]` table is laid over it key by key ([`overlay`]) before the result is deserialised
 //! once, so a new vehicle key needs no merge code.
 
-use crate::curve::{Curve, DAMPER_HEADER, SPRING_HEADER};
+use crate::curve::{Curve, DAMPER_HEADER, SPRING_HEADER, STOP_HEADER};
 use crate::error::Result;
 
-/// The keys both load states share: geometry, tyres and the embedded curves.
+/// The keys both load states share: geometry, tyres, the embedded curves and the stops.
+///
+/// The stops and the tyre radius are representative, not the paper's (its model has neither):
+/// a 0.38 m tyre radius (a 7.50 R16 light-truck tyre); bump stops 0.25 m into compression from
+/// the springs' free length and rebound stops at the free length, which leaves the loaded truck
+/// (static deflections about 0.18 m front, 0.13 m rear) 0.07 m and 0.12 m of bump travel and the
+/// unloaded one more, as on a real truck.
 const LIGHT_TRUCK: &str = r#"
 track = 1.7
 height = 2.19
@@ -19,6 +25,9 @@ tire_stiffness = 1.0e6
 tire_damping = 500.0
 spring = "builtin:front_spring"
 damper = "builtin:front_damper"
+tire_radius = 0.38
+bump_stop = { at = -0.25, force = "builtin:bump_stop" }
+rebound_stop = { at = 0.0, force = "builtin:rebound_stop" }
 
 [rear]
 unsprung_mass = 60.0
@@ -26,6 +35,9 @@ tire_stiffness = 2.0e6
 tire_damping = 1000.0
 spring = "builtin:rear_spring"
 damper = "builtin:rear_damper"
+tire_radius = 0.38
+bump_stop = { at = -0.25, force = "builtin:bump_stop" }
+rebound_stop = { at = 0.0, force = "builtin:rebound_stop" }
 "#;
 
 /// Each preset: its name and the keys it adds to [`LIGHT_TRUCK`]. Inertias are the values the
@@ -65,7 +77,7 @@ pub const PRESET_NAMES: [&str; PRESETS.len()] = {
 };
 
 /// Embedded curve tables: (name used in `ElementSpec::File` as `builtin:<name>`, CSV text).
-const BUILTIN_CURVES: [(&str, &str); 4] = [
+const BUILTIN_CURVES: [(&str, &str); 6] = [
     (
         "front_spring",
         include_str!("../../curves/front_spring.csv"),
@@ -76,6 +88,11 @@ const BUILTIN_CURVES: [(&str, &str); 4] = [
         include_str!("../../curves/front_damper.csv"),
     ),
     ("rear_damper", include_str!("../../curves/rear_damper.csv")),
+    ("bump_stop", include_str!("../../curves/bump_stop.csv")),
+    (
+        "rebound_stop",
+        include_str!("../../curves/rebound_stop.csv"),
+    ),
 ];
 
 /// Prefix marking an embedded curve in an [`ElementSpec::File`](super::raw::ElementSpec::File).
@@ -89,6 +106,8 @@ pub fn builtin_curve(name: &str) -> Option<Result<Curve>> {
         .map(|(n, text)| {
             let header = if n.ends_with("spring") {
                 SPRING_HEADER
+            } else if n.ends_with("stop") {
+                STOP_HEADER
             } else {
                 DAMPER_HEADER
             };

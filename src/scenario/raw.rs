@@ -21,6 +21,29 @@ pub struct RawScenario {
     pub run: RawRun,
     #[serde(default)]
     pub comfort: RawComfort,
+    #[serde(default)]
+    pub tire: RawTire,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTire {
+    pub contact: Option<ContactName>,
+    pub enveloping: Option<EnvelopingName>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactName {
+    Unilateral,
+    Bilateral,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum EnvelopingName {
+    None,
+    RollingCircle,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -55,6 +78,48 @@ pub struct RawAxle {
     pub tire_damping: Option<f64>,
     pub spring: Option<ElementSpec>,
     pub damper: Option<ElementSpec>,
+    pub bump_stop: Option<StopSpec>,
+    pub rebound_stop: Option<StopSpec>,
+    pub tire_radius: Option<f64>,
+}
+
+/// A travel stop in the TOML: `{ at = -0.24, force = 2.0e6 }` (a rate, N/m) or
+/// `{ at = ..., force = "curves/bump_stop.csv" }`, or `"none"` to remove a preset's stop.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StopSpec {
+    None,
+    Stop(RawStop),
+}
+
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawStop {
+    pub at: Option<f64>,
+    pub force: Option<ElementSpec>,
+}
+
+impl<'de> Deserialize<'de> for StopSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = StopSpec;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str(
+                    "a stop `{ at = DEFLECTION_M, force = RATE_N_PER_M or \"CSV\" }` or \"none\"",
+                )
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<StopSpec, E> {
+                match v {
+                    "none" => Ok(StopSpec::None),
+                    other => Err(E::invalid_value(de::Unexpected::Str(other), &self)),
+                }
+            }
+            fn visit_map<A: de::MapAccess<'de>>(self, map: A) -> Result<StopSpec, A::Error> {
+                RawStop::deserialize(de::value::MapAccessDeserializer::new(map)).map(StopSpec::Stop)
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 /// A suspension element in the TOML: a linear rate (number) or a CSV path (string).

@@ -5,11 +5,14 @@ use super::raw::{
     road_kind_keys, ElementSpec, InitialName, InitialSpec, KinematicsName, RawAxle, RawComfort,
     RawRoad, RawRun, RawSuspension, RawVehicle, RoadKind, SideName, SuspensionModelName,
 };
-use super::{defaults, presets, Factors, Initial, RunSettings, Suspension, SuspensionModel};
-use crate::curve::{Curve, Element, DAMPER_HEADER, SPRING_HEADER};
+use super::raw::{ContactName, EnvelopingName, RawTire, StopSpec};
+use super::{
+    defaults, presets, Enveloping, Factors, Initial, RunSettings, Suspension, SuspensionModel,
+};
+use crate::curve::{Curve, Element, DAMPER_HEADER, SPRING_HEADER, STOP_HEADER};
 use crate::error::{Error, Result};
 use crate::model::vehicle::{pitch_inertia_eq5, roll_inertia_eq5};
-use crate::model::{Axle, Feature, Kinematics, Road, Side, Vehicle, DOF};
+use crate::model::{Axle, Contact, Feature, Kinematics, Road, Side, Stop, Vehicle, DOF};
 use crate::table;
 use std::path::{Path, PathBuf};
 
@@ -103,8 +106,28 @@ impl Ctx<'_> {
         }
     }
 
+    /// `[tire]`: the contact model and the enveloping.
+    pub fn tire(&self, rt: &RawTire) -> Result<(Contact, Enveloping)> {
+        let contact = match rt.contact {
+            None => defaults::TIRE_CONTACT,
+            Some(ContactName::Unilateral) => Contact::Unilateral,
+            Some(ContactName::Bilateral) => Contact::Bilateral,
+        };
+        let enveloping = match rt.enveloping {
+            None => defaults::TIRE_ENVELOPING,
+            Some(EnvelopingName::None) => Enveloping::None,
+            Some(EnvelopingName::RollingCircle) => Enveloping::RollingCircle,
+        };
+        Ok((contact, enveloping))
+    }
+
     /// `[vehicle]`, its preset (if any) already merged in.
-    pub fn vehicle(&self, rv: &RawVehicle) -> Result<Vehicle> {
+    pub fn vehicle(
+        &self,
+        rv: &RawVehicle,
+        tire_contact: Contact,
+        enveloping: Enveloping,
+    ) -> Result<Vehicle> {
         let need = |key: &str, v: Option<f64>, unit: &str| -> Result<f64> {
             let v = self.required(
                 key,
@@ -148,13 +171,14 @@ impl Ctx<'_> {
                 rv.gravity.unwrap_or(defaults::GRAVITY),
                 "m/s^2",
             )?,
-            front: self.axle("vehicle.front", &rv.front)?,
-            rear: self.axle("vehicle.rear", &rv.rear)?,
+            front: self.axle("vehicle.front", &rv.front, enveloping)?,
+            rear: self.axle("vehicle.rear", &rv.rear, enveloping)?,
+            tire_contact,
         })
     }
 
     /// `[vehicle.front]` or `[vehicle.rear]`, at key path `key`.
-    fn axle(&self, key: &str, raw: &RawAxle) -> Result<Axle> {
+    fn axle(&self, key: &str, raw: &RawAxle, enveloping: Enveloping) -> Result<Axle> {
         let k = |s: &str| format!("{key}.{s}");
         let spec = |s: &str, v: &Option<ElementSpec>| {
             v.clone().ok_or_else(|| {
@@ -164,6 +188,29 @@ impl Ctx<'_> {
                 )
             })
         };
+        let bump_stop = self.stop(&k("bump_stop"), &raw.bump_stop)?;
+        let rebound_stop = self.stop(&k("rebound_stop"), &raw.rebound_stop)?;
+        if let (Some(b), Some(r)) = (&bump_stop, &rebound_stop) {
+            if r.at <= b.at {
+                return Err(self.invalid(
+                    &k("rebound_stop.at"),
+                    format!(
+                        "is {} m, expected more than the bump stop's `at` = {} m (deflection is \
+                         extension +: the rebound stop sits above the bump stop)",
+                        r.at, b.at
+                    ),
+                ));
+            }
+        }
+        let tire_radius =
+            match raw.tire_radius {
+                Some(r) => Some(self.positive(&k("tire_radius"), r, "m")?),
+                None if enveloping == Enveloping::RollingCircle => return Err(self.invalid(
+                    &k("tire_radius"),
+                    "missing: `tire.enveloping = \"rolling-circle\"` needs the tyre radius in m",
+                )),
+                None => None,
+            };
         Ok(Axle {
             unsprung_mass: self.positive(
                 &k("unsprung_mass"),
@@ -186,7 +233,61 @@ impl Ctx<'_> {
             )?,
             spring: self.element(&k("spring"), &spec("spring", &raw.spring)?, true)?,
             damper: self.element(&k("damper"), &spec("damper", &raw.damper)?, false)?,
+            bump_stop,
+            rebound_stop,
+            tire_radius,
         })
+    }
+
+    /// A travel stop at key path `key`.
+    fn stop(&self, key: &str, spec: &Option<StopSpec>) -> Result<Option<Stop>> {
+        let raw = match spec {
+            None | Some(StopSpec::None) => return Ok(None),
+            Some(StopSpec::Stop(raw)) => raw,
+        };
+        let at = self.finite(
+            &format!("{key}.at"),
+            self.required(
+                &format!("{key}.at"),
+                raw.at,
+                "the suspension deflection in m where the stop touches (extension +)",
+            )?,
+            "m",
+        )?;
+        let fkey = format!("{key}.force");
+        let force = match &raw.force {
+            None => {
+                return Err(self.invalid(
+                    &fkey,
+                    "missing: expected a rate in N/m (number) or a CSV table \
+                     `penetration_m,force_n` (string)",
+                ))
+            }
+            Some(ElementSpec::Rate(r)) => Element::Linear(self.positive(&fkey, *r, "N/m")?),
+            Some(ElementSpec::File(f)) => {
+                let curve = match f.strip_prefix(presets::BUILTIN_PREFIX) {
+                    Some(name) => presets::builtin_curve(name).unwrap_or_else(|| {
+                        Err(self.invalid(&fkey, format!("no built-in curve `{name}`")))
+                    })?,
+                    None => self
+                        .read(f)
+                        .and_then(|(name, text)| Curve::from_csv(&name, &text, STOP_HEADER))
+                        .map_err(|e| self.referenced(&fkey, e))?,
+                };
+                check_stop_table(&curve).map_err(|m| {
+                    self.referenced(
+                        &fkey,
+                        Error::Table {
+                            source_name: self.path(f).display().to_string(),
+                            row: None,
+                            message: m,
+                        },
+                    )
+                })?;
+                Element::Table(curve)
+            }
+        };
+        Ok(Some(Stop { at, force }))
     }
 
     /// `[suspension]`.
@@ -431,4 +532,27 @@ impl Ctx<'_> {
 fn multiple_of(value: f64, step: f64) -> bool {
     let k = (value / step).round();
     k >= 1.0 && (k * step - value).abs() <= 1e-9 * value
+}
+
+/// A stop table's own rules: it starts at (0, 0) and its force is >= 0 and non-decreasing.
+fn check_stop_table(c: &Curve) -> std::result::Result<(), String> {
+    let (x, y) = (c.x(), c.y());
+    if x[0] != 0.0 || y[0] != 0.0 {
+        return Err(format!(
+            "the first row is ({}, {}), expected 0,0: no force at first touch",
+            x[0], y[0]
+        ));
+    }
+    for i in 1..y.len() {
+        if y[i] < y[i - 1] {
+            return Err(format!(
+                "force_n decreases from {} to {} at penetration {} m: a stop's force must be \
+                 non-decreasing",
+                y[i - 1],
+                y[i],
+                x[i]
+            ));
+        }
+    }
+    Ok(())
 }

@@ -13,7 +13,7 @@
 use super::plan::{Axis, Shard};
 use super::run::CaseResult;
 use crate::error::{Error, Result};
-use crate::metrics::{DOF_METRICS, SWEEP_DOF_METRICS};
+use crate::metrics::{Value, DOF_METRICS, SWEEP_DOF_METRICS};
 use crate::output::AtomicFile;
 use serde::{Deserialize, Serialize};
 use std::io::Write;
@@ -55,7 +55,7 @@ pub fn shard_file_pattern() -> String {
 
 /// The header of `sweep.csv` for these axes: `case`, one column per axis, `status`,
 /// `message`, then the statistics of each DOF.
-pub fn csv_header(axes: &[Axis]) -> Vec<String> {
+pub fn csv_header(axes: &[Axis], corner_columns: &[String]) -> Vec<String> {
     let mut h = vec!["case".to_string()];
     h.extend(axes.iter().map(|a| a.kind.name().to_string()));
     h.push("status".into());
@@ -65,6 +65,7 @@ pub fn csv_header(axes: &[Axis]) -> Vec<String> {
             h.push(format!("{dof}_{}", DOF_METRICS[k].name));
         }
     }
+    h.extend(corner_columns.iter().cloned());
     h
 }
 
@@ -72,6 +73,7 @@ pub fn csv_header(axes: &[Axis]) -> Vec<String> {
 fn write_csv_row<W: Write>(
     w: &mut csv::Writer<W>,
     r: &CaseResult,
+    corner_columns: &[String],
     fmt: &mut zmij::Buffer,
 ) -> csv::Result<()> {
     w.write_field(r.case.to_string())?;
@@ -86,6 +88,19 @@ fn write_csv_row<W: Write>(
                 Some(d) => w.write_field(fmt.format((DOF_METRICS[m].get)(&d[k])))?,
                 None => w.write_field("")?,
             }
+        }
+    }
+    let corners = r.corners.as_ref().map_or(&[][..], |c| c.0.as_slice());
+    for (k, name) in corner_columns.iter().enumerate() {
+        // Cases list their values in column order; look a name up only if one does not.
+        let value = match corners.get(k) {
+            Some((n, v)) if n == name => Some(*v),
+            _ => corners.iter().find(|(n, _)| n == name).map(|(_, v)| *v),
+        };
+        match value {
+            Some(Value::Number(x)) => w.write_field(fmt.format(x))?,
+            Some(Value::Count(n)) => w.write_field(n.to_string())?,
+            Some(Value::Missing) | None => w.write_field("")?,
         }
     }
     w.write_record(None::<&[u8]>)
@@ -104,6 +119,9 @@ pub struct SweepHeader {
     pub total_cases: usize,
     /// Which shard.
     pub shard: Shard,
+    /// The names of the wheel and travel columns after the per-DOF ones
+    /// ([`crate::metrics::flat_names`] of the base scenario's contact model).
+    pub corner_columns: Vec<String>,
 }
 
 /// A whole `sweep.json` or shard file read back (for `vdyn merge`): the base scenario's text,
@@ -120,6 +138,9 @@ pub struct SweepFile {
     pub total_cases: usize,
     /// The shard these results are (`{index: 0, count: 1}` for a whole sweep).
     pub shard: Shard,
+    /// The wheel and travel columns of every case, in `sweep.csv` order.
+    #[serde(default)]
+    pub corner_columns: Vec<String>,
     /// Results, in case order.
     pub cases: Vec<CaseResult>,
 }
@@ -139,6 +160,7 @@ impl SweepHeader {
             axes: self.axes.clone(),
             total_cases: self.total_cases,
             shard: self.shard,
+            corner_columns: self.corner_columns.clone(),
             cases: Vec::new(),
         };
         let mut text = serde_json::to_string(&empty)?;
@@ -155,6 +177,7 @@ impl SweepHeader {
 /// to `shard-K-of-N.json` (a shard). Files appear under their final names only on
 /// [`SweepWriter::finish`].
 pub struct SweepWriter {
+    corner_columns: Vec<String>,
     csv: Option<(csv::Writer<AtomicFile>, PathBuf, zmij::Buffer)>,
     json: AtomicFile,
     first: bool,
@@ -197,7 +220,7 @@ impl SweepWriter {
         let (csv, json_path) = match paths.as_slice() {
             [csv_path, json_path] => {
                 let mut w = csv::Writer::from_writer(AtomicFile::create(csv_path)?);
-                w.write_record(csv_header(&header.axes))
+                w.write_record(csv_header(&header.axes, &header.corner_columns))
                     .map_err(|e| csv_err(csv_path, e))?;
                 (Some((w, csv_path.clone(), zmij::Buffer::new())), json_path)
             }
@@ -209,6 +232,7 @@ impl SweepWriter {
         json.write_all(head.as_bytes())
             .map_err(|e| write_err(json_path, e))?;
         Ok(SweepWriter {
+            corner_columns: header.corner_columns.clone(),
             csv,
             json,
             first: true,
@@ -218,7 +242,7 @@ impl SweepWriter {
     /// Append one result (in case order).
     pub fn push(&mut self, r: &CaseResult) -> Result<()> {
         if let Some((w, path, fmt)) = &mut self.csv {
-            write_csv_row(w, r, fmt).map_err(|e| csv_err(path, e))?;
+            write_csv_row(w, r, &self.corner_columns, fmt).map_err(|e| csv_err(path, e))?;
         }
         let path = self.json.target();
         let text = serde_json::to_string(r).map_err(|e| json_err(path, e))?;
@@ -395,12 +419,13 @@ mod tests {
             kind: AxisKind::RearDamping,
             values: vec![1.0],
         }];
-        let h = csv_header(&axes);
+        let h = csv_header(&axes, &["wheels.1.min_load_n".to_string()]);
         assert_eq!(
             h[..5],
             ["case", "rear_damping", "status", "message", "x1_amplitude"]
         );
-        assert_eq!(h.len(), 4 + 4 * crate::model::DOF);
+        assert_eq!(h.len(), 4 + 4 * crate::model::DOF + 1);
+        assert_eq!(h[h.len() - 1], "wheels.1.min_load_n");
         assert_eq!(h.last().map(String::as_str), Some("theta2_max"));
     }
 
@@ -416,13 +441,14 @@ mod tests {
             }],
             total_cases: 2,
             shard: Shard { index: 1, count: 2 },
+            corner_columns: Vec::new(),
         };
         let head = header.json_head().unwrap();
         assert_eq!(
             head,
             "{\"scenario\":\"s\",\"scenario_toml\":\"[run]\\n\",\"axes\":[{\"kind\":\"damping\",\
              \"values\":[0.5,2.0]}],\"total_cases\":2,\"shard\":{\"index\":1,\"count\":2},\
-             \"cases\":["
+             \"corner_columns\":[],\"cases\":["
         );
         let back: SweepFile = serde_json::from_str(&format!("{head}{CASES_CLOSE}")).unwrap();
         assert_eq!(back.axes, header.axes);

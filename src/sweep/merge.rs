@@ -90,6 +90,7 @@ pub fn merge(paths: &[PathBuf], dir: &Path) -> Result<Merged> {
         axes: first.axes.clone(),
         total_cases: first.total_cases,
         shard: Shard::ALL,
+        corner_columns: first.corner_columns.clone(),
     };
     let mut out = SweepWriter::create(&header, dir)?;
     let mut failed = 0;

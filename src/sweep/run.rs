@@ -3,7 +3,7 @@
 
 use super::plan::{case, case_count, Axis, Case, Shard};
 use crate::error::{Error, Result};
-use crate::metrics::{DofStats, Summary};
+use crate::metrics::{DofStats, Flat, Summary};
 use crate::scenario::Scenario;
 use crate::sim::Simulation;
 use rayon::prelude::*;
@@ -23,6 +23,10 @@ pub struct CaseResult {
     pub message: String,
     /// Per-DOF statistics (absent when failed).
     pub dofs: Option<[DofStats; crate::model::DOF]>,
+    /// Road holding and travel of every wheel, named as the sweep's `corner_columns`
+    /// (absent when failed).
+    #[serde(default)]
+    pub corners: Option<Flat>,
 }
 
 /// Status of a case.
@@ -86,6 +90,7 @@ impl Sweep {
                 status: CaseStatus::Ok,
                 message: String::new(),
                 dofs: Some(summary.dofs.0),
+                corners: Some(summary.corner_values()),
             },
             Err(e) => CaseResult {
                 case: c.index,
@@ -93,6 +98,7 @@ impl Sweep {
                 status: CaseStatus::Failed,
                 message: e.to_string(),
                 dofs: None,
+                corners: None,
             },
         }
     }
