@@ -425,8 +425,8 @@ mod tests {
             ["case", "rear_damping", "status", "message", "x1_amplitude"]
         );
         assert_eq!(h.len(), 4 + 4 * crate::model::DOF + 1);
+        assert_eq!(h[h.len() - 2], "theta2_max");
         assert_eq!(h[h.len() - 1], "wheels.1.min_load_n");
-        assert_eq!(h.last().map(String::as_str), Some("theta2_max"));
     }
 
     /// The first line of the JSON is read back as a `SweepFile` header.
