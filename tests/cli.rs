@@ -2,18 +2,9 @@
 
 mod common;
 
-use common::{read, root, shipped, vdyn};
+use common::{read, rejects, root, shipped, shipped_names, vdyn};
 use predicates::prelude::*;
-use std::path::Path;
 use tempfile::TempDir;
-
-const SHIPPED: [&str; 5] = [
-    "cobblestone_loaded_linear",
-    "cobblestone_loaded_nonlinear",
-    "speed_bump_unloaded",
-    "speed_bump_loaded",
-    "hole_loaded",
-];
 
 /// Every shipped scenario runs and writes a complete, self-consistent set of outputs.
 #[test]
@@ -21,13 +12,15 @@ fn shipped_scenarios_run_and_write_consistent_outputs() {
     let out = TempDir::new().unwrap();
     let mut cmd = vdyn();
     cmd.arg("run").arg("-o").arg(out.path());
-    for name in SHIPPED {
+    let names = shipped_names();
+    assert!(names.len() >= 7, "{names:?}");
+    for name in &names {
         cmd.arg(shipped(&format!("{name}.toml")));
     }
     cmd.assert()
         .success()
         .stdout(predicate::str::contains("amplitude"));
-    for name in SHIPPED {
+    for name in &names {
         let dir = out.path().join(name);
         let history = read(&dir.join("history.csv"));
         let mut lines = history.lines();
@@ -63,7 +56,7 @@ fn shipped_scenarios_run_and_write_consistent_outputs() {
             assert_eq!(st["initial"].as_f64().unwrap(), rows[0][col]);
         }
         let csv = read(&dir.join("summary.csv"));
-        assert!(csv.starts_with("dof,initial,min,max,peak_to_peak,amplitude,rms,t_min,t_max\n"));
+        assert!(csv.starts_with("dof,initial,min,max,peak_to_peak,amplitude,rms,t_min,t_max,"));
         assert_eq!(csv.lines().count(), 8);
         assert!(!dir.join("history.csv.partial").exists());
     }
@@ -137,30 +130,6 @@ const RUN: &str = "[run]\nspeed_kmh = 40.0\nduration = 0.5\n";
 
 /// Run `vdyn run` on scenario text (plus extra files) in a fresh directory; expect exit code 2,
 /// every `needles` in stderr, and no output directory.
-fn rejects(toml: &str, files: &[(&str, &str)], needles: &[&str]) {
-    let tmp = TempDir::new().unwrap();
-    std::fs::write(tmp.path().join("case.toml"), toml).unwrap();
-    for (name, text) in files {
-        std::fs::write(tmp.path().join(name), text).unwrap();
-    }
-    let assert = vdyn()
-        .current_dir(tmp.path())
-        .args(["run", "case.toml", "-o", "out"])
-        .assert()
-        .code(2);
-    let stderr = String::from_utf8_lossy(&assert.get_output().stderr).into_owned();
-    for n in needles {
-        assert!(
-            stderr.contains(n),
-            "stderr lacks `{n}`:\n{stderr}\nfor:\n{toml}"
-        );
-    }
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    assert!(
-        !Path::new(&tmp.path().join("out")).exists(),
-        "output dir created for:\n{toml}"
-    );
-}
 
 #[test]
 fn toml_syntax_error_names_line_and_column() {

@@ -11,9 +11,17 @@ use vdyn::integrate::Sample;
 use vdyn::model::{DOF, NSTATE};
 use vdyn::{Scenario, Simulation, State};
 
+/// The paper's truck (bilateral tyres, no stops) with the equivalent linear suspension.
 fn linear_truck(preset: &str, road_and_run: &str) -> String {
-    format!("[vehicle]\npreset = \"{preset}\"\n[suspension]\nmodel = \"linear\"\n{road_and_run}")
+    format!(
+        "[vehicle]\npreset = \"{preset}\"\n{PAPER_VEHICLE}[tire]\ncontact = \"bilateral\"\n\
+         [suspension]\nmodel = \"linear\"\n{road_and_run}"
+    )
 }
+
+/// `[vehicle]` keys that remove a preset's stops, as the paper's model has none.
+const PAPER_VEHICLE: &str = "front.bump_stop = \"none\"\nfront.rebound_stop = \"none\"\n\
+                             rear.bump_stop = \"none\"\nrear.rebound_stop = \"none\"\n";
 
 const FLAT_1S: &str = "[road]\nkind = \"flat\"\n[run]\nspeed_kmh = 0.0\nduration = 1.0\n";
 
@@ -492,10 +500,10 @@ fn sine_road_steady_state_is_periodic() {
 /// negative real axis, where RK4's stability region ends near |z| = 2.6, not 2.8.
 fn zeta_053_truck(step: f64, steps: u32) -> String {
     let axle = "unsprung_mass = 60.0\ntire_stiffness = 2.0e6\ntire_damping = 0.0\n\
-                spring = 1.0e5\ndamper = 11900.0\n";
+                spring = 1.0e5\ndamper = 11900.0\nbump_stop = \"none\"\nrebound_stop = \"none\"\n";
     format!(
-        "[vehicle]\npreset = \"light-truck-loaded\"\n[vehicle.front]\n{axle}[vehicle.rear]\n{axle}\
-         [run]\nspeed_kmh = 40.0\nstep = {step}\noutput_step = {step}\nduration = {}\n\
+        "[vehicle]\npreset = \"light-truck-loaded\"\n[vehicle.front]\n{axle}\
+         [vehicle.rear]\n{axle}[tire]\ncontact = \"bilateral\"\n[run]\nspeed_kmh = 40.0\nstep = {step}\noutput_step = {step}\nduration = {}\n\
          initial = [0.01, 0.01, 0.01, 0.01, 0.0, 0.0, 0.0]\n",
         step * f64::from(steps)
     )

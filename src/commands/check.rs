@@ -1,5 +1,6 @@
 //! `vdyn check`: validate a scenario and show what would be simulated.
 
+use super::WHEELS;
 use crate::cli::CheckArgs;
 use anyhow::Result;
 use std::process::ExitCode;
@@ -50,7 +51,27 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
         println!("    tire_damping   {} N s/m", axle.tire_damping);
         println!("    spring         {}", element(&axle.spring, "N/m"));
         println!("    damper         {}", element(&axle.damper, "N s/m"));
+        for (key, stop) in [
+            ("bump_stop", &axle.bump_stop),
+            ("rebound_stop", &axle.rebound_stop),
+        ] {
+            match stop {
+                Some(st) => println!(
+                    "    {key:<14} at {} m, force {}",
+                    st.at,
+                    element(&st.force, "N/m")
+                ),
+                None => println!("    {key:<14} none"),
+            }
+        }
+        if let Some(r) = axle.tire_radius {
+            println!("    tire_radius    {r} m");
+        }
     }
+    println!(
+        "tire: {} contact, enveloping {}",
+        v.tire_contact, s.enveloping
+    );
     let f = s.suspension.factors;
     println!(
         "suspension: {}, {} kinematics, stiffness factors front {} rear {}, damping factors front {} rear {}",
@@ -74,6 +95,29 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
     println!("static equilibrium (m, rad):");
     for (name, q) in DOF_NAMES.iter().zip(&sim.equilibrium) {
         println!("  {name:<7} {q:>12.6}");
+    }
+    let reference = sim.reference();
+    println!("at rest (static equilibrium), per wheel:");
+    println!(
+        "  {:<12} {:>14} {:>16} {:>16} {:>18}",
+        "wheel", "load (N)", "deflection (m)", "to bump (m)", "to rebound (m)"
+    );
+    for (i, wheel) in WHEELS.iter().enumerate() {
+        let gap = |v: Option<f64>| v.map_or("no stop".to_string(), |g| format!("{g:.4}"));
+        let to_bump = reference.bump_at[i].map(|at| reference.static_deflection[i] - at);
+        let to_rebound = reference.rebound_at[i].map(|at| at - reference.static_deflection[i]);
+        println!(
+            "  {:<12} {:>14.1} {:>16.4} {:>16} {:>18}",
+            wheel,
+            reference.static_load[i],
+            reference.static_deflection[i],
+            gap(to_bump),
+            gap(to_rebound)
+        );
+    }
+    for w in super::stops_engaged_at_rest(&sim) {
+        println!("warning: {w}");
+        eprintln!("warning: {w}");
     }
     println!(
         "stability: largest |lambda| = {:.1} 1/s, RK4 step limit {:.3e} s (step is {:.1}% of it)",

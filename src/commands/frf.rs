@@ -57,6 +57,9 @@ pub fn run(args: &FrfArgs) -> Result<ExitCode> {
     let lin = vdyn::analysis::Linearisation::at(&sim.model, &sim.equilibrium);
     let resp = frf::response(&sim.model, &lin, input, sim.scenario.comfort_point, &freqs);
     let csv = frf::to_csv(&freqs, &resp);
+    for w in super::stops_engaged_at_rest(&sim) {
+        println!("note: {w}; the linearisation includes the stop as it is at rest");
+    }
     let dir = args.output.join(&sim.scenario.name);
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let path = dir.join("frf.csv");

@@ -22,6 +22,9 @@ pub fn run(args: &ModesArgs) -> Result<ExitCode> {
     for d in DOF_NAMES {
         head += &format!(" {d:>7}");
     }
+    for w in super::stops_engaged_at_rest(&sim) {
+        println!("note: {w}; the linearisation includes the stop as it is at rest");
+    }
     println!("{head}");
     for m in modes {
         let star = if m.damping_source == "state matrix" {

@@ -104,4 +104,41 @@ fn print_table(summary: &Summary, dir: &Path, seconds: f64) {
             String::new()
         }
     );
+    for line in contact_lines(summary) {
+        println!("  {line}");
+    }
+}
+
+/// One line per wheel that left the road (or whose bilateral tyre pulled) and per stop hit.
+fn contact_lines(summary: &Summary) -> Vec<String> {
+    let mut lines = Vec::new();
+    for (i, w) in summary.wheels.0.iter().enumerate() {
+        let name = format!("wheel {} ({})", i + 1, super::WHEELS[i]);
+        let l = &w.load;
+        match w.contact {
+            vdyn::model::Contact::Unilateral if l.lift_offs > 0 => lines.push(format!(
+                "{name} left the road {} time{}, {:.3} s in the air in all (first at t = {:.3} s)",
+                l.lift_offs,
+                if l.lift_offs == 1 { "" } else { "s" },
+                l.airborne_s,
+                l.first_lift_off_t.unwrap_or(f64::NAN)
+            )),
+            vdyn::model::Contact::Bilateral if l.tension_s > 0.0 => lines.push(format!(
+                "{name}: the tyre pulled the wheel down for {:.3} s, up to {:.0} N; a real wheel \
+                 would have left the road (tire.contact = \"unilateral\")",
+                l.tension_s, l.max_tension_n
+            )),
+            _ => {}
+        }
+        let t = &summary.travel.0[i];
+        for (stop, secs) in [("bump", t.bump_stop_s), ("rebound", t.rebound_stop_s)] {
+            if secs > 0.0 {
+                lines.push(format!(
+                    "{name} was on its {stop} stop for {secs:.3} s (stop force up to {:.0} N)",
+                    t.max_stop_force_n
+                ));
+            }
+        }
+    }
+    lines
 }

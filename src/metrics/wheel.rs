@@ -32,7 +32,7 @@ impl Reference {
         let s = model.suspensions();
         Reference {
             contact: model.vehicle().tire_contact,
-            static_load: rec.tire_force.map(|f| -f),
+            static_load: rec.tire_force.map(|f| 0.0 - f),
             static_deflection: rec.susp_defl,
             bump_at: std::array::from_fn(|i| s[i].bump_stop.as_ref().map(|b| b.at)),
             rebound_at: std::array::from_fn(|i| s[i].rebound_stop.as_ref().map(|r| r.at)),
@@ -456,7 +456,8 @@ impl CornerAccumulator {
         let r = &self.reference;
         self.weight += w;
         for i in 0..4 {
-            let load = -rec.tire_force[i];
+            // 0 - f rather than -f: a tyre off the road carries a load of 0, not -0.
+            let load = 0.0 - rec.tire_force[i];
             let l = &mut self.loads[i];
             l.min_load_n = l.min_load_n.min(load);
             l.max_load_n = l.max_load_n.max(load);

@@ -104,7 +104,8 @@ pub const TIRE_LOAD: Group = Group {
     doc: "tyre load, -tire_force (compression +): the wheel load",
     fill: |s, o| {
         for (v, f) in o.iter_mut().zip(&s.rec.tire_force) {
-            *v = -f;
+            // 0 - f rather than -f: a tyre off the road carries a load of 0, not -0.
+            *v = 0.0 - f;
         }
     },
 };

@@ -1,7 +1,7 @@
 //! How scenario and model values read in user-facing text: the TOML spellings (`nonlinear`,
 //! `small-angle`, `right`, `hole 1 m x 0.15 m`), never Rust's Debug forms.
 
-use super::{Scenario, SuspensionModel};
+use super::{Enveloping, Scenario, SuspensionModel};
 use crate::curve::Curve;
 use crate::model::{Feature, Kinematics, Side};
 use std::fmt;
@@ -135,6 +135,24 @@ impl Scenario {
             feature: &self.road.feature,
             file: self.road_file.as_deref(),
         }
+    }
+}
+
+impl fmt::Display for crate::model::Contact {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(match self {
+            crate::model::Contact::Unilateral => "unilateral",
+            crate::model::Contact::Bilateral => "bilateral",
+        })
+    }
+}
+
+impl fmt::Display for Enveloping {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(match self {
+            Enveloping::None => "none",
+            Enveloping::RollingCircle => "rolling-circle",
+        })
     }
 }
 

@@ -20,6 +20,18 @@ pub fn shipped(name: &str) -> PathBuf {
     root().join("scenarios").join(name)
 }
 
+/// The names (file stems) of every shipped scenario, sorted.
+pub fn shipped_names() -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(root().join("scenarios"))
+        .expect("scenarios/ exists")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
+        .collect();
+    names.sort();
+    names
+}
+
 /// Parse scenario text as if it were a file in `scenarios/`.
 pub fn scenario(toml: &str) -> Scenario {
     let dir = root().join("scenarios");
@@ -52,4 +64,31 @@ pub fn trajectory(sim: &Simulation) -> Vec<(f64, State)> {
 /// Read a whole file.
 pub fn read(path: &Path) -> String {
     std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// Run scenario text `toml` (with extra files beside it) and assert that it is bad input: exit
+/// code 2, every one of `needles` in the message, no panic, and no output directory created.
+pub fn rejects(toml: &str, files: &[(&str, &str)], needles: &[&str]) {
+    let tmp = tempfile::TempDir::new().unwrap();
+    std::fs::write(tmp.path().join("case.toml"), toml).unwrap();
+    for (name, text) in files {
+        std::fs::write(tmp.path().join(name), text).unwrap();
+    }
+    let assert = vdyn()
+        .current_dir(tmp.path())
+        .args(["run", "case.toml", "-o", "out"])
+        .assert()
+        .code(2);
+    let stderr = String::from_utf8_lossy(&assert.get_output().stderr).into_owned();
+    for n in needles {
+        assert!(
+            stderr.contains(n),
+            "stderr lacks `{n}`:\n{stderr}\nfor:\n{toml}"
+        );
+    }
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(
+        !std::path::Path::new(&tmp.path().join("out")).exists(),
+        "output dir created for:\n{toml}"
+    );
 }
