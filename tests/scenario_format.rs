@@ -156,6 +156,16 @@ fn docs_state_every_default_of_the_code() {
         defaults::SINE_CYCLES
     );
 
+    let tire = "## `[tire]`";
+    assert_eq!(
+        cell(doc, tire, 0, "contact", "default"),
+        format!("`{}`", defaults::TIRE_CONTACT)
+    );
+    assert_eq!(
+        cell(doc, tire, 0, "enveloping", "default"),
+        format!("`{}`", defaults::TIRE_ENVELOPING)
+    );
+
     let run = "## `[run]`";
     assert_eq!(
         number(&cell(doc, run, 0, "step", "default")),
@@ -446,4 +456,33 @@ fn check_summarises_a_long_profile_in_one_short_line() {
         "{out}"
     );
     assert!(out.contains(", exact kinematics, "), "{out}");
+}
+
+/// docs/outputs.md names every history column group and every road-holding and travel key.
+#[test]
+fn outputs_doc_lists_every_column_and_metric() {
+    let doc = common::read(&common::root().join("docs/outputs.md"));
+    for g in vdyn::output::columns::GROUPS {
+        let first = g.names[0];
+        let stem = first.trim_end_matches(char::is_numeric);
+        let listed = doc.contains(&format!("`{first}`"))
+            || doc.contains(&format!("`{first} "))
+            || doc.contains(&format!("`{stem}1..4`"));
+        assert!(
+            listed,
+            "docs/outputs.md does not list the history column `{first}`"
+        );
+    }
+    for m in vdyn::metrics::WHEEL_METRICS.iter().map(|m| m.name) {
+        assert!(
+            doc.contains(&format!("`{m}`")),
+            "wheels key `{m}` undocumented"
+        );
+    }
+    for m in vdyn::metrics::TRAVEL_METRICS.iter().map(|m| m.name) {
+        assert!(
+            doc.contains(&format!("`{m}`")),
+            "travel key `{m}` undocumented"
+        );
+    }
 }
