@@ -4,6 +4,7 @@
 //! The front wheels see `h(v t)`, the rear wheels `h(v t - (a1 + a2))` (the paper's wheelbase
 //! delay). The input rate is `v h'(s)`, with `h'` computed analytically.
 
+pub mod envelope;
 mod profile;
 
 use crate::curve::Curve;
@@ -113,6 +114,68 @@ impl Feature {
             }
         }
     }
+
+    /// Local distances (from the feature's start, up to `up_to`) where the elevation of the
+    /// left (`right == false`) or right track has a kink, a step, or starts or ends: both ends of
+    /// a bump, hole or sine span, every groove edge of a cobblestone road, every sample of a
+    /// profile. Sorted ascending, duplicates removed. Between two breakpoints the elevation is
+    /// smooth. A cobblestone road of infinite length with an infinite `up_to` returns its start
+    /// only: its edges cannot all be listed.
+    pub fn breakpoints(&self, right: bool, up_to: f64) -> Vec<f64> {
+        self.breakpoints_within(right, f64::NEG_INFINITY, up_to)
+    }
+
+    /// The [`Feature::breakpoints`] within `[lo, hi]` (local distances).
+    fn breakpoints_within(&self, right: bool, lo: f64, hi: f64) -> Vec<f64> {
+        let span =
+            |end: f64| -> Vec<f64> { [0.0, end].into_iter().filter(|b| b.is_finite()).collect() };
+        let mut out = match self {
+            Feature::Flat => Vec::new(),
+            Feature::SpeedBump { length, .. } | Feature::Hole { length, .. } => span(*length),
+            Feature::Sine {
+                wavelength, cycles, ..
+            } => span(cycles * wavelength),
+            Feature::Cobblestone {
+                stone_width,
+                gap,
+                length,
+                ..
+            } => cobblestone_edges(*stone_width, *gap, *length, lo, hi),
+            Feature::Profile { left, right: r } => (if right { r } else { left }).x().to_vec(),
+        };
+        out.retain(|b| (lo..=hi).contains(b));
+        out.sort_by(f64::total_cmp);
+        out.dedup();
+        out
+    }
+}
+
+/// Stone and groove edges of a cobblestone road within `[lo, hi]`: the start, `k p + w` (a
+/// groove begins) and `(k + 1) p` (the next stone begins) with period `p = w + gap`, and the end
+/// when finite. Nothing periodic is listed when the bound is infinite or the period not positive.
+fn cobblestone_edges(stone_width: f64, gap: f64, length: f64, lo: f64, hi: f64) -> Vec<f64> {
+    let mut out = vec![0.0];
+    if length.is_finite() {
+        out.push(length);
+    }
+    let period = stone_width + gap;
+    let lo = lo.max(0.0);
+    let hi = hi.min(length);
+    if !(period > 0.0 && period.is_finite() && hi.is_finite() && lo <= hi) {
+        return out;
+    }
+    // Periods k with k p <= hi and (k + 1) p >= lo. The float-to-integer casts saturate.
+    let first = (lo / period).floor().max(0.0) as u64;
+    let last = (hi / period).floor() as u64;
+    for k in first..=last {
+        let start = k as f64 * period;
+        out.extend(
+            [start + stone_width, start + period]
+                .into_iter()
+                .filter(|e| (lo..=hi).contains(e)),
+        );
+    }
+    out
 }
 
 /// Road distance of the rear axle when the front axle is at `s_front`: the rear wheels see the
@@ -156,6 +219,35 @@ impl Road {
             s - self.start
         };
         self.feature.eval(local, right, segment)
+    }
+
+    /// Breakpoints of one track in road distance within `[from, to]`, sorted (see
+    /// [`Feature::breakpoints`]): the feature's shifted by `start` (and `right_offset` on the
+    /// right track); none on a track the feature is not on.
+    pub fn track_breakpoints(&self, right: bool, from: f64, to: f64) -> Vec<f64> {
+        let on = match self.side {
+            Side::Both => true,
+            Side::Left => !right,
+            Side::Right => right,
+        };
+        if !on {
+            return Vec::new();
+        }
+        let offset = if right {
+            self.start + self.right_offset
+        } else {
+            self.start
+        };
+        let mut out: Vec<f64> = self
+            .feature
+            .breakpoints_within(right, from - offset, to - offset)
+            .into_iter()
+            .map(|b| b + offset)
+            .filter(|b| (from..=to).contains(b))
+            .collect();
+        out.sort_by(f64::total_cmp);
+        out.dedup();
+        out
     }
 
     /// Wheel inputs at time `t`: elevations `z` (m) and rates `zdot` (m/s) of wheels
@@ -278,5 +370,131 @@ mod tests {
         let (z, _) = shifted.inputs(0.25, v, 3.9, &mut segs);
         assert!((z[0] + 0.1).abs() < 1e-15, "left at the bottom: {z:?}");
         assert!(z[2].abs() < 1e-15, "right only entering: {z:?}");
+    }
+
+    #[test]
+    fn breakpoints_of_each_feature() {
+        assert!(Feature::Flat.breakpoints(false, 100.0).is_empty());
+        let bump = Feature::SpeedBump {
+            length: 1.5,
+            height: 0.2,
+        };
+        assert_eq!(bump.breakpoints(false, 10.0), vec![0.0, 1.5]);
+        assert_eq!(bump.breakpoints(false, 1.0), vec![0.0]);
+        let hole = Feature::Hole {
+            length: 0.8,
+            depth: 0.1,
+        };
+        assert_eq!(hole.breakpoints(true, 10.0), vec![0.0, 0.8]);
+        let sine = Feature::Sine {
+            amplitude: 0.01,
+            wavelength: 2.0,
+            cycles: 2.5,
+        };
+        assert_eq!(sine.breakpoints(false, 10.0), vec![0.0, 5.0]);
+        let endless = Feature::Sine {
+            amplitude: 0.01,
+            wavelength: 2.0,
+            cycles: f64::INFINITY,
+        };
+        assert_eq!(endless.breakpoints(false, 1e9), vec![0.0]);
+        // Stones 0.1 m, grooves 0.02 m: grooves on [0.1, 0.12], [0.22, 0.24], ...
+        let cob = Feature::Cobblestone {
+            stone_width: 0.1,
+            gap: 0.02,
+            depth: 0.01,
+            length: f64::INFINITY,
+        };
+        let b = cob.breakpoints(false, 0.5);
+        let expected = [0.0, 0.1, 0.12, 0.22, 0.24, 0.34, 0.36, 0.46, 0.48];
+        assert_eq!(b.len(), expected.len(), "{b:?}");
+        for (got, want) in b.iter().zip(expected) {
+            assert!((got - want).abs() < 1e-12, "{b:?}");
+        }
+        // Each listed edge is where the elevation leaves or returns to the stone level.
+        let mut seg = 0;
+        for &e in &b[1..] {
+            let inside = if expected
+                .iter()
+                .position(|&x| (x - e).abs() < 1e-12)
+                .unwrap()
+                % 2
+                == 1
+            {
+                e + 1e-4
+            } else {
+                e - 1e-4
+            };
+            assert!(
+                cob.eval(inside, false, &mut seg).0 < 0.0,
+                "groove beside {e}"
+            );
+        }
+        let short = Feature::Cobblestone {
+            stone_width: 0.1,
+            gap: 0.02,
+            depth: 0.01,
+            length: 0.23,
+        };
+        let b = short.breakpoints(false, 10.0);
+        assert_eq!(b.len(), 5, "{b:?}");
+        assert!((b[3] - 0.22).abs() < 1e-12 && b[4] == 0.23, "{b:?}");
+        assert_eq!(cob.breakpoints(false, f64::INFINITY), vec![0.0]);
+        let left = Curve::new("p", vec![-1.0, 0.5, 2.0], vec![0.0, 0.1, 0.0]).unwrap();
+        let right = Curve::new("p", vec![0.0, 3.0], vec![0.0, 0.1]).unwrap();
+        let profile = Feature::Profile { left, right };
+        assert_eq!(profile.breakpoints(false, 1.0), vec![-1.0, 0.5]);
+        assert_eq!(profile.breakpoints(true, 5.0), vec![0.0, 3.0]);
+    }
+
+    #[test]
+    fn track_breakpoints_shift_and_select() {
+        let road = Road {
+            feature: Feature::SpeedBump {
+                length: 1.0,
+                height: 0.1,
+            },
+            start: 2.0,
+            side: Side::Left,
+            right_offset: 0.5,
+        };
+        assert_eq!(road.track_breakpoints(false, 0.0, 10.0), vec![2.0, 3.0]);
+        assert_eq!(road.track_breakpoints(false, 2.5, 10.0), vec![3.0]);
+        assert!(road.track_breakpoints(true, 0.0, 10.0).is_empty());
+        let both = Road {
+            side: Side::Both,
+            ..road.clone()
+        };
+        assert_eq!(both.track_breakpoints(true, 0.0, 10.0), vec![2.5, 3.5]);
+        let right = Road {
+            side: Side::Right,
+            ..road
+        };
+        assert!(right.track_breakpoints(false, 0.0, 10.0).is_empty());
+        assert_eq!(right.track_breakpoints(true, 0.0, 3.0), vec![2.5]);
+        // A cobblestone road far down the road: only the edges within the range, computed
+        // without listing those before it.
+        let cob = Road {
+            feature: Feature::Cobblestone {
+                stone_width: 0.1,
+                gap: 0.02,
+                depth: 0.01,
+                length: f64::INFINITY,
+            },
+            start: 1.0,
+            side: Side::Both,
+            right_offset: 0.0,
+        };
+        let b = cob.track_breakpoints(false, 1.0e6, 1.0e6 + 0.24);
+        assert!(b.len() == 4 || b.len() == 5, "{b:?}");
+        assert!(b.windows(2).all(|w| w[0] < w[1]));
+        assert!(b.iter().all(|&x| (1.0e6..=1.0e6 + 0.24).contains(&x)));
+        let mut seg = 0;
+        for &e in &b {
+            // At every edge, one side is stone (h = 0) and the other groove (h < 0).
+            let l = cob.track(e - 1e-5, false, &mut seg).0;
+            let r = cob.track(e + 1e-5, false, &mut seg).0;
+            assert!((l == 0.0) != (r == 0.0), "edge {e}: {l} {r}");
+        }
     }
 }
