@@ -31,7 +31,7 @@ pub struct Simulation {
 impl Simulation {
     /// Assemble and check. Errors are input errors ([`Error::is_input`]).
     pub fn prepare(scenario: Scenario) -> Result<Simulation> {
-        let model = scenario.model();
+        let model = scenario.model()?;
         let equilibrium =
             analysis::static_equilibrium(&model).map_err(|message| Error::NoEquilibrium {
                 file: scenario.source.clone(),

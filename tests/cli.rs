@@ -13,7 +13,7 @@ fn shipped_scenarios_run_and_write_consistent_outputs() {
     let mut cmd = vdyn();
     cmd.arg("run").arg("-o").arg(out.path());
     let names = shipped_names();
-    assert!(names.len() >= 7, "{names:?}");
+    assert!(names.len() >= 8, "{names:?}");
     for name in &names {
         cmd.arg(shipped(&format!("{name}.toml")));
     }

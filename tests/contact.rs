@@ -287,3 +287,47 @@ fn bilateral_summary_reports_tension_not_lift_offs() {
     assert!(w4["tension_s"].as_f64().unwrap() > 0.01);
     let _: State = trajectory(&s).last().unwrap().1;
 }
+
+/// The r.m.s. of wheel 1's vertical acceleration over a run, from every step.
+fn wheel_acceleration_rms(s: &Simulation) -> f64 {
+    let (mut sum, mut n) = (0.0, 0.0);
+    s.run_with(&mut Each(|sample: &Sample| {
+        sum += sample.dy[7] * sample.dy[7];
+        n += 1.0;
+    }))
+    .unwrap();
+    (sum / n).sqrt()
+}
+
+/// On the paper's cobblestones a 0.38 m tyre bridges the 10 mm grooves: the wheel acceleration
+/// r.m.s. falls by more than 90 % against point contact, all else equal.
+#[test]
+fn enveloping_bridges_the_cobblestone_grooves() {
+    let text = read(&shipped("cobblestone_loaded_enveloping.toml"));
+    let enveloped = sim(&text);
+    let point = sim(&text.replace("enveloping = \"rolling-circle\"", "enveloping = \"none\""));
+    assert!(enveloped.model.enveloped_road().is_some() && point.model.enveloped_road().is_none());
+    let (e, p) = (
+        wheel_acceleration_rms(&enveloped),
+        wheel_acceleration_rms(&point),
+    );
+    eprintln!("wheel 1 acceleration r.m.s.: point contact {p} m/s^2, enveloped {e} m/s^2");
+    assert!(e < 0.1 * p, "enveloped {e} vs point contact {p}");
+}
+
+/// On a flat road the envelope is the road itself: the static equilibrium is identical.
+#[test]
+fn enveloping_leaves_the_static_equilibrium_on_a_flat_road() {
+    let toml = |env: &str| {
+        format!(
+            "[vehicle]\npreset = \"light-truck-loaded\"\n[tire]\nenveloping = \"{env}\"\n\
+             [road]\nkind = \"flat\"\n[run]\nspeed_kmh = 20.0\nduration = 0.5\n"
+        )
+    };
+    let (a, b) = (sim(&toml("rolling-circle")), sim(&toml("none")));
+    assert!(a.model.enveloped_road().is_some());
+    assert_eq!(a.equilibrium, b.equilibrium);
+    let y_a = a.run_with(&mut vdyn::integrate::NoObserver).unwrap();
+    let y_b = b.run_with(&mut vdyn::integrate::NoObserver).unwrap();
+    assert_eq!(y_a, y_b);
+}

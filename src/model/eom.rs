@@ -14,6 +14,8 @@ use super::road::Road;
 use super::suspension::{CornerSuspension, Hints};
 use super::tyre::Tyre;
 use super::vehicle::Vehicle;
+use crate::curve::Curve;
+use std::sync::Arc;
 
 /// Number of mechanical degrees of freedom.
 pub const DOF: usize = 7;
@@ -80,6 +82,9 @@ pub struct Model {
     inv_ixx: f64,
     g: f64,
     wheelbase: f64,
+    /// With tyre enveloping: the elevation each wheel follows (1 FL, 2 RL, 3 FR, 4 RR), over the
+    /// road distance of its track; replaces the road's own elevation.
+    enveloped: Option<Arc<[Curve; 4]>>,
 }
 
 impl Model {
@@ -100,17 +105,54 @@ impl Model {
             road,
             kinematics,
             speed,
+            enveloped: None,
+        }
+    }
+
+    /// The model with the wheels following `tracks` (1 FL, 2 RL, 3 FR, 4 RR; elevation against
+    /// road distance) instead of the road's elevation under them: tyre enveloping.
+    pub fn with_enveloped_road(mut self, tracks: [Curve; 4]) -> Model {
+        self.enveloped = Some(Arc::new(tracks));
+        self
+    }
+
+    /// The elevations the wheels follow with tyre enveloping, if any.
+    pub fn enveloped_road(&self) -> Option<&[Curve; 4]> {
+        self.enveloped.as_deref()
+    }
+
+    /// Wheel inputs at time `t`: elevations (m) and rates (m/s) of wheels 1 FL, 2 RL, 3 FR, 4 RR.
+    #[inline(always)]
+    fn wheel_inputs(&self, t: f64, segments: &mut [usize; 4]) -> ([f64; 4], [f64; 4]) {
+        match &self.enveloped {
+            None => self.road.inputs(t, self.speed, self.wheelbase, segments),
+            Some(tracks) => {
+                let front = self.speed * t;
+                let rear = super::road::rear_distance(front, self.wheelbase);
+                let s = [front, rear, front, rear];
+                let mut z = [0.0; 4];
+                let mut zd = [0.0; 4];
+                for i in 0..4 {
+                    let (h, slope) = super::road::profile_at(&tracks[i], s[i], &mut segments[i]);
+                    z[i] = h;
+                    zd[i] = self.speed * slope;
+                }
+                (z, zd)
+            }
         }
     }
 
     /// The same model with every spring replaced by its equivalent linear rate.
     pub fn with_linear_springs(&self) -> Model {
-        Model::new(
-            self.vehicle.with_linear_springs(),
-            self.road.clone(),
-            self.kinematics,
-            self.speed,
-        )
+        Model {
+            enveloped: self.enveloped.clone(),
+            ..Model::new(
+                self.vehicle.with_linear_springs(),
+                self.road.clone(),
+                self.kinematics,
+                self.speed,
+            )
+        }
     }
 
     /// The vehicle the model was built from.
@@ -188,9 +230,7 @@ impl Model {
         } else {
             [(0.0, 1.0); 2]
         };
-        let (z, zd) = self
-            .road
-            .inputs(t, self.speed, self.wheelbase, &mut scratch.road);
+        let (z, zd) = self.wheel_inputs(t, &mut scratch.road);
         let mut f2s = [0.0; 4];
         let mut pitch_terms = [0.0; 4];
         let mut roll_terms = [0.0; 4];

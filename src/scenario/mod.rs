@@ -13,6 +13,7 @@ mod validate;
 
 use crate::curve::Element;
 use crate::error::{Error, Result};
+use crate::model::road::envelope::envelope_track;
 use crate::model::{Kinematics, Model, Road, Vehicle, DOF};
 use crate::output::HistoryFormat;
 use raw::{RawScenario, RawVehicle};
@@ -236,13 +237,55 @@ impl Scenario {
         v
     }
 
-    /// The model this scenario simulates.
-    pub fn model(&self) -> Model {
-        Model::new(
-            self.effective_vehicle(),
+    /// The model this scenario simulates. With tyre enveloping the tracks the wheels follow are
+    /// computed here, once, over the distance the run covers; an envelope that cannot be
+    /// computed (a grid too large) is an input error naming `tire.enveloping`.
+    pub fn model(&self) -> Result<Model> {
+        let vehicle = self.effective_vehicle();
+        let model = Model::new(
+            vehicle.clone(),
             self.road.clone(),
             self.suspension.kinematics,
             self.run.speed(),
-        )
+        );
+        if self.enveloping == Enveloping::None {
+            return Ok(model);
+        }
+        // Both axles' wheels cover [-wheelbase, v T] of road distance; a metre of margin.
+        let travelled = self.run.speed() * self.run.duration;
+        let (from, to) = (-vehicle.wheelbase() - 1.0, travelled + 1.0);
+        let invalid = |e: Error| Error::Invalid {
+            file: self.source.clone(),
+            key: "tire.enveloping".into(),
+            message: e.to_string(),
+        };
+        let radius = |axle: &crate::model::Axle, key: &str| {
+            axle.tire_radius.ok_or_else(|| Error::Invalid {
+                file: self.source.clone(),
+                key: key.into(),
+                message: "missing: tyre enveloping needs the tyre radius in m".into(),
+            })
+        };
+        let (rf, rr) = (
+            radius(&vehicle.front, "vehicle.front.tire_radius")?,
+            radius(&vehicle.rear, "vehicle.rear.tire_radius")?,
+        );
+        let mut tracks = Vec::with_capacity(4);
+        // Wheel order 1 FL, 2 RL, 3 FR, 4 RR: (right track?, radius); one envelope per distinct
+        // (track, radius).
+        for (right, r) in [(false, rf), (false, rr), (true, rf), (true, rr)] {
+            let done = tracks
+                .iter()
+                .find(|(rt, rad, _): &&(bool, f64, crate::curve::Curve)| *rt == right && *rad == r)
+                .map(|t| t.2.clone());
+            let curve = match done {
+                Some(c) => c,
+                None => envelope_track(&self.road, right, from, to, r).map_err(invalid)?,
+            };
+            tracks.push((right, r, curve));
+        }
+        let mut it = tracks.into_iter().map(|t| t.2);
+        let four = std::array::from_fn(|_| it.next().expect("four wheels"));
+        Ok(model.with_enveloped_road(four))
     }
 }

@@ -7,6 +7,8 @@
 pub mod envelope;
 mod profile;
 
+pub(crate) use profile::at as profile_at;
+
 use crate::curve::Curve;
 use std::f64::consts::PI;
 

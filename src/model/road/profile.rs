@@ -5,7 +5,7 @@ use crate::curve::Curve;
 /// Profile value and slope at `s`: linear interpolation, end values held (slope 0 outside).
 /// `segment` is a look-up hint.
 #[inline]
-pub(super) fn at(c: &Curve, s: f64, segment: &mut usize) -> (f64, f64) {
+pub(crate) fn at(c: &Curve, s: f64, segment: &mut usize) -> (f64, f64) {
     let x = c.x();
     let y = c.y();
     if s <= x[0] {
