@@ -27,22 +27,31 @@
 //!    `tau = dx^2 / 8 * max(-g'')`, bounded with `4 / R` for the circle (contact angles up to
 //!    about 50 degrees) plus the largest second difference of the sampled `h` away from
 //!    breakpoints. Every discrete local maximum within `tau` of the best (at most
-//!    [`MAX_SEEDS`]) is refined on the smooth pieces next to it with Brent's parabolic/golden
-//!    search to `1e-8 m` in `xi`, which puts `g` within far less than `1e-9 m` of its maximum
-//!    on a smooth piece. A breakpoint candidate is refined on both sides (the maximum may lie
-//!    just beside a smooth edge); a grid candidate within the bracket formed by its neighbours.
+//!    [`MAX_SEEDS`], found by visiting only the window chunks whose maximum reaches that far)
+//!    is refined on the smooth pieces next to it, never across a breakpoint:
+//!    - a grid candidate, within the bracket of its neighbouring candidates, by successive
+//!      parabolic interpolation safeguarded by golden sections ([`bracketed_max`]), stopped when
+//!      the parabola through the bracket promises less than `1e-13 m` (a symmetric peak, as on a
+//!      flat road, costs no evaluation at all);
+//!    - a breakpoint candidate on each side: a probe `1e-7 m` into the piece tells whether `g`
+//!      rises there (a rounded groove edge touched just inside the groove), and if so brackets
+//!      a maximum for the same search. A grid node on a breakpoint is left to the breakpoint.
 //!
-//! Every value compared is `g_s` evaluated at a point of the window, so `h_e` never exceeds the
-//! true maximum; it falls short of it only by Brent's tolerance, or where two separate local
-//! maxima of `g_s` tie within `tau` and more than [`MAX_SEEDS`] of them do.
+//! Every value compared is `g_s` evaluated at a point of the window (with the breakpoint
+//! convention of step 3), so `h_e` never exceeds the true maximum; it falls short of it only by
+//! the search tolerances (about 1e-12 m), on a shape the grid does not resolve (a smooth piece
+//! with two maxima within one cell), or where more than [`MAX_SEEDS`] separate local maxima tie
+//! within `tau`.
 //!
 //! # Cost
 //!
-//! With `N = n + 1` grid points and `W = 2 M + 1` window cells: `N + 2 M` evaluations of `h`,
-//! about `2 N W` additions and comparisons (one pass for the maximum, one for the seeds), one
-//! square root per breakpoint inside each window, and about 5 to 20 evaluations of `h` per seed
-//! for the refinement. Memory: the samples, the output curve and nothing per window. A 1 km
-//! track at `R = 0.4 m` is `N = 1e6`, `W = 801`.
+//! With `N = n + 1` grid points, `W = 2 M + 1` window cells and `B` breakpoints per window:
+//! `N + 2 M` evaluations of `h`, `N W` vectorised additions and comparisons, `N B` square roots
+//! (vectorised too), and for the refinement about one to two evaluations of `h` per grid point
+//! on typical roads. Memory: the samples and the output curve, nothing per window. A 1 km track
+//! at `R = 0.4 m` is `N = 1e6`, `W = 801`: in an optimised build about 0.3 to 0.6 s of CPU on a
+//! flat, sine, cobblestone or 5 cm-sampled random track, and about 3 s when a profile has a
+//! sample every millimetre (`B = 800`: the square roots dominate).
 
 use super::Road;
 use crate::curve::Curve;
@@ -58,12 +67,18 @@ pub const SPACING_DIVISOR: f64 = 200.0;
 pub const MAX_GRID_POINTS: usize = 20_000_000;
 /// Most local maxima of one window refined.
 pub const MAX_SEEDS: usize = 8;
-/// Brent's absolute tolerance on the contact abscissa (m). At a smooth maximum the elevation
-/// error is about `|g''| tol^2 / 2`, far below 1e-9 m.
+/// Bracket width (m) at which a search for the contact point stops. At a smooth maximum the
+/// elevation error is then about `|g''| TOL_XI^2 / 2`, far below 1e-9 m.
 const TOL_XI: f64 = 1e-8;
-/// Iteration cap of one Brent search (each iteration at least shrinks the bracket by the golden
-/// ratio every other step, so 100 is never reached on a bracket of a few millimetres).
-const MAX_BRENT_ITERATIONS: usize = 100;
+/// Step (m) of the probe into a smooth piece beside a breakpoint.
+const PROBE: f64 = 1e-7;
+/// A search stops when the parabola through its bracket promises a gain below this (m).
+const GAIN_TOL: f64 = 1e-13;
+/// Step cap of one search (the bracket at least shrinks by the golden ratio every third step,
+/// so a millimetre bracket reaches TOL_XI in about 75 steps at worst).
+const MAX_SEARCH_STEPS: usize = 100;
+/// Points closer than this many grid cells are one point (a grid node on a breakpoint).
+const COINCIDENT: f64 = 1e-6;
 /// Name given to the curve in errors.
 const SOURCE: &str = "rolling-circle envelope";
 
@@ -79,8 +94,12 @@ fn invalid(message: String) -> Error {
 /// (`|d| <= R`, clamped to the rim beyond), written without cancellation.
 #[inline]
 fn drop(d: f64, radius: f64) -> f64 {
-    let a = d.abs().min(radius);
-    let chord = ((radius - a) * (radius + a)).max(0.0).sqrt();
+    // Comparisons rather than f64::min/max (whose NaN rules keep loops scalar); the inputs are
+    // finite.
+    let a = d.abs();
+    let a = if a < radius { a } else { radius };
+    let chord = (radius - a) * (radius + a);
+    let chord = if chord > 0.0 { chord.sqrt() } else { 0.0 };
     -(a * a) / (radius + chord)
 }
 
@@ -181,6 +200,19 @@ struct Envelope<'a> {
     tau: f64,
 }
 
+/// The circle's window at one grid point.
+struct Window<'w> {
+    /// Grid index of the circle's centre.
+    j: i64,
+    /// `h` at the window's grid points, `samples[i]` at offset `(i - half) dx`.
+    samples: &'w [f64],
+    /// Maximum of `samples + drops` over each [`CHUNK`].
+    chunk_max: &'w [f64],
+    /// Indices of the breakpoints within the window, and `g` at each.
+    breaks: std::ops::Range<usize>,
+    break_g: &'w [f64],
+}
+
 /// A local maximum to refine: its abscissa, its value, and whether it is a breakpoint.
 #[derive(Debug, Clone, Copy)]
 struct Seed {
@@ -257,6 +289,10 @@ impl<'a> Envelope<'a> {
         let mut x = Vec::with_capacity(n + 1);
         let mut y = Vec::with_capacity(n + 1);
         let (mut first_break, mut end_break) = (0, 0);
+        // Maximum of each CHUNK of the window, so that the seeds pass skips the rest.
+        let mut chunk_max = vec![f64::NEG_INFINITY; width.div_ceil(CHUNK)];
+        // g at the breakpoints within the window (reused; grows to the most in one window).
+        let mut break_g = Vec::new();
         for j in 0..=n {
             let s = self.grid.at(j as i64);
             let window = &self.samples[j..j + width];
@@ -267,11 +303,25 @@ impl<'a> Envelope<'a> {
             while end_break < self.breaks.len() && self.breaks[end_break] <= s + self.radius {
                 end_break += 1;
             }
-            let mut best = window_max(window, &self.drops);
-            for b in first_break..end_break {
-                best = best.max(self.break_h[b] + drop(self.breaks[b] - s, self.radius));
-            }
-            let seeds = self.seeds(j as i64, s, window, first_break..end_break, best - self.tau);
+            let mut best = window_max(window, &self.drops, &mut chunk_max);
+            // The breakpoint candidates, once per window (a loop the compiler vectorises).
+            break_g.clear();
+            break_g.extend(
+                self.breaks[first_break..end_break]
+                    .iter()
+                    .zip(&self.break_h[first_break..end_break])
+                    .map(|(&b, &hb)| hb + drop(b - s, self.radius)),
+            );
+            best = break_g.iter().fold(best, |m, &v| if v > m { v } else { m });
+            let threshold = best - self.tau;
+            let win = Window {
+                j: j as i64,
+                samples: window,
+                chunk_max: &chunk_max,
+                breaks: first_break..end_break,
+                break_g: &break_g,
+            };
+            let seeds = self.seeds(&win, threshold);
             for seed in seeds.iter().flatten() {
                 best = best.max(self.refine(s, *seed));
             }
@@ -289,14 +339,14 @@ impl<'a> Envelope<'a> {
 
     /// The discrete local maxima of the window of `s` at or above `threshold`: grid points no
     /// lower than their grid neighbours, and breakpoints. The highest [`MAX_SEEDS`] are kept.
-    fn seeds(
-        &self,
-        j: i64,
-        s: f64,
-        window: &[f64],
-        breaks: std::ops::Range<usize>,
-        threshold: f64,
-    ) -> [Option<Seed>; MAX_SEEDS] {
+    fn seeds(&self, win: &Window, threshold: f64) -> [Option<Seed>; MAX_SEEDS] {
+        let Window {
+            j,
+            samples: window,
+            chunk_max,
+            ref breaks,
+            break_g,
+        } = *win;
         let mut seeds = [None; MAX_SEEDS];
         let mut push = |seed: Seed| {
             let slot = seeds
@@ -310,19 +360,12 @@ impl<'a> Envelope<'a> {
         let value = |i: usize| window[i] + self.drops[i];
         let half = self.grid.half as i64;
         let last = window.len() - 1;
-        for (c, (hc, dc)) in window
-            .chunks(LANES)
-            .zip(self.drops.chunks(LANES))
+        for (c, _) in chunk_max
+            .iter()
             .enumerate()
+            .filter(|(_, &m)| m >= threshold)
         {
-            let any = hc
-                .iter()
-                .zip(dc)
-                .fold(false, |any, (h, d)| any | (h + d >= threshold));
-            if !any {
-                continue;
-            }
-            for i in c * LANES..c * LANES + hc.len() {
+            for i in c * CHUNK..((c + 1) * CHUNK).min(window.len()) {
                 let v = value(i);
                 let left = if i > 0 {
                     value(i - 1)
@@ -343,8 +386,7 @@ impl<'a> Envelope<'a> {
                 }
             }
         }
-        for b in breaks {
-            let v = self.break_h[b] + drop(self.breaks[b] - s, self.radius);
+        for (b, &v) in breaks.clone().zip(break_g) {
             if v >= threshold {
                 push(Seed {
                     xi: self.breaks[b],
@@ -379,16 +421,13 @@ impl<'a> Envelope<'a> {
         if (grid_x - s).abs() <= r && index >= 0 && (index as usize) < self.samples.len() {
             best = (grid_x, self.samples[index as usize] + drop(grid_x - s, r));
         }
-        // A breakpoint between xi and that point.
-        let i = self.breaks.partition_point(|&b| b < xi);
+        // A breakpoint between xi and that point, not coincident with xi.
+        let eps = COINCIDENT * dx;
         let b = if side < 0.0 {
+            let i = self.breaks.partition_point(|&b| b < xi - eps);
             i.checked_sub(1).map(|i| (self.breaks[i], i))
         } else {
-            let i = if self.breaks.get(i) == Some(&xi) {
-                i + 1
-            } else {
-                i
-            };
+            let i = self.breaks.partition_point(|&b| b <= xi + eps);
             self.breaks.get(i).map(|&b| (b, i))
         };
         if let Some((b, i)) = b {
@@ -402,6 +441,13 @@ impl<'a> Envelope<'a> {
         best
     }
 
+    /// Whether a breakpoint lies within [`COINCIDENT`] grid cells of `xi`.
+    fn is_break_at(&self, xi: f64) -> bool {
+        let eps = COINCIDENT * self.grid.dx;
+        let i = self.breaks.partition_point(|&b| b < xi - eps);
+        self.breaks.get(i).is_some_and(|&b| b <= xi + eps)
+    }
+
     /// The best value of `g_s` found near a seed.
     fn refine(&self, s: f64, seed: Seed) -> f64 {
         let (left, g_left) = self.neighbour(s, seed.xi, -1.0);
@@ -411,8 +457,11 @@ impl<'a> Envelope<'a> {
             // A kink: each side is a smooth piece.
             refine_side(&g, seed.xi, seed.g, left, g_left)
                 .max(refine_side(&g, seed.xi, seed.g, right, g_right))
+        } else if self.is_break_at(seed.xi) {
+            // A grid point on a kink: the breakpoint's own seed refines both sides.
+            seed.g
         } else if seed.g >= g_left && seed.g >= g_right {
-            brent_max(&g, left, right, seed.xi, seed.g)
+            bracketed_max(&g, (left, g_left), (seed.xi, seed.g), (right, g_right))
         } else {
             // A higher breakpoint next to it is a seed of its own.
             seed.g
@@ -427,128 +476,130 @@ fn key(seed: &Option<Seed>) -> f64 {
     seed.map_or(f64::NEG_INFINITY, |s| s.g)
 }
 
-/// `max_i (h[i] + d[i])` with independent lanes, so that the loop vectorises.
+/// Window cells per recorded chunk maximum.
+const CHUNK: usize = 4 * LANES;
+
+/// `max_i (h[i] + d[i])`, recording the maximum of each [`CHUNK`] in `chunk_max`. The values
+/// are finite (checked at preparation), so `a > b ? a : b` (one SIMD max instruction, no NaN
+/// handling) is the maximum, and independent lanes let the loop vectorise.
 #[inline]
-fn window_max(h: &[f64], d: &[f64]) -> f64 {
-    let mut acc = [f64::NEG_INFINITY; LANES];
-    let hc = h.chunks_exact(LANES);
-    let dc = d.chunks_exact(LANES);
-    let (hr, dr) = (hc.remainder(), dc.remainder());
-    for (hs, ds) in hc.zip(dc) {
-        for l in 0..LANES {
-            let v = hs[l] + ds[l];
-            acc[l] = if v > acc[l] { v } else { acc[l] };
+fn window_max(h: &[f64], d: &[f64], chunk_max: &mut [f64]) -> f64 {
+    #[inline(always)]
+    fn larger(a: f64, b: f64) -> f64 {
+        if a > b {
+            a
+        } else {
+            b
         }
     }
-    for (l, (a, b)) in hr.iter().zip(dr).enumerate() {
-        let v = a + b;
-        acc[l] = if v > acc[l] { v } else { acc[l] };
+    let mut best = f64::NEG_INFINITY;
+    for ((hc, dc), out) in h.chunks(CHUNK).zip(d.chunks(CHUNK)).zip(chunk_max) {
+        let mut acc = [f64::NEG_INFINITY; LANES];
+        let hs = hc.chunks_exact(LANES);
+        let ds = dc.chunks_exact(LANES);
+        let (hr, dr) = (hs.remainder(), ds.remainder());
+        // Fixed-length lanes (not `k % LANES` indexing), or the loop stays scalar.
+        for (hl, dl) in hs.zip(ds) {
+            for l in 0..LANES {
+                acc[l] = larger(hl[l] + dl[l], acc[l]);
+            }
+        }
+        for (a, b) in hr.iter().zip(dr) {
+            acc[0] = larger(a + b, acc[0]);
+        }
+        let m = acc.into_iter().fold(f64::NEG_INFINITY, larger);
+        *out = m;
+        best = larger(m, best);
     }
-    acc.into_iter().fold(f64::NEG_INFINITY, f64::max)
+    best
 }
 
 /// The maximum of a smooth `g` on the interval from `w` (value `gw`, the best value known)
-/// to `p` (value `gp`). The midpoint and, if it is not higher, the vertex of the parabola through
-/// the three values decide whether a maximum higher than `gw` lies inside; if so, Brent's search
-/// finds it.
+/// to `p` (value `gp`). A probe [`PROBE`] into the interval tells whether `g` rises from `w`; if
+/// it does, the probe brackets a higher maximum and [`bracketed_max`] finds it. (Fitting a
+/// parabola through the whole cell instead misjudges the slope at `w` on a shape the grid barely
+/// resolves, such as the rounded edge of a 10 mm groove on a 1 mm grid.) If it does not, a
+/// maximum inside `(w, w + PROBE)` would gain at most `|g''| PROBE^2 / 4`, below 1e-11 m for
+/// `|g''|` up to 4000 1/m.
 fn refine_side(g: &dyn Fn(f64) -> f64, w: f64, gw: f64, p: f64, gp: f64) -> f64 {
-    if p == w {
+    let step = PROBE.min(0.5 * (p - w).abs()).copysign(p - w);
+    let q = w + step;
+    if q == w {
         return gw;
     }
-    let m = 0.5 * (w + p);
-    let gm = g(m);
-    let (lo, hi) = if w < p { (w, p) } else { (p, w) };
-    if gm >= gw && gm >= gp {
-        return brent_max(g, lo, hi, m, gm);
+    if gp > gw {
+        // Not a maximum on this side: the higher neighbour is a seed of its own.
+        return gw;
     }
-    // Parabola through (w, gw), (m, gm), (p, gp): equally spaced, half-width e = m - w.
-    let curvature = gw - 2.0 * gm + gp;
-    if curvature < 0.0 {
-        let e = m - w;
-        // Vertex at t = (gw - gp) / (2 curvature) half-widths from m towards p.
-        let v = m + e * (gw - gp) / (2.0 * curvature);
-        if (v - w) * (m - w) > 0.0 && (v - w).abs() < (m - w).abs() {
-            let gv = g(v);
-            if gv > gw {
-                let (a, b) = if w < m { (w, m) } else { (m, w) };
-                return brent_max(g, a, b, v, gv).max(gm);
-            }
-        }
+    let gq = g(q);
+    if gq <= gw {
+        return gw;
     }
-    gw.max(gm)
+    if w < p {
+        bracketed_max(g, (w, gw), (q, gq), (p, gp))
+    } else {
+        bracketed_max(g, (p, gp), (q, gq), (w, gw))
+    }
 }
 
-/// Brent's method (parabolic interpolation safeguarded by golden sections) for the maximum of
-/// `g` on `[a, b]`, starting from an interior point `x` of value `gx` no lower than `g` at the
-/// ends. Returns the best value found.
-fn brent_max(g: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64, x: f64, gx: f64) -> f64 {
-    const CGOLD: f64 = 0.381_966_011_250_105_1;
-    // Minimise f = -g.
-    let (mut x, mut w, mut v) = (x, x, x);
-    let (mut fx, mut fw, mut fv) = (-gx, -gx, -gx);
-    let (mut d, mut e): (f64, f64) = (0.0, 0.0);
-    for _ in 0..MAX_BRENT_ITERATIONS {
-        let xm = 0.5 * (a + b);
-        let tol1 = TOL_XI + 4.0 * f64::EPSILON * x.abs();
-        let tol2 = 2.0 * tol1;
-        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+/// The maximum of a smooth `g` within the bracket `a < x < b` (values `ga`, `gx`, `gb`, with
+/// `gx` no lower than the ends): successive parabolic interpolation through the bracket, kept
+/// inside it and shrinking it every step, with a golden-section step whenever two steps have not
+/// halved it. Stops when the parabola through the bracket promises less than [`GAIN_TOL`], or
+/// the bracket is narrower than [`TOL_XI`]. Returns the best value found.
+fn bracketed_max(g: &dyn Fn(f64) -> f64, a: (f64, f64), x: (f64, f64), b: (f64, f64)) -> f64 {
+    const GOLDEN: f64 = 0.381_966_011_250_105_1;
+    let ((mut a, mut ga), (mut x, mut gx), (mut b, mut gb)) = (a, x, b);
+    let mut widths = [f64::INFINITY; 2];
+    for step in 0..MAX_SEARCH_STEPS {
+        let width = b - a;
+        if width <= TOL_XI || !(a < x && x < b) {
             break;
         }
-        let mut golden = true;
-        if e.abs() > tol1 {
-            let r = (x - w) * (fx - fv);
-            let q = (x - v) * (fx - fw);
-            let mut p = (x - v) * q - (x - w) * r;
-            let mut q = 2.0 * (q - r);
-            if q > 0.0 {
-                p = -p;
+        // Newton form p(t) = ga + sa (t - a) + c (t - a)(t - x): the vertex and its gain.
+        let sa = (gx - ga) / (x - a);
+        let sb = (gb - gx) / (b - x);
+        let c = (sb - sa) / width;
+        let mut u = if c < 0.0 {
+            let vertex = 0.5 * (a + x) - sa / (2.0 * c);
+            let gain = ga + sa * (vertex - a) + c * (vertex - a) * (vertex - x) - gx;
+            if gain < GAIN_TOL {
+                break;
             }
-            q = q.abs();
-            let e_prev = e;
-            if p.abs() < (0.5 * q * e_prev).abs() && p > q * (a - x) && p < q * (b - x) {
-                e = d;
-                d = p / q;
-                let u = x + d;
-                if u - a < tol2 || b - u < tol2 {
-                    d = tol1.copysign(xm - x);
-                }
-                golden = false;
-            }
-        }
-        if golden {
-            e = if x >= xm { a - x } else { b - x };
-            d = CGOLD * e;
-        }
-        let u = if d.abs() >= tol1 {
-            x + d
+            vertex
         } else {
-            x + tol1.copysign(d)
+            f64::NAN
         };
-        let fu = -g(u);
-        if fu <= fx {
-            if u >= x {
-                a = x;
+        // Safeguards: a step of at least TOL_XI / 2, inside the bracket; golden sections when
+        // the parabola is not concave or the bracket shrinks too slowly.
+        let slow = step >= 2 && width > 0.5 * widths[1];
+        if !u.is_finite() || slow || u <= a || u >= b {
+            u = if x - a > b - x {
+                x - GOLDEN * (x - a)
             } else {
-                b = x;
+                x + GOLDEN * (b - x)
+            };
+        }
+        let nudge = 0.5 * TOL_XI;
+        if (u - x).abs() < nudge {
+            u = if x - a > b - x { x - nudge } else { x + nudge };
+        }
+        widths = [width, widths[0]];
+        let gu = g(u);
+        if gu >= gx {
+            if u > x {
+                (a, ga) = (x, gx);
+            } else {
+                (b, gb) = (x, gx);
             }
-            (v, w, x) = (w, x, u);
-            (fv, fw, fx) = (fw, fx, fu);
+            (x, gx) = (u, gu);
+        } else if u > x {
+            (b, gb) = (u, gu);
         } else {
-            if u < x {
-                a = u;
-            } else {
-                b = u;
-            }
-            if fu <= fw || w == x {
-                (v, w) = (w, u);
-                (fv, fw) = (fw, fu);
-            } else if fu <= fv || v == x || v == w {
-                v = u;
-                fv = fu;
-            }
+            (a, ga) = (u, gu);
         }
     }
-    -fx
+    gx
 }
 
 #[cfg(test)]
@@ -791,6 +842,16 @@ mod tests {
                 },
                 0.02,
             ),
+            (
+                // The rim touches just inside the rounded groove edges, not on them.
+                Feature::Cobblestone {
+                    stone_width: 0.1,
+                    gap: 0.01,
+                    depth: 0.01,
+                    length: f64::INFINITY,
+                },
+                0.4,
+            ),
         ] {
             let track = road(feature);
             let c = envelope_track(&track, false, -0.4, 0.4, r).unwrap();
@@ -800,6 +861,46 @@ mod tests {
                 assert!((y - want).abs() < 1e-9, "{track:?} s = {s}: {y} vs {want}");
             }
         }
+    }
+
+    #[test]
+    fn shifted_track_has_the_shifted_envelope() {
+        let cob = Feature::Cobblestone {
+            stone_width: 0.08,
+            gap: 0.03,
+            depth: 0.02,
+            length: 1.0,
+        };
+        let (start, offset, r) = (1.5, 0.37, 0.3);
+        let shifted = Road {
+            feature: cob.clone(),
+            start,
+            side: Side::Right,
+            right_offset: offset,
+        };
+        let here = envelope_track(&road(cob), true, -0.5, 1.5, r).unwrap();
+        let there = envelope_track(
+            &shifted,
+            true,
+            start + offset - 0.5,
+            start + offset + 1.5,
+            r,
+        )
+        .unwrap();
+        assert_eq!(here.y().len(), there.y().len());
+        for (a, b) in here.y().iter().zip(there.y()) {
+            assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+        }
+        // A 30 mm groove under a 0.3 m circle: bridged, but by less than a 10 mm one.
+        let lowest = here.y().iter().fold(0.0_f64, |m, &v| m.min(v));
+        let resting = (r * r - 0.015_f64 * 0.015).sqrt() - r;
+        assert!(
+            lowest < -3e-4 && lowest >= resting - 1e-9,
+            "{lowest} vs {resting}"
+        );
+        // The left track does not carry the feature.
+        let left = envelope_track(&shifted, false, 0.0, 4.0, r).unwrap();
+        assert!(left.y().iter().all(|&y| y == 0.0));
     }
 
     #[test]
