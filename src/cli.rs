@@ -3,6 +3,7 @@
 use clap::{Arg, ArgAction, ArgMatches, Args, FromArgMatches, Parser, Subcommand};
 use std::path::PathBuf;
 use std::sync::LazyLock;
+use vdyn::comfort::Axis;
 use vdyn::output::HistoryFormat;
 use vdyn::sweep::AxisKind;
 
@@ -52,6 +53,15 @@ pub enum Command {
     #[command(after_help = "Examples:\n  vdyn frf scenarios/hole_loaded.toml\n  \
         vdyn frf scenarios/hole_loaded.toml --input wheel3 --fmin 0.5 --fmax 30 --points 200")]
     Frf(FrfArgs),
+    /// ISO 2631-1 whole-body vibration of one acceleration column of a CSV file with a `t`
+    /// column (a history, or a measured recording): weighted r.m.s., VDV, MTVV, crest factor,
+    /// peak and the comfort reading.
+    #[command(
+        after_help = "Examples:\n  vdyn comfort out/hole_loaded/history.csv --column a_xp\n  \
+        vdyn comfort out/hole_loaded/history.csv --column a_theta1 --axis roll --json roll.json\n  \
+        vdyn comfort seat.csv --column az --rate 2000"
+    )]
+    Comfort(ComfortArgs),
     /// Figures (PNG and SVG) of runs, sweeps and suspension curves.
     #[command(
         subcommand,
@@ -294,4 +304,24 @@ pub struct FrfArgs {
     /// Output directory; writes DIR/<name>/frf.csv.
     #[arg(short, long, value_name = "DIR", default_value = "out")]
     pub output: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct ComfortArgs {
+    /// CSV file with a header line, a `t` column (s, uniform steps) and the acceleration column.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// The acceleration column: m/s^2, or rad/s^2 for roll and pitch.
+    #[arg(long, value_name = "NAME")]
+    pub column: String,
+    /// Axis, which picks the weighting: z (Wk), x or y (Wd), roll or pitch (We).
+    #[arg(long, default_value = "z", value_parser = clap::value_parser!(Axis))]
+    pub axis: Axis,
+    /// Resample (linear interpolation) to this rate before filtering, Hz (at least 1000);
+    /// default: the file's own rate, raised to 1000 Hz when it is lower.
+    #[arg(long, value_name = "HZ")]
+    pub rate: Option<f64>,
+    /// Also write aw, vdv, mtvv, crest, peak and duration_s as JSON to this file.
+    #[arg(long, value_name = "OUT")]
+    pub json: Option<PathBuf>,
 }

@@ -116,6 +116,31 @@ pub enum Error {
     /// The plotting library failed to draw or write the figure at `path`.
     #[error("{}: cannot draw the figure: {message}", path.display())]
     Figure { path: PathBuf, message: String },
+
+    /// A signal file (`vdyn comfort`) lacks a column; `available` lists the columns it has.
+    #[error("{}: no column `{column}`; the columns are: {}", path.display(), available.join(", "))]
+    SignalColumn {
+        path: PathBuf,
+        column: String,
+        available: Vec<String>,
+    },
+
+    /// A signal file is malformed: a cell that is not a finite number, a `t` column that does
+    /// not increase uniformly, too little data. `line` is the 1-based line in the file (the
+    /// header is line 1), when the problem belongs to a line.
+    #[error("{}{}: {message}", path.display(), line.map(|l| format!(", line {l}")).unwrap_or_default())]
+    Signal {
+        path: PathBuf,
+        line: Option<usize>,
+        message: String,
+    },
+
+    /// A sample rate below what the ISO 2631-1 weighting filters are made for.
+    #[error(
+        "a sample rate of {rate_hz} Hz is below the {min_hz} Hz the ISO 2631-1 weighting \
+         filters need (a step of at most 1 ms)"
+    )]
+    SampleRate { rate_hz: f64, min_hz: f64 },
 }
 
 /// Read a whole text file, with the path in the error.
@@ -140,7 +165,10 @@ impl Error {
             | Error::NoEquilibrium { .. }
             | Error::Merge { .. }
             | Error::ThreadPool { .. }
-            | Error::MissingColumn { .. } => true,
+            | Error::MissingColumn { .. }
+            | Error::SignalColumn { .. }
+            | Error::Signal { .. }
+            | Error::SampleRate { .. } => true,
             Error::Diverged { .. }
             | Error::Write { .. }
             | Error::Csv { .. }

@@ -38,6 +38,7 @@
 //! ```
 
 pub mod analysis;
+pub mod comfort;
 pub mod curve;
 pub mod error;
 pub mod figures;

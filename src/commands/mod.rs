@@ -1,6 +1,7 @@
 //! One module per subcommand: orchestration, file I/O and terminal output.
 
 mod check;
+mod comfort;
 mod frf;
 mod merge;
 mod modes;
@@ -25,6 +26,7 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Merge(args) => merge::run(&args),
         Command::Modes(args) => modes::run(&args),
         Command::Frf(args) => frf::run(&args),
+        Command::Comfort(args) => comfort::run(&args),
         Command::Plot(cmd) => plot::run(&cmd),
     }
 }

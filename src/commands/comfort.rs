@@ -1,0 +1,70 @@
+//! `vdyn comfort`: ISO 2631-1 evaluation of one column of a CSV file; the work is in
+//! `vdyn::comfort`.
+
+use crate::cli::ComfortArgs;
+use anyhow::Result;
+use std::process::ExitCode;
+use vdyn::comfort::{CsvSignal, PointAxes, PointMetrics, Resampling, MIN_RATE_HZ};
+use vdyn::output::write_atomic;
+
+pub fn run(args: &ComfortArgs) -> Result<ExitCode> {
+    let signal = CsvSignal {
+        path: args.file.clone(),
+        column: args.column.clone(),
+        axis: args.axis,
+        rate_hz: args.rate,
+    };
+    let ev = signal.evaluate()?;
+    let m = ev.metrics;
+    let axis = args.axis;
+    let unit = axis.unit();
+    let weighting = axis.weighting().name();
+    println!(
+        "{}: `{}`, axis {} ({weighting}), {:.6} s at {} Hz",
+        args.file.display(),
+        args.column,
+        axis.name(),
+        m.duration_s,
+        ev.rate_hz
+    );
+    match ev.resampling {
+        Resampling::None => {}
+        Resampling::Requested => println!(
+            "  resampled from {} Hz to {} Hz (linear interpolation)",
+            ev.file_rate_hz, ev.rate_hz
+        ),
+        Resampling::RaisedToMinimum => println!(
+            "  note: the file's rate of {} Hz is below {MIN_RATE_HZ} Hz; resampled to \
+             {MIN_RATE_HZ} Hz (linear interpolation)",
+            ev.file_rate_hz
+        ),
+    }
+    let vdv_unit = unit.replace("s^2", "s^1.75");
+    let rows = [
+        ("aw", "weighted r.m.s.", m.aw, unit),
+        ("vdv", "vibration dose value", m.vdv, vdv_unit.as_str()),
+        ("mtvv", "max. 1 s running r.m.s.", m.mtvv, unit),
+        ("crest", "crest factor peak/aw", m.crest, "-"),
+        ("peak", "max. |a_w|", m.peak, unit),
+    ];
+    for (key, what, value, unit) in rows {
+        println!("  {key:<6} {what:<26} {value:>12.5} {unit}");
+    }
+    let mut axes = PointAxes::default();
+    axes.set(axis, m);
+    let point = PointMetrics::from_axes(&axes);
+    let k_unit = if unit == "m/s^2" { "" } else { " m/rad" };
+    println!(
+        "  av     k aw = {:.4} m/s^2 (k = {}{k_unit}): {} (ISO 2631-1 Annex C)",
+        point.av,
+        axis.comfort_factor(),
+        point.label
+    );
+    for note in m.basic_method_notes() {
+        println!("note: {note}");
+    }
+    if let Some(path) = &args.json {
+        write_atomic(path, (serde_json::to_string_pretty(&m)? + "\n").as_bytes())?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
