@@ -426,3 +426,42 @@ impl Serialize for ComfortLabel {
         s.serialize_str(self.as_str())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_zero_signal_has_zero_metrics_and_no_notes() {
+        let mut acc = MetricsAccumulator::new(1000.0);
+        for _ in 0..3000 {
+            acc.push(0.0);
+        }
+        let m = acc.metrics();
+        assert_eq!(
+            (m.aw, m.vdv, m.mtvv, m.crest, m.peak),
+            (0.0, 0.0, 0.0, 0.0, 0.0)
+        );
+        assert!((m.duration_s - 3.0).abs() < 1e-12);
+        assert!(m.basic_method_notes().is_empty());
+    }
+
+    #[test]
+    fn the_running_window_forgets_what_lies_a_second_back() {
+        // 2 s of 3 m/s^2, then 5 s of 1 m/s^2: the last window holds 1 only, the largest 3.
+        let mut acc = MetricsAccumulator::new(1000.0);
+        for k in 0..7000 {
+            acc.push(if k < 2000 { 3.0 } else { 1.0 });
+        }
+        assert!((acc.window_sum / 1000.0 - 1.0).abs() < 1e-12);
+        assert!((acc.metrics().mtvv - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn axes_parse_by_name() {
+        for a in Axis::ALL {
+            assert_eq!(a.name().parse::<Axis>(), Ok(a));
+        }
+        assert!("w".parse::<Axis>().unwrap_err().contains("roll"));
+    }
+}

@@ -33,4 +33,6 @@ pub use metrics::{
 pub use signal::{
     CsvEvaluation, CsvSignal, Resampling, MIN_DURATION_S, STEP_TOLERANCE, TIME_COLUMN,
 };
-pub use weighting::{analog_magnitude, Params, Weighting, WeightingFilter, MIN_RATE_HZ};
+pub use weighting::{
+    analog_magnitude, check_rate, Params, Weighting, WeightingFilter, MIN_RATE_HZ,
+};

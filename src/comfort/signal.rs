@@ -75,11 +75,12 @@ impl Resampler {
     fn push(&mut self, t: f64, x: f64, mut emit: impl FnMut(f64)) {
         loop {
             let tk = self.t0 + self.k as f64 * self.dt;
-            if tk > t {
+            // A grid point that rounding puts a hair past the sample still belongs to it.
+            if tk > t + 1e-9 * self.dt {
                 break;
             }
             let v = match self.prev {
-                Some((tp, xp)) if tk > tp => xp + (x - xp) * (tk - tp) / (t - tp),
+                Some((tp, xp)) if tk > tp => xp + (x - xp) * ((tk - tp) / (t - tp)).min(1.0),
                 Some((_, xp)) => xp,
                 None => x,
             };

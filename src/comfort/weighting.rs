@@ -269,8 +269,9 @@ impl WeightingFilter {
     }
 }
 
-/// Reject sample rates below [`MIN_RATE_HZ`] (a relative 1e-9 of slack lets `1 / 0.001` pass).
-pub(crate) fn check_rate(rate_hz: f64) -> Result<()> {
+/// Reject sample rates below [`MIN_RATE_HZ`] with [`Error::SampleRate`] (a relative 1e-9 of
+/// slack lets `1 / 0.001` pass).
+pub fn check_rate(rate_hz: f64) -> Result<()> {
     if rate_hz.is_finite() && rate_hz >= MIN_RATE_HZ * (1.0 - 1e-9) {
         Ok(())
     } else {
@@ -278,5 +279,44 @@ pub(crate) fn check_rate(rate_hz: f64) -> Result<()> {
             rate_hz,
             min_hz: MIN_RATE_HZ,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Pre-warping makes each digital section exact at its pre-warp frequency, whatever fs.
+    #[test]
+    fn each_section_is_exact_at_its_prewarp_frequency() {
+        for w in Weighting::ALL {
+            let (analog, n) = analog_sections(w);
+            for sec in &analog[..n] {
+                for fs in [1000.0, 4000.0] {
+                    let d = Biquad::bilinear(sec, fs);
+                    let z = Complex::from_polar(1.0, sec.warp / fs);
+                    let s = Complex::new(0.0, sec.warp);
+                    let (hd, ha) = (d.response(z), sec.response(s));
+                    assert!(
+                        (hd - ha).norm() < 1e-9 * ha.norm(),
+                        "{} {:?}",
+                        w.name(),
+                        sec
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn filter_starts_at_rest_and_passes_no_dc() {
+        let mut f = WeightingFilter::new(Weighting::Wk, 1000.0).unwrap();
+        assert_eq!(f.push(0.0), 0.0);
+        // A constant input decays to zero through the 0.4 Hz high pass.
+        let mut y = 0.0;
+        for _ in 0..60_000 {
+            y = f.push(1.0);
+        }
+        assert!(y.abs() < 1e-6, "{y}");
     }
 }

@@ -2,12 +2,15 @@
 //! `vdyn::comfort`.
 
 use crate::cli::ComfortArgs;
-use anyhow::Result;
+use anyhow::{Context, Result};
 use std::process::ExitCode;
-use vdyn::comfort::{CsvSignal, PointAxes, PointMetrics, Resampling, MIN_RATE_HZ};
+use vdyn::comfort::{check_rate, CsvSignal, PointAxes, PointMetrics, Resampling, MIN_RATE_HZ};
 use vdyn::output::write_atomic;
 
 pub fn run(args: &ComfortArgs) -> Result<ExitCode> {
+    if let Some(rate) = args.rate {
+        check_rate(rate).context("--rate")?;
+    }
     let signal = CsvSignal {
         path: args.file.clone(),
         column: args.column.clone(),
