@@ -491,3 +491,17 @@ fn cli_rejects_a_rate_below_one_kilohertz() {
         &["--rate", "500 Hz", "1000 Hz"],
     );
 }
+
+#[test]
+fn cli_help_has_an_example_and_unknown_axes_are_refused() {
+    vdyn()
+        .args(["comfort", "--help"])
+        .assert()
+        .success()
+        .stdout(predicates::str::contains("Example"));
+    vdyn()
+        .args(["comfort", "x.csv", "--column", "a", "--axis", "yaw"])
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("roll"));
+}
