@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerate the gallery in docs/figures/: the five shipped scenarios, the two paper sweeps, the
+# Regenerate the gallery in docs/figures/: the shipped scenarios, the paper and realistic hole, the two paper sweeps, the
 # suspension curves, the modes of both truck presets and a frequency response.
 #   usage: scripts/figures.sh
 set -euo pipefail
@@ -25,6 +25,10 @@ cp "$work/cmp_cobble/compare_chassis.png" "$gallery/compare_cobblestone_linear_v
 $vdyn plot compare "$work/runs/speed_bump_unloaded" "$work/runs/speed_bump_loaded" -o "$work/cmp_bump" >/dev/null
 cp "$work/cmp_bump/compare_wheels.png" "$gallery/compare_speed_bump_unloaded_vs_loaded_wheels.png"
 cp "$work/cmp_bump/compare_chassis.png" "$gallery/compare_speed_bump_unloaded_vs_loaded_chassis.png"
+
+$vdyn plot compare "$work/runs/hole_loaded" "$work/runs/hole_loaded_realistic" -o "$work/cmp_hole" >/dev/null
+cp "$work/cmp_hole/compare_wheels.png" "$gallery/compare_hole_paper_vs_realistic_wheels.png"
+cp "$work/cmp_hole/compare_chassis.png" "$gallery/compare_hole_paper_vs_realistic_chassis.png"
 
 for axis in stiffness damping; do
     $vdyn sweep -q --plot "--$axis" 0.7..1.3 -o "$work/sweep_$axis"
