@@ -45,6 +45,7 @@ pub mod integrate;
 pub mod metrics;
 pub mod model;
 pub mod output;
+pub mod roadgen;
 pub mod scenario;
 pub mod sim;
 pub mod sweep;

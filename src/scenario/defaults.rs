@@ -50,6 +50,23 @@ pub const COBBLESTONE_LENGTH: f64 = f64::INFINITY;
 /// `road.cycles` of `sine`, wavelengths: unbounded.
 pub const SINE_CYCLES: f64 = f64::INFINITY;
 
+/// `road.waviness` of `iso8608`: the exponent w of Gd(n) = Gd(n0) (n / n0)^-w.
+pub const ISO8608_WAVINESS: f64 = 2.0;
+/// `road.n_min` of `iso8608`: lowest spatial frequency, cycles/m.
+pub const ISO8608_N_MIN: f64 = 0.01;
+/// `road.n_max` of `iso8608`: highest spatial frequency, cycles/m.
+pub const ISO8608_N_MAX: f64 = 10.0;
+/// `road.length` of `iso8608`: generated length from `road.start`, m.
+pub const ISO8608_LENGTH: f64 = 200.0;
+/// `road.seed` of `iso8608`.
+pub const ISO8608_SEED: u64 = 1;
+/// `road.coherence` of `iso8608`.
+pub const ISO8608_COHERENCE: crate::roadgen::Coherence = crate::roadgen::Coherence::Isotropic;
+/// `road.spacing` of `iso8608` is `1 / (ISO8608_SAMPLES_PER_WAVELENGTH n_max)` m, and no coarser.
+pub const ISO8608_SAMPLES_PER_WAVELENGTH: f64 = crate::roadgen::iso8608::SAMPLES_PER_WAVELENGTH;
+/// Most samples a generated road may have (`road.length / road.spacing`).
+pub const ISO8608_MAX_SAMPLES: f64 = 2.0e7;
+
 /// `road.right_offset` for `feature` when the scenario does not set it, m.
 pub fn right_offset(feature: &Feature) -> f64 {
     match feature {

@@ -133,6 +133,9 @@ pub struct Scenario {
     pub comfort_point: [f64; 2],
     /// `[tire] enveloping`.
     pub enveloping: Enveloping,
+    /// For a generated road (`kind = "iso8608"`), its parameters; `road.feature` holds the
+    /// generated profile (see [`crate::roadgen`]).
+    pub road_generator: Option<crate::roadgen::Iso8608>,
 }
 
 /// How a tyre follows the road's shape (`[tire] enveloping`).
@@ -201,7 +204,8 @@ impl Scenario {
         let (contact, enveloping) = cx.tire(&raw.tire)?;
         let vehicle = cx.vehicle(&rv, contact, enveloping)?;
         let suspension = cx.suspension(&raw.suspension)?;
-        let (road, road_file) = cx.road(&raw.road, &table("road"))?;
+        let (road, road_file, road_generator) =
+            cx.road(&raw.road, &table("road"), vehicle.track)?;
         let run = cx.run(&raw.run)?;
         let name = cx.name(raw.name)?;
         let comfort_point = cx.comfort(&raw.comfort)?;
@@ -217,6 +221,7 @@ impl Scenario {
             road,
             road_file,
             run,
+            road_generator,
         })
     }
 

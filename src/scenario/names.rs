@@ -44,6 +44,8 @@ pub struct RoadLabel<'a> {
     pub feature: &'a Feature,
     /// The file a profile came from.
     pub file: Option<&'a Path>,
+    /// The parameters a generated profile came from.
+    pub generated: Option<&'a crate::roadgen::Iso8608>,
 }
 
 /// `lo..hi` of `v` (NaN-free: curves hold finite values only).
@@ -106,6 +108,12 @@ impl fmt::Display for RoadLabel<'_> {
                 )?;
                 extent(f, "cycles", *cycles, "")
             }
+            Feature::Profile { left, right } if self.generated.is_some() => {
+                if let Some(spec) = self.generated {
+                    write!(f, "{spec}: ")?;
+                }
+                profile(f, left, right)
+            }
             Feature::Profile { left, right } => {
                 f.write_str("profile")?;
                 if let Some(file) = self.file {
@@ -123,6 +131,7 @@ impl fmt::Display for Feature {
         RoadLabel {
             feature: self,
             file: None,
+            generated: None,
         }
         .fmt(f)
     }
@@ -134,6 +143,7 @@ impl Scenario {
         RoadLabel {
             feature: &self.road.feature,
             file: self.road_file.as_deref(),
+            generated: self.road_generator.as_ref(),
         }
     }
 }
@@ -272,6 +282,7 @@ mod tests {
         let label = RoadLabel {
             feature: &feature,
             file: Some(Path::new("roads/p.csv")),
+            generated: None,
         };
         assert_eq!(
             label.to_string(),

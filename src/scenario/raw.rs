@@ -186,6 +186,7 @@ pub enum RoadKind {
     Cobblestone,
     Sine,
     Profile,
+    Iso8608,
 }
 
 /// A road kind as written in the TOML: its `kind = "..."` name and the keys it accepts besides
@@ -201,7 +202,7 @@ pub struct RoadKindDef {
 }
 
 /// The road kinds: the one table of each kind's name and keys.
-pub const ROAD_KINDS: [RoadKindDef; 6] = [
+pub const ROAD_KINDS: [RoadKindDef; 7] = [
     RoadKindDef {
         kind: RoadKind::Flat,
         name: "flat",
@@ -231,6 +232,21 @@ pub const ROAD_KINDS: [RoadKindDef; 6] = [
         kind: RoadKind::Profile,
         name: "profile",
         keys: &["file"],
+    },
+    RoadKindDef {
+        kind: RoadKind::Iso8608,
+        name: "iso8608",
+        keys: &[
+            "class",
+            "gd_n0",
+            "waviness",
+            "n_min",
+            "n_max",
+            "length",
+            "spacing",
+            "seed",
+            "coherence",
+        ],
     },
 ];
 
@@ -289,6 +305,23 @@ pub struct RawRoad {
     pub wavelength: Option<f64>,
     pub cycles: Option<f64>,
     pub file: Option<String>,
+    pub class: Option<String>,
+    pub gd_n0: Option<f64>,
+    pub waviness: Option<f64>,
+    pub n_min: Option<f64>,
+    pub n_max: Option<f64>,
+    pub spacing: Option<f64>,
+    pub seed: Option<i64>,
+    pub coherence: Option<CoherenceName>,
+}
+
+/// `road.coherence` of `kind = "iso8608"`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum CoherenceName {
+    Isotropic,
+    Identical,
+    Independent,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
@@ -373,11 +406,25 @@ mod tests {
                 "amplitude",
                 "wavelength",
                 "cycles",
-                "file"
+                "file",
+                "class",
+                "gd_n0",
+                "waviness",
+                "n_min",
+                "n_max",
+                "spacing",
+                "seed",
+                "coherence"
             ]
         );
         for key in road_kind_keys() {
-            let value = if key == "file" { "\"p.csv\"" } else { "1.0" };
+            let value = match key {
+                "file" => "\"p.csv\"",
+                "class" => "\"C\"",
+                "coherence" => "\"isotropic\"",
+                "seed" => "1",
+                _ => "1.0",
+            };
             let raw: Result<RawRoad, _> = toml::from_str(&format!("{key} = {value}"));
             assert!(raw.is_ok(), "`{key}` is not a field of RawRoad");
         }

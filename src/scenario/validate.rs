@@ -5,7 +5,7 @@ use super::raw::{
     road_kind_keys, ElementSpec, InitialName, InitialSpec, KinematicsName, RawAxle, RawComfort,
     RawRoad, RawRun, RawSuspension, RawVehicle, RoadKind, SideName, SuspensionModelName,
 };
-use super::raw::{ContactName, EnvelopingName, RawTire, StopSpec};
+use super::raw::{CoherenceName, ContactName, EnvelopingName, RawTire, StopSpec};
 use super::{
     defaults, presets, Enveloping, Factors, Initial, RunSettings, Suspension, SuspensionModel,
 };
@@ -13,6 +13,7 @@ use crate::curve::{Curve, Element, DAMPER_HEADER, SPRING_HEADER, STOP_HEADER};
 use crate::error::{Error, Result};
 use crate::model::vehicle::{pitch_inertia_eq5, roll_inertia_eq5};
 use crate::model::{Axle, Contact, Feature, Kinematics, Road, Side, Stop, Vehicle, DOF};
+use crate::roadgen::iso8608::{Class, Coherence, Iso8608, Level, CLASS_NAMES};
 use crate::table;
 use std::path::{Path, PathBuf};
 
@@ -322,9 +323,15 @@ impl Ctx<'_> {
         })
     }
 
-    /// `[road]`; `written` is the table as written, which tells the keys the user gave. Returns
-    /// the road and, for a profile, the path of its file.
-    pub fn road(&self, raw: &RawRoad, written: &toml::Table) -> Result<(Road, Option<PathBuf>)> {
+    /// `[road]`; `written` is the table as written, which tells the keys the user gave; `track`
+    /// (m) is the vehicle's, which the isotropic coherence of a generated road needs. Returns
+    /// the road, for a profile the path of its file, and for a generated road its parameters.
+    pub fn road(
+        &self,
+        raw: &RawRoad,
+        written: &toml::Table,
+        track: f64,
+    ) -> Result<(Road, Option<PathBuf>, Option<Iso8608>)> {
         let kind = raw.kind.unwrap_or(defaults::ROAD_KIND);
         let def = kind.def();
         let kind_name = def.name;
@@ -353,6 +360,7 @@ impl Ctx<'_> {
             self.positive(&full, v, unit)
         };
         let mut file = None;
+        let mut generator = None;
         let feature = match kind {
             RoadKind::Flat => Feature::Flat,
             RoadKind::SpeedBump => Feature::SpeedBump {
@@ -422,6 +430,17 @@ impl Ctx<'_> {
                 file = Some(self.path(rel));
                 feature
             }
+            RoadKind::Iso8608 => {
+                let spec = self.iso8608(raw)?;
+                let t = spec.generate(track);
+                let name = format!("{} (road.kind = \"iso8608\")", self.file.display());
+                let feature = Feature::Profile {
+                    left: Curve::new(&name, t.distance.clone(), t.left)?,
+                    right: Curve::new(&name, t.distance, t.right)?,
+                };
+                generator = Some(spec);
+                feature
+            }
         };
         let default_offset = defaults::right_offset(&feature);
         let road = Road {
@@ -439,7 +458,107 @@ impl Ctx<'_> {
                 "m",
             )?,
         };
-        Ok((road, file))
+        Ok((road, file, generator))
+    }
+
+    /// The keys of `kind = "iso8608"`.
+    fn iso8608(&self, raw: &RawRoad) -> Result<Iso8608> {
+        let level = match (&raw.class, raw.gd_n0) {
+            (Some(_), Some(_)) => {
+                return Err(self.invalid(
+                    "road.gd_n0",
+                    "is given together with road.class: give one of them",
+                ))
+            }
+            (None, None) => {
+                return Err(self.invalid(
+                    "road.class",
+                    "missing: expected an ISO 8608 class A .. H (or road.gd_n0 in m^3)",
+                ))
+            }
+            (Some(c), None) => Level::Class(Class::from_name(c).ok_or_else(|| {
+                self.invalid(
+                    "road.class",
+                    format!("is `{c}`, expected one of {}", CLASS_NAMES.join(", ")),
+                )
+            })?),
+            (None, Some(g)) => Level::GdN0(self.positive("road.gd_n0", g, "m^3")?),
+        };
+        let waviness = self.positive(
+            "road.waviness",
+            raw.waviness.unwrap_or(defaults::ISO8608_WAVINESS),
+            "(the exponent w)",
+        )?;
+        let n_min = self.positive(
+            "road.n_min",
+            raw.n_min.unwrap_or(defaults::ISO8608_N_MIN),
+            "cycles/m",
+        )?;
+        let n_max = self.positive(
+            "road.n_max",
+            raw.n_max.unwrap_or(defaults::ISO8608_N_MAX),
+            "cycles/m",
+        )?;
+        if n_min >= n_max {
+            return Err(self.invalid(
+                "road.n_min",
+                format!("is {n_min} cycles/m, expected less than road.n_max = {n_max} cycles/m"),
+            ));
+        }
+        let length = self.positive(
+            "road.length",
+            raw.length.unwrap_or(defaults::ISO8608_LENGTH),
+            "m",
+        )?;
+        let finest = 1.0 / (defaults::ISO8608_SAMPLES_PER_WAVELENGTH * n_max);
+        let spacing = match raw.spacing {
+            Some(h) => self.positive("road.spacing", h, "m")?,
+            None => finest,
+        };
+        if spacing > finest * (1.0 + 1e-9) {
+            return Err(self.invalid(
+                "road.n_max",
+                format!(
+                    "is {n_max} cycles/m, more than road.spacing = {spacing} m resolves: at most \
+                     1 / ({} spacing) = {} cycles/m",
+                    defaults::ISO8608_SAMPLES_PER_WAVELENGTH,
+                    1.0 / (defaults::ISO8608_SAMPLES_PER_WAVELENGTH * spacing)
+                ),
+            ));
+        }
+        if length / spacing > defaults::ISO8608_MAX_SAMPLES {
+            return Err(self.invalid(
+                "road.spacing",
+                format!(
+                    "gives {:.0} samples over road.length = {length} m, more than the {:.0} \
+                     allowed",
+                    (length / spacing).ceil(),
+                    defaults::ISO8608_MAX_SAMPLES
+                ),
+            ));
+        }
+        let seed = match raw.seed {
+            None => defaults::ISO8608_SEED,
+            Some(s) => u64::try_from(s).map_err(|_| {
+                self.invalid("road.seed", format!("is {s}, expected an integer >= 0"))
+            })?,
+        };
+        let coherence = match raw.coherence {
+            None => defaults::ISO8608_COHERENCE,
+            Some(CoherenceName::Isotropic) => Coherence::Isotropic,
+            Some(CoherenceName::Identical) => Coherence::Identical,
+            Some(CoherenceName::Independent) => Coherence::Independent,
+        };
+        Ok(Iso8608 {
+            level,
+            waviness,
+            n_min,
+            n_max,
+            length,
+            spacing,
+            seed,
+            coherence,
+        })
     }
 
     /// `[run]`.

@@ -1,0 +1,178 @@
+//! Random roads and road roughness: ISO 8608 profiles generated from a class and a seed
+//! ([`iso8608`]), Welch's PSD and the ISO 8608 class it implies ([`psd`]), and the
+//! International Roughness Index ([`iri`]).
+//!
+//! A generated road becomes an ordinary sampled profile (`Feature::Profile`, distance from
+//! `road.start`, linear interpolation, end values held), so the model simulates it like a
+//! measured one. [`road_csv`] gives that profile as the `road.csv` a `kind = "profile"` scenario
+//! reads back to the same run; [`driven_tracks`] samples the road of any scenario as its wheels
+//! see it, and [`analyse`] reports its r.m.s., ISO 8608 class and IRI.
+
+pub mod iri;
+pub mod iso8608;
+pub mod psd;
+
+pub use iso8608::{Class, Coherence, Iso8608, Level, Tracks};
+
+use crate::model::Feature;
+use crate::scenario::Scenario;
+use serde::Serialize;
+
+/// Header of `road.csv`: distance from the road's start, left and right elevation.
+pub const ROAD_CSV_HEADER: [&str; 3] = ["distance_m", "left_m", "right_m"];
+
+/// Spacing at which [`driven_tracks`] samples analytic road kinds (and non-uniform profiles), m.
+pub const SAMPLE_SPACING: f64 = 0.01;
+
+/// `road.csv` text of `tracks`: the header, then one row per sample, each number in the
+/// shortest form that reads back to the same `f64`.
+pub fn tracks_csv(tracks: &Tracks) -> String {
+    let mut out = ROAD_CSV_HEADER.join(",");
+    out.push('\n');
+    for ((x, l), r) in tracks.distance.iter().zip(&tracks.left).zip(&tracks.right) {
+        out.push_str(&format!("{x},{l},{r}\n"));
+    }
+    out
+}
+
+/// The generated profile of a scenario with a generated road (`kind = "iso8608"`) as
+/// `road.csv`, exactly the samples the model interpolates (before `road.side` and
+/// `road.right_offset`, which apply to it as to any profile): the same scenario with
+/// `kind = "profile"` and `file` naming this text runs identically. `None` for other roads.
+pub fn road_csv(scenario: &Scenario) -> Option<String> {
+    scenario.road_generator.as_ref()?;
+    match &scenario.road.feature {
+        Feature::Profile { left, right } => Some(tracks_csv(&Tracks {
+            distance: left.x().to_vec(),
+            left: left.y().to_vec(),
+            right: right.y().to_vec(),
+        })),
+        _ => None,
+    }
+}
+
+/// The grid of `x` if it is uniform (to 1e-6 of its interval).
+fn uniform(x: &[f64]) -> bool {
+    let n = x.len();
+    if n < 2 {
+        return false;
+    }
+    let h = (x[n - 1] - x[0]) / (n - 1) as f64;
+    x.iter()
+        .enumerate()
+        .all(|(j, &v)| (v - (x[0] + j as f64 * h)).abs() <= 1e-6 * h)
+}
+
+/// The road the scenario's wheels drive, on a uniform grid, distance measured from
+/// `road.start`, `road.side` and `road.right_offset` applied: a profile (measured or generated)
+/// at its own samples when they are uniform, else at [`SAMPLE_SPACING`] over its extent; an
+/// analytic kind at [`SAMPLE_SPACING`] over the front axle's travel in the run
+/// (`speed * duration`, at least two samples).
+pub fn driven_tracks(scenario: &Scenario) -> Tracks {
+    let road = &scenario.road;
+    let grid: Vec<f64> = match &road.feature {
+        Feature::Profile { left, .. } if uniform(left.x()) => left.x().to_vec(),
+        Feature::Profile { left, .. } => {
+            let x = left.x();
+            spaced(x[0], x[x.len() - 1])
+        }
+        _ => {
+            let travel = scenario.run.speed() * scenario.run.duration;
+            spaced(-road.start, travel - road.start)
+        }
+    };
+    let mut segs = [0usize; 2];
+    let mut left = Vec::with_capacity(grid.len());
+    let mut right = Vec::with_capacity(grid.len());
+    for &x in &grid {
+        left.push(road.track(road.start + x, false, &mut segs[0]).0);
+        right.push(road.track(road.start + x, true, &mut segs[1]).0);
+    }
+    Tracks {
+        distance: grid,
+        left,
+        right,
+    }
+}
+
+/// `[a, b]` at [`SAMPLE_SPACING`]: `a + j h`, at least two samples.
+fn spaced(a: f64, b: f64) -> Vec<f64> {
+    let m = (((b - a) / SAMPLE_SPACING).round() as usize).max(1);
+    (0..=m).map(|j| a + j as f64 * SAMPLE_SPACING).collect()
+}
+
+/// What `road.json` says of one track.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TrackReport {
+    /// Root mean square of the elevation over the samples, m.
+    pub rms_m: f64,
+    /// `Gd(n0)` fitted at w = 2 over 0.011-2.83 cycles/m ([`psd::fit_gd_n0`]), m^3; `None` when
+    /// the road is too short to have a Welch bin in that band.
+    pub gd_n0_m3: Option<f64>,
+    /// The ISO 8608 class of `gd_n0_m3`.
+    pub class: Option<String>,
+    /// IRI, m/km ([`iri::iri`]); `None` for a road shorter than 11 m.
+    pub iri_m_per_km: Option<f64>,
+}
+
+/// `road.json`: the road of a scenario and its roughness.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RoadReport {
+    /// Scenario name.
+    pub scenario: String,
+    /// Sample interval, m.
+    pub spacing_m: f64,
+    /// Distance the samples cover, m.
+    pub length_m: f64,
+    /// Samples per Welch segment.
+    pub welch_segment: usize,
+    /// Left track.
+    pub left: TrackReport,
+    /// Right track.
+    pub right: TrackReport,
+}
+
+/// r.m.s. of `y`.
+pub fn rms(y: &[f64]) -> f64 {
+    if y.is_empty() {
+        return 0.0;
+    }
+    (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt()
+}
+
+/// The report of `tracks` and the Welch PSDs of its left and right tracks (segments of
+/// [`psd::segment_for`] samples).
+pub fn analyse(scenario: &str, tracks: &Tracks) -> (RoadReport, [psd::Psd; 2]) {
+    let dx = tracks.spacing();
+    let seg = psd::segment_for(tracks.distance.len());
+    let one = |y: &[f64]| {
+        let p = psd::welch(y, dx, seg);
+        let gd = psd::fit_gd_n0(&p, 2.0);
+        let report = TrackReport {
+            rms_m: rms(y),
+            gd_n0_m3: gd,
+            class: gd.map(|g| psd::class_of(g).name().to_string()),
+            iri_m_per_km: iri::iri(y, dx),
+        };
+        (report, p)
+    };
+    let (left, pl) = one(&tracks.left);
+    let (right, pr) = one(&tracks.right);
+    let n = tracks.distance.len();
+    let length = if n > 0 {
+        tracks.distance[n - 1] - tracks.distance[0]
+    } else {
+        0.0
+    };
+    (
+        RoadReport {
+            scenario: scenario.to_string(),
+            spacing_m: dx,
+            length_m: length,
+            welch_segment: seg,
+            left,
+            right,
+        },
+        [pl, pr],
+    )
+}
