@@ -59,6 +59,13 @@ pub enum Command {
             vdyn plot sweep out/sweep\n  vdyn plot curves scenarios/hole_loaded.toml"
     )]
     Plot(PlotCommand),
+    /// The road a scenario drives: road.csv and road.json (r.m.s., ISO 8608 class and IRI of
+    /// each track); --plot draws the profile and its PSD against the ISO 8608 classes.
+    #[command(
+        after_help = "Example:\n  vdyn road scenarios/iso8608_class_c_loaded.toml -o out --plot\n  \
+        writes out/iso8608_class_c_loaded/{road.csv,road.json,road_profile.*,road_psd.*}"
+    )]
+    Road(RoadArgs),
 }
 
 #[derive(Debug, Subcommand)]
@@ -294,4 +301,17 @@ pub struct FrfArgs {
     /// Output directory; writes DIR/<name>/frf.csv.
     #[arg(short, long, value_name = "DIR", default_value = "out")]
     pub output: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct RoadArgs {
+    /// Scenario TOML file.
+    #[arg(value_name = "SCENARIO")]
+    pub scenario: PathBuf,
+    /// Output directory; writes DIR/<name>/road.csv and road.json.
+    #[arg(short, long, value_name = "DIR", default_value = "out")]
+    pub output: PathBuf,
+    /// Also draw the profile and its PSD (PNG and SVG).
+    #[arg(long)]
+    pub plot: bool,
 }

@@ -5,6 +5,7 @@ mod frf;
 mod merge;
 mod modes;
 mod plot;
+mod road;
 mod run;
 mod sweep;
 
@@ -26,6 +27,7 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Modes(args) => modes::run(&args),
         Command::Frf(args) => frf::run(&args),
         Command::Plot(cmd) => plot::run(&cmd),
+        Command::Road(args) => road::run(&args),
     }
 }
 

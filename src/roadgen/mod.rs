@@ -10,19 +10,21 @@
 
 pub mod iri;
 pub mod iso8608;
+pub mod plot;
 pub mod psd;
 
 pub use iso8608::{Class, Coherence, Iso8608, Level, Tracks};
 
-use crate::model::Feature;
+use crate::model::{Feature, Side};
 use crate::scenario::Scenario;
 use serde::Serialize;
 
 /// Header of `road.csv`: distance from the road's start, left and right elevation.
 pub const ROAD_CSV_HEADER: [&str; 3] = ["distance_m", "left_m", "right_m"];
 
-/// Spacing at which [`driven_tracks`] samples analytic road kinds (and non-uniform profiles), m.
-pub const SAMPLE_SPACING: f64 = 0.01;
+/// Samples per metre at which [`driven_tracks`] samples analytic road kinds (and non-uniform
+/// profiles): every 1 cm.
+pub const SAMPLES_PER_METRE: f64 = 100.0;
 
 /// `road.csv` text of `tracks`: the header, then one row per sample, each number in the
 /// shortest form that reads back to the same `f64`.
@@ -65,13 +67,43 @@ fn uniform(x: &[f64]) -> bool {
 
 /// The road the scenario's wheels drive, on a uniform grid, distance measured from
 /// `road.start`, `road.side` and `road.right_offset` applied: a profile (measured or generated)
-/// at its own samples when they are uniform, else at [`SAMPLE_SPACING`] over its extent; an
-/// analytic kind at [`SAMPLE_SPACING`] over the front axle's travel in the run
+/// at its own samples when they are uniform, else at 1 cm over its extent; an
+/// analytic kind at 1 cm over the front axle's travel in the run
 /// (`speed * duration`, at least two samples).
 pub fn driven_tracks(scenario: &Scenario) -> Tracks {
     let road = &scenario.road;
+    let (left_on, right_on) = match road.side {
+        Side::Both => (true, true),
+        Side::Left => (true, false),
+        Side::Right => (false, true),
+    };
+    if let Feature::Profile { left, right } = &road.feature {
+        if uniform(left.x()) && left.x() == right.x() {
+            // The samples themselves (an interpolation at a knot may differ from it in the last
+            // bit); the right track shifted by `right_offset` is interpolated.
+            let x = left.x();
+            let mut seg = 0;
+            let r: Vec<f64> = if !right_on {
+                vec![0.0; x.len()]
+            } else if road.right_offset == 0.0 {
+                right.y().to_vec()
+            } else {
+                x.iter()
+                    .map(|&s| road.feature.eval(s - road.right_offset, true, &mut seg).0)
+                    .collect()
+            };
+            return Tracks {
+                distance: x.to_vec(),
+                left: if left_on {
+                    left.y().to_vec()
+                } else {
+                    vec![0.0; x.len()]
+                },
+                right: r,
+            };
+        }
+    }
     let grid: Vec<f64> = match &road.feature {
-        Feature::Profile { left, .. } if uniform(left.x()) => left.x().to_vec(),
         Feature::Profile { left, .. } => {
             let x = left.x();
             spaced(x[0], x[x.len() - 1])
@@ -95,10 +127,12 @@ pub fn driven_tracks(scenario: &Scenario) -> Tracks {
     }
 }
 
-/// `[a, b]` at [`SAMPLE_SPACING`]: `a + j h`, at least two samples.
+/// `[a, b]` every `1 / SAMPLES_PER_METRE` m, at least two samples: `(a S + j) / S`, which for
+/// `a` on the grid is the correctly rounded decimal (`-1.99`, not `-1.9899999999999998`).
 fn spaced(a: f64, b: f64) -> Vec<f64> {
-    let m = (((b - a) / SAMPLE_SPACING).round() as usize).max(1);
-    (0..=m).map(|j| a + j as f64 * SAMPLE_SPACING).collect()
+    let s = SAMPLES_PER_METRE;
+    let m = (((b - a) * s).round() as usize).max(1);
+    (0..=m).map(|j| (a * s + j as f64) / s).collect()
 }
 
 /// What `road.json` says of one track.

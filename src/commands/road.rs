@@ -1,0 +1,48 @@
+//! `vdyn road`: the road a scenario drives, its r.m.s., ISO 8608 class and IRI.
+
+use crate::cli::RoadArgs;
+use anyhow::{Context, Result};
+use std::process::ExitCode;
+use vdyn::output::write_atomic;
+use vdyn::roadgen::{self, TrackReport};
+use vdyn::Scenario;
+
+fn line(name: &str, t: &TrackReport) -> String {
+    let class = match (t.gd_n0_m3, &t.class) {
+        (Some(g), Some(c)) => format!("Gd(n0) {g:.3e} m^3 (ISO 8608 class {c})"),
+        _ => "Gd(n0) not estimated (no PSD bin in 0.011-2.83 cycles/m)".to_string(),
+    };
+    let iri = match t.iri_m_per_km {
+        Some(v) => format!("IRI {v:.3} m/km"),
+        None => "IRI not computed (shorter than 11 m)".to_string(),
+    };
+    format!("  {name:<5} r.m.s. {:.6} m, {class}, {iri}", t.rms_m)
+}
+
+pub fn run(args: &RoadArgs) -> Result<ExitCode> {
+    let scenario = Scenario::from_file(&args.scenario)?;
+    let tracks = roadgen::driven_tracks(&scenario);
+    let (report, psds) = roadgen::analyse(&scenario.name, &tracks);
+    let dir = args.output.join(&scenario.name);
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    write_atomic(
+        &dir.join("road.csv"),
+        roadgen::tracks_csv(&tracks).as_bytes(),
+    )?;
+    let json = serde_json::to_string_pretty(&report)? + "\n";
+    write_atomic(&dir.join("road.json"), json.as_bytes())?;
+    println!("{}: road {}", scenario.name, scenario.road_label());
+    println!(
+        "  {} samples every {} m over {} m -> {}",
+        tracks.distance.len(),
+        report.spacing_m,
+        report.length_m,
+        dir.display()
+    );
+    println!("{}", line("left", &report.left));
+    println!("{}", line("right", &report.right));
+    if args.plot {
+        roadgen::plot::road_figures(&scenario.name, &tracks, &psds, &dir)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
