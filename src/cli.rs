@@ -69,6 +69,13 @@ pub enum Command {
             vdyn plot sweep out/sweep\n  vdyn plot curves scenarios/hole_loaded.toml"
     )]
     Plot(PlotCommand),
+    /// The road a scenario drives: road.csv and road.json (r.m.s., ISO 8608 class and IRI of
+    /// each track); --plot draws the profile and its PSD against the ISO 8608 classes.
+    #[command(
+        after_help = "Example:\n  vdyn road scenarios/iso8608_class_c_loaded.toml -o out --plot\n  \
+        writes out/iso8608_class_c_loaded/{road.csv,road.json,road_profile.*,road_psd.*}"
+    )]
+    Road(RoadArgs),
 }
 
 #[derive(Debug, Subcommand)]
@@ -324,4 +331,17 @@ pub struct ComfortArgs {
     /// Also write aw, vdv, mtvv, crest, peak and duration_s as JSON to this file.
     #[arg(long, value_name = "OUT")]
     pub json: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct RoadArgs {
+    /// Scenario TOML file.
+    #[arg(value_name = "SCENARIO")]
+    pub scenario: PathBuf,
+    /// Output directory; writes DIR/<name>/road.csv and road.json.
+    #[arg(short, long, value_name = "DIR", default_value = "out")]
+    pub output: PathBuf,
+    /// Also draw the profile and its PSD (PNG and SVG).
+    #[arg(long)]
+    pub plot: bool,
 }

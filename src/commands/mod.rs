@@ -6,6 +6,7 @@ mod frf;
 mod merge;
 mod modes;
 mod plot;
+mod road;
 mod run;
 mod sweep;
 
@@ -28,6 +29,7 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Frf(args) => frf::run(&args),
         Command::Comfort(args) => comfort::run(&args),
         Command::Plot(cmd) => plot::run(&cmd),
+        Command::Road(args) => road::run(&args),
     }
 }
 

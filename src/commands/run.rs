@@ -68,6 +68,10 @@ fn write_outputs(sim: &Simulation, dir: &Path) -> Result<Summary> {
     // exists is complete.
     write_atomic(&json_path, json.as_bytes())?;
     write_atomic(&csv_path, summary.to_csv().as_bytes())?;
+    // A generated road (ISO 8608) is part of the run's inputs: written beside its results.
+    if let Some(csv) = vdyn::roadgen::road_csv(&sim.scenario) {
+        write_atomic(&dir.join("road.csv"), csv.as_bytes())?;
+    }
     history.commit()?;
     Ok(summary)
 }
