@@ -130,13 +130,29 @@ pub struct Scenario {
     /// Run settings.
     pub run: RunSettings,
     /// `[comfort] point`: `[x, y]` in chassis coordinates (m, x forward from the centre of
-    /// mass, y to the left) where `vdyn frf` reports the vertical acceleration.
+    /// mass, y to the left) where `vdyn frf` reports the vertical acceleration: the first of
+    /// `comfort_points`, or the centre of mass.
     pub comfort_point: [f64; 2],
+    /// `[comfort] points`: the seat points evaluated by ISO 2631-1 (empty: none).
+    pub comfort_points: Vec<SeatPoint>,
     /// `[tire] enveloping`.
     pub enveloping: Enveloping,
     /// For a generated road (`kind = "iso8608"`), its parameters; `road.feature` holds the
     /// generated profile (see [`crate::roadgen`]).
     pub road_generator: Option<crate::roadgen::Iso8608>,
+}
+
+/// A point of the chassis where ride comfort is evaluated (a seat).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeatPoint {
+    /// Name: a plain identifier (letters, digits, `_`; not starting with a digit), unique.
+    pub name: String,
+    /// Forward of the centre of mass, m.
+    pub x: f64,
+    /// To the left of it, m.
+    pub y: f64,
+    /// Above it, m.
+    pub z: f64,
 }
 
 /// How a tyre follows the road's shape (`[tire] enveloping`).
@@ -209,9 +225,14 @@ impl Scenario {
             cx.road(&raw.road, &table("road"), vehicle.track)?;
         let run = cx.run(&raw.run)?;
         let name = cx.name(raw.name)?;
-        let comfort_point = cx.comfort(&raw.comfort)?;
+        let comfort_points = cx.comfort_points(&raw.comfort)?;
+        let comfort_point = match comfort_points.first() {
+            Some(p) => [p.x, p.y],
+            None => cx.comfort(&raw.comfort)?,
+        };
         Ok(Scenario {
             comfort_point,
+            comfort_points,
             enveloping,
             name,
             description: raw.description,

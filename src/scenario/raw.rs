@@ -50,6 +50,16 @@ pub enum EnvelopingName {
 #[serde(deny_unknown_fields)]
 pub struct RawComfort {
     pub point: Option<[f64; 2]>,
+    pub points: Option<Vec<RawSeatPoint>>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSeatPoint {
+    pub name: Option<String>,
+    pub x: Option<f64>,
+    pub y: Option<f64>,
+    pub z: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]

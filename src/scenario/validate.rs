@@ -7,7 +7,8 @@ use super::raw::{
 };
 use super::raw::{CoherenceName, ContactName, EnvelopingName, RawTire, StopSpec};
 use super::{
-    defaults, presets, Enveloping, Factors, Initial, RunSettings, Suspension, SuspensionModel,
+    defaults, presets, Enveloping, Factors, Initial, RunSettings, SeatPoint, Suspension,
+    SuspensionModel,
 };
 use crate::curve::{Curve, Element, DAMPER_HEADER, SPRING_HEADER, STOP_HEADER};
 use crate::error::{Error, Result};
@@ -619,6 +620,66 @@ impl Ctx<'_> {
             initial,
             history_format: rr.history_format.unwrap_or(defaults::HISTORY_FORMAT),
         })
+    }
+
+    /// `[comfort] points` (or the one-point shorthand `point = [x, y]`, named `point`, at z = 0).
+    pub fn comfort_points(&self, raw: &RawComfort) -> Result<Vec<SeatPoint>> {
+        let list = match (&raw.points, raw.point) {
+            (Some(_), Some(_)) => {
+                return Err(self.invalid(
+                    "comfort.point",
+                    "give either `point` (one point) or `points`, not both",
+                ))
+            }
+            (None, None) => return Ok(Vec::new()),
+            (None, Some([x, y])) => {
+                return Ok(vec![SeatPoint {
+                    name: "point".into(),
+                    x: self.finite("comfort.point", x, "m")?,
+                    y: self.finite("comfort.point", y, "m")?,
+                    z: 0.0,
+                }])
+            }
+            (Some(list), None) => list,
+        };
+        let mut out: Vec<SeatPoint> = Vec::new();
+        for (i, p) in list.iter().enumerate() {
+            let key = |k: &str| format!("comfort.points[{i}].{k}");
+            let name = p
+                .name
+                .clone()
+                .ok_or_else(|| self.invalid(&key("name"), "missing: expected a name"))?;
+            let plain = name
+                .chars()
+                .next()
+                .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+                && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+            if !plain {
+                return Err(self.invalid(
+                    &key("name"),
+                    format!(
+                        "`{name}` is not a plain identifier (letters, digits and `_`, not \
+                         starting with a digit): it names output columns"
+                    ),
+                ));
+            }
+            if out.iter().any(|q| q.name == name) {
+                return Err(
+                    self.invalid(&key("name"), format!("`{name}` is used by another point"))
+                );
+            }
+            let coordinate = |k: &str, v: Option<f64>| -> Result<f64> {
+                let v = self.required(&key(k), v, "a coordinate in m from the centre of mass")?;
+                self.finite(&key(k), v, "m")
+            };
+            out.push(SeatPoint {
+                x: coordinate("x", p.x)?,
+                y: coordinate("y", p.y)?,
+                z: coordinate("z", p.z)?,
+                name,
+            });
+        }
+        Ok(out)
     }
 
     /// `[comfort]`.
