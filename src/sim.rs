@@ -5,9 +5,9 @@
 use crate::analysis::{self, one_sided_eigenvalues, rest_state};
 use crate::error::{Error, Result};
 use crate::integrate::{self, rk4, Both, Grid, NoObserver, Observer, OutputGrid};
-use crate::metrics::{Reference, Summary, SummaryBuilder};
+use crate::metrics::{ComfortAccumulator, Reference, Summary, SummaryBuilder};
 use crate::model::{Model, State, DOF};
-use crate::output::{AtomicFile, HistoryWriter, PendingHistory};
+use crate::output::{AtomicFile, HistoryWriter, Layout, PendingHistory};
 use crate::scenario::{Initial, Scenario};
 
 /// A validated, ready-to-run scenario.
@@ -86,17 +86,44 @@ impl Simulation {
         )
     }
 
-    /// Run with `extra` observing beside the summary; return the summary and the final state.
+    /// The uniform grid the seat points' comfort is evaluated on: every step, or every
+    /// millisecond when the step is longer (the weightings need 1 kHz).
+    pub fn comfort_grid(&self) -> OutputGrid {
+        let dt = self
+            .scenario
+            .run
+            .step
+            .min(crate::metrics::comfort::MAX_GRID_STEP);
+        OutputGrid::new(dt, self.scenario.run.duration)
+    }
+
+    /// Run with `extra` observing beside the summary (and the comfort of the seat points, if
+    /// any); return the summary and the final state.
     pub fn run_observed<O: Observer + ?Sized>(&self, extra: &mut O) -> Result<(Summary, State)> {
         let mut summary = SummaryBuilder::with_reference(self.reference());
-        let last = self.run_with(&mut Both {
-            first: &mut summary,
-            second: extra,
-        })?;
-        Ok((
-            summary.finish(&self.scenario.name, self.scenario.run.step),
-            last,
-        ))
+        let points = &self.scenario.comfort_points;
+        let last;
+        let mut comfort = None;
+        if points.is_empty() {
+            last = self.run_with(&mut Both {
+                first: &mut summary,
+                second: extra,
+            })?;
+        } else {
+            let grid = self.comfort_grid();
+            let mut acc = ComfortAccumulator::new(points, 1.0 / grid.dt)?;
+            last = self.run_with(&mut Both {
+                first: &mut summary,
+                second: &mut Both {
+                    first: &mut Grid::new(&self.model, grid, &mut acc),
+                    second: extra,
+                },
+            })?;
+            comfort = Some(acc.finish());
+        }
+        let mut s = summary.finish(&self.scenario.name, self.scenario.run.step);
+        s.comfort = comfort;
+        Ok((s, last))
     }
 
     /// Run, streaming the history into `dir` in the scenario's `history_format`. The history
@@ -107,7 +134,13 @@ impl Simulation {
         let path = dir.join(run.history_format.file_name());
         let file = AtomicFile::create(&path)?;
         let grid = self.output_grid();
-        let mut history = HistoryWriter::new(file, run.history_format, grid.count, path)?;
+        let layout = Layout::new(
+            self.scenario
+                .comfort_points
+                .iter()
+                .map(|p| (p.name.as_str(), [p.x, p.y, p.z])),
+        );
+        let mut history = HistoryWriter::new(file, run.history_format, layout, grid.count, path)?;
         let (summary, _) = self.run_observed(&mut Grid::new(&self.model, grid, &mut history))?;
         Ok((
             summary,

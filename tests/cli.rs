@@ -25,7 +25,14 @@ fn shipped_scenarios_run_and_write_consistent_outputs() {
         let history = read(&dir.join("history.csv"));
         let mut lines = history.lines();
         let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-        assert_eq!(header, vdyn::output::HISTORY_COLUMNS.to_vec());
+        // The fixed columns, then the seat points' accelerations, if any.
+        assert_eq!(
+            header[..vdyn::output::NCOLS],
+            vdyn::output::HISTORY_COLUMNS[..]
+        );
+        assert!(header[vdyn::output::NCOLS..]
+            .iter()
+            .all(|c| c.starts_with("a_")));
         let rows: Vec<Vec<f64>> = lines
             .map(|l| l.split(',').map(|c| c.parse::<f64>().unwrap()).collect())
             .collect();
@@ -57,7 +64,11 @@ fn shipped_scenarios_run_and_write_consistent_outputs() {
         }
         let csv = read(&dir.join("summary.csv"));
         assert!(csv.starts_with("dof,initial,min,max,peak_to_peak,amplitude,rms,t_min,t_max,"));
-        assert_eq!(csv.lines().count(), 8);
+        let points = summary
+            .get("comfort")
+            .and_then(|c| c.as_object())
+            .map_or(0, |c| c.len());
+        assert_eq!(csv.lines().count(), 8 + 5 * points);
         assert!(!dir.join("history.csv.partial").exists());
     }
 }

@@ -111,6 +111,35 @@ fn print_table(summary: &Summary, dir: &Path, seconds: f64) {
     for line in contact_lines(summary) {
         println!("  {line}");
     }
+    for line in comfort_lines(summary) {
+        println!("  {line}");
+    }
+}
+
+/// One line per seat point: the total value, its reading on the comfort scale and the
+/// weighted r.m.s. per translation; then the 6.3 notes.
+fn comfort_lines(summary: &Summary) -> Vec<String> {
+    let Some(c) = &summary.comfort else {
+        return Vec::new();
+    };
+    let mut lines = Vec::new();
+    for p in &c.0 {
+        let aw = |a: vdyn::comfort::Axis| p.axes.get(a).map_or(0.0, |m| m.aw);
+        lines.push(format!(
+            "seat {}: av {:.3} m/s^2 ({}), aw z {:.3} x {:.3} y {:.3} m/s^2, av_health {:.3} m/s^2",
+            p.name,
+            p.combined.av,
+            p.combined.label.as_str(),
+            aw(vdyn::comfort::Axis::Z),
+            aw(vdyn::comfort::Axis::X),
+            aw(vdyn::comfort::Axis::Y),
+            p.combined.av_health
+        ));
+        for (axis, note) in &p.notes {
+            lines.push(format!("seat {} {}: note: {note}", p.name, axis.name()));
+        }
+    }
+    lines
 }
 
 /// One line per wheel that left the road (or whose bilateral tyre pulled) and per stop hit.

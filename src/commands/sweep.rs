@@ -91,7 +91,11 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
         axes: sw.axes.clone(),
         total_cases: total,
         shard,
-        corner_columns: vdyn::metrics::flat_names(sw.base.vehicle.tire_contact),
+        corner_columns: {
+            let mut c = vdyn::metrics::flat_names(sw.base.vehicle.tire_contact);
+            c.extend(vdyn::metrics::Comfort::flat_names(&sw.base.comfort_points));
+            c
+        },
     };
     let written = SweepWriter::paths(&header, &args.output);
     let mut writer = SweepWriter::create(&header, &args.output)?;

@@ -2,10 +2,12 @@
 //! CSV column and the sweep column), its unit and how to get it. `summary.json`, `summary.csv`,
 //! `sweep.csv` and `sweep.json` all read these tables.
 
+pub mod comfort;
 pub mod dof;
 pub mod summary;
 pub mod wheel;
 
+pub use comfort::{Comfort, ComfortAccumulator, PointComfort};
 pub use dof::{DofStats, DOF_METRICS, SWEEP_DOF_METRICS};
 pub use summary::{ByWheel, Dofs, Peak, Summary, SummaryBuilder, WheelStats, WHEEL_NAMES};
 pub use wheel::{

@@ -135,6 +135,10 @@ pub struct Summary {
     pub travel: ByWheel<Travel>,
     /// Total steps with any curve evaluated outside its table, summed over elements.
     pub extrapolated_samples: u64,
+    /// Ride comfort (ISO 2631-1) at the seat points, keyed by point name (absent without
+    /// `[comfort] points`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub comfort: Option<super::comfort::Comfort>,
 }
 
 /// Accumulates a [`Summary`] over every step; also stops a run whose state is no longer finite.
@@ -238,6 +242,7 @@ impl SummaryBuilder {
             peak_platform_acceleration: self.acc,
             wheels: ByWheel(wheels),
             travel: ByWheel(travel),
+            comfort: None,
             extrapolated_samples: self.spring_out.iter().sum::<u64>()
                 + self.damper_out.iter().sum::<u64>(),
         }
@@ -313,11 +318,18 @@ impl Summary {
         let wheel_metrics = || WHEEL_METRICS.iter().filter(move |m| m.applies.to(contact));
         let travel_metrics = || TRAVEL_METRICS.iter().filter(move |m| m.applies.to(contact));
         let mut out = String::from("dof");
+        let comfort_names: &[&str] = if self.comfort.is_some() {
+            &COMFORT_COLUMNS
+        } else {
+            &[]
+        };
+        let comfort_columns = comfort_names.len();
         for name in DOF_METRICS
             .iter()
             .map(|m| m.name)
             .chain(wheel_metrics().map(|m| m.name))
             .chain(travel_metrics().map(|m| m.name))
+            .chain(comfort_names.iter().copied())
         {
             out.push(',');
             out += name;
@@ -338,21 +350,52 @@ impl Summary {
                 out.push(',');
                 out += &csv_cell(corner.map(|i| (m.value)(&self.travel.0[i])));
             }
+            for _ in 0..comfort_columns {
+                out.push(',');
+            }
             out.push('\n');
+        }
+        // Seat points: one row per point and axis (`a_<point>_<axis>`), the comfort columns
+        // filled, the DOF and wheel columns empty.
+        if let Some(c) = &self.comfort {
+            let empty = DOF_METRICS.len() + wheel_metrics().count() + travel_metrics().count();
+            for p in &c.0 {
+                for axis in crate::comfort::Axis::ALL {
+                    let Some(a) = p.axes.get(axis) else { continue };
+                    out += &format!("a_{}_{}", p.name, axis.name());
+                    out += &",".repeat(empty);
+                    for v in [
+                        a.aw,
+                        a.vdv,
+                        a.mtvv,
+                        a.crest,
+                        a.peak,
+                        p.combined.av,
+                        p.combined.av_health,
+                    ] {
+                        out.push(',');
+                        out += &v.to_string();
+                    }
+                    out.push('\n');
+                }
+            }
         }
         out
     }
 
-    /// The wheel and travel figures, named by [`super::wheel::flat_names`].
+    /// The wheel, travel and comfort figures, named by [`super::wheel::flat_names`] and
+    /// [`super::comfort::Comfort::flat_names`].
     pub fn corner_values(&self) -> super::wheel::Flat {
         let loads = std::array::from_fn(|i| self.wheels.0[i].load);
         let values = super::wheel::flat_values(self.contact(), &loads, &self.travel.0);
-        super::wheel::Flat(
-            super::wheel::flat_names(self.contact())
-                .into_iter()
-                .zip(values)
-                .collect(),
-        )
+        let mut flat: Vec<(String, Value)> = super::wheel::flat_names(self.contact())
+            .into_iter()
+            .zip(values)
+            .collect();
+        if let Some(c) = &self.comfort {
+            flat.extend(c.flat().into_iter().map(|(n, v)| (n, Value::Number(v))));
+        }
+        super::wheel::Flat(flat)
     }
 
     /// The tyres' contact model of the run.
@@ -360,6 +403,9 @@ impl Summary {
         self.wheels.0[0].contact
     }
 }
+
+/// The comfort columns of `summary.csv`, present when the run has seat points.
+const COMFORT_COLUMNS: [&str; 7] = ["aw", "vdv", "mtvv", "crest", "peak", "av", "av_health"];
 
 /// A `summary.csv` cell: numbers as elsewhere in the file, counts as integers, nothing empty.
 fn csv_cell(v: Option<Value>) -> String {

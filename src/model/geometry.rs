@@ -78,6 +78,17 @@ impl ChassisPoint {
     }
 }
 
+/// Accelerations `(a_x, a_y, a_z)` (m/s^2) of a point of the chassis at `x` (forward), `y`
+/// (left), `z` (up) from the centre of mass, from the platform's accelerations `xp''`,
+/// `theta1''`, `theta2''` (small angle, kinematic, consistent with paper Eq. (2)): vertical
+/// `a_z = xp'' - x theta1'' + y theta2''`, fore-aft `a_x = z theta1''` (the nose pitching down
+/// throws a point above the centre of mass forward), lateral `a_y = -z theta2''`.
+#[inline(always)]
+pub fn point_accelerations(x: f64, y: f64, z: f64, platform: [f64; 3]) -> [f64; 3] {
+    let [a_xp, a_pitch, a_roll] = platform;
+    [z * a_pitch, -z * a_roll, a_xp - x * a_pitch + y * a_roll]
+}
+
 /// The four corners of a vehicle, in the paper's order 1 FL, 2 RL, 3 FR, 4 RR: levers
 /// `l = (-a1, +a2, -a1, +a2)`, sides `s = (+a3/2, +a3/2, -a3/2, -a3/2)`.
 pub fn corners(v: &Vehicle) -> [ChassisPoint; 4] {

@@ -152,6 +152,72 @@ pub const HISTORY_COLUMNS: [&str; NCOLS] = {
     out
 };
 
+/// The columns of one run's history: [`HISTORY_COLUMNS`], then for each seat point (in the
+/// order of `[comfort] points`) its unweighted accelerations `a_<point>_x`, `a_<point>_y`,
+/// `a_<point>_z` (m/s^2; roll and pitch are the body's `a_theta2` and `a_theta1`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Layout {
+    names: Vec<String>,
+    points: Vec<[f64; 3]>,
+}
+
+/// The axes of a seat point's history columns, in column order.
+pub const POINT_AXES: [&str; 3] = ["x", "y", "z"];
+
+impl Layout {
+    /// The fixed columns and those of the seat points `(name, [x, y, z])`.
+    pub fn new<'a>(points: impl IntoIterator<Item = (&'a str, [f64; 3])>) -> Layout {
+        let mut names: Vec<String> = HISTORY_COLUMNS.iter().map(|s| s.to_string()).collect();
+        let mut coords = Vec::new();
+        for (name, xyz) in points {
+            for axis in POINT_AXES {
+                names.push(point_column(name, axis));
+            }
+            coords.push(xyz);
+        }
+        Layout {
+            names,
+            points: coords,
+        }
+    }
+
+    /// The fixed columns only.
+    pub fn fixed() -> Layout {
+        Layout::new(std::iter::empty())
+    }
+
+    /// Column names, in file order.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// Number of columns.
+    pub fn len(&self) -> usize {
+        self.names.len()
+    }
+
+    /// True when there are no columns (never: `t` is always there).
+    pub fn is_empty(&self) -> bool {
+        self.names.is_empty()
+    }
+
+    /// Fill `out` (`len()` values) with one sample's row.
+    #[inline]
+    pub fn fill(&self, s: &Sample, out: &mut [f64]) {
+        out[..NCOLS].copy_from_slice(&row(s));
+        let platform = [s.dy[DOF + 4], s.dy[DOF + 5], s.dy[DOF + 6]];
+        for (k, [x, y, z]) in self.points.iter().enumerate() {
+            let a = crate::model::geometry::point_accelerations(*x, *y, *z, platform);
+            out[NCOLS + 3 * k..NCOLS + 3 * k + 3].copy_from_slice(&a);
+        }
+    }
+}
+
+/// The history column of a seat point's acceleration along `axis` (`x`, `y`, `z`).
+pub fn point_column(point: &str, axis: &str) -> String {
+    format!("a_{point}_{axis}")
+}
+
 /// The values of one history row, in [`HISTORY_COLUMNS`] order.
 #[inline]
 pub fn row(s: &Sample) -> [f64; NCOLS] {

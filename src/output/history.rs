@@ -1,7 +1,7 @@
 //! The time history: one row per output sample, streamed to disk as the run goes, as
 //! `history.csv` (text) or `history.npy` (binary, the same columns).
 
-use super::columns::{row, HISTORY_COLUMNS, NCOLS};
+use super::columns::Layout;
 use super::npy::npy_header;
 use crate::error::{Error, Result};
 use crate::integrate::{GridObserver, Sample};
@@ -90,8 +90,6 @@ impl PendingHistory {
     }
 }
 
-/// Bytes of one row: little-endian f64s, the `.npy` row layout.
-const ROW_BYTES: usize = NCOLS * 8;
 /// Rows per block handed from the integrating thread to the encoding threads (0.3 MB).
 const BLOCK_ROWS: usize = 1024;
 /// Most CSV encoding threads.
@@ -134,6 +132,10 @@ fn lock<W>(shared: &Shared<W>) -> MutexGuard<'_, Turns<W>> {
 /// [`HistoryWriter::finish`] after the run to get the writer back; dropping the writer instead
 /// stops the threads and drops the writer.
 pub struct HistoryWriter<W: Write + Send + 'static> {
+    layout: Layout,
+    /// One row's values and their little-endian bytes (the `.npy` row layout).
+    values: Vec<f64>,
+    row_bytes: usize,
     block: Vec<u8>,
     /// One channel per encoding thread; empty once the threads are told to stop.
     encoders: Vec<SyncSender<(u64, Vec<u8>)>>,
@@ -152,22 +154,25 @@ impl<W: Write + Send + 'static> HistoryWriter<W> {
     pub fn new(
         out: W,
         format: HistoryFormat,
+        layout: Layout,
         rows: u64,
         path: PathBuf,
     ) -> Result<HistoryWriter<W>> {
-        Self::with_encoders(out, format, rows, path, encoders_for(format))
+        Self::with_encoders(out, format, layout, rows, path, encoders_for(format))
     }
 
     fn with_encoders(
         mut out: W,
         format: HistoryFormat,
+        layout: Layout,
         expected_rows: u64,
         path: PathBuf,
         encoders: usize,
     ) -> Result<HistoryWriter<W>> {
+        let row_bytes = layout.len() * 8;
         let header = match format {
-            HistoryFormat::Csv => (HISTORY_COLUMNS.join(",") + "\n").into_bytes(),
-            HistoryFormat::Npy => npy_header(expected_rows),
+            HistoryFormat::Csv => (layout.names().join(",") + "\n").into_bytes(),
+            HistoryFormat::Npy => npy_header(layout.names(), expected_rows),
         };
         let write_err = |path: &PathBuf, error| Error::Write {
             path: path.clone(),
@@ -186,10 +191,13 @@ impl<W: Write + Send + 'static> HistoryWriter<W> {
         let (free_tx, free_rx) = channel::<Vec<u8>>();
         for _ in 0..2 * encoders + 1 {
             free_tx
-                .send(Vec::with_capacity(BLOCK_ROWS * ROW_BYTES))
+                .send(Vec::with_capacity(BLOCK_ROWS * row_bytes))
                 .expect("receiver is alive");
         }
         let mut w = HistoryWriter {
+            values: vec![0.0; layout.len()],
+            layout,
+            row_bytes,
             block: Vec::new(),
             encoders: Vec::new(),
             workers: Vec::new(),
@@ -205,7 +213,7 @@ impl<W: Write + Send + 'static> HistoryWriter<W> {
             let (free, shared, path) = (free_tx.clone(), w.shared.clone(), w.path.clone());
             let worker = std::thread::Builder::new()
                 .name(format!("history-{e}"))
-                .spawn(move || encode_blocks(format, rx, free, shared, path))
+                .spawn(move || encode_blocks(format, row_bytes, rx, free, shared, path))
                 .map_err(|e| write_err(&w.path, e))?;
             w.encoders.push(tx);
             w.workers.push(worker);
@@ -321,13 +329,12 @@ impl<W: Write + Send + 'static> Drop for HistoryWriter<W> {
 impl<W: Write + Send + 'static> GridObserver for HistoryWriter<W> {
     #[inline]
     fn sample(&mut self, sample: &Sample) -> Result<()> {
-        let mut bytes = [0u8; ROW_BYTES];
-        for (b, v) in bytes.chunks_exact_mut(8).zip(row(sample)) {
-            b.copy_from_slice(&v.to_le_bytes());
+        self.layout.fill(sample, &mut self.values);
+        for v in &self.values {
+            self.block.extend_from_slice(&v.to_le_bytes());
         }
-        self.block.extend_from_slice(&bytes);
         self.rows += 1;
-        if self.block.len() >= BLOCK_ROWS * ROW_BYTES {
+        if self.block.len() >= BLOCK_ROWS * self.row_bytes {
             self.send_block()?;
         }
         Ok(())
@@ -337,6 +344,7 @@ impl<W: Write + Send + 'static> GridObserver for HistoryWriter<W> {
 /// An encoding thread: format each block it is given, wait for its turn, write it.
 fn encode_blocks<W: Write>(
     format: HistoryFormat,
+    row_bytes: usize,
     blocks: Receiver<(u64, Vec<u8>)>,
     free: Sender<Vec<u8>>,
     shared: Shared<W>,
@@ -349,7 +357,7 @@ fn encode_blocks<W: Write>(
             HistoryFormat::Npy => &block,
             HistoryFormat::Csv => {
                 text.clear();
-                for row in block.chunks_exact(ROW_BYTES) {
+                for row in block.chunks_exact(row_bytes) {
                     for (j, b) in row.chunks_exact(8).enumerate() {
                         if j > 0 {
                             text.push(b',');
@@ -401,6 +409,7 @@ fn encode_blocks<W: Write>(
 mod tests {
     use super::*;
     use crate::model::CornerRecord;
+    use crate::output::columns::{HISTORY_COLUMNS, NCOLS};
     use crate::output::npy::parse_npy;
 
     fn sample<'a>(t: f64, y: &'a [f64; 14], rec: &'a CornerRecord) -> Sample<'a> {
@@ -409,8 +418,14 @@ mod tests {
 
     #[test]
     fn npy_history_reads_back_bit_for_bit() {
-        let mut w =
-            HistoryWriter::new(Vec::new(), HistoryFormat::Npy, 3, PathBuf::from("h.npy")).unwrap();
+        let mut w = HistoryWriter::new(
+            Vec::new(),
+            HistoryFormat::Npy,
+            Layout::fixed(),
+            3,
+            PathBuf::from("h.npy"),
+        )
+        .unwrap();
         let mut y = [0.0; crate::model::NSTATE];
         let rec = CornerRecord::default();
         for n in [0u64, 2, 4] {
@@ -457,8 +472,15 @@ mod tests {
         ] {
             let steps = 100_000;
             let full = Full { room: 1 << 20 };
-            let mut w = HistoryWriter::with_encoders(full, format, steps + 1, "h".into(), encoders)
-                .unwrap();
+            let mut w = HistoryWriter::with_encoders(
+                full,
+                format,
+                Layout::fixed(),
+                steps + 1,
+                "h".into(),
+                encoders,
+            )
+            .unwrap();
             let y = [0.5; crate::model::NSTATE];
             let rec = CornerRecord::default();
             let mut first_error = None;
@@ -486,6 +508,7 @@ mod tests {
         let mut w = HistoryWriter::with_encoders(
             Vec::new(),
             HistoryFormat::Csv,
+            Layout::fixed(),
             steps + 1,
             "h".into(),
             encoders,

@@ -7,7 +7,7 @@ pub mod files;
 pub mod history;
 pub mod npy;
 
-pub use columns::{HISTORY_COLUMNS, NCOLS};
+pub use columns::{Layout, HISTORY_COLUMNS, NCOLS};
 pub use files::{write_atomic, AtomicFile};
 pub use history::{find_history, HistoryFormat, HistoryWriter, PendingHistory};
 pub use npy::{parse_npy, NpyHistory};

@@ -1,17 +1,12 @@
 //! The `.npy` history: NumPy format version 1.0, a one-dimensional structured array with one
 //! little-endian f64 field per history column.
 
-use super::columns::HISTORY_COLUMNS;
-
 /// The `.npy` (format version 1.0) header of a history of `rows` rows: magic, version, header
 /// length, then the array description padded with spaces so that the data starts at a multiple
 /// of 64 bytes (to the same length whatever the row count).
-pub(crate) fn npy_header(rows: u64) -> Vec<u8> {
+pub(crate) fn npy_header(columns: &[String], rows: u64) -> Vec<u8> {
     let dict = |rows: u64| {
-        let fields: Vec<String> = HISTORY_COLUMNS
-            .iter()
-            .map(|c| format!("('{c}', '<f8')"))
-            .collect();
+        let fields: Vec<String> = columns.iter().map(|c| format!("('{c}', '<f8')")).collect();
         format!(
             "{{'descr': [{}], 'fortran_order': False, 'shape': ({rows},), }}",
             fields.join(", ")
@@ -105,8 +100,9 @@ mod tests {
 
     #[test]
     fn npy_header_length_is_a_multiple_of_64_whatever_the_row_count() {
-        let small = npy_header(0);
-        let large = npy_header(u64::MAX);
+        let names = super::super::columns::Layout::fixed().names().to_vec();
+        let small = npy_header(&names, 0);
+        let large = npy_header(&names, u64::MAX);
         assert_eq!(small.len(), large.len());
         assert_eq!(small.len() % 64, 0);
         assert_eq!(*small.last().unwrap(), b'\n');
@@ -116,7 +112,7 @@ mod tests {
 
     #[test]
     fn malformed_npy_is_an_error_not_a_panic() {
-        let good = npy_header(3);
+        let good = npy_header(super::super::columns::Layout::fixed().names(), 3);
         for bad in [&b""[..], &b"\x93NUMPY"[..], &good[..20], &good[..]] {
             assert!(parse_npy(bad).is_err());
         }
