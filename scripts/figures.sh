@@ -30,6 +30,9 @@ $vdyn plot compare "$work/runs/hole_loaded" "$work/runs/hole_loaded_realistic" -
 cp "$work/cmp_hole/compare_wheels.png" "$gallery/compare_hole_paper_vs_realistic_wheels.png"
 cp "$work/cmp_hole/compare_chassis.png" "$gallery/compare_hole_paper_vs_realistic_chassis.png"
 
+$vdyn road --plot scenarios/iso8608_class_c_loaded.toml -o "$work/road" >/dev/null
+cp "$work/road/iso8608_class_c_loaded/road_psd.png" "$gallery/road_iso8608_class_c_psd.png"
+
 for axis in stiffness damping; do
     $vdyn sweep -q --plot "--$axis" 0.7..1.3 -o "$work/sweep_$axis"
     cp "$work/sweep_$axis/sweep_amplitudes.png" "$gallery/sweep_${axis}_amplitudes.png"
