@@ -10,6 +10,17 @@ pub(crate) struct Table {
     pub columns: Vec<Vec<f64>>,
 }
 
+/// A CSV reader as every numeric table of vdyn is read: a header row, cells trimmed, `#` lines
+/// are comments, rows of any length (their length is checked by the caller, with the line).
+pub(crate) fn reader<R: std::io::Read>(r: R) -> csv::Reader<R> {
+    csv::ReaderBuilder::new()
+        .has_headers(true)
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .flexible(true)
+        .from_reader(r)
+}
+
 /// Parse `text` as CSV whose header is `required` followed by up to `optional.len()` of
 /// `optional` columns, in that order. `source_name` names the file in messages.
 pub(crate) fn parse(
@@ -23,12 +34,7 @@ pub(crate) fn parse(
         row,
         message,
     };
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .flexible(true)
-        .from_reader(text.as_bytes());
+    let mut reader = reader(text.as_bytes());
     let headers = reader
         .headers()
         .map_err(|e| err(Some(1), format!("cannot read the header: {e}")))?

@@ -110,12 +110,7 @@ impl CsvSignal {
             line,
             message,
         };
-        let mut reader = csv::ReaderBuilder::new()
-            .has_headers(true)
-            .trim(csv::Trim::All)
-            .comment(Some(b'#'))
-            .flexible(true)
-            .from_reader(std::io::BufReader::new(file));
+        let mut reader = crate::table::reader(std::io::BufReader::new(file));
         let headers = reader
             .headers()
             .map_err(|e| bad(Some(1), format!("cannot read the header: {e}")))?
