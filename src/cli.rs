@@ -66,7 +66,7 @@ pub enum Command {
     #[command(
         subcommand,
         after_help = "Examples:\n  vdyn plot compare out/cobblestone_loaded_linear out/cobblestone_loaded_nonlinear\n  \
-            vdyn plot sweep out/sweep\n  vdyn plot curves scenarios/hole_loaded.toml"
+            vdyn plot sweep out/sweep\n  vdyn plot tradeoff out/sweep\n  vdyn plot curves scenarios/hole_loaded.toml"
     )]
     Plot(PlotCommand),
     /// The road a scenario drives: road.csv and road.json (r.m.s., ISO 8608 class and IRI of
@@ -96,6 +96,13 @@ pub enum PlotCommand {
         after_help = "Example:\n  vdyn plot curves scenarios/hole_loaded.toml --factors 0.7,1.3"
     )]
     Curves(PlotCurvesArgs),
+    /// Comfort vs road holding over the cases of a sweep, with the Pareto front.
+    #[command(
+        after_help = "Examples:\n  vdyn sweep scenarios/hole_loaded_realistic.toml --stiffness 0.8,1,1.2 --damping 0.8,1.2 -o out/sweep\n  \
+        vdyn plot tradeoff out/sweep\n  \
+        vdyn plot tradeoff out/sweep --x travel.3.max_extension_m --y wheels.3.dynamic_load_coefficient"
+    )]
+    Tradeoff(PlotTradeoffArgs),
 }
 
 #[derive(Debug, Args)]
@@ -114,6 +121,23 @@ pub struct PlotSweepArgs {
     #[arg(value_name = "DIR")]
     pub dir: PathBuf,
     /// Output directory (default: the sweep directory).
+    #[arg(short, long, value_name = "DIR")]
+    pub output: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotTradeoffArgs {
+    /// Sweep directory (with sweep.csv and sweep.json).
+    #[arg(value_name = "SWEEPDIR")]
+    pub dir: PathBuf,
+    /// The sweep.csv column along x (default: the first `comfort.<point>.av`).
+    #[arg(long, value_name = "COLUMN")]
+    pub x: Option<String>,
+    /// The sweep.csv column along y (default: the largest of
+    /// `wheels.1..4.dynamic_load_coefficient` of each case).
+    #[arg(long, value_name = "COLUMN")]
+    pub y: Option<String>,
+    /// Output directory; writes DIR/tradeoff.png and .svg (default: the sweep directory).
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,
 }

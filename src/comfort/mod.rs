@@ -33,6 +33,8 @@ pub use metrics::{
 pub use signal::{
     CsvEvaluation, CsvSignal, Resampling, MIN_DURATION_S, STEP_TOLERANCE, TIME_COLUMN,
 };
+// The seat figures resample a history the way `vdyn comfort` resamples a file.
+pub(crate) use signal::Resampler;
 pub use weighting::{
     analog_magnitude, check_rate, Params, Weighting, WeightingFilter, MIN_RATE_HZ,
 };

@@ -54,7 +54,7 @@ pub struct CsvEvaluation {
 }
 
 /// Linear interpolation of samples `(t, x)` onto `t0 + k / rate`, streaming.
-struct Resampler {
+pub(crate) struct Resampler {
     t0: f64,
     dt: f64,
     k: u64,
@@ -62,7 +62,7 @@ struct Resampler {
 }
 
 impl Resampler {
-    fn new(t0: f64, rate_hz: f64) -> Resampler {
+    pub(crate) fn new(t0: f64, rate_hz: f64) -> Resampler {
         Resampler {
             t0,
             dt: 1.0 / rate_hz,
@@ -72,7 +72,7 @@ impl Resampler {
     }
 
     /// Feed one sample (times strictly increasing); emits every grid point up to `t`.
-    fn push(&mut self, t: f64, x: f64, mut emit: impl FnMut(f64)) {
+    pub(crate) fn push(&mut self, t: f64, x: f64, mut emit: impl FnMut(f64)) {
         loop {
             let tk = self.t0 + self.k as f64 * self.dt;
             // A grid point that rounding puts a hair past the sample still belongs to it.

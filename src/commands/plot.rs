@@ -1,11 +1,11 @@
 //! `vdyn plot`: figures of finished runs and sweeps, and of a scenario's curves.
 
 use super::UsageError;
-use crate::cli::PlotCommand;
+use crate::cli::{PlotCommand, PlotTradeoffArgs};
 use anyhow::{Context, Result};
 use std::path::Path;
 use std::process::ExitCode;
-use vdyn::figures::{self, SweepResults};
+use vdyn::figures::{self, Measure, SweepResults, SweepTable};
 use vdyn::{sweep, Scenario};
 
 /// Draw the amplitude figure of the sweep in `dir` into `out`.
@@ -13,6 +13,36 @@ pub fn sweep_dir(dir: &Path, out: &Path) -> Result<()> {
     let sweep = SweepResults::read(&dir.join("sweep.json"))?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     figures::sweep_figure(&sweep, out)?;
+    Ok(())
+}
+
+/// Draw the comfort vs road-holding trade-off of the sweep in `a.dir` into `out`.
+fn tradeoff(a: &PlotTradeoffArgs, out: &Path) -> Result<()> {
+    let table = SweepTable::read(&a.dir)?;
+    let x = match &a.x {
+        Some(c) => Measure::Column(c.clone()),
+        None => table.default_x().ok_or_else(|| {
+            UsageError(format!(
+                "{}: no comfort columns (`comfort.<point>.av`: the sweep's scenario has no \
+                 [comfort] points); choose the x axis with --x COLUMN, one of: {}",
+                table.path().display(),
+                table.numeric_columns().join(", ")
+            ))
+        })?,
+    };
+    let y = match &a.y {
+        Some(c) => Measure::Column(c.clone()),
+        None => Measure::LargestDynamicLoadCoefficient,
+    };
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    figures::tradeoff_figure(&table, &x, &y, out)?;
+    if table.failed_cases() > 0 {
+        eprintln!(
+            "{}: {} failed case(s) left out",
+            table.path().display(),
+            table.failed_cases()
+        );
+    }
     Ok(())
 }
 
@@ -36,6 +66,11 @@ pub fn run(cmd: &PlotCommand) -> Result<ExitCode> {
         PlotCommand::Sweep(a) => {
             let out = a.output.clone().unwrap_or_else(|| a.dir.clone());
             sweep_dir(&a.dir, &out)?;
+            out
+        }
+        PlotCommand::Tradeoff(a) => {
+            let out = a.output.clone().unwrap_or_else(|| a.dir.clone());
+            tradeoff(a, &out)?;
             out
         }
         PlotCommand::Curves(a) => {

@@ -48,22 +48,23 @@ pub fn bode_figure(
         .into_iter()
         .filter(|(k, _)| peak(*k) > 1e-6 * top)
         .collect();
-    let line = |k: usize, label: &str, phase: bool| Series {
-        name: label.to_string(),
-        points: f_hz
-            .iter()
-            .zip(resp)
-            .map(|(f, r)| {
-                (
-                    *f,
-                    if phase {
-                        r[k].arg().to_degrees()
-                    } else {
-                        r[k].norm()
-                    },
-                )
-            })
-            .collect(),
+    let line = |k: usize, label: &str, phase: bool| {
+        Series::line(
+            label,
+            f_hz.iter()
+                .zip(resp)
+                .map(|(f, r)| {
+                    (
+                        *f,
+                        if phase {
+                            r[k].arg().to_degrees()
+                        } else {
+                            r[k].norm()
+                        },
+                    )
+                })
+                .collect(),
+        )
     };
     let fig = Figure {
         title: format!("{title}: frequency response to road elevation"),

@@ -16,20 +16,20 @@ pub fn curve_figures(s: &Scenario, factors: &[f64], dir: &Path) -> Result<Vec<Pa
             Element::Table(c) => c.x().to_vec(),
             Element::Linear(_) => vec![-span, 0.0, span],
         };
-        let mut series = vec![Series {
-            name: format!("{label} curve"),
-            points: xs.iter().map(|&x| (x, e.force(x))).collect(),
-        }];
+        let mut series = vec![Series::line(
+            format!("{label} curve"),
+            xs.iter().map(|&x| (x, e.force(x))).collect(),
+        )];
         let k = e.equivalent_rate();
-        series.push(Series {
-            name: format!("linear fit {k:.0} {unit}"),
-            points: vec![(xs[0], k * xs[0]), (xs[xs.len() - 1], k * xs[xs.len() - 1])],
-        });
+        series.push(Series::line(
+            format!("linear fit {k:.0} {unit}"),
+            vec![(xs[0], k * xs[0]), (xs[xs.len() - 1], k * xs[xs.len() - 1])],
+        ));
         for f in factors.iter().filter(|f| (**f - 1.0).abs() > 1e-12) {
-            series.push(Series {
-                name: format!("x {f}"),
-                points: xs.iter().map(|&x| (x, f * e.force(x))).collect(),
-            });
+            series.push(Series::line(
+                format!("x {f}"),
+                xs.iter().map(|&x| (x, f * e.force(x))).collect(),
+            ));
         }
         panel(&format!("{label} force (N)"), series)
     };

@@ -1,6 +1,7 @@
-//! The figures of vdyn's results: run histories (paper Figs. 4-7), comparisons of runs
-//! (Figs. 5-6), sweeps (Figs. 9-10), suspension curves with their linear fits and scaled
-//! versions (Figs. 3 and 8), and Bode plots.
+//! The figures of vdyn's results: run histories (paper Figs. 4-7) with their tyre loads,
+//! suspension travel and seat accelerations, comparisons of runs (Figs. 5-6), sweeps
+//! (Figs. 9-10) and their comfort vs road-holding trade-off, suspension curves with their
+//! linear fits and scaled versions (Figs. 3 and 8), and Bode plots.
 //!
 //! [`plot`] draws charts; [`history`] reads a history back and picks its series by column
 //! name ([`columns`] says which); one file per kind of figure builds the charts.
@@ -11,13 +12,18 @@ pub mod curves;
 pub mod history;
 pub mod plot;
 pub mod run;
+pub mod seat;
 pub mod sweep;
+pub mod tradeoff;
+pub mod wheels;
 
 pub use bode::bode_figure;
 pub use curves::curve_figures;
 pub use history::History;
 pub use run::{compare_figures, run_figures};
+pub use seat::seat_figures;
 pub use sweep::{sweep_figure, SweepResults};
+pub use tradeoff::{pareto_front, tradeoff_figure, Measure, SweepTable};
 
 use plot::{Figure, Panel, Series};
 

@@ -6,6 +6,7 @@
 use crate::error::{Error, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
@@ -14,14 +15,66 @@ pub const WIDTH: u32 = 1200;
 /// Height of one panel, px.
 pub const PANEL_HEIGHT: u32 = 340;
 const TITLE_HEIGHT: u32 = 50;
+/// Radius of a marker, px.
+const MARKER_RADIUS: i32 = 5;
+/// Dash length and gap of a reference line, px.
+const DASH: (u32, u32) = (10, 6);
 
-/// One line of a panel.
+/// How a series is drawn.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub enum Style {
+    /// A solid line through the points.
+    #[default]
+    Line,
+    /// A thin dashed line: a reference level (a static value, a stop), not data.
+    Reference,
+    /// A marker at every point, with `labels[k]` written beside point k when it is not empty
+    /// (missing labels count as empty).
+    Markers { labels: Vec<String> },
+}
+
+/// One line, or set of markers, of a panel.
 #[derive(Debug, Clone)]
 pub struct Series {
     /// Legend entry.
     pub name: String,
     /// Points (x, y).
     pub points: Vec<(f64, f64)>,
+    /// How the points are drawn.
+    pub style: Style,
+}
+
+impl Series {
+    /// A solid line.
+    pub fn line(name: impl Into<String>, points: Vec<(f64, f64)>) -> Series {
+        Series {
+            name: name.into(),
+            points,
+            style: Style::Line,
+        }
+    }
+
+    /// A dashed horizontal line at `y` from `x0` to `x1`: a reference level.
+    pub fn level(name: impl Into<String>, y: f64, x0: f64, x1: f64) -> Series {
+        Series {
+            name: name.into(),
+            points: vec![(x0, y), (x1, y)],
+            style: Style::Reference,
+        }
+    }
+
+    /// Markers, labelled by `labels` (see [`Style::Markers`]).
+    pub fn markers(
+        name: impl Into<String>,
+        points: Vec<(f64, f64)>,
+        labels: Vec<String>,
+    ) -> Series {
+        Series {
+            name: name.into(),
+            points,
+            style: Style::Markers { labels },
+        }
+    }
 }
 
 /// One panel of a figure.
@@ -99,10 +152,12 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// A readable tick label: plain decimals for ordinary magnitudes, otherwise scientific.
-fn tick(v: f64) -> String {
+/// A readable tick label of an axis spanning `span`: plain decimals for ordinary magnitudes,
+/// otherwise scientific; a tick that rounding put a hair off zero (relative 1e-9 of the span)
+/// is 0.
+fn tick(v: f64, span: f64) -> String {
     let a = v.abs();
-    if a == 0.0 {
+    if a == 0.0 || a < 1e-9 * span.abs() {
         "0".into()
     } else if (1e-3..1e5).contains(&a) {
         let s = format!("{v:.4}");
@@ -110,6 +165,20 @@ fn tick(v: f64) -> String {
         s.to_string()
     } else {
         format!("{v:.2e}")
+    }
+}
+
+/// Where `v` lies between `lo` and `hi`, 0 to 1 (on a logarithmic scale with `log`).
+fn fraction(v: f64, lo: f64, hi: f64, log: bool) -> f64 {
+    let (v, lo, hi) = if log {
+        (v.ln(), lo.ln(), hi.ln())
+    } else {
+        (v, lo, hi)
+    };
+    if hi > lo {
+        (v - lo) / (hi - lo)
+    } else {
+        0.5
     }
 }
 
@@ -174,8 +243,8 @@ fn render<DB: DrawingBackend>(
                     .y_desc(panel.y_label.as_str())
                     .label_style(("sans-serif", 16))
                     .axis_desc_style(("sans-serif", 18))
-                    .y_label_formatter(&|v| tick(*v))
-                    .x_label_formatter(&|v| tick(*v))
+                    .y_label_formatter(&|v| tick(*v, y1 - y0))
+                    .x_label_formatter(&|v| tick(*v, x1 - x0))
                     .draw()
                     .map_err(e)?;
                 for (k, s) in panel.series.iter().enumerate() {
@@ -186,13 +255,80 @@ fn render<DB: DrawingBackend>(
                             && (!panel.log_y || *y > 0.0)
                             && (!fig.log_x || *x > 0.0)
                     });
-                    chart
-                        .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
-                        .map_err(e)?
-                        .label(s.name.as_str())
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(3))
-                        });
+                    match &s.style {
+                        Style::Line => {
+                            chart
+                                .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
+                                .map_err(e)?
+                                .label(s.name.as_str())
+                                .legend(move |(x, y)| {
+                                    PathElement::new(
+                                        vec![(x, y), (x + 24, y)],
+                                        colour.stroke_width(3),
+                                    )
+                                });
+                        }
+                        Style::Reference => {
+                            let pts: Vec<_> = pts.collect();
+                            chart
+                                .draw_series(DashedLineSeries::new(
+                                    pts,
+                                    DASH.0,
+                                    DASH.1,
+                                    colour.stroke_width(1),
+                                ))
+                                .map_err(e)?
+                                .label(s.name.as_str())
+                                .legend(move |(x, y)| {
+                                    EmptyElement::at((x, y))
+                                        + PathElement::new(
+                                            vec![(0, 0), (10, 0)],
+                                            colour.stroke_width(1),
+                                        )
+                                        + PathElement::new(
+                                            vec![(14, 0), (24, 0)],
+                                            colour.stroke_width(1),
+                                        )
+                                });
+                        }
+                        Style::Markers { labels } => {
+                            let label_of = |k: usize| labels.get(k).cloned().unwrap_or_default();
+                            let marks = s
+                                .points
+                                .iter()
+                                .copied()
+                                .enumerate()
+                                .filter(|(_, (x, y))| {
+                                    x.is_finite()
+                                        && y.is_finite()
+                                        && (!panel.log_y || *y > 0.0)
+                                        && (!fig.log_x || *x > 0.0)
+                                })
+                                .map(|(k, p)| {
+                                    // Labels go up and right of their marker, or up and
+                                    // left in the right quarter, where they would leave
+                                    // the chart.
+                                    let right = fraction(p.0, x0, x1, fig.log_x) > 0.75;
+                                    let (dx, h) = if right {
+                                        (-MARKER_RADIUS - 3, HPos::Right)
+                                    } else {
+                                        (MARKER_RADIUS + 3, HPos::Left)
+                                    };
+                                    let style = TextStyle::from(("sans-serif", 15).into_font())
+                                        .pos(Pos::new(h, VPos::Bottom));
+                                    EmptyElement::at(p)
+                                        + Circle::new((0, 0), MARKER_RADIUS, colour.filled())
+                                        + Text::new(label_of(k), (dx, -MARKER_RADIUS - 2), style)
+                                });
+                            chart
+                                .draw_series(marks)
+                                .map_err(e)?
+                                .label(s.name.as_str())
+                                .legend(move |(x, y)| {
+                                    Circle::new((x + 12, y), MARKER_RADIUS, colour.filled())
+                                });
+                        }
+                    }
                 }
                 chart
                     .configure_series_labels()

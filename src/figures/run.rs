@@ -1,15 +1,21 @@
 //! Figures of run histories: one run's road inputs, wheels, bounce, pitch and roll (paper
-//! Figs. 4-7), and several runs overlaid (Figs. 5-6).
+//! Figs. 4-7), its tyre loads, suspension travel and seat accelerations, and several runs
+//! overlaid (Figs. 5-6).
 
 use super::columns::{wheel_columns, BOUNCE, PITCH, ROLL};
 use super::history::History;
 use super::plot::{draw, Series};
+use super::seat::seat_figures;
+use super::wheels::{self, RunSummary};
 use super::{panel, time_figure};
 use crate::error::Result;
 use std::path::{Path, PathBuf};
 
 /// The figures of one run, next to its history: road inputs, wheel displacements, bounce,
-/// pitch and roll. A history that lacks one of their columns is an error naming the column.
+/// pitch and roll (a history that lacks one of their columns is an error naming the column);
+/// then, when the history has their columns, the tyre loads and the suspension travel (with
+/// levels from the `summary.json` beside the history) and one figure per seat point
+/// ([`super::seat::seat_figures`]).
 pub fn run_figures(name: &str, history: &Path, dir: &Path) -> Result<Vec<PathBuf>> {
     let h = History::read(history)?;
     let each = |prefix: &str| -> Result<Vec<Series>> {
@@ -55,6 +61,24 @@ pub fn run_figures(name: &str, history: &Path, dir: &Path) -> Result<Vec<PathBuf
     for (stem, fig) in figs {
         out.extend(draw(&fig, &dir.join(stem))?);
     }
+    // The corners' figures mark levels of the run's summary, next to its history; it is read
+    // only when the history has the columns they draw.
+    if wheels::has_corner_columns(&h) {
+        let summary = RunSummary::read(&history.with_file_name("summary.json"))?;
+        let corners = [
+            ("tyre_loads", wheels::tyre_loads(name, &h, &summary)?),
+            (
+                "suspension_travel",
+                wheels::suspension_travel(name, &h, &summary)?,
+            ),
+        ];
+        for (stem, fig) in corners {
+            if let Some(fig) = fig {
+                out.extend(draw(&fig, &dir.join(stem))?);
+            }
+        }
+    }
+    out.extend(seat_figures(name, history, dir)?);
     Ok(out)
 }
 

@@ -142,14 +142,16 @@ pub fn sweep_figure(sweep: &SweepResults, dir: &Path) -> Result<Vec<PathBuf>> {
             let unit = if dof.starts_with("theta") { "rad" } else { "m" };
             let series = groups
                 .iter()
-                .map(|(label, group)| Series {
-                    name: label.clone(),
-                    points: sweep
-                        .cases
-                        .iter()
-                        .filter(|c| group.is_none_or(|v| c.values.get(1) == Some(&v)))
-                        .filter_map(|c| Some((*c.values.first()?, c.dofs?[k].amplitude)))
-                        .collect(),
+                .map(|(label, group)| {
+                    Series::line(
+                        label.clone(),
+                        sweep
+                            .cases
+                            .iter()
+                            .filter(|c| group.is_none_or(|v| c.values.get(1) == Some(&v)))
+                            .filter_map(|c| Some((*c.values.first()?, c.dofs?[k].amplitude)))
+                            .collect(),
+                    )
                 })
                 .collect();
             panel(&format!("{dof} amplitude ({unit})"), series)

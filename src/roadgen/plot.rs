@@ -16,14 +16,16 @@ pub fn road_figures(
     psds: &[Psd; 2],
     dir: &Path,
 ) -> Result<Vec<PathBuf>> {
-    let track = |name: &str, y: &[f64]| Series {
-        name: name.to_string(),
-        points: tracks
-            .distance
-            .iter()
-            .copied()
-            .zip(y.iter().copied())
-            .collect(),
+    let track = |name: &str, y: &[f64]| {
+        Series::line(
+            name,
+            tracks
+                .distance
+                .iter()
+                .copied()
+                .zip(y.iter().copied())
+                .collect(),
+        )
     };
     let profile = Figure {
         title: format!("{title}: road profile"),
@@ -50,14 +52,8 @@ pub fn road_figures(
             .collect()
     };
     let mut series = vec![
-        Series {
-            name: "left (Welch)".into(),
-            points: positive(&psds[0]),
-        },
-        Series {
-            name: "right (Welch)".into(),
-            points: positive(&psds[1]),
-        },
+        Series::line("left (Welch)", positive(&psds[0])),
+        Series::line("right (Welch)", positive(&psds[1])),
     ];
     let all: Vec<(f64, f64)> = series.iter().flat_map(|s| s.points.clone()).collect();
     if let (Some(lo), Some(hi)) = (
@@ -78,13 +74,13 @@ pub fn road_figures(
                 continue;
             }
             let next = super::iso8608::CLASS_NAMES[c as usize + 1];
-            series.push(Series {
-                name: format!("{class}/{next} boundary"),
-                points: vec![
+            series.push(Series::line(
+                format!("{class}/{next} boundary"),
+                vec![
                     (lo, bound * (lo / N0).powi(-2)),
                     (hi, bound * (hi / N0).powi(-2)),
                 ],
-            });
+            ));
         }
     }
     let psd = Figure {
