@@ -485,3 +485,389 @@ fn a_figure_that_cannot_be_written_is_a_failure_not_bad_input() {
         "{stderr}"
     );
 }
+
+/// A number of a run's `summary.json`, `<group>.<wheel>.<key>`; `None` for `null`.
+fn summary_value(summary: &serde_json::Value, group: &str, wheel: usize, key: &str) -> Option<f64> {
+    let v = &summary[group][wheel.to_string()][key];
+    assert!(
+        v.is_null() || v.is_f64(),
+        "{group}.{wheel}.{key} is neither a number nor null: {v}"
+    );
+    v.as_f64()
+}
+
+#[test]
+fn run_plot_draws_tyre_loads_and_suspension_travel_with_their_levels() {
+    let tmp = TempDir::new().unwrap();
+    vdyn()
+        .arg("run")
+        .arg(shipped("hole_loaded_realistic.toml"))
+        .args(["-q", "--plot", "-o"])
+        .arg(tmp.path())
+        .assert()
+        .success();
+    let d = tmp.path().join("hole_loaded_realistic");
+    let summary: serde_json::Value =
+        serde_json::from_str(&common::read(&d.join("summary.json"))).unwrap();
+
+    check_png(&d.join("tyre_loads.png"), 4);
+    let mut labels = vec![
+        "tire_load1 (N)".to_string(),
+        "tire_load4 (N)".into(),
+        "front right, tyre load".into(),
+        "zero (off the road)".into(),
+        "time t (s)".into(),
+        "hole_loaded_realistic".into(),
+    ];
+    for i in 1..=4 {
+        let fz0 = summary_value(&summary, "wheels", i, "static_load_n").unwrap();
+        // A loaded truck: every wheel carries a few tonnes at rest.
+        assert!(fz0 > 5_000.0, "wheel {i}: {fz0}");
+        labels.push(format!("static load {fz0:.0} N"));
+    }
+    let labels: Vec<&str> = labels.iter().map(String::as_str).collect();
+    check_svg(&d.join("tyre_loads.svg"), &labels);
+
+    check_png(&d.join("suspension_travel.png"), 4);
+    let mut labels = vec![
+        "susp_defl1 - static (m)".to_string(),
+        "susp_defl3 - static (m)".into(),
+        "rear left, about static".into(),
+    ];
+    for i in 1..=4 {
+        // The preset has both stops at every corner: each is marked where it is at rest,
+        // below (bump, compression) and above (rebound, extension) the static position.
+        let bump = summary_value(&summary, "travel", i, "to_bump_stop_at_rest_m").unwrap();
+        let rebound = summary_value(&summary, "travel", i, "to_rebound_stop_at_rest_m").unwrap();
+        assert!(bump > 0.0 && rebound > 0.0, "wheel {i}: {bump}, {rebound}");
+        labels.push(format!("bump stop at rest ({:.4} m)", -bump));
+        labels.push(format!("rebound stop at rest (+{rebound:.4} m)"));
+    }
+    let labels: Vec<&str> = labels.iter().map(String::as_str).collect();
+    check_svg(&d.join("suspension_travel.svg"), &labels);
+
+    // This history has no seat-point columns, so no seat figure.
+    let seat = std::fs::read_dir(&d)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with("seat_"))
+        .count();
+    assert_eq!(seat, 0);
+}
+
+#[test]
+fn pareto_front_of_hand_made_points() {
+    use vdyn::figures::pareto_front;
+    let points = [
+        (1.0, 5.0),
+        (2.0, 3.0),
+        (3.0, 4.0), // dominated by (2, 3)
+        (4.0, 1.0),
+        (2.0, 3.0), // equal to point 1: both on the front
+        (5.0, 0.5),
+        (0.5, 6.0),
+        (6.0, 0.5), // same y as (5, 0.5), larger x: dominated
+        (2.0, 3.5), // same x as (2, 3), larger y: dominated
+        (f64::NAN, 0.0),
+    ];
+    assert_eq!(pareto_front(&points), [6, 0, 1, 4, 3, 5]);
+    assert!(pareto_front(&[]).is_empty());
+    assert_eq!(pareto_front(&[(1.0, 1.0)]), [0]);
+    // One point better in both than all others: the front is that point alone.
+    assert_eq!(pareto_front(&[(2.0, 2.0), (1.0, 1.0), (1.5, 3.0)]), [1]);
+}
+
+/// The cases of a `sweep.csv` (case, columns by name): ok cases only.
+fn sweep_cases(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
+    let text = common::read(path);
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    lines
+        .map(|l| {
+            header
+                .iter()
+                .zip(l.split(','))
+                .map(|(h, c)| (h.to_string(), c.to_string()))
+                .collect::<std::collections::HashMap<_, _>>()
+        })
+        .filter(|c| c["status"] == "ok")
+        .collect()
+}
+
+/// The centres of the filled circles of colour `fill` (`#RRGGBB`) in an SVG.
+fn circles(svg: &str, fill: &str) -> Vec<(i64, i64)> {
+    svg.split("<circle ")
+        .skip(1)
+        .filter(|c| c.contains(&format!("fill=\"{fill}\"")))
+        .map(|c| {
+            let attr = |name: &str| -> i64 {
+                let start = c.find(&format!("{name}=\"")).unwrap() + name.len() + 2;
+                c[start..].split('"').next().unwrap().parse().unwrap()
+            };
+            (attr("cx"), attr("cy"))
+        })
+        .collect()
+}
+
+#[test]
+fn tradeoff_draws_the_cases_and_marks_the_pareto_front() {
+    let tmp = TempDir::new().unwrap();
+    let t = tmp.path();
+    vdyn()
+        .current_dir(t)
+        .arg("sweep")
+        .arg(shipped("hole_loaded_realistic.toml"))
+        .args([
+            "-q",
+            "--stiffness",
+            "0.8,1,1.2",
+            "--damping",
+            "0.8,1.2",
+            "-o",
+            "sw",
+        ])
+        .assert()
+        .success();
+    let (xc, yc) = (
+        "wheels.3.dynamic_load_coefficient",
+        "travel.3.max_extension_m",
+    );
+    vdyn()
+        .current_dir(t)
+        .args(["plot", "tradeoff", "sw", "--x", xc, "--y", yc, "-o", "fig"])
+        .assert()
+        .success();
+    check_png(&t.join("fig/tradeoff.png"), 1);
+    let svg_path = t.join("fig/tradeoff.svg");
+    check_svg(
+        &svg_path,
+        &[
+            "wheels.3.dynamic_load_coefficient (-)",
+            "travel.3.max_extension_m (m)",
+            "Pareto front",
+            "hole_loaded_realistic",
+            "6 cases",
+        ],
+    );
+    let svg = common::read(&svg_path);
+
+    // Every case is labelled with its factors (6 cases: few enough to label all).
+    let cases = sweep_cases(&t.join("sw/sweep.csv"));
+    assert_eq!(cases.len(), 6);
+    for c in &cases {
+        let label = format!("s={} d={}", c["stiffness"], c["damping"]);
+        assert!(svg.contains(&label), "no label `{label}`");
+    }
+
+    // The Pareto-optimal cases, by the definition (no other case at least as good in both
+    // and better in one), are the ones marked again in the front's colour (the third of the
+    // palette); the legend holds one more marker of each colour.
+    let p: Vec<(f64, f64)> = cases
+        .iter()
+        .map(|c| (c[xc].parse().unwrap(), c[yc].parse().unwrap()))
+        .collect();
+    let optimal: Vec<usize> = (0..p.len())
+        .filter(|&i| {
+            !(0..p.len()).any(|j| {
+                p[j].0 <= p[i].0 && p[j].1 <= p[i].1 && (p[j].0 < p[i].0 || p[j].1 < p[i].1)
+            })
+        })
+        .collect();
+    assert!(!optimal.is_empty() && optimal.len() < p.len());
+    let all = circles(&svg, "#1F77B4");
+    let front = circles(&svg, "#2CA02C");
+    assert_eq!(all.len(), p.len() + 1);
+    assert_eq!(front.len(), optimal.len() + 1);
+    // Each front marker sits on a case marker.
+    assert!(front[..optimal.len()].iter().all(|f| all.contains(f)));
+    // Pixel x grows with the x value: the front markers are the optimal cases' x ranks.
+    let mut case_px: Vec<(i64, i64)> = all[..p.len()].to_vec();
+    case_px.sort();
+    let mut by_x: Vec<usize> = (0..p.len()).collect();
+    by_x.sort_by(|&a, &b| p[a].0.total_cmp(&p[b].0));
+    let mut expected: Vec<(i64, i64)> = optimal
+        .iter()
+        .map(|i| case_px[by_x.iter().position(|j| j == i).unwrap()])
+        .collect();
+    expected.sort();
+    let mut marked = front[..optimal.len()].to_vec();
+    marked.sort();
+    assert_eq!(marked, expected);
+
+    // The default output directory is the sweep's.
+    vdyn()
+        .current_dir(t)
+        .args(["plot", "tradeoff", "sw", "--x", xc, "--y", yc])
+        .assert()
+        .success();
+    check_png(&t.join("sw/tradeoff.png"), 1);
+
+    // The default y axis is the largest dynamic load coefficient of the four wheels.
+    vdyn()
+        .current_dir(t)
+        .args(["plot", "tradeoff", "sw", "--x", "damping", "-o", "fig2"])
+        .assert()
+        .success();
+    check_svg(
+        &t.join("fig2/tradeoff.svg"),
+        &["largest dynamic load coefficient (-)", "damping"],
+    );
+
+    // A failed case is left out: the figure is drawn from the other five.
+    let csv = common::read(&t.join("sw/sweep.csv"));
+    let mut lines: Vec<String> = csv.lines().map(String::from).collect();
+    let status = lines[0].split(',').position(|h| h == "status").unwrap();
+    let mut cells: Vec<String> = lines[2].split(',').map(String::from).collect();
+    for (k, c) in cells.iter_mut().enumerate().skip(status) {
+        *c = match k - status {
+            0 => "failed".into(),
+            1 => "diverged".into(),
+            _ => String::new(),
+        };
+    }
+    lines[2] = cells.join(",");
+    std::fs::write(t.join("sw/sweep.csv"), lines.join("\n") + "\n").unwrap();
+    vdyn()
+        .current_dir(t)
+        .args(["plot", "tradeoff", "sw", "--x", xc, "--y", yc, "-o", "fig3"])
+        .assert()
+        .success();
+    let svg = common::read(&t.join("fig3/tradeoff.svg"));
+    assert!(svg.contains("5 cases, 1 failed left out"));
+    assert_eq!(circles(&svg, "#1F77B4").len(), 5 + 1);
+}
+
+/// `vdyn plot tradeoff ARGS` in `dir`: exit code 2 with every string of `expect` in stderr.
+fn assert_bad_tradeoff(dir: &Path, args: &[&str], expect: &[&str]) {
+    let o = vdyn()
+        .current_dir(dir)
+        .args(["plot", "tradeoff"])
+        .args(args)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
+    for e in expect {
+        assert!(stderr.contains(e), "{args:?}: `{e}` missing: {stderr}");
+    }
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn bad_tradeoff_arguments_are_exit_2() {
+    let tmp = TempDir::new().unwrap();
+    let t = tmp.path();
+    vdyn()
+        .current_dir(t)
+        .args(["sweep", "-q", "--damping", "0.8,1.2", "-o", "sw"])
+        .assert()
+        .success();
+    let csv = Path::new("sw").join("sweep.csv").display().to_string();
+    // Without comfort columns the x axis must be given, and the message says how.
+    assert_bad_tradeoff(t, &["sw"], &[&csv, "comfort", "--x", "x1_amplitude"]);
+    // An unknown column lists the numeric ones; so does one that is not numeric.
+    assert_bad_tradeoff(
+        t,
+        &["sw", "--x", "nope", "--y", "xp_max"],
+        &[
+            &csv,
+            "`nope`",
+            "numeric columns",
+            "wheels.2.dynamic_load_coefficient",
+        ],
+    );
+    assert_bad_tradeoff(
+        t,
+        &["sw", "--x", "xp_max", "--y", "message"],
+        &[&csv, "`message`", "numeric columns"],
+    );
+    assert!(!t.join("sw/tradeoff.png").exists());
+    assert_bad_tradeoff(t, &["missing", "--x", "xp_max"], &["sweep.json"]);
+
+    // One case is too few for a trade-off.
+    vdyn()
+        .current_dir(t)
+        .args(["sweep", "-q", "--damping", "1", "-o", "one"])
+        .assert()
+        .success();
+    assert_bad_tradeoff(
+        t,
+        &["one", "--x", "xp_max"],
+        &[
+            &Path::new("one").join("sweep.csv").display().to_string(),
+            "at least 2",
+        ],
+    );
+}
+
+/// A history sampled at `rate_hz` for `seconds` with seat point `driver`: z and x a unit
+/// sine at 4 Hz, y a unit sine at 2 Hz.
+fn seat_history(path: &Path, rate_hz: f64, seconds: f64) {
+    let w = |f: f64, t: f64| (2.0 * std::f64::consts::PI * f * t).sin();
+    let mut text = String::from("t,a_xp,a_driver_z,a_driver_x,a_driver_y\n");
+    let n = (seconds * rate_hz).round() as usize;
+    for k in 0..=n {
+        let t = k as f64 / rate_hz;
+        text += &format!("{t},0,{},{},{}\n", w(4.0, t), w(4.0, t), w(2.0, t));
+    }
+    std::fs::write(path, text).unwrap();
+}
+
+/// Largest |value| after `from` s.
+fn peak_after(points: &[(f64, f64)], from: f64) -> f64 {
+    points
+        .iter()
+        .filter(|p| p.0 >= from)
+        .map(|p| p.1.abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn seat_signals_are_weighted_by_their_axis() {
+    use vdyn::comfort::Axis;
+    let tmp = TempDir::new().unwrap();
+    // ISO 2631-1 Table 3: Wk(4 Hz) = 0.967, Wd(4 Hz) = 0.512, Wd(2 Hz) = 0.890. A slower
+    // history is resampled to 1000 Hz; a faster one is filtered at its own rate.
+    for (rate, filtered_at) in [(500.0, 1000.0), (2000.0, 2000.0)] {
+        let path = tmp.path().join(format!("history_{rate}.csv"));
+        seat_history(&path, rate, 6.0);
+        let points = vdyn::figures::seat::seat_signals(&path).unwrap();
+        assert_eq!(points.len(), 1, "a_xp is a DOF, not a seat point");
+        assert_eq!(points[0].name, "driver");
+        let axes: Vec<Axis> = points[0].axes.iter().map(|a| a.axis).collect();
+        assert_eq!(axes, [Axis::Z, Axis::X, Axis::Y]);
+        for (a, gain) in points[0].axes.iter().zip([0.967, 0.512, 0.890]) {
+            assert_eq!(a.rate_hz, filtered_at);
+            // After the filters' transient: the unit sine's peak, weighted.
+            let raw = peak_after(&a.unweighted, 3.0);
+            let weighted = peak_after(&a.weighted, 3.0);
+            assert!((raw - 1.0).abs() < 0.01, "{}: {raw}", a.column);
+            assert!(
+                (weighted / gain - 1.0).abs() < 0.03,
+                "{} at {rate} Hz: {weighted}, ISO {gain}",
+                a.column
+            );
+            // The signal covers the whole history.
+            let last = a.weighted.last().unwrap().0;
+            assert!((last - 6.0).abs() < 2.0 / filtered_at, "{last}");
+        }
+    }
+
+    // The figure: one panel per axis, labelled with the column and the weighting.
+    let path = tmp.path().join("history_500.csv");
+    let dir = tmp.path().join("fig");
+    std::fs::create_dir_all(&dir).unwrap();
+    vdyn::figures::seat_figures("hand_made", &path, &dir).unwrap();
+    check_png(&dir.join("seat_driver.png"), 3);
+    check_svg(
+        &dir.join("seat_driver.svg"),
+        &[
+            "a_driver_z (m/s^2)",
+            "a_driver_y (m/s^2)",
+            "Wk-weighted (ISO 2631-1)",
+            "Wd-weighted (ISO 2631-1)",
+            "unweighted",
+            "seat point driver",
+        ],
+    );
+}
