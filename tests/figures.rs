@@ -666,13 +666,7 @@ fn tradeoff_draws_the_cases_and_marks_the_pareto_front() {
         .iter()
         .map(|c| (c[xc].parse().unwrap(), c[yc].parse().unwrap()))
         .collect();
-    let optimal: Vec<usize> = (0..p.len())
-        .filter(|&i| {
-            !(0..p.len()).any(|j| {
-                p[j].0 <= p[i].0 && p[j].1 <= p[i].1 && (p[j].0 < p[i].0 || p[j].1 < p[i].1)
-            })
-        })
-        .collect();
+    let optimal = pareto_by_definition(&p);
     assert!(!optimal.is_empty() && optimal.len() < p.len());
     let all = circles(&svg, "#1F77B4");
     let front = circles(&svg, "#2CA02C");
@@ -735,6 +729,63 @@ fn tradeoff_draws_the_cases_and_marks_the_pareto_front() {
     let svg = common::read(&t.join("fig3/tradeoff.svg"));
     assert!(svg.contains("5 cases, 1 failed left out"));
     assert_eq!(circles(&svg, "#1F77B4").len(), 5 + 1);
+}
+
+/// The indices of the cases no other case dominates (at least as small in both coordinates
+/// and smaller in one): the Pareto set by its definition, in O(n^2).
+fn pareto_by_definition(p: &[(f64, f64)]) -> Vec<usize> {
+    (0..p.len())
+        .filter(|&i| {
+            !(0..p.len()).any(|j| {
+                p[j].0 <= p[i].0 && p[j].1 <= p[i].1 && (p[j].0 < p[i].0 || p[j].1 < p[i].1)
+            })
+        })
+        .collect()
+}
+
+#[test]
+fn tradeoff_of_many_cases_labels_only_the_pareto_optimal() {
+    let tmp = TempDir::new().unwrap();
+    let t = tmp.path();
+    vdyn()
+        .current_dir(t)
+        .arg("sweep")
+        .arg(shipped("hole_loaded_realistic.toml"))
+        .args([
+            "-q",
+            "--stiffness",
+            "0.8,0.9,1,1.1,1.2",
+            "--damping",
+            "0.8,1,1.2",
+            "-o",
+            "sw",
+        ])
+        .assert()
+        .success();
+    let (xc, yc) = ("xp_amplitude", "wheels.4.dynamic_load_coefficient");
+    vdyn()
+        .current_dir(t)
+        .args(["plot", "tradeoff", "sw", "--x", xc, "--y", yc])
+        .assert()
+        .success();
+    let svg = common::read(&t.join("sw/tradeoff.svg"));
+    let cases = sweep_cases(&t.join("sw/sweep.csv"));
+    assert_eq!(cases.len(), 15);
+    let p: Vec<(f64, f64)> = cases
+        .iter()
+        .map(|c| (c[xc].parse().unwrap(), c[yc].parse().unwrap()))
+        .collect();
+    let optimal = pareto_by_definition(&p);
+    assert!(!optimal.is_empty() && optimal.len() < cases.len());
+    for (i, c) in cases.iter().enumerate() {
+        let label = format!("s={} d={}", c["stiffness"], c["damping"]);
+        assert_eq!(
+            svg.contains(&format!("\n{label}\n")),
+            optimal.contains(&i),
+            "`{label}`"
+        );
+    }
+    assert_eq!(circles(&svg, "#2CA02C").len(), optimal.len() + 1);
 }
 
 /// `vdyn plot tradeoff ARGS` in `dir`: exit code 2 with every string of `expect` in stderr.
