@@ -76,6 +76,15 @@ pub enum Command {
         writes out/iso8608_class_c_loaded/{road.csv,road.json,road_profile.*,road_psd.*}"
     )]
     Road(RoadArgs),
+    /// The spectral method on an ISO 8608 random road (`road.kind = "iso8608"`): r.m.s. of the
+    /// DOFs, suspension travel, tyre loads (dynamic load coefficients) and comfort-point
+    /// accelerations with their ISO 2631-1 weighted values, from the road's PSD and the
+    /// frequency response of the model linearised at static equilibrium, without a run.
+    #[command(
+        after_help = "Example:\n  vdyn spectral scenarios/iso8608_class_c_loaded.toml -o out --plot\n  \
+        writes out/iso8608_class_c_loaded/{spectral.json,spectral_psd.csv,spectral_psd.*}"
+    )]
+    Spectral(SpectralArgs),
 }
 
 #[derive(Debug, Subcommand)]
@@ -342,6 +351,22 @@ pub struct RoadArgs {
     #[arg(short, long, value_name = "DIR", default_value = "out")]
     pub output: PathBuf,
     /// Also draw the profile and its PSD (PNG and SVG).
+    #[arg(long)]
+    pub plot: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SpectralArgs {
+    /// Scenario TOML file with a `kind = "iso8608"` road.
+    #[arg(value_name = "SCENARIO")]
+    pub scenario: PathBuf,
+    /// Number of log-spaced spatial frequencies over the road's band [n_min, n_max].
+    #[arg(long, default_value_t = vdyn::analysis::spectral::DEFAULT_POINTS)]
+    pub points: usize,
+    /// Output directory; writes DIR/<name>/spectral.json and spectral_psd.csv.
+    #[arg(short, long, value_name = "DIR", default_value = "out")]
+    pub output: PathBuf,
+    /// Also draw the response PSDs (PNG and SVG).
     #[arg(long)]
     pub plot: bool,
 }

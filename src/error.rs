@@ -141,6 +141,23 @@ pub enum Error {
          filters need (a step of at most 1 ms)"
     )]
     SampleRate { rate_hz: f64, min_hz: f64 },
+
+    /// The spectral method needs a generated random road (`road.kind = "iso8608"`, whose PSD
+    /// it integrates); `road` describes the scenario's road.
+    #[error(
+        "{}: the spectral method needs an ISO 8608 random road (`road.kind = \"iso8608\"`), \
+         and this scenario's road is {road}",
+        file.display()
+    )]
+    SpectralRoad { file: PathBuf, road: String },
+
+    /// The spectral method maps road wavenumber to frequency by the speed, which is 0.
+    #[error(
+        "{}: `run.speed_kmh` is 0: the spectral method maps the road's spatial frequencies to \
+         time frequencies by the speed (f = v n), so it needs a speed above 0",
+        file.display()
+    )]
+    SpectralStandstill { file: PathBuf },
 }
 
 /// Read a whole text file, with the path in the error.
@@ -168,7 +185,9 @@ impl Error {
             | Error::MissingColumn { .. }
             | Error::SignalColumn { .. }
             | Error::Signal { .. }
-            | Error::SampleRate { .. } => true,
+            | Error::SampleRate { .. }
+            | Error::SpectralRoad { .. }
+            | Error::SpectralStandstill { .. } => true,
             Error::Diverged { .. }
             | Error::Write { .. }
             | Error::Csv { .. }

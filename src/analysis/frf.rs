@@ -19,6 +19,9 @@ pub enum FrfInput {
     Road { delay: f64 },
     /// One wheel alone (0 FL, 1 RL, 2 FR, 3 RR).
     Wheel(usize),
+    /// One track alone: the left (wheels 1 and 2) or, with `right`, the right (wheels 3 and 4);
+    /// its rear wheel sees the front input `delay` seconds later.
+    Track { right: bool, delay: f64 },
 }
 
 /// The delay of the rear wheels' input behind the front ones for `model` at its speed
@@ -64,6 +67,17 @@ pub fn response(
                 FrfInput::Wheel(n) => {
                     std::array::from_fn(|i| Complex::new(f64::from(u8::from(i == n)), 0.0))
                 }
+                FrfInput::Track { right, delay } => {
+                    let (front, rear) =
+                        (Complex::new(1.0, 0.0), Complex::from_polar(1.0, -w * delay));
+                    let zero = Complex::new(0.0, 0.0);
+                    // Wheel order 1 FL, 2 RL, 3 FR, 4 RR.
+                    if right {
+                        [zero, zero, front, rear]
+                    } else {
+                        [front, rear, zero, zero]
+                    }
+                }
             };
             // The tyre's dynamic stiffness k + i w c (the linear tyre force of model::tyre).
             let tyre: [Complex<f64>; 4] =
@@ -93,6 +107,28 @@ pub fn response(
             out
         })
         .collect()
+}
+
+/// The accelerations of a chassis point at `[x, y, z]` (m, chassis coordinates: x forward, y
+/// left, z up from the centre of mass) from the DOF accelerations `qdd` (DOF order; real
+/// values or complex amplitudes), small angle, paper Eq. (2) conventions (positive `theta1`
+/// lowers the front, positive `theta2` raises the left), in the order x (fore-aft), y
+/// (lateral), z (vertical), roll, pitch:
+/// `a_x = z theta1''`, `a_y = -z theta2''`, `a_z = xp'' - x theta1'' + y theta2''`,
+/// roll `theta2''`, pitch `theta1''`.
+pub fn point_accelerations<T>(qdd: &[T; DOF], point: [f64; 3]) -> [T; 5]
+where
+    T: Copy + std::ops::Add<Output = T> + std::ops::Mul<f64, Output = T>,
+{
+    let [x, y, z] = point;
+    let (theta1, theta2) = (qdd[5], qdd[6]);
+    [
+        theta1 * z,
+        theta2 * (-z),
+        ChassisPoint::at(x, y).linear(qdd),
+        theta2,
+        theta1,
+    ]
 }
 
 /// `n` frequencies spaced logarithmically from `fmin` to `fmax` (both included).

@@ -1,10 +1,12 @@
 //! Linear analysis of the model: the linearisation once ([`linear`]), and on top of it the static
 //! equilibrium ([`equilibrium`]), modes ([`modes`]) and frequency response ([`frf`]).
+//! The spectral method on random roads ([`spectral`]) builds on the frequency response.
 
 pub mod equilibrium;
 pub mod frf;
 pub mod linear;
 pub mod modes;
+pub mod spectral;
 
 pub use equilibrium::static_equilibrium;
 pub use linear::{

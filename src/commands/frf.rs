@@ -73,6 +73,10 @@ pub fn run(args: &FrfArgs) -> Result<ExitCode> {
         match input {
             FrfInput::Road { delay } => format!("both tracks, rear delayed {delay:.4} s"),
             FrfInput::Wheel(n) => format!("wheel {} alone", n + 1),
+            FrfInput::Track { right, delay } => format!(
+                "{} track alone, rear delayed {delay:.4} s",
+                if right { "right" } else { "left" }
+            ),
         },
         args.fmin,
         args.fmax,

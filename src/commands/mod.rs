@@ -8,6 +8,7 @@ mod modes;
 mod plot;
 mod road;
 mod run;
+mod spectral;
 mod sweep;
 
 use crate::cli::Command;
@@ -30,6 +31,7 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Comfort(args) => comfort::run(&args),
         Command::Plot(cmd) => plot::run(&cmd),
         Command::Road(args) => road::run(&args),
+        Command::Spectral(args) => spectral::run(&args),
     }
 }
 

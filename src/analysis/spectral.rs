@@ -1,0 +1,464 @@
+//! The spectral (frequency-domain) method: r.m.s. responses of the model linearised at its
+//! static equilibrium to an ISO 8608 random road, from the road's PSD and the frequency
+//! responses, without a time-domain run.
+//!
+//! With `H_L`, `H_R` a response's frequency responses to the left track (wheels 1 and 2) and
+//! to the right track (wheels 3 and 4), each rear wheel seeing its track `wheelbase / speed`
+//! later ([`frf::FrfInput::Track`]), the response's one-sided displacement PSD over road
+//! spatial frequency `n` (cycles/m) is (e.g. Cebon, *Handbook of Vehicle-Road Interaction*,
+//! 1999, Section 4.3; Dodds and Robson, J. Sound Vib. 31(2), 1973)
+//!
+//! `S(n) = Gd(n) [|H_L|^2 + |H_R|^2 + 2 rho(n) Re(H_L conj(H_R))]`, at `f = v n`,
+//!
+//! with `Gd(n)` the road's PSD (ISO 8608 Eq. (4)) and `rho(n)` the coherence of its tracks
+//! ([`crate::roadgen::Iso8608::coherence_at`]): the generated right track is
+//! `rho z_L + sqrt(1 - rho^2) z_independent`, so its cross-spectrum with the left is
+//! `rho Gd`. A PSD in `n` integrates over `n`: the r.m.s. is `sqrt(integral S dn)` over the
+//! road's band `[n_min, n_max]` (trapezoids on a log-spaced grid). The ISO 2631-1 weighted
+//! r.m.s. of an acceleration multiplies `S` by `|W(f)|^2` of the axis's analog weighting
+//! ([`analog_magnitude`]) before integrating; the axes of a point combine into `av` by
+//! [`PointMetrics::from_axes`].
+//!
+//! `road.side` and `road.right_offset` apply as in the time domain: a track that does not see
+//! the road contributes nothing, and a right track shifted by `d` m reaches its wheels `d / v`
+//! later (a factor `exp(-i 2 pi f d / v)` on `H_R`).
+//!
+//! The method is that of the model linearised at rest: nonlinear curves count with their
+//! slopes at the static equilibrium, and tyres that may leave the road (`contact =
+//! "unilateral"`) are taken to stay on it.
+
+use super::frf::{self, FrfInput, NOUT};
+use super::linear::Linearisation;
+use crate::comfort::{analog_magnitude, Axis, AxisMetrics, PointAxes, PointMetrics};
+use crate::error::{Error, Result};
+use crate::metrics::Reference;
+use crate::model::{Side, DOF, DOF_NAMES};
+use crate::output::columns::{SUSP_DEFL, TIRE_LOAD};
+use crate::roadgen::Iso8608;
+use crate::sim::Simulation;
+use nalgebra::Complex;
+use serde::ser::{SerializeMap, Serializer};
+use serde::Serialize;
+use std::f64::consts::PI;
+
+/// Default number of points of the log-spaced grid over `[n_min, n_max]`.
+pub const DEFAULT_POINTS: usize = 2000;
+
+/// Header of the first two columns of `spectral_psd.csv`.
+pub const PSD_CSV_AXES: [&str; 2] = ["n_cycles_per_m", "f_hz"];
+
+/// Suffix of the name of a weighted acceleration's PSD column (`a_driver_z_weighted`).
+pub const WEIGHTED_SUFFIX: &str = "_weighted";
+
+/// One response quantity of the spectral method.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Quantity {
+    /// Name: the history column's (`x3`, `susp_defl1`, `tire_load2`) or `a_<point>_<axis>`.
+    pub name: String,
+    /// Unit of the quantity (its PSD is in unit^2 per cycle/m).
+    pub unit: &'static str,
+    /// For a point acceleration: the comfort point (index into `Spectral::points`) and axis.
+    pub axis: Option<(usize, Axis)>,
+}
+
+/// The weighted r.m.s. of the axes of one comfort point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointComfort {
+    /// The point's name.
+    pub name: String,
+    /// Weighted r.m.s. `aw` per axis, in [`Axis::ALL`] order, m/s^2 or rad/s^2.
+    pub aw: [f64; 5],
+    /// `av` and the comfort reading, combined as ISO 2631-1 8.2 does.
+    pub metrics: PointMetrics,
+}
+
+/// The result of the spectral method for one scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spectral {
+    /// Speed, m/s.
+    pub speed: f64,
+    /// The road's band, cycles/m.
+    pub n_min: f64,
+    /// The road's band, cycles/m.
+    pub n_max: f64,
+    /// The grid of spatial frequencies, cycles/m (log-spaced over `[n_min, n_max]`).
+    pub n: Vec<f64>,
+    /// The temporal frequencies `f = v n`, Hz.
+    pub f_hz: Vec<f64>,
+    /// The quantities, in output order: DOFs, suspension travel, tyre loads, then the five
+    /// accelerations of each comfort point.
+    pub quantities: Vec<Quantity>,
+    /// `psd[k][j]`: one-sided PSD of quantity `k` at `n[j]`, unit^2 per cycle/m.
+    pub psd: Vec<Vec<f64>>,
+    /// `weighted_psd[k][j]`: the same PSD times `|W(f_j)|^2` of the axis's weighting, for the
+    /// point accelerations (empty for the other quantities).
+    pub weighted_psd: Vec<Vec<f64>>,
+    /// r.m.s. of each quantity about its static value.
+    pub rms: Vec<f64>,
+    /// Weighted values per comfort point, in `comfort_points` order.
+    pub comfort: Vec<PointComfort>,
+    /// Tyre load at rest per wheel, N.
+    pub static_load: [f64; 4],
+    /// Dynamic load coefficient per wheel: r.m.s. of the load about its static value over the
+    /// static load.
+    pub dynamic_load_coefficient: [f64; 4],
+}
+
+/// The quantities of the spectral method for `points` (the comfort points' names), in output
+/// order; the one list behind the JSON keys, the CSV header and the table.
+pub fn quantities(points: &[String]) -> Vec<Quantity> {
+    let mut q: Vec<Quantity> = DOF_NAMES
+        .iter()
+        .enumerate()
+        .map(|(i, n)| Quantity {
+            name: n.to_string(),
+            unit: if i < 5 { "m" } else { "rad" },
+            axis: None,
+        })
+        .collect();
+    for (names, unit) in [(SUSP_DEFL.names, "m"), (TIRE_LOAD.names, "N")] {
+        q.extend(names.iter().map(|n| Quantity {
+            name: n.to_string(),
+            unit,
+            axis: None,
+        }));
+    }
+    for (p, name) in points.iter().enumerate() {
+        q.extend(Axis::ALL.into_iter().map(|a| Quantity {
+            name: format!("a_{name}_{}", a.name()),
+            unit: a.unit(),
+            axis: Some((p, a)),
+        }));
+    }
+    q
+}
+
+/// `integral y dn` by trapezoids over the grid `n`.
+pub fn trapezoid(n: &[f64], y: &[f64]) -> f64 {
+    n.windows(2)
+        .zip(y.windows(2))
+        .map(|(n, y)| 0.5 * (y[0] + y[1]) * (n[1] - n[0]))
+        .sum()
+}
+
+/// The generated road of `sim`'s scenario, or the error saying it has none.
+fn generated_road(sim: &Simulation) -> Result<&Iso8608> {
+    sim.scenario
+        .road_generator
+        .as_ref()
+        .ok_or_else(|| Error::SpectralRoad {
+            file: sim.scenario.source.clone(),
+            road: sim.scenario.road_label().to_string(),
+        })
+}
+
+/// The spectral method for `sim` on a grid of `points` log-spaced spatial frequencies over its
+/// road's band (at least 2; fewer are taken as 2). Errors: the scenario's road is not
+/// `kind = "iso8608"`, or its speed is 0 (both input errors).
+pub fn spectral(sim: &Simulation, points: usize) -> Result<Spectral> {
+    let road = generated_road(sim)?;
+    let model = &sim.model;
+    let v = model.speed();
+    let delay = frf::road_delay(model).ok_or_else(|| Error::SpectralStandstill {
+        file: sim.scenario.source.clone(),
+    })?;
+    let n = frf::log_frequencies(road.n_min, road.n_max, points.max(2));
+    let f_hz: Vec<f64> = n.iter().map(|n| v * n).collect();
+    let lin = Linearisation::at(model, &sim.equilibrium);
+    let left = frf::response(
+        model,
+        &lin,
+        FrfInput::Track {
+            right: false,
+            delay,
+        },
+        [0.0, 0.0],
+        &f_hz,
+    );
+    let right = frf::response(
+        model,
+        &lin,
+        FrfInput::Track { right: true, delay },
+        [0.0, 0.0],
+        &f_hz,
+    );
+    let scenario = &sim.scenario;
+    let (left_on, right_on) = match scenario.road.side {
+        Side::Both => (true, true),
+        Side::Left => (true, false),
+        Side::Right => (false, true),
+    };
+    let right_lag = scenario.road.right_offset / v;
+    let track = scenario.vehicle.track;
+    let seats: Vec<[f64; 3]> = scenario
+        .comfort_points
+        .iter()
+        .map(|p| [p.x, p.y, p.z])
+        .collect();
+    let names: Vec<String> = scenario
+        .comfort_points
+        .iter()
+        .map(|p| p.name.clone())
+        .collect();
+    let quantities = quantities(&names);
+    let nq = quantities.len();
+    let mut psd = vec![Vec::with_capacity(n.len()); nq];
+    let mut weighted_psd: Vec<Vec<f64>> = quantities
+        .iter()
+        .map(|q| Vec::with_capacity(if q.axis.is_some() { n.len() } else { 0 }))
+        .collect();
+    let mut hl = vec![Complex::new(0.0, 0.0); nq];
+    let mut hr = vec![Complex::new(0.0, 0.0); nq];
+    for j in 0..n.len() {
+        let w = 2.0 * PI * f_hz[j];
+        let shift = Complex::from_polar(1.0, -w * right_lag);
+        let on = |b: bool| if b { 1.0 } else { 0.0 };
+        outputs(&left[j], w, &seats, &mut hl);
+        outputs(&right[j], w, &seats, &mut hr);
+        let gd = road.gd(n[j]);
+        let rho = road.coherence_at(n[j], track);
+        for k in 0..nq {
+            let (a, b) = (hl[k] * on(left_on), hr[k] * shift * on(right_on));
+            // Non-negative in exact arithmetic ((1 - rho)(|a|^2 + |b|^2) at least); rounding
+            // can leave a response that cancels by symmetry a hair below 0.
+            let s = (gd * (a.norm_sqr() + b.norm_sqr() + 2.0 * rho * (a * b.conj()).re)).max(0.0);
+            psd[k].push(s);
+            if let Some((_, axis)) = quantities[k].axis {
+                weighted_psd[k].push(s * analog_magnitude(axis.weighting(), f_hz[j]).powi(2));
+            }
+        }
+    }
+    let rms: Vec<f64> = psd.iter().map(|s| trapezoid(&n, s).sqrt()).collect();
+    let mut comfort: Vec<PointComfort> = names
+        .iter()
+        .map(|name| PointComfort {
+            name: name.clone(),
+            aw: [0.0; 5],
+            metrics: PointMetrics::from_axes(&PointAxes::default()),
+        })
+        .collect();
+    for (k, q) in quantities.iter().enumerate() {
+        if let Some((p, axis)) = q.axis {
+            let slot = Axis::ALL.iter().position(|a| *a == axis).unwrap_or(0);
+            comfort[p].aw[slot] = trapezoid(&n, &weighted_psd[k]).sqrt();
+        }
+    }
+    for c in &mut comfort {
+        let mut axes = PointAxes::default();
+        for (axis, aw) in Axis::ALL.into_iter().zip(c.aw) {
+            axes.set(axis, only_aw(aw));
+        }
+        c.metrics = PointMetrics::from_axes(&axes);
+    }
+    let static_load = Reference::at_rest(model, &sim.equilibrium).static_load;
+    let load = |i: usize| {
+        quantities
+            .iter()
+            .position(|q| q.name == TIRE_LOAD.names[i])
+            .map_or(0.0, |k| rms[k])
+    };
+    let dynamic_load_coefficient = std::array::from_fn(|i| load(i) / static_load[i]);
+    Ok(Spectral {
+        speed: v,
+        n_min: road.n_min,
+        n_max: road.n_max,
+        n,
+        f_hz,
+        quantities,
+        psd,
+        weighted_psd,
+        rms,
+        comfort,
+        static_load,
+        dynamic_load_coefficient,
+    })
+}
+
+/// The metrics of an axis known only by its weighted r.m.s. (what
+/// [`PointMetrics::from_axes`] combines); the time-domain metrics (VDV, MTVV, crest factor,
+/// peak) have no spectral counterpart here and are left at 0.
+fn only_aw(aw: f64) -> AxisMetrics {
+    AxisMetrics {
+        aw,
+        vdv: 0.0,
+        mtvv: 0.0,
+        crest: 0.0,
+        peak: 0.0,
+        duration_s: 0.0,
+    }
+}
+
+/// The complex responses of every quantity of [`quantities`] from one frequency's FRF outputs
+/// `r` at angular frequency `w` (rad/s), for seat points `seats`, into `out`.
+fn outputs(r: &[Complex<f64>; NOUT], w: f64, seats: &[[f64; 3]], out: &mut [Complex<f64>]) {
+    out[..DOF].copy_from_slice(&r[..DOF]);
+    out[DOF..DOF + 4].copy_from_slice(&r[DOF..DOF + 4]);
+    // The tyre load is -tire_force (compression +).
+    for i in 0..4 {
+        out[DOF + 4 + i] = -r[DOF + 4 + i];
+    }
+    // q'' = -w^2 q for a harmonic response.
+    let qdd: [Complex<f64>; DOF] = std::array::from_fn(|i| r[i] * (-w * w));
+    let mut k = DOF + 8;
+    for seat in seats {
+        for a in frf::point_accelerations(&qdd, *seat) {
+            out[k] = a;
+            k += 1;
+        }
+    }
+}
+
+/// `spectral_psd.csv`: `n_cycles_per_m`, `f_hz`, then the PSD of every quantity (unit^2 per
+/// cycle/m), then the weighted PSD of every point acceleration (`<name>_weighted`).
+pub fn to_csv(s: &Spectral) -> String {
+    let mut csv = PSD_CSV_AXES.join(",");
+    for q in &s.quantities {
+        csv.push(',');
+        csv.push_str(&q.name);
+    }
+    for q in s.quantities.iter().filter(|q| q.axis.is_some()) {
+        csv.push(',');
+        csv.push_str(&q.name);
+        csv.push_str(WEIGHTED_SUFFIX);
+    }
+    csv.push('\n');
+    let mut fmt = zmij::Buffer::new();
+    for j in 0..s.n.len() {
+        csv += fmt.format(s.n[j]);
+        csv.push(',');
+        csv += fmt.format(s.f_hz[j]);
+        for p in &s.psd {
+            csv.push(',');
+            csv += fmt.format(p[j]);
+        }
+        for p in s.weighted_psd.iter().filter(|p| !p.is_empty()) {
+            csv.push(',');
+            csv += fmt.format(p[j]);
+        }
+        csv.push('\n');
+    }
+    csv
+}
+
+/// A map serialised in the order of its entries.
+struct Ordered<'a, V>(&'a [(String, V)]);
+
+impl<V: Serialize> Serialize for Ordered<'_, V> {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in self.0 {
+            map.serialize_entry(k, v)?;
+        }
+        map.end()
+    }
+}
+
+/// The weighted values of one point in `spectral.json`.
+#[derive(Serialize)]
+struct ComfortEntry<'a> {
+    x: f64,
+    y: f64,
+    z: f64,
+    roll: f64,
+    pitch: f64,
+    av: f64,
+    label: &'a str,
+}
+
+/// `spectral.json`.
+#[derive(Serialize)]
+struct Report<'a> {
+    scenario: &'a str,
+    speed_kmh: f64,
+    n_min_cycles_per_m: f64,
+    n_max_cycles_per_m: f64,
+    points: usize,
+    rms: Ordered<'a, f64>,
+    comfort: Ordered<'a, ComfortEntry<'a>>,
+    static_load_n: Ordered<'a, f64>,
+    dynamic_load_coefficient: Ordered<'a, f64>,
+}
+
+/// `spectral.json` of `s` for scenario `name`: `rms.<quantity>`,
+/// `comfort.<point>.{x, y, z, roll, pitch, av, label}`, `static_load_n.<1..4>`,
+/// `dynamic_load_coefficient.<1..4>`, with the speed, the band and the grid size.
+pub fn to_json(name: &str, s: &Spectral) -> serde_json::Result<String> {
+    let rms: Vec<(String, f64)> = s
+        .quantities
+        .iter()
+        .zip(&s.rms)
+        .map(|(q, r)| (q.name.clone(), *r))
+        .collect();
+    let comfort: Vec<(String, ComfortEntry)> = s
+        .comfort
+        .iter()
+        .map(|c| {
+            let [x, y, z, roll, pitch] = c.aw;
+            let entry = ComfortEntry {
+                x,
+                y,
+                z,
+                roll,
+                pitch,
+                av: c.metrics.av,
+                label: c.metrics.label.as_str(),
+            };
+            (c.name.clone(), entry)
+        })
+        .collect();
+    let wheels = |v: &[f64; 4]| -> Vec<(String, f64)> {
+        v.iter()
+            .enumerate()
+            .map(|(i, x)| ((i + 1).to_string(), *x))
+            .collect()
+    };
+    let (loads, dlc) = (wheels(&s.static_load), wheels(&s.dynamic_load_coefficient));
+    let report = Report {
+        scenario: name,
+        speed_kmh: s.speed * 3.6,
+        n_min_cycles_per_m: s.n_min,
+        n_max_cycles_per_m: s.n_max,
+        points: s.n.len(),
+        rms: Ordered(&rms),
+        comfort: Ordered(&comfort),
+        static_load_n: Ordered(&loads),
+        dynamic_load_coefficient: Ordered(&dlc),
+    };
+    Ok(serde_json::to_string_pretty(&report)? + "\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn trapezoid_integrates_lines_exactly() {
+        let n = frf::log_frequencies(0.1, 10.0, 50);
+        let y: Vec<f64> = n.iter().map(|x| 3.0 * x + 1.0).collect();
+        let want = 1.5 * (100.0 - 0.01) + 9.9;
+        assert!((trapezoid(&n, &y) - want).abs() < 1e-12 * want);
+    }
+
+    #[test]
+    fn quantity_names_follow_the_history_and_the_points() {
+        let q = quantities(&["driver".to_string()]);
+        let names: Vec<&str> = q.iter().map(|q| q.name.as_str()).collect();
+        assert_eq!(names[0], "x1");
+        assert_eq!(names[6], "theta2");
+        assert_eq!(names[7], "susp_defl1");
+        assert_eq!(names[14], "tire_load4");
+        assert_eq!(
+            &names[15..],
+            &[
+                "a_driver_x",
+                "a_driver_y",
+                "a_driver_z",
+                "a_driver_roll",
+                "a_driver_pitch"
+            ]
+        );
+        assert_eq!(q[17].axis, Some((0, Axis::Z)));
+        assert_eq!(q[5].unit, "rad");
+        assert_eq!(q[18].unit, "rad/s^2");
+    }
+}
