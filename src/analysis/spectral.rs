@@ -134,7 +134,7 @@ pub fn quantities(points: &[String]) -> Vec<Quantity> {
 }
 
 /// `integral y dn` by trapezoids over the grid `n`.
-pub fn trapezoid(n: &[f64], y: &[f64]) -> f64 {
+fn trapezoid(n: &[f64], y: &[f64]) -> f64 {
     n.windows(2)
         .zip(y.windows(2))
         .map(|(n, y)| 0.5 * (y[0] + y[1]) * (n[1] - n[0]))
