@@ -29,7 +29,7 @@ with tempfile.TemporaryDirectory() as tmp:
     csv = pd.read_csv(tmp / "csv/hole_loaded/history.csv")
     npy = pd.DataFrame(np.load(tmp / "npy/hole_loaded/history.npy"))
     assert list(npy.columns) == list(csv.columns), (npy.columns, csv.columns)
-    assert len(csv) == 3001 and len(csv.columns) == 38, csv.shape
+    assert len(csv) == 3001 and len(csv.columns) == 50, csv.shape
     assert all(str(t) == "float64" for t in npy.dtypes)
     pd.testing.assert_frame_equal(csv, npy, check_exact=True)
 
@@ -50,5 +50,22 @@ with tempfile.TemporaryDirectory() as tmp:
     assert len(sweep) == 2 and list(sweep["status"]) == ["ok", "ok"], sweep
     assert list(sweep["stiffness"]) == [0.9, 1.1]
     assert (sweep["xp_amplitude"] > 0).all()
+    # The paper's bilateral tyres report where they pulled; json_normalize names the summary's
+    # wheel figures as the sweep columns are named.
+    assert (sweep["wheels.4.max_tension_n"] > 0).all()
+    flat = pd.json_normalize(meta)
+    assert flat.loc[0, "wheels.4.max_tension_n"] == summary.loc["x4", "max_tension_n"]
 
-print("pandas loads history.csv, history.npy (identical), summary.csv and sweep.csv")
+    # A seat point: comfort in the summary, the seat's accelerations in the history.
+    ride = root / "scenarios" / "iso8608_class_c_loaded.toml"
+    subprocess.run([vdyn, "run", "-q", "-o", tmp / "ride", ride], check=True)
+    history = pd.read_csv(tmp / "ride/iso8608_class_c_loaded/history.csv")
+    assert {"a_driver_x", "a_driver_y", "a_driver_z"} <= set(history.columns)
+    road = pd.read_csv(tmp / "ride/iso8608_class_c_loaded/road.csv")
+    assert list(road.columns) == ["distance_m", "left_m", "right_m"]
+    ride_meta = pd.json_normalize(
+        json.loads((tmp / "ride/iso8608_class_c_loaded/summary.json").read_text())
+    )
+    assert ride_meta.loc[0, "comfort.driver.av"] > 0
+
+print("pandas loads history.csv, history.npy (identical), summary.csv, summary.json, sweep.csv and road.csv")

@@ -121,14 +121,9 @@ where
     T: Copy + std::ops::Add<Output = T> + std::ops::Mul<f64, Output = T>,
 {
     let [x, y, z] = point;
-    let (theta1, theta2) = (qdd[5], qdd[6]);
-    [
-        theta1 * z,
-        theta2 * (-z),
-        ChassisPoint::at(x, y).linear(qdd),
-        theta2,
-        theta1,
-    ]
+    let [ax, ay, az] =
+        crate::model::geometry::point_accelerations(x, y, z, [qdd[4], qdd[5], qdd[6]]);
+    [ax, ay, az, qdd[6], qdd[5]]
 }
 
 /// `n` frequencies spaced logarithmically from `fmin` to `fmax` (both included).

@@ -131,22 +131,22 @@ fn print_table(s: &Spectral) {
 /// The PSDs of `s` as `spectral_psd.png` and `.svg` in `dir`: chassis DOFs, wheels, suspension
 /// travel, tyre loads, and the comfort points' vertical accelerations unweighted and weighted.
 fn psd_figure(title: &str, s: &Spectral, dir: &Path) -> Result<Vec<PathBuf>> {
-    let series = |k: usize, weighted: bool| Series {
-        name: if weighted {
-            format!("{}{WEIGHTED_SUFFIX}", s.quantities[k].name)
-        } else {
-            s.quantities[k].name.clone()
-        },
-        points: s
-            .n
-            .iter()
-            .zip(if weighted {
-                &s.weighted_psd[k]
+    let series = |k: usize, weighted: bool| {
+        Series::line(
+            if weighted {
+                format!("{}{WEIGHTED_SUFFIX}", s.quantities[k].name)
             } else {
-                &s.psd[k]
-            })
-            .map(|(n, p)| (*n, *p))
-            .collect(),
+                s.quantities[k].name.clone()
+            },
+            s.n.iter()
+                .zip(if weighted {
+                    &s.weighted_psd[k]
+                } else {
+                    &s.psd[k]
+                })
+                .map(|(n, p)| (*n, *p))
+                .collect(),
+        )
     };
     let by_name = |names: &[&str]| -> Vec<usize> {
         names

@@ -82,11 +82,19 @@ impl ChassisPoint {
 /// (left), `z` (up) from the centre of mass, from the platform's accelerations `xp''`,
 /// `theta1''`, `theta2''` (small angle, kinematic, consistent with paper Eq. (2)): vertical
 /// `a_z = xp'' - x theta1'' + y theta2''`, fore-aft `a_x = z theta1''` (the nose pitching down
-/// throws a point above the centre of mass forward), lateral `a_y = -z theta2''`.
+/// throws a point above the centre of mass forward), lateral `a_y = -z theta2''`. Any scalar
+/// that is linear in the accelerations works: values in time, complex amplitudes in frequency.
 #[inline(always)]
-pub fn point_accelerations(x: f64, y: f64, z: f64, platform: [f64; 3]) -> [f64; 3] {
+pub fn point_accelerations<T>(x: f64, y: f64, z: f64, platform: [T; 3]) -> [T; 3]
+where
+    T: Copy + std::ops::Add<Output = T> + std::ops::Mul<f64, Output = T>,
+{
     let [a_xp, a_pitch, a_roll] = platform;
-    [z * a_pitch, -z * a_roll, a_xp - x * a_pitch + y * a_roll]
+    [
+        a_pitch * z,
+        a_roll * (-z),
+        ChassisPoint::at(x, y).linear(&[a_xp, a_xp, a_xp, a_xp, a_xp, a_pitch, a_roll]),
+    ]
 }
 
 /// The four corners of a vehicle, in the paper's order 1 FL, 2 RL, 3 FR, 4 RR: levers
