@@ -386,7 +386,8 @@ pub fn flat_values(contact: Contact, wheels: &[WheelLoad; 4], travel: &[Travel; 
 
 /// Time within a step of length `h` during which a quantity going linearly from `a0` to `a1`
 /// satisfies `inside` (evaluated at the ends; a change of side is placed at the zero crossing).
-fn time_inside(a0: f64, a1: f64, h: f64, inside: fn(f64) -> bool) -> f64 {
+#[inline(always)]
+fn time_inside(a0: f64, a1: f64, h: f64, inside: impl Fn(f64) -> bool) -> f64 {
     match (inside(a0), inside(a1)) {
         (true, true) => h,
         (false, false) => 0.0,
@@ -396,6 +397,7 @@ fn time_inside(a0: f64, a1: f64, h: f64, inside: fn(f64) -> bool) -> f64 {
 }
 
 /// Fraction of the step at which a linear quantity from `a0` to `a1` crosses zero.
+#[inline(always)]
 fn crossing(a0: f64, a1: f64) -> f64 {
     if a0 == a1 {
         0.5
