@@ -30,6 +30,11 @@ $vdyn plot compare "$work/runs/hole_loaded" "$work/runs/hole_loaded_realistic" -
 cp "$work/cmp_hole/compare_wheels.png" "$gallery/compare_hole_paper_vs_realistic_wheels.png"
 cp "$work/cmp_hole/compare_chassis.png" "$gallery/compare_hole_paper_vs_realistic_chassis.png"
 
+$vdyn run -q --plot scenarios/iso8608_class_c_loaded.toml -o "$work/seat"
+cp "$work/seat/iso8608_class_c_loaded/seat_driver.png" "$gallery/iso8608_class_c_loaded_seat_driver.png"
+$vdyn sweep -q scenarios/iso8608_class_c_loaded.toml --stiffness 0.8..1.2 --damping 0.6..1.4:0.2 -o "$work/tradeoff"
+$vdyn plot tradeoff "$work/tradeoff" >/dev/null
+cp "$work/tradeoff/tradeoff.png" "$gallery/tradeoff_iso8608_class_c_loaded.png"
 $vdyn road --plot scenarios/iso8608_class_c_loaded.toml -o "$work/road" >/dev/null
 cp "$work/road/iso8608_class_c_loaded/road_psd.png" "$gallery/road_iso8608_class_c_psd.png"
 
