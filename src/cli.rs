@@ -4,6 +4,7 @@ use clap::{Arg, ArgAction, ArgMatches, Args, FromArgMatches, Parser, Subcommand}
 use std::path::PathBuf;
 use std::sync::LazyLock;
 use vdyn::comfort::Axis;
+use vdyn::integrate::Method;
 use vdyn::output::HistoryFormat;
 use vdyn::sweep::AxisKind;
 
@@ -182,6 +183,10 @@ pub struct RunArgs {
     /// (history.csv) or npy (history.npy, a NumPy structured array; much faster to write).
     #[arg(long, value_name = "FORMAT", value_parser = clap::value_parser!(HistoryFormat))]
     pub history_format: Option<HistoryFormat>,
+    /// Integration method, overriding the scenarios' `run.integrator`: rk4 (fixed run.step)
+    /// or dopri5 (adaptive, error-controlled by run.rtol and run.atol).
+    #[arg(long, value_name = "METHOD", value_parser = clap::value_parser!(Method))]
+    pub integrator: Option<Method>,
 }
 
 #[derive(Debug, Args)]
@@ -216,6 +221,10 @@ pub struct SweepArgs {
     /// Format of the kept histories, overriding the scenario's run.history_format: csv or npy.
     #[arg(long, value_name = "FORMAT", requires = "keep_histories", value_parser = clap::value_parser!(HistoryFormat))]
     pub history_format: Option<HistoryFormat>,
+    /// Integration method of every case, overriding the scenario's `run.integrator`: rk4 or
+    /// dopri5.
+    #[arg(long, value_name = "METHOD", value_parser = clap::value_parser!(Method))]
+    pub integrator: Option<Method>,
     /// Output directory.
     #[arg(short, long, value_name = "DIR", default_value = "out/sweep")]
     pub output: PathBuf,

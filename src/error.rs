@@ -83,6 +83,21 @@ pub enum Error {
     )]
     Diverged { time: f64 },
 
+    /// The adaptive method needed a step shorter than it can take.
+    #[error(
+        "the adaptive integration needed a step of {step:.3e} s at t = {time} s, below the \
+         1e-12 s it can take; the equations are too stiff or discontinuous there (larger \
+         tolerances or integrator = \"rk4\" may help)"
+    )]
+    StepTooSmall { time: f64, step: f64 },
+
+    /// The adaptive method took more steps than its limit.
+    #[error(
+        "the adaptive integration passed {limit} steps at t = {time} s; the solution is too \
+         rough for the tolerances (larger run.rtol and run.atol, or integrator = \"rk4\")"
+    )]
+    TooManySteps { time: f64, limit: u64 },
+
     /// Writing an output failed.
     #[error("{}: cannot write: {error}", path.display())]
     Write {
@@ -189,6 +204,8 @@ impl Error {
             | Error::SpectralRoad { .. }
             | Error::SpectralStandstill { .. } => true,
             Error::Diverged { .. }
+            | Error::StepTooSmall { .. }
+            | Error::TooManySteps { .. }
             | Error::Write { .. }
             | Error::Csv { .. }
             | Error::Json { .. }

@@ -4,7 +4,8 @@
 
 use crate::analysis::{self, one_sided_eigenvalues, rest_state};
 use crate::error::{Error, Result};
-use crate::integrate::{self, rk4, Both, Grid, NoObserver, Observer, OutputGrid};
+use crate::integrate::dopri5::{self, GridFeed, Stream};
+use crate::integrate::{self, rk4, Both, Grid, GridObserver, Method, Observer, OutputGrid, Stats};
 use crate::metrics::{ComfortAccumulator, Reference, Summary, SummaryBuilder};
 use crate::model::{Model, State, DOF};
 use crate::output::{AtomicFile, HistoryWriter, Layout, PendingHistory};
@@ -21,11 +22,45 @@ pub struct Simulation {
     pub equilibrium: [f64; DOF],
     /// The state the run starts from.
     pub initial_state: State,
+    /// RK4's stability at this model's equilibrium (checked by [`Simulation::prepare`] for
+    /// `integrator = "rk4"`; `None` for the adaptive method, which controls its own steps).
+    pub stability: Option<Stability>,
+}
+
+/// How large a fixed RK4 step the model allows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stability {
     /// Largest eigenvalue modulus of the model linearised at equilibrium, 1/s.
     pub lambda_max: f64,
     /// Largest step for which RK4 is stable for every mode of the model linearised at
     /// equilibrium (`|R(step lambda)| <= 1`), s.
     pub step_limit: f64,
+}
+
+impl Stability {
+    /// RK4's stability for `model` at rest at `equilibrium`; an error when `step` is past it.
+    pub fn check(
+        model: &Model,
+        equilibrium: &[f64; DOF],
+        step: f64,
+        file: &std::path::Path,
+    ) -> Result<Stability> {
+        let eigenvalues = one_sided_eigenvalues(model, &rest_state(equilibrium));
+        let lambda_max = eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max);
+        let step_limit = rk4::largest_stable_step(&eigenvalues);
+        if !rk4::is_stable(step, &eigenvalues) {
+            return Err(Error::Unstable {
+                file: file.to_path_buf(),
+                step,
+                limit: step_limit,
+                lambda_max,
+            });
+        }
+        Ok(Stability {
+            lambda_max,
+            step_limit,
+        })
+    }
 }
 
 impl Simulation {
@@ -42,24 +77,21 @@ impl Simulation {
             Initial::Zero => [0.0; DOF],
             Initial::Displacements(q) => *q,
         };
-        let eigenvalues = one_sided_eigenvalues(&model, &rest_state(&equilibrium));
-        let lambda_max = eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max);
-        let step_limit = rk4::largest_stable_step(&eigenvalues);
-        if !rk4::is_stable(scenario.run.step, &eigenvalues) {
-            return Err(Error::Unstable {
-                file: scenario.source.clone(),
-                step: scenario.run.step,
-                limit: step_limit,
-                lambda_max,
-            });
-        }
+        let stability = match scenario.run.integrator {
+            Method::Rk4 => Some(Stability::check(
+                &model,
+                &equilibrium,
+                scenario.run.step,
+                &scenario.source,
+            )?),
+            Method::Dopri5 => None,
+        };
         Ok(Simulation {
             initial_state: rest_state(&initial_q),
             scenario,
             model,
             equilibrium,
-            lambda_max,
-            step_limit,
+            stability,
         })
     }
 
@@ -74,55 +106,149 @@ impl Simulation {
         OutputGrid::new(self.scenario.run.output_step, self.scenario.run.duration)
     }
 
-    /// Run, feeding the initial sample and every accepted step to `observer`; return the final
-    /// state.
+    /// Run, feeding the initial sample and every accepted step to `observer` (with `dopri5`,
+    /// also the samples inside steps described in [`dopri5`]); return the final state.
     pub fn run_with<O: Observer + ?Sized>(&self, observer: &mut O) -> Result<State> {
-        integrate::integrate(
-            &self.model,
-            self.initial_state,
-            self.scenario.run.step,
-            self.scenario.run.steps(),
-            observer,
+        Ok(self.integrate(observer, &mut [])?.0)
+    }
+
+    /// Run with `observer` on the steps and `feeds` on their grids; return the final state and
+    /// the method's counts.
+    fn integrate<O: Observer + ?Sized>(
+        &self,
+        observer: &mut O,
+        feeds: &mut [GridFeed<'_>],
+    ) -> Result<(State, Stats)> {
+        let run = &self.scenario.run;
+        match run.integrator {
+            Method::Rk4 => {
+                let steps = run.steps();
+                let mut grids: Vec<Grid<'_, dyn GridObserver>> = feeds
+                    .iter_mut()
+                    .map(|f| Grid::new(&self.model, f.grid, &mut *f.observer))
+                    .collect();
+                let last = match grids.as_mut_slice() {
+                    [] => integrate::integrate(
+                        &self.model,
+                        self.initial_state,
+                        run.step,
+                        steps,
+                        observer,
+                    )?,
+                    [a] => integrate::integrate(
+                        &self.model,
+                        self.initial_state,
+                        run.step,
+                        steps,
+                        &mut Both {
+                            first: observer,
+                            second: a,
+                        },
+                    )?,
+                    [a, b] => integrate::integrate(
+                        &self.model,
+                        self.initial_state,
+                        run.step,
+                        steps,
+                        &mut Both {
+                            first: observer,
+                            second: &mut Both {
+                                first: a,
+                                second: b,
+                            },
+                        },
+                    )?,
+                    _ => unreachable!("a run has at most two output grids"),
+                };
+                let interpolated: u64 = grids.iter().map(|g| g.interpolated_count()).sum();
+                Ok((
+                    last,
+                    Stats {
+                        method: "rk4",
+                        steps,
+                        rejected: 0,
+                        evaluations: 1 + 4 * steps,
+                        events: 0,
+                        output_evaluations: interpolated,
+                    },
+                ))
+            }
+            Method::Dopri5 => {
+                let mut breakpoints = self.model.input_breakpoints(run.duration);
+                breakpoints.dedup();
+                let settings = dopri5::Settings {
+                    max_step: run.adaptive.max_step.min(self.model.input_step_cap()),
+                    ..run.adaptive
+                };
+                dopri5::integrate(
+                    &self.model,
+                    self.initial_state,
+                    run.duration,
+                    &settings,
+                    &breakpoints,
+                    &mut crate::model::ModelSwitches::new(&self.model),
+                    Stream {
+                        observer,
+                        grid: self.summary_grid(),
+                    },
+                    feeds,
+                )
+            }
+        }
+    }
+
+    /// The grid on which the adaptive method samples its solution for the summary, besides
+    /// its steps' ends: the history's `output_step`, or 1 ms when that is longer.
+    pub fn summary_grid(&self) -> OutputGrid {
+        let run = &self.scenario.run;
+        OutputGrid::new(
+            run.output_step.min(crate::metrics::comfort::MAX_GRID_STEP),
+            run.duration,
         )
     }
 
-    /// The uniform grid the seat points' comfort is evaluated on: every step, or every
-    /// millisecond when the step is longer (the weightings need 1 kHz).
+    /// The uniform grid the seat points' comfort is evaluated on: every step (RK4), or every
+    /// millisecond when the step is longer or adaptive (the weightings need 1 kHz).
     pub fn comfort_grid(&self) -> OutputGrid {
-        let dt = self
-            .scenario
-            .run
-            .step
-            .min(crate::metrics::comfort::MAX_GRID_STEP);
-        OutputGrid::new(dt, self.scenario.run.duration)
+        let run = &self.scenario.run;
+        let dt = match run.integrator {
+            Method::Rk4 => run.step.min(crate::metrics::comfort::MAX_GRID_STEP),
+            Method::Dopri5 => crate::metrics::comfort::MAX_GRID_STEP,
+        };
+        OutputGrid::new(dt, run.duration)
     }
 
-    /// Run with `extra` observing beside the summary (and the comfort of the seat points, if
-    /// any); return the summary and the final state.
-    pub fn run_observed<O: Observer + ?Sized>(&self, extra: &mut O) -> Result<(Summary, State)> {
+    /// Run with the summary (and the comfort of the seat points, if any) and `history` on its
+    /// grid; return the summary and the final state.
+    fn run_observed(
+        &self,
+        history: Option<(OutputGrid, &mut dyn GridObserver)>,
+    ) -> Result<(Summary, State)> {
         let mut summary = SummaryBuilder::with_reference(self.reference());
         let points = &self.scenario.comfort_points;
-        let last;
         let mut comfort = None;
-        if points.is_empty() {
-            last = self.run_with(&mut Both {
-                first: &mut summary,
-                second: extra,
-            })?;
-        } else {
-            let grid = self.comfort_grid();
-            let mut acc = ComfortAccumulator::new(points, 1.0 / grid.dt)?;
-            last = self.run_with(&mut Both {
-                first: &mut summary,
-                second: &mut Both {
-                    first: &mut Grid::new(&self.model, grid, &mut acc),
-                    second: extra,
-                },
-            })?;
-            comfort = Some(acc.finish());
+        let grid = self.comfort_grid();
+        if !points.is_empty() {
+            comfort = Some(ComfortAccumulator::new(points, 1.0 / grid.dt)?);
         }
-        let mut s = summary.finish(&self.scenario.name, self.scenario.run.step);
-        s.comfort = comfort;
+        let mut feeds = Vec::with_capacity(2);
+        if let Some(acc) = comfort.as_mut() {
+            feeds.push(GridFeed::new(grid, acc));
+        }
+        if let Some((g, h)) = history {
+            feeds.push(GridFeed::new(g, h));
+        }
+        let (last, stats) = self.integrate(&mut summary, &mut feeds)?;
+        drop(feeds);
+        let run = &self.scenario.run;
+        let step = match run.integrator {
+            Method::Rk4 => run.step,
+            Method::Dopri5 => run.duration / stats.steps.max(1) as f64,
+        };
+        let mut s = summary.finish(&self.scenario.name, step);
+        s.steps = stats.steps;
+        s.integrator = stats;
+        s.comfort = comfort.map(|c| c.finish());
         Ok((s, last))
     }
 
@@ -141,7 +267,7 @@ impl Simulation {
                 .map(|p| (p.name.as_str(), [p.x, p.y, p.z])),
         );
         let mut history = HistoryWriter::new(file, run.history_format, layout, grid.count, path)?;
-        let (summary, _) = self.run_observed(&mut Grid::new(&self.model, grid, &mut history))?;
+        let (summary, _) = self.run_observed(Some((grid, &mut history)))?;
         Ok((
             summary,
             PendingHistory::new(history.finish()?, run.history_format),
@@ -150,6 +276,6 @@ impl Simulation {
 
     /// Run for the summary only.
     pub fn run_summary(&self) -> Result<(Summary, State)> {
-        self.run_observed(&mut NoObserver)
+        self.run_observed(None)
     }
 }

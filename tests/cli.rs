@@ -258,8 +258,20 @@ fn out_of_range_values_are_errors() {
             "run.step",
         ),
         (
-            format!("{BASE}[run]\nspeed_kmh = 10.0\nduration = 1.0\noutput_step = 1.5e-4\n"),
+            format!("{BASE}[run]\nspeed_kmh = 10.0\nduration = 1.00005\n"),
+            "run.duration",
+        ),
+        (
+            format!("{BASE}[run]\nspeed_kmh = 10.0\nduration = 1.0\noutput_step = 0.0\n"),
             "run.output_step",
+        ),
+        (
+            format!("{BASE}[run]\nspeed_kmh = 10.0\nduration = 1.0\nintegrator = \"dopri5\"\nrtol = 0.0\n"),
+            "run.rtol",
+        ),
+        (
+            format!("{BASE}[run]\nspeed_kmh = 10.0\nduration = 1.0\nintegrator = \"rk45\"\n"),
+            "integrator",
         ),
         (
             format!("{BASE}[suspension]\nstiffness_factor = 0.0\n{RUN}"),

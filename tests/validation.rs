@@ -527,7 +527,7 @@ fn rk4_stability_check_uses_the_whole_stability_region() {
         fastest.norm() * 0.0145 < 2.8,
         "a |lambda| step bound would pass it"
     );
-    let limit = probe.step_limit;
+    let limit = probe.stability.expect("rk4 checks its step").step_limit;
     assert!(limit < 0.0145 && limit > 0.0135, "limit {limit}");
 
     let rejected = Simulation::prepare(scenario(&zeta_053_truck(0.0145, 200)));

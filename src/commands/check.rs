@@ -83,15 +83,29 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
         "  start {} m, side {}, right_offset {} m",
         s.road.start, s.road.side, s.road.right_offset
     );
-    println!(
-        "run: {} km/h for {} s, step {} s ({} steps), output every {} s to {}",
-        s.run.speed_kmh,
-        s.run.duration,
-        s.run.step,
-        s.run.steps(),
-        s.run.output_step,
-        s.run.history_format.file_name()
-    );
+    match s.run.integrator {
+        vdyn::integrate::Method::Rk4 => println!(
+            "run: {} km/h for {} s, rk4 step {} s ({} steps), output every {} s to {}",
+            s.run.speed_kmh,
+            s.run.duration,
+            s.run.step,
+            s.run.steps(),
+            s.run.output_step,
+            s.run.history_format.file_name()
+        ),
+        vdyn::integrate::Method::Dopri5 => println!(
+            "run: {} km/h for {} s, dopri5 (rtol {:e}, atol {:e}, max_step {} s, {} road \
+             breakpoints), output every {} s to {}",
+            s.run.speed_kmh,
+            s.run.duration,
+            s.run.adaptive.rtol,
+            s.run.adaptive.atol,
+            s.run.adaptive.max_step,
+            sim.model.input_breakpoints(s.run.duration).len(),
+            s.run.output_step,
+            s.run.history_format.file_name()
+        ),
+    }
     println!("static equilibrium (m, rad):");
     for (name, q) in DOF_NAMES.iter().zip(&sim.equilibrium) {
         println!("  {name:<7} {q:>12.6}");
@@ -119,11 +133,14 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
         println!("warning: {w}");
         eprintln!("warning: {w}");
     }
-    println!(
-        "stability: largest |lambda| = {:.1} 1/s, RK4 step limit {:.3e} s (step is {:.1}% of it)",
-        sim.lambda_max,
-        sim.step_limit,
-        100.0 * s.run.step / sim.step_limit
-    );
+    match &sim.stability {
+        Some(st) => println!(
+            "stability: largest |lambda| = {:.1} 1/s, RK4 step limit {:.3e} s (step is {:.1}% of it)",
+            st.lambda_max,
+            st.step_limit,
+            100.0 * s.run.step / st.step_limit
+        ),
+        None => println!("stability: the adaptive method controls its own steps"),
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -20,6 +20,9 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
         if let Some(format) = args.history_format {
             scenario.run.history_format = format;
         }
+        if let Some(method) = args.integrator {
+            scenario = scenario.with_integrator(method)?;
+        }
         if !names.insert(scenario.name.clone()) {
             return Err(UsageError(format!(
                 "{}: scenario name `{}` is used by another scenario of this command; \
@@ -77,14 +80,30 @@ fn write_outputs(sim: &Simulation, dir: &Path) -> Result<Summary> {
 }
 
 fn print_table(summary: &Summary, dir: &Path, seconds: f64) {
-    println!(
-        "{}: {} steps of {} s in {:.2} s -> {}",
-        summary.scenario,
-        summary.steps,
-        summary.step,
-        seconds,
-        PathBuf::from(dir).display()
-    );
+    let it = &summary.integrator;
+    if it.method == "dopri5" {
+        println!(
+            "{}: dopri5, {} steps ({} rejected, {} events), {} evaluations (+{} for outputs) in \
+             {:.2} s -> {}",
+            summary.scenario,
+            it.steps,
+            it.rejected,
+            it.events,
+            it.evaluations,
+            it.output_evaluations,
+            seconds,
+            PathBuf::from(dir).display()
+        );
+    } else {
+        println!(
+            "{}: {} steps of {} s in {:.2} s -> {}",
+            summary.scenario,
+            summary.steps,
+            summary.step,
+            seconds,
+            PathBuf::from(dir).display()
+        );
+    }
     println!(
         "  {:<7} {:>12} {:>12} {:>12} {:>12}",
         "dof", "initial", "min", "max", "amplitude"

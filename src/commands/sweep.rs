@@ -39,6 +39,9 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     if let Some(format) = args.history_format {
         base.run.history_format = format;
     }
+    if let Some(method) = args.integrator {
+        base = base.with_integrator(method)?;
+    }
     // The base case must be valid: a broken base makes every case fail.
     Simulation::prepare(base.clone())?;
     if !(args.step > 0.0 && args.step.is_finite()) {

@@ -49,6 +49,7 @@ pub struct Grid<'a, G: GridObserver + ?Sized> {
     next: u64,
     inner: &'a mut G,
     scratch: Scratch,
+    interpolated: u64,
 }
 
 impl<'a, G: GridObserver + ?Sized> Grid<'a, G> {
@@ -60,7 +61,14 @@ impl<'a, G: GridObserver + ?Sized> Grid<'a, G> {
             next: 0,
             inner,
             scratch: Scratch::default(),
+            interpolated: 0,
         }
+    }
+
+    /// Number of samples interpolated inside steps (each cost an evaluation of the equations
+    /// of motion).
+    pub fn interpolated_count(&self) -> u64 {
+        self.interpolated
     }
 
     /// Number of samples delivered so far.
@@ -69,6 +77,7 @@ impl<'a, G: GridObserver + ?Sized> Grid<'a, G> {
     }
 
     fn interpolated(&mut self, t: f64, step: &Interval, end: &Sample) -> Result<()> {
+        self.interpolated += 1;
         let y = hermite(step, end, t);
         let mut dy = [0.0; NSTATE];
         let mut rec = CornerRecord::default();

@@ -8,6 +8,7 @@
 //! output grids (histories, later comfort filters) are built on top of that by [`grid`], whatever
 //! the steps were. The divergence guard is part of every integration.
 
+pub mod dopri5;
 pub mod grid;
 pub mod rk4;
 
@@ -16,6 +17,58 @@ use crate::model::{CornerRecord, State};
 
 pub use grid::{Grid, GridObserver, OutputGrid};
 pub use rk4::integrate;
+
+/// The integration method (`run.integrator`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Classic fourth-order Runge-Kutta with the fixed `run.step` (the paper's method).
+    #[default]
+    Rk4,
+    /// Dormand–Prince 5(4), adaptive and error-controlled (`run.rtol`, `run.atol`,
+    /// `run.max_step`), with road breakpoints, located switching events and dense output.
+    Dopri5,
+}
+
+impl Method {
+    /// Every method, in the order the docs list them.
+    pub const ALL: [Method; 2] = [Method::Rk4, Method::Dopri5];
+
+    /// The method's name as written in scenarios, on the command line and in `summary.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Rk4 => "rk4",
+            Method::Dopri5 => "dopri5",
+        }
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Method, String> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| format!("unknown integrator `{s}`, expected `rk4` or `dopri5`"))
+    }
+}
+
+/// What an integration cost (`summary.json` `integrator`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct Stats {
+    /// `rk4` or `dopri5`.
+    pub method: &'static str,
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps (always 0 for RK4).
+    pub rejected: u64,
+    /// Evaluations of the equations of motion by the method (all stages, accepted or not).
+    pub evaluations: u64,
+    /// Steps ended at a located switch of the forces (tyre contact, stop engagement).
+    pub events: u64,
+    /// Further evaluations for outputs: samples taken inside steps (output grids, extremes).
+    pub output_evaluations: u64,
+}
 
 /// The solution at one time.
 #[derive(Debug, Clone, Copy)]

@@ -135,6 +135,8 @@ pub struct Summary {
     pub travel: ByWheel<Travel>,
     /// Total steps with any curve evaluated outside its table, summed over elements.
     pub extrapolated_samples: u64,
+    /// The integration method and what it cost.
+    pub integrator: crate::integrate::Stats,
     /// Ride comfort (ISO 2631-1) at the seat points, keyed by point name (absent without
     /// `[comfort] points`).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -243,6 +245,7 @@ impl SummaryBuilder {
             wheels: ByWheel(wheels),
             travel: ByWheel(travel),
             comfort: None,
+            integrator: crate::integrate::Stats::default(),
             extrapolated_samples: self.spring_out.iter().sum::<u64>()
                 + self.damper_out.iter().sum::<u64>(),
         }

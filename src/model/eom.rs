@@ -123,7 +123,7 @@ impl Model {
 
     /// Wheel inputs at time `t`: elevations (m) and rates (m/s) of wheels 1 FL, 2 RL, 3 FR, 4 RR.
     #[inline(always)]
-    fn wheel_inputs(&self, t: f64, segments: &mut [usize; 4]) -> ([f64; 4], [f64; 4]) {
+    pub(crate) fn wheel_inputs(&self, t: f64, segments: &mut [usize; 4]) -> ([f64; 4], [f64; 4]) {
         match &self.enveloped {
             None => self.road.inputs(t, self.speed, self.wheelbase, segments),
             Some(tracks) => {
@@ -133,7 +133,8 @@ impl Model {
                 let mut z = [0.0; 4];
                 let mut zd = [0.0; 4];
                 for i in 0..4 {
-                    let (h, slope) = super::road::profile_at(&tracks[i], s[i], &mut segments[i]);
+                    let (h, slope) =
+                        super::road::smooth_profile_at(&tracks[i], s[i], &mut segments[i]);
                     z[i] = h;
                     zd[i] = self.speed * slope;
                 }

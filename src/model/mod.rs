@@ -7,6 +7,7 @@ pub mod eom;
 pub mod geometry;
 pub mod road;
 pub mod suspension;
+pub mod switching;
 pub mod tyre;
 pub mod vehicle;
 
@@ -14,5 +15,6 @@ pub use eom::{CornerRecord, Model, Scratch, State, DOF, DOF_NAMES, NSTATE};
 pub use geometry::{ChassisPoint, Kinematics};
 pub use road::{Feature, Road, Side};
 pub use suspension::{CornerSuspension, Stop};
+pub use switching::ModelSwitches;
 pub use tyre::{Contact, Tyre};
 pub use vehicle::{Axle, Vehicle};

@@ -81,6 +81,14 @@ pub fn right_offset(feature: &Feature) -> f64 {
 pub const RUN_STEP: f64 = 1.0e-4;
 /// `run.output_step`: history sampling interval, s.
 pub const RUN_OUTPUT_STEP: f64 = 1.0e-3;
+/// `run.integrator`.
+pub const RUN_INTEGRATOR: crate::integrate::Method = crate::integrate::Method::Rk4;
+/// `run.rtol`: relative tolerance of `dopri5` (dimensionless).
+pub const RUN_RTOL: f64 = 1.0e-6;
+/// `run.atol`: absolute tolerance of `dopri5` (m, rad, m/s, rad/s).
+pub const RUN_ATOL: f64 = 1.0e-9;
+/// `run.max_step`: largest step of `dopri5`, s.
+pub const RUN_MAX_STEP: f64 = 0.01;
 /// `run.initial`.
 pub const RUN_INITIAL: Initial = Initial::Static;
 /// `run.history_format`.

@@ -79,12 +79,16 @@ pub enum Initial {
 pub struct RunSettings {
     /// Forward speed, km/h (>= 0).
     pub speed_kmh: f64,
-    /// Simulated time, s (> 0, a whole multiple of `step`).
+    /// Simulated time, s (> 0; with RK4 a whole multiple of `step`).
     pub duration: f64,
     /// RK4 step, s (> 0).
     pub step: f64,
-    /// History sampling interval, s: a whole multiple of `step`.
+    /// History sampling interval, s (> 0).
     pub output_step: f64,
+    /// Integration method.
+    pub integrator: crate::integrate::Method,
+    /// Tolerances and largest step of the adaptive method (used with `dopri5`).
+    pub adaptive: crate::integrate::dopri5::Settings,
     /// Initial state.
     pub initial: Initial,
     /// File format of the history.
@@ -97,14 +101,31 @@ impl RunSettings {
         (self.duration / self.step).round() as u64
     }
 
-    /// Output every this many steps.
-    pub fn output_stride(&self) -> u64 {
-        (self.output_step / self.step).round() as u64
-    }
-
     /// Speed in m/s.
     pub fn speed(&self) -> f64 {
         self.speed_kmh / 3.6
+    }
+}
+
+impl Scenario {
+    /// The scenario run with `method` instead of its `run.integrator` (the command line's
+    /// `--integrator`), checked as the key would be: RK4 needs a duration that is a whole
+    /// multiple of its step.
+    pub fn with_integrator(mut self, method: crate::integrate::Method) -> Result<Scenario> {
+        let run = &self.run;
+        if method == crate::integrate::Method::Rk4 && !validate::multiple_of(run.duration, run.step)
+        {
+            return Err(Error::Invalid {
+                file: self.source.clone(),
+                key: "run.duration".into(),
+                message: format!(
+                    "is {} s, expected a whole multiple of run.step = {} s (with --integrator rk4)",
+                    run.duration, run.step
+                ),
+            });
+        }
+        self.run.integrator = method;
+        Ok(self)
     }
 }
 

@@ -350,6 +350,10 @@ pub struct RawRun {
     pub output_step: Option<f64>,
     pub initial: Option<InitialSpec>,
     pub history_format: Option<crate::output::HistoryFormat>,
+    pub integrator: Option<crate::integrate::Method>,
+    pub rtol: Option<f64>,
+    pub atol: Option<f64>,
+    pub max_step: Option<f64>,
 }
 
 /// `initial = "static" | "zero"` or an explicit displacement vector

@@ -580,16 +580,35 @@ impl Ctx<'_> {
             rr.output_step.unwrap_or(defaults::RUN_OUTPUT_STEP),
             "s",
         )?;
-        if !multiple_of(output_step, step) {
-            return Err(self.invalid(
-                "run.output_step",
-                format!("is {output_step} s, expected a whole multiple of run.step = {step} s"),
-            ));
-        }
-        if !multiple_of(duration, step) {
+        let integrator = rr.integrator.unwrap_or(defaults::RUN_INTEGRATOR);
+        // RK4 steps exactly to the end; the adaptive method ends where it is told, and both
+        // sample their outputs on any grid.
+        if integrator == crate::integrate::Method::Rk4 && !multiple_of(duration, step) {
             return Err(self.invalid(
                 "run.duration",
                 format!("is {duration} s, expected a whole multiple of run.step = {step} s"),
+            ));
+        }
+        let adaptive = crate::integrate::dopri5::Settings {
+            rtol: self.positive("run.rtol", rr.rtol.unwrap_or(defaults::RUN_RTOL), "")?,
+            atol: self.positive(
+                "run.atol",
+                rr.atol.unwrap_or(defaults::RUN_ATOL),
+                "m, rad, m/s or rad/s",
+            )?,
+            max_step: self.positive(
+                "run.max_step",
+                rr.max_step.unwrap_or(defaults::RUN_MAX_STEP),
+                "s",
+            )?,
+        };
+        if adaptive.rtol < 1e-13 {
+            return Err(self.invalid(
+                "run.rtol",
+                format!(
+                    "is {:e}, below what double precision can resolve; expected at least 1e-13",
+                    adaptive.rtol
+                ),
             ));
         }
         let initial = match &rr.initial {
@@ -617,6 +636,8 @@ impl Ctx<'_> {
             duration,
             step,
             output_step,
+            integrator,
+            adaptive,
             initial,
             history_format: rr.history_format.unwrap_or(defaults::HISTORY_FORMAT),
         })
@@ -709,7 +730,7 @@ impl Ctx<'_> {
 }
 
 /// `value` is `k * step` for a whole `k >= 1` (to a relative 1e-9).
-fn multiple_of(value: f64, step: f64) -> bool {
+pub(super) fn multiple_of(value: f64, step: f64) -> bool {
     let k = (value / step).round();
     k >= 1.0 && (k * step - value).abs() <= 1e-9 * value
 }

@@ -7,7 +7,7 @@
 pub mod envelope;
 mod profile;
 
-pub(crate) use profile::at as profile_at;
+pub(crate) use profile::smooth_at as smooth_profile_at;
 
 use crate::curve::Curve;
 use std::f64::consts::PI;
