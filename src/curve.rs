@@ -29,7 +29,7 @@ pub struct Curve {
 
 /// One interpolation segment, `y = intercept + slope x` on `[lo, hi)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Segment {
+pub(crate) struct Segment {
     lo: f64,
     hi: f64,
     slope: f64,
@@ -133,6 +133,51 @@ impl Curve {
         let s = &segs[i];
         s.intercept + s.slope * q
     }
+
+    /// Evaluate at `q` through `cache`, a copy of the segment used last: a query inside it is
+    /// two comparisons and one multiply-add that touch neither the table nor its length; any
+    /// other query searches from the cached index ([`Curve::eval_from`]) and refills the cache.
+    /// The value is the same as [`Curve::eval`]'s. A cache belongs to one curve: any
+    /// [`SegmentCache::default`] is valid for every curve, a cache filled by another curve is not.
+    #[inline(always)]
+    pub fn eval_cached(&self, q: f64, cache: &mut SegmentCache) -> f64 {
+        let s = &cache.segment;
+        if q >= s.lo && q < s.hi {
+            s.intercept + s.slope * q
+        } else {
+            self.refill(q, cache)
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn refill(&self, q: f64, cache: &mut SegmentCache) -> f64 {
+        let v = self.eval_from(q, &mut cache.index);
+        cache.segment = self.segments[cache.index];
+        v
+    }
+}
+
+/// The segment of a curve used last, copied, with its index (see [`Curve::eval_cached`]).
+#[derive(Debug, Clone, Copy)]
+pub struct SegmentCache {
+    index: usize,
+    segment: Segment,
+}
+
+impl Default for SegmentCache {
+    /// No segment: the first query searches from the first segment.
+    fn default() -> SegmentCache {
+        SegmentCache {
+            index: 0,
+            segment: Segment {
+                lo: f64::INFINITY,
+                hi: f64::NEG_INFINITY,
+                slope: 0.0,
+                intercept: 0.0,
+            },
+        }
+    }
 }
 
 /// A suspension element: a tabulated curve or a linear rate (N/m for springs, N s/m for dampers).
@@ -191,6 +236,15 @@ impl Element {
         }
     }
 
+    /// Force at `q` through a segment cache (see [`Curve::eval_cached`]).
+    #[inline(always)]
+    pub fn force_cached(&self, q: f64, cache: &mut SegmentCache) -> f64 {
+        match self {
+            Element::Linear(k) => k * q,
+            Element::Table(c) => c.eval_cached(q, cache),
+        }
+    }
+
     /// True when `q` is outside the table (never for a linear rate).
     #[inline]
     pub fn is_outside(&self, q: f64) -> bool {
@@ -230,6 +284,22 @@ mod tests {
         let mut seg = 1;
         assert_eq!(c.eval_from(-5.0, &mut seg), -15.0);
         assert_eq!(seg, 0);
+    }
+
+    #[test]
+    fn cached_and_binary_search_agree_everywhere() {
+        let c = tri();
+        let mut cache = SegmentCache::default();
+        for k in -400..=400 {
+            let q = k as f64 * 0.01 * if k % 3 == 0 { -1.0 } else { 1.0 };
+            assert_eq!(c.eval_cached(q, &mut cache), c.eval(q), "q = {q}");
+        }
+        // On a breakpoint the segment to its right is used, as by the search.
+        for q in [0.0, -1.0, 2.0, 0.0] {
+            assert_eq!(c.eval_cached(q, &mut cache), c.eval(q), "q = {q}");
+        }
+        assert!(c.eval_cached(f64::NAN, &mut cache).is_nan());
+        assert_eq!(c.eval_cached(1.0, &mut cache), 1.0);
     }
 
     #[test]

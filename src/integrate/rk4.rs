@@ -1,7 +1,8 @@
 //! Classic fourth-order Runge-Kutta with a fixed step, and its linear stability test.
 //!
-//! The workspace (four stage derivatives and one stage state) lives on the stack and is reused
-//! for every step; the loop neither allocates nor validates. Time is `t = n * step`, never
+//! The workspace (two states and two first-stage derivatives used in turn, three more stage
+//! derivatives and one stage state) lives on the stack and is reused for every step; the loop
+//! neither allocates, validates nor copies states. Time is `t = n * step`, never
 //! accumulated (see [`integrate`] for its rounding). The first stage derivative
 //! `k1 = f(t_n, y_n)` of every step is the derivative at the sample the previous step ended at,
 //! so it is handed to the observer together with the corner record of that evaluation: outputs
@@ -22,17 +23,92 @@ pub fn integrate<O: Observer + ?Sized>(
     steps: u64,
     observer: &mut O,
 ) -> Result<State> {
-    let mut y = y0;
-    let mut start = y0;
-    let mut k1 = [0.0; NSTATE];
-    let mut k1_start = [0.0; NSTATE];
-    let mut k2 = [0.0; NSTATE];
-    let mut k3 = [0.0; NSTATE];
-    let mut k4 = [0.0; NSTATE];
-    let mut tmp = [0.0; NSTATE];
-    let mut scratch = Scratch::default();
+    // The model's variant (kinematics, stops) is chosen once here, not in every evaluation.
+    match (model.exact_kinematics(), model.has_stops()) {
+        (false, false) => integrate_as::<O, false, false>(model, y0, step, steps, observer),
+        (false, true) => integrate_as::<O, false, true>(model, y0, step, steps, observer),
+        (true, false) => integrate_as::<O, true, false>(model, y0, step, steps, observer),
+        (true, true) => integrate_as::<O, true, true>(model, y0, step, steps, observer),
+    }
+}
+
+/// The stage derivatives and stage state of one step.
+struct Stages {
+    k2: State,
+    k3: State,
+    k4: State,
+    tmp: State,
+    scratch: Scratch,
+    unused: CornerRecord,
+}
+
+/// One RK4 step from `(t, y)` with first stage `k1`, its end written to `y_end` (the caller
+/// evaluates the end's derivative, the next step's first stage). Separate arguments tell the
+/// compiler that the buffers do not overlap.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // the step's buffers, kept apart on purpose (see above)
+fn advance<const EXACT: bool, const STOPS: bool>(
+    model: &Model,
+    t: f64,
+    step: f64,
+    half: f64,
+    sixth: f64,
+    y: &State,
+    k1: &State,
+    y_end: &mut State,
+    w: &mut Stages,
+) {
+    let Stages {
+        k2,
+        k3,
+        k4,
+        tmp,
+        scratch,
+        unused,
+    } = w;
+    for i in 0..NSTATE {
+        tmp[i] = y[i] + half * k1[i];
+    }
+    model.deriv_as::<false, EXACT, STOPS>(t + half, tmp, k2, scratch, unused);
+    for i in 0..NSTATE {
+        tmp[i] = y[i] + half * k2[i];
+    }
+    model.deriv_as::<false, EXACT, STOPS>(t + half, tmp, k3, scratch, unused);
+    for i in 0..NSTATE {
+        tmp[i] = y[i] + step * k3[i];
+    }
+    model.deriv_as::<false, EXACT, STOPS>(t + step, tmp, k4, scratch, unused);
+    for i in 0..NSTATE {
+        y_end[i] = y[i] + sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+}
+
+fn integrate_as<O: Observer + ?Sized, const EXACT: bool, const STOPS: bool>(
+    model: &Model,
+    y0: State,
+    step: f64,
+    steps: u64,
+    observer: &mut O,
+) -> Result<State> {
+    // Two state buffers and two first-stage buffers: a step reads the state and derivative
+    // at its start from one pair and writes those at its end into the other, then the pairs
+    // swap roles (only the references move). The observer's interval refers to the start pair
+    // as it is, so nothing is copied per step.
+    let mut states = [y0; 2];
+    let mut firsts = [[0.0; NSTATE]; 2];
+    let [y_a, y_b] = &mut states;
+    let [k1_a, k1_b] = &mut firsts;
+    let (mut y, mut y_end) = (y_a, y_b);
+    let (mut k1, mut k1_end) = (k1_a, k1_b);
+    let mut w = Stages {
+        k2: [0.0; NSTATE],
+        k3: [0.0; NSTATE],
+        k4: [0.0; NSTATE],
+        tmp: [0.0; NSTATE],
+        scratch: Scratch::default(),
+        unused: CornerRecord::default(),
+    };
     let mut rec = CornerRecord::default();
-    let mut unused = CornerRecord::default();
     let half = 0.5 * step;
     let sixth = step / 6.0;
     // t_n = n * step, never accumulated. When the step is the reciprocal of a whole number
@@ -47,53 +123,40 @@ pub fn integrate<O: Observer + ?Sized>(
             n as f64 * step
         }
     };
-    check_finite(0.0, &y)?;
-    model.deriv::<true>(0.0, &y, &mut k1, &mut scratch, &mut rec);
+    check_finite(0.0, y)?;
+    model.deriv_as::<true, EXACT, STOPS>(0.0, y, k1, &mut w.scratch, &mut rec);
     let initial = Sample {
         t: 0.0,
-        y: &y,
-        dy: &k1,
+        y,
+        dy: k1,
         rec: &rec,
     };
     observer.observe(&initial, None)?;
     for n in 0..steps {
         let t = time(n);
-        start.copy_from_slice(&y);
-        k1_start.copy_from_slice(&k1);
-        for i in 0..NSTATE {
-            tmp[i] = y[i] + half * k1[i];
-        }
-        model.deriv::<false>(t + half, &tmp, &mut k2, &mut scratch, &mut unused);
-        for i in 0..NSTATE {
-            tmp[i] = y[i] + half * k2[i];
-        }
-        model.deriv::<false>(t + half, &tmp, &mut k3, &mut scratch, &mut unused);
-        for i in 0..NSTATE {
-            tmp[i] = y[i] + step * k3[i];
-        }
-        model.deriv::<false>(t + step, &tmp, &mut k4, &mut scratch, &mut unused);
-        for i in 0..NSTATE {
-            y[i] += sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
+        advance::<EXACT, STOPS>(model, t, step, half, sixth, y, k1, y_end, &mut w);
         let t1 = time(n + 1);
-        check_finite(t1, &y)?;
+        check_finite(t1, y_end)?;
         // The next step's first stage, and the derivative the observer sees at this sample.
-        model.deriv::<true>(t1, &y, &mut k1, &mut scratch, &mut rec);
+        model.deriv_as::<true, EXACT, STOPS>(t1, y_end, k1_end, &mut w.scratch, &mut rec);
         let interval = Interval {
             t0: t,
             h: step,
-            y0: &start,
-            dy0: &k1_start,
+            y0: y,
+            dy0: k1,
         };
         let end = Sample {
             t: t1,
-            y: &y,
-            dy: &k1,
+            y: y_end,
+            dy: k1_end,
             rec: &rec,
         };
         observer.observe(&end, Some(&interval))?;
+        // The end of this step is the start of the next.
+        std::mem::swap(&mut y, &mut y_end);
+        std::mem::swap(&mut k1, &mut k1_end);
     }
-    Ok(y)
+    Ok(*y)
 }
 
 /// RK4's stability function `R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24`: one step of the method

@@ -51,13 +51,14 @@ pub struct WheelLoad {
     pub max_load_n: f64,
     /// Time-weighted standard deviation of the load about its static value, divided by it.
     pub dynamic_load_coefficient: f64,
-    /// Contact -> no contact transitions (unilateral).
+    /// Contact -> no contact transitions (unilateral; 0 for bilateral tyres, which are not
+    /// followed off the road).
     pub lift_offs: u64,
-    /// Total time off the road, s (unilateral).
+    /// Total time off the road, s (unilateral; 0 for bilateral tyres).
     pub airborne_s: f64,
     /// Time of the first lift-off, s (unilateral; none if the wheel never left the road).
     pub first_lift_off_t: Option<f64>,
-    /// Total time the tyre pulled, s (bilateral).
+    /// Total time the tyre pulled, s (bilateral; 0 for unilateral tyres, which never pull).
     pub tension_s: f64,
     /// Largest pull of the tyre, N (bilateral; 0 if it never pulled).
     pub max_tension_n: f64,
@@ -415,8 +416,16 @@ pub struct CornerAccumulator {
     load_sq: [f64; 4],
     travel_sq: [f64; 4],
     weight: f64,
-    /// Previous sample: tyre deflection, tyre force, suspension deflection.
-    prev: Option<([f64; 4], [f64; 4], [f64; 4])>,
+    /// Any corner has a stop (else the stop times are not followed).
+    stops: bool,
+    /// The previous sample's quantities that cross zero within a step, kept only for what the
+    /// contact model and the stops need: tyre deflection (unilateral: lift-offs, time off the
+    /// road), tyre force (bilateral: time in tension), suspension deflection (time on a stop).
+    prev_tire_defl: [f64; 4],
+    prev_tire_force: [f64; 4],
+    prev_susp_defl: [f64; 4],
+    /// A previous sample has been seen.
+    has_prev: bool,
 }
 
 impl CornerAccumulator {
@@ -446,7 +455,12 @@ impl CornerAccumulator {
             load_sq: [0.0; 4],
             travel_sq: [0.0; 4],
             weight: 0.0,
-            prev: None,
+            stops: (0..4)
+                .any(|i| reference.bump_at[i].is_some() || reference.rebound_at[i].is_some()),
+            prev_tire_defl: [0.0; 4],
+            prev_tire_force: [0.0; 4],
+            prev_susp_defl: [0.0; 4],
+            has_prev: false,
         }
     }
 
@@ -474,31 +488,47 @@ impl CornerAccumulator {
             self.travel_sq[i] += w * rel * rel;
             t.max_stop_force_n = t.max_stop_force_n.max(rec.stop_force[i].abs());
         }
-        if let (Some(step), Some((delta0, f0, d0))) = (step, self.prev) {
+        let unilateral = r.contact == Contact::Unilateral;
+        if let (Some(step), true) = (step, self.has_prev) {
             let h = step.h;
             for i in 0..4 {
-                let delta1 = rec.tire_defl[i];
                 let l = &mut self.loads[i];
-                // Off the road: tyre deflection >= 0.
-                l.airborne_s += time_inside(delta0[i], delta1, h, |x| x >= 0.0);
-                if delta0[i] < 0.0 && delta1 >= 0.0 {
-                    l.lift_offs += 1;
-                    if l.first_lift_off_t.is_none() {
-                        l.first_lift_off_t = Some(step.t0 + h * crossing(delta0[i], delta1));
+                if unilateral {
+                    // Off the road: tyre deflection >= 0.
+                    let (delta0, delta1) = (self.prev_tire_defl[i], rec.tire_defl[i]);
+                    l.airborne_s += time_inside(delta0, delta1, h, |x| x >= 0.0);
+                    if delta0 < 0.0 && delta1 >= 0.0 {
+                        l.lift_offs += 1;
+                        if l.first_lift_off_t.is_none() {
+                            l.first_lift_off_t = Some(step.t0 + h * crossing(delta0, delta1));
+                        }
                     }
+                } else {
+                    // A unilateral tyre never pulls: its time in tension stays 0.
+                    let f0 = self.prev_tire_force[i];
+                    l.tension_s += time_inside(f0, rec.tire_force[i], h, |f| f > 0.0);
                 }
-                l.tension_s += time_inside(f0[i], rec.tire_force[i], h, |f| f > 0.0);
-                let d1 = rec.susp_defl[i];
-                let t = &mut self.travel[i];
-                if let Some(at) = r.bump_at[i] {
-                    t.bump_stop_s += time_inside(d0[i] - at, d1 - at, h, |x| x < 0.0);
-                }
-                if let Some(at) = r.rebound_at[i] {
-                    t.rebound_stop_s += time_inside(d0[i] - at, d1 - at, h, |x| x > 0.0);
+                if self.stops {
+                    let (d0, d1) = (self.prev_susp_defl[i], rec.susp_defl[i]);
+                    let t = &mut self.travel[i];
+                    if let Some(at) = r.bump_at[i] {
+                        t.bump_stop_s += time_inside(d0 - at, d1 - at, h, |x| x < 0.0);
+                    }
+                    if let Some(at) = r.rebound_at[i] {
+                        t.rebound_stop_s += time_inside(d0 - at, d1 - at, h, |x| x > 0.0);
+                    }
                 }
             }
         }
-        self.prev = Some((rec.tire_defl, rec.tire_force, rec.susp_defl));
+        if unilateral {
+            self.prev_tire_defl = rec.tire_defl;
+        } else {
+            self.prev_tire_force = rec.tire_force;
+        }
+        if self.stops {
+            self.prev_susp_defl = rec.susp_defl;
+        }
+        self.has_prev = true;
     }
 
     /// The figures so far.

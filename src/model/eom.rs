@@ -57,7 +57,8 @@ pub struct CornerRecord {
 }
 
 /// Mutable look-up hints carried from one evaluation to the next (curve segments, road profile
-/// segments). Any value is valid; it only makes look-ups faster.
+/// segments); they only make look-ups faster. The default is valid for any model; a scratch
+/// filled by one model's evaluations is valid for that model only.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Scratch {
     suspension: [Hints; 4],
@@ -82,6 +83,10 @@ pub struct Model {
     inv_ixx: f64,
     g: f64,
     wheelbase: f64,
+    /// The road feature's [`super::road::Feature::support`].
+    road_support: (f64, f64),
+    /// Any corner has a travel stop.
+    stops: bool,
     /// With tyre enveloping: the elevation each wheel follows (1 FL, 2 RL, 3 FR, 4 RR), over the
     /// road distance of its track; replaces the road's own elevation.
     enveloped: Option<Arc<[Curve; 4]>>,
@@ -101,6 +106,8 @@ impl Model {
             inv_ixx: 1.0 / vehicle.roll_inertia,
             g: vehicle.gravity,
             wheelbase: vehicle.wheelbase(),
+            road_support: road.feature.support(),
+            stops: (0..4).any(|i| vehicle.axle(i).suspension().has_stops()),
             vehicle,
             road,
             kinematics,
@@ -125,7 +132,10 @@ impl Model {
     #[inline(always)]
     fn wheel_inputs(&self, t: f64, segments: &mut [usize; 4]) -> ([f64; 4], [f64; 4]) {
         match &self.enveloped {
-            None => self.road.inputs(t, self.speed, self.wheelbase, segments),
+            None => {
+                self.road
+                    .inputs_within(t, self.speed, self.wheelbase, segments, self.road_support)
+            }
             Some(tracks) => {
                 let front = self.speed * t;
                 let rear = super::road::rear_distance(front, self.wheelbase);
@@ -209,14 +219,31 @@ impl Model {
         scratch: &mut Scratch,
         rec: &mut CornerRecord,
     ) {
-        match self.kinematics {
-            Kinematics::SmallAngle => self.deriv_impl::<RECORD, false>(t, y, dy, scratch, rec),
-            Kinematics::Exact => self.deriv_impl::<RECORD, true>(t, y, dy, scratch, rec),
+        match (self.exact_kinematics(), self.has_stops()) {
+            (false, false) => self.deriv_as::<RECORD, false, false>(t, y, dy, scratch, rec),
+            (false, true) => self.deriv_as::<RECORD, false, true>(t, y, dy, scratch, rec),
+            (true, false) => self.deriv_as::<RECORD, true, false>(t, y, dy, scratch, rec),
+            (true, true) => self.deriv_as::<RECORD, true, true>(t, y, dy, scratch, rec),
         }
     }
 
+    /// True with the exact (sin/cos) corner kinematics.
     #[inline(always)]
-    fn deriv_impl<const RECORD: bool, const EXACT: bool>(
+    pub fn exact_kinematics(&self) -> bool {
+        self.kinematics == Kinematics::Exact
+    }
+
+    /// True when any corner has a travel stop.
+    #[inline(always)]
+    pub fn has_stops(&self) -> bool {
+        self.stops
+    }
+
+    /// [`Model::deriv`] with the model's variant chosen at compile time, for loops that choose
+    /// it once: `EXACT` must be [`Model::exact_kinematics`] and `STOPS` [`Model::has_stops`]
+    /// (`STOPS = true` is also right without stops, only slower).
+    #[inline(always)]
+    pub fn deriv_as<const RECORD: bool, const EXACT: bool, const STOPS: bool>(
         &self,
         t: f64,
         y: &State,
@@ -224,6 +251,8 @@ impl Model {
         scratch: &mut Scratch,
         rec: &mut CornerRecord,
     ) {
+        debug_assert_eq!(EXACT, self.exact_kinematics());
+        debug_assert!(STOPS || !self.has_stops());
         let (q, qd) = y.split_at(DOF);
         let trig = if EXACT {
             [q[5].sin_cos(), q[6].sin_cos()]
@@ -240,7 +269,8 @@ impl Model {
             let defl = u - q[i];
             let vel = ud - qd[i];
             // Eq. (3): suspension (i2) and tyre (i1) forces.
-            let (f2, stop) = self.suspensions[i].force(defl, vel, &mut scratch.suspension[i]);
+            let (f2, stop) =
+                self.suspensions[i].force_with::<STOPS>(defl, vel, &mut scratch.suspension[i]);
             let tire_defl = q[i] - z[i];
             let f1 = self.tyres[i].force(tire_defl, qd[i] - zd[i]);
             // Eq. (1), unsprung masses: m_i x_i'' = F_i2 - F_i1 - m_i g.
@@ -257,7 +287,11 @@ impl Model {
                 rec.tire_force[i] = f1;
                 rec.tire_defl[i] = tire_defl;
                 rec.stop_force[i] = stop;
-                (rec.bump_engaged[i], rec.rebound_engaged[i]) = self.suspensions[i].engaged(defl);
+                (rec.bump_engaged[i], rec.rebound_engaged[i]) = if STOPS {
+                    self.suspensions[i].engaged(defl)
+                } else {
+                    (false, false)
+                };
                 (rec.spring_outside[i], rec.damper_outside[i]) =
                     self.suspensions[i].outside(defl, vel);
             }

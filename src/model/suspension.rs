@@ -2,15 +2,16 @@
 //! tabulated curve or a linear rate, paper Eq. (3), plus bump and rebound stops that engage at
 //! fixed deflections. The one home of the suspension force and its strain energy.
 
-use crate::curve::{Curve, Element};
+use crate::curve::{Curve, Element, SegmentCache};
 
-/// Look-up hints of one corner's elements (curve segments); any value is valid.
+/// Look-up hints of one corner's elements (the curve segments used last); the default is
+/// valid for any suspension, hints filled by one suspension are valid for it only.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Hints {
-    spring: usize,
-    damper: usize,
-    bump: usize,
-    rebound: usize,
+    spring: SegmentCache,
+    damper: SegmentCache,
+    bump: SegmentCache,
+    rebound: SegmentCache,
 }
 
 /// A travel stop: engages at deflection `at` and then pushes back with `force(penetration)`.
@@ -25,8 +26,8 @@ pub struct Stop {
 
 impl Stop {
     #[inline(always)]
-    fn push(&self, penetration: f64, hint: &mut usize) -> f64 {
-        self.force.force_from(penetration, hint)
+    fn push(&self, penetration: f64, hint: &mut SegmentCache) -> f64 {
+        self.force.force_cached(penetration, hint)
     }
 
     fn energy(&self, penetration: f64) -> f64 {
@@ -51,8 +52,25 @@ impl CornerSuspension {
     /// Suspension force `F_i2 = S(d) + D(d') + stops`, N (tension +), and the stops' share.
     #[inline(always)]
     pub fn force(&self, deflection: f64, rate: f64, hints: &mut Hints) -> (f64, f64) {
-        let f = self.spring.force_from(deflection, &mut hints.spring)
-            + self.damper.force_from(rate, &mut hints.damper);
+        self.force_with::<true>(deflection, rate, hints)
+    }
+
+    /// [`CornerSuspension::force`] with the stops looked at only when `STOPS`: `false` is for a
+    /// suspension without stops (see [`CornerSuspension::has_stops`]), where it gives the same
+    /// values without testing for them.
+    #[inline(always)]
+    pub fn force_with<const STOPS: bool>(
+        &self,
+        deflection: f64,
+        rate: f64,
+        hints: &mut Hints,
+    ) -> (f64, f64) {
+        let f = self.spring.force_cached(deflection, &mut hints.spring)
+            + self.damper.force_cached(rate, &mut hints.damper);
+        if !STOPS {
+            debug_assert!(!self.has_stops());
+            return (f, 0.0);
+        }
         let stop = self.stop_force(deflection, hints);
         // Only an engaged stop adds anything: no `+ 0.0` that could turn a -0 force into +0.
         if stop != 0.0 {
@@ -76,6 +94,11 @@ impl CornerSuspension {
             }
         }
         f
+    }
+
+    /// True when the suspension has a bump or a rebound stop.
+    pub fn has_stops(&self) -> bool {
+        self.bump_stop.is_some() || self.rebound_stop.is_some()
     }
 
     /// Which stops are engaged at `deflection`: (bump, rebound).

@@ -117,6 +117,22 @@ impl Feature {
         }
     }
 
+    /// The local distances `[lo, hi]` outside which the feature is flat: [`Feature::eval`]
+    /// gives exactly `(0, 0)` below `lo` and above `hi` (an empty range for a flat road). A
+    /// profile, which holds its end values, has none: `(-inf, inf)`.
+    pub fn support(&self) -> (f64, f64) {
+        match self {
+            Feature::Flat => (f64::INFINITY, f64::NEG_INFINITY),
+            Feature::SpeedBump { length, .. }
+            | Feature::Hole { length, .. }
+            | Feature::Cobblestone { length, .. } => (0.0, *length),
+            Feature::Sine {
+                wavelength, cycles, ..
+            } => (0.0, cycles * wavelength),
+            Feature::Profile { .. } => (f64::NEG_INFINITY, f64::INFINITY),
+        }
+    }
+
     /// Local distances (from the feature's start, up to `up_to`) where the elevation of the
     /// left (`right == false`) or right track has a kink, a step, or starts or ends: both ends of
     /// a bump, hole or sine span, every groove edge of a cobblestone road, every sample of a
@@ -207,6 +223,19 @@ impl Road {
     /// Elevation and slope of one track at road distance `s`.
     #[inline]
     pub fn track(&self, s: f64, right: bool, segment: &mut usize) -> (f64, f64) {
+        self.track_within(s, right, segment, self.feature.support())
+    }
+
+    /// [`Road::track`] given the feature's [`Feature::support`]: outside it the flat road is
+    /// returned without evaluating the feature.
+    #[inline(always)]
+    fn track_within(
+        &self,
+        s: f64,
+        right: bool,
+        segment: &mut usize,
+        (lo, hi): (f64, f64),
+    ) -> (f64, f64) {
         let on = match self.side {
             Side::Both => true,
             Side::Left => !right,
@@ -220,6 +249,9 @@ impl Road {
         } else {
             s - self.start
         };
+        if local < lo || local > hi {
+            return (0.0, 0.0);
+        }
         self.feature.eval(local, right, segment)
     }
 
@@ -262,13 +294,26 @@ impl Road {
         wheelbase: f64,
         segments: &mut [usize; 4],
     ) -> ([f64; 4], [f64; 4]) {
+        self.inputs_within(t, v, wheelbase, segments, self.feature.support())
+    }
+
+    /// [`Road::inputs`] given the feature's [`Feature::support`] (computed once by the caller).
+    #[inline(always)]
+    pub fn inputs_within(
+        &self,
+        t: f64,
+        v: f64,
+        wheelbase: f64,
+        segments: &mut [usize; 4],
+        support: (f64, f64),
+    ) -> ([f64; 4], [f64; 4]) {
         let s_front = v * t;
         let s_rear = rear_distance(s_front, wheelbase);
         let [g0, g1, g2, g3] = segments;
-        let (z1, d1) = self.track(s_front, false, g0);
-        let (z2, d2) = self.track(s_rear, false, g1);
-        let (z3, d3) = self.track(s_front, true, g2);
-        let (z4, d4) = self.track(s_rear, true, g3);
+        let (z1, d1) = self.track_within(s_front, false, g0, support);
+        let (z2, d2) = self.track_within(s_rear, false, g1, support);
+        let (z3, d3) = self.track_within(s_front, true, g2, support);
+        let (z4, d4) = self.track_within(s_rear, true, g3, support);
         ([z1, z2, z3, z4], [v * d1, v * d2, v * d3, v * d4])
     }
 }
@@ -288,6 +333,47 @@ mod tests {
                 (d - fd).abs() < 1e-6 * (1.0 + d.abs()),
                 "{f:?} at {s}: {d} vs {fd}"
             );
+        }
+    }
+
+    #[test]
+    fn features_are_flat_outside_their_support() {
+        let profile = Curve::new("p", vec![0.0, 1.0], vec![0.1, 0.2]).unwrap();
+        let features = [
+            Feature::Flat,
+            Feature::SpeedBump {
+                length: 1.5,
+                height: 0.2,
+            },
+            Feature::Hole {
+                length: 1.0,
+                depth: 0.15,
+            },
+            Feature::Cobblestone {
+                stone_width: 0.1,
+                gap: 0.01,
+                depth: 0.01,
+                length: 3.0,
+            },
+            Feature::Sine {
+                amplitude: 0.01,
+                wavelength: 2.0,
+                cycles: 1.5,
+            },
+            Feature::Profile {
+                left: profile.clone(),
+                right: profile,
+            },
+        ];
+        let mut seg = 0;
+        for f in &features {
+            let (lo, hi) = f.support();
+            for k in -300..=600 {
+                let s = f64::from(k) * 0.01;
+                if s < lo || s > hi {
+                    assert_eq!(f.eval(s, false, &mut seg), (0.0, 0.0), "{f:?} at {s}");
+                }
+            }
         }
     }
 
