@@ -251,8 +251,26 @@ impl SummaryBuilder {
 
 #[inline(always)]
 fn widen(range: &mut (f64, f64), v: f64) {
-    range.0 = range.0.min(v);
-    range.1 = range.1.max(v);
+    lower(&mut range.0, v);
+    raise(&mut range.1, v);
+}
+
+/// `*m = m.min(v)` for a running minimum that is never NaN, as a comparison: the same value
+/// (a NaN `v` is ignored, equal values keep `*m`, as `f64::min` compiles on x86-64) without
+/// `f64::min`'s NaN masking on every call.
+#[inline(always)]
+pub(super) fn lower(m: &mut f64, v: f64) {
+    if v < *m {
+        *m = v;
+    }
+}
+
+/// `*m = m.max(v)` for a running maximum that is never NaN (see [`lower`]).
+#[inline(always)]
+pub(super) fn raise(m: &mut f64, v: f64) {
+    if v > *m {
+        *m = v;
+    }
 }
 
 impl Observer for SummaryBuilder {

@@ -7,6 +7,7 @@
 //! quantity that changes sign (tyre deflection, tyre force, deflection past a stop), so they do
 //! not depend on the output grid and converge with the step.
 
+use super::summary::{lower, raise};
 use crate::integrate::{Interval, Sample};
 use crate::model::{Contact, Model};
 
@@ -475,18 +476,20 @@ impl CornerAccumulator {
             // 0 - f rather than -f: a tyre off the road carries a load of 0, not -0.
             let load = 0.0 - rec.tire_force[i];
             let l = &mut self.loads[i];
-            l.min_load_n = l.min_load_n.min(load);
-            l.max_load_n = l.max_load_n.max(load);
+            lower(&mut l.min_load_n, load);
+            raise(&mut l.max_load_n, load);
             let dl = load - r.static_load[i];
             self.load_sq[i] += w * dl * dl;
-            l.max_tension_n = l.max_tension_n.max(rec.tire_force[i]);
+            raise(&mut l.max_tension_n, rec.tire_force[i]);
             let d = rec.susp_defl[i];
             let t = &mut self.travel[i];
             let rel = d - r.static_deflection[i];
-            t.max_compression_m = t.max_compression_m.max(-rel);
-            t.max_extension_m = t.max_extension_m.max(rel);
+            raise(&mut t.max_compression_m, -rel);
+            raise(&mut t.max_extension_m, rel);
             self.travel_sq[i] += w * rel * rel;
-            t.max_stop_force_n = t.max_stop_force_n.max(rec.stop_force[i].abs());
+            if self.stops {
+                raise(&mut t.max_stop_force_n, rec.stop_force[i].abs());
+            }
         }
         let unilateral = r.contact == Contact::Unilateral;
         if let (Some(step), true) = (step, self.has_prev) {
