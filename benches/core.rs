@@ -56,15 +56,10 @@ fn benches(c: &mut Criterion) {
     let grid: Vec<f64> = (0..10).map(|i| 0.7 + 0.06 * i as f64).collect();
     let sweep = Sweep {
         base: sim.scenario.clone(),
+        source: None,
         axes: vec![
-            Axis {
-                kind: AxisKind::Stiffness,
-                values: grid.clone(),
-            },
-            Axis {
-                kind: AxisKind::Damping,
-                values: grid,
-            },
+            Axis::factor(AxisKind::Stiffness, grid.clone()),
+            Axis::factor(AxisKind::Damping, grid),
         ],
         shard: Shard::ALL,
         histories: None,

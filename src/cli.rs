@@ -35,9 +35,12 @@ pub enum Command {
     /// rates, static equilibrium and the RK4 stability limit.
     #[command(after_help = "Example:\n  vdyn check scenarios/hole_loaded.toml")]
     Check(CheckArgs),
-    /// Run a parameter sweep of suspension stiffness and damping factors, in parallel.
+    /// Run a parameter sweep, in parallel: any numeric key of the scenario (--set) and the
+    /// suspension stiffness and damping factors, in their Cartesian product.
     #[command(after_help = "Examples:\n  vdyn sweep --stiffness 0.7..1.3\n  \
         vdyn sweep --damping 0.7..1.3 --step 0.05\n  \
+        vdyn sweep scenarios/hole_loaded.toml --set run.speed_kmh=10..80:5 --set vehicle.front.tire_stiffness=8e5,1e6,1.2e6\n  \
+        vdyn sweep scenarios/hole_loaded.toml --set vehicle.sprung_mass=8000..10000:500 --stiffness 0.8,1.2\n  \
         vdyn sweep scenarios/hole_loaded.toml --front-stiffness 0.8,1.0,1.2 --rear-damping 0.5..1.5:0.25\n  \
         vdyn sweep --stiffness 0.7..1.3 --shard 0/4 -o shard0   (then: vdyn merge shard0 shard1 ...)")]
     Sweep(SweepArgs),
@@ -95,9 +98,10 @@ pub enum PlotCommand {
         vdyn plot compare out/speed_bump_unloaded out/speed_bump_loaded -o out/compare"
     )]
     Compare(PlotCompareArgs),
-    /// Amplitude of every DOF against the swept factor.
+    /// Amplitude of every DOF against the first axis of a sweep (a factor or a --set key).
     #[command(
-        after_help = "Example:\n  vdyn sweep --stiffness 0.7..1.3 -o out/sweep\n  vdyn plot sweep out/sweep"
+        after_help = "Examples:\n  vdyn sweep --stiffness 0.7..1.3 -o out/sweep\n  vdyn plot sweep out/sweep\n  \
+        vdyn sweep scenarios/hole_loaded.toml --set run.speed_kmh=10..80:5 -o out/speed\n  vdyn plot sweep out/speed"
     )]
     Sweep(PlotSweepArgs),
     /// The spring and damper curves with their linear fits and scaled copies.
@@ -197,6 +201,11 @@ pub struct SweepArgs {
     /// 1 m x 0.15 m hole under the right wheels at 40 km/h).
     #[arg(value_name = "SCENARIO")]
     pub scenario: Option<PathBuf>,
+    /// Sweep a numeric key of the scenario, by its dotted TOML path: KEY=RANGE (e.g.
+    /// run.speed_kmh=10..80:5, vehicle.front.bump_stop.at=-0.3,-0.25); repeatable. Each case is
+    /// the scenario with the keys set, validated as a file; the columns are named by the keys.
+    #[arg(long = "set", value_name = "KEY=RANGE", action = ArgAction::Append, allow_hyphen_values = true)]
+    pub set: Vec<String>,
     // One range per sweep axis: --stiffness, --damping, ...
     #[command(flatten)]
     pub axes: AxisRanges,
@@ -222,7 +231,7 @@ pub struct SweepArgs {
     /// No progress bar and no table.
     #[arg(short, long)]
     pub quiet: bool,
-    /// Also draw amplitude vs factor (whole sweeps with 1 or 2 axes).
+    /// Also draw amplitude vs the first axis (whole sweeps with 1 or 2 axes).
     #[arg(long)]
     pub plot: bool,
 }

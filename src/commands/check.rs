@@ -74,9 +74,9 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
     );
     let f = s.suspension.factors;
     println!(
-        "suspension: {}, {} kinematics, stiffness factors front {} rear {}, damping factors front {} rear {}",
+        "suspension: {}, {} kinematics, stiffness factors front {} rear {}, damping factors front {} rear {}, stiffness scaling {}",
         s.suspension.model, s.suspension.kinematics, f.front_stiffness, f.rear_stiffness,
-        f.front_damping, f.rear_damping
+        f.front_damping, f.rear_damping, s.suspension.stiffness_scaling
     );
     println!("road: {}", s.road_label());
     println!(

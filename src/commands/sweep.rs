@@ -8,10 +8,11 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
+use vdyn::scenario::ScenarioSource;
 use vdyn::sweep::{
     self, Axis, AxisKind, CaseResult, CaseStatus, Shard, Sweep, SweepHeader, SweepWriter,
 };
-use vdyn::{Scenario, Simulation, DOF_NAMES};
+use vdyn::{Simulation, DOF_NAMES};
 
 /// The base scenario of `vdyn sweep` when none is given: the paper's stiffness and damping
 /// study case (loaded truck, nonlinear curves, 1 m x 0.15 m hole under the right wheels at
@@ -35,26 +36,41 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
             PathBuf::from("."),
         ),
     };
-    let mut base = Scenario::from_toml(&text, &file, &dir)?;
+    let mut source = ScenarioSource::new(text, &file, &dir)?;
     if let Some(format) = args.history_format {
-        base.run.history_format = format;
+        // As a key of the scenario, so that every case, keys set or not, has it.
+        source.set(
+            "run.history_format",
+            toml::Value::String(format.name().into()),
+        )?;
     }
+    let base = source.scenario()?;
     // The base case must be valid: a broken base makes every case fail.
     Simulation::prepare(base.clone())?;
     if !(args.step > 0.0 && args.step.is_finite()) {
         return Err(usage(format!("--step must be > 0, got {}", args.step)));
     }
-    if args.axes.0.is_empty() {
-        return Err(usage(no_axis_message()));
-    }
-    let mut axes = Vec::new();
+    let mut axes = key_axes(&args.set, args.step)?;
     for (kind, range) in &args.axes.0 {
         let values = sweep::parse_range(range, args.step)
             .map_err(|e| usage(format!("{}: {e}", axis_flag(*kind))))?;
-        axes.push(Axis {
-            kind: *kind,
-            values,
-        });
+        axes.push(Axis::factor(*kind, values));
+    }
+    if axes.is_empty() {
+        return Err(usage(no_axis_message()));
+    }
+    // Every value of every key, before any case runs (and before any output is written).
+    for axis in &axes {
+        if let Some(key) = axis.param.key() {
+            source
+                .check_numeric(key)
+                .with_context(|| format!("--set {key}"))?;
+            for v in &axis.values {
+                source
+                    .with_numbers(&[(key, *v)])
+                    .with_context(|| format!("--set {key}={v}"))?;
+            }
+        }
     }
     let total = sweep::case_count(&axes).map_err(usage)?;
     let shard = match &args.shard {
@@ -69,8 +85,10 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     let n_run = shard.indices(total).count();
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("creating {}", args.output.display()))?;
+    let source = std::sync::Arc::new(source);
     let sw = Sweep {
         base,
+        source: Some(source.clone()),
         axes,
         shard,
         histories: args.keep_histories.then(|| args.output.join("cases")),
@@ -87,7 +105,7 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     };
     let header = SweepHeader {
         scenario: sw.base.name.clone(),
-        scenario_toml: text,
+        scenario_toml: source.text().to_string(),
         axes: sw.axes.clone(),
         total_cases: total,
         shard,
@@ -155,8 +173,9 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
 
 fn print_table(axes: &[Axis], cases: &[CaseResult]) {
     let mut head = String::from("  case");
-    for a in axes {
-        head += &format!(" {:>15}", a.kind.name());
+    let widths: Vec<usize> = axes.iter().map(|a| a.param.name().len().max(15)).collect();
+    for (a, w) in axes.iter().zip(&widths) {
+        head += &format!(" {:>w$}", a.param.name());
     }
     for d in DOF_NAMES {
         head += &format!(" {:>10}", format!("{d}_amp"));
@@ -164,8 +183,8 @@ fn print_table(axes: &[Axis], cases: &[CaseResult]) {
     println!("{head}");
     for r in cases {
         let mut line = format!("  {:>4}", r.case);
-        for v in &r.values {
-            line += &format!(" {v:>15}");
+        for (v, w) in r.values.iter().zip(&widths) {
+            line += &format!(" {v:>w$}");
         }
         match &r.dofs {
             Some(d) => {
@@ -179,9 +198,30 @@ fn print_table(axes: &[Axis], cases: &[CaseResult]) {
     }
 }
 
+/// The key axes of the `--set KEY=RANGE` arguments, in the order given.
+fn key_axes(items: &[String], step: f64) -> Result<Vec<Axis>> {
+    let mut axes: Vec<Axis> = Vec::new();
+    for item in items {
+        let Some((key, range)) = item.split_once('=') else {
+            return Err(usage(format!(
+                "--set {item}: expected KEY=RANGE, e.g. run.speed_kmh=10..80:5"
+            )));
+        };
+        let key = key.trim();
+        if axes.iter().any(|a| a.param.key() == Some(key)) {
+            return Err(usage(format!("--set {key}: given twice")));
+        }
+        let values = sweep::parse_values(range.trim(), step)
+            .map_err(|e| usage(format!("--set {item}: {e}")))?;
+        axes.push(Axis::key(key, values));
+    }
+    Ok(axes)
+}
+
 /// The message of a sweep without axes: which flags give one.
 fn no_axis_message() -> String {
-    let flags: Vec<String> = AxisKind::ALL.into_iter().map(axis_flag).collect();
+    let mut flags = vec!["--set KEY=RANGE".to_string()];
+    flags.extend(AxisKind::ALL.into_iter().map(axis_flag));
     match flags.split_last() {
         Some((last, [])) => format!("no sweep axis given: use {last}"),
         Some((last, rest)) => format!("no sweep axis given: use {} or {last}", rest.join(", ")),

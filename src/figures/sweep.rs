@@ -1,11 +1,12 @@
-//! The figure of a sweep: amplitude of every DOF against the factor of the first axis
-//! (paper Figs. 9-10), drawn from a whole (merged) `sweep.json` checked before it is drawn.
+//! The figure of a sweep: amplitude of every DOF against the first axis, a factor (paper
+//! Figs. 9-10) or any key of the scenario (a speed sweep), drawn from a whole (merged)
+//! `sweep.json` checked before it is drawn.
 
 use super::panel;
 use super::plot::{draw, Figure, Series};
 use crate::error::{Error, Result};
 use crate::model::DOF_NAMES;
-use crate::sweep::{Axis, CaseReader, CaseResult, Shard, SweepFile};
+use crate::sweep::{Axis, CaseReader, CaseResult, Param, Shard, SweepFile};
 use std::path::{Path, PathBuf};
 
 /// The results of a whole sweep that its figure can draw: one or two axes, each with finite
@@ -123,15 +124,16 @@ impl SweepResults {
     }
 }
 
-/// Amplitude of every DOF against the first axis' factor; with two axes, one line per value of
-/// the second (paper Figs. 9-10). Failed cases are left out.
+/// Amplitude of every DOF against the first axis (a factor, or a key labelled by the key);
+/// with two axes, one line per value of the second (paper Figs. 9-10). Failed cases are left
+/// out.
 pub fn sweep_figure(sweep: &SweepResults, dir: &Path) -> Result<Vec<PathBuf>> {
     let first = &sweep.first;
     let groups: Vec<(String, Option<f64>)> = match &sweep.second {
         Some(b) => b
             .values
             .iter()
-            .map(|v| (format!("{} = {v}", b.kind.name()), Some(*v)))
+            .map(|v| (format!("{} = {v}", b.param.name()), Some(*v)))
             .collect(),
         None => vec![("amplitude".to_string(), None)],
     };
@@ -157,13 +159,21 @@ pub fn sweep_figure(sweep: &SweepResults, dir: &Path) -> Result<Vec<PathBuf>> {
             panel(&format!("{dof} amplitude ({unit})"), series)
         })
         .collect();
+    // A factor is dimensionless; a key is labelled by itself (its unit is in its name or in
+    // docs/scenarios.md).
+    let (what, x_label) = match &first.param {
+        Param::Factor(kind) => (
+            format!("{} factor", kind.name()),
+            format!("{} factor (-)", kind.name()),
+        ),
+        Param::Key(key) => (key.clone(), key.clone()),
+    };
     let fig = Figure {
         title: format!(
-            "{}: amplitude vs {} factor (representative curves)",
-            sweep.scenario,
-            first.kind.name()
+            "{}: amplitude vs {what} (representative curves)",
+            sweep.scenario
         ),
-        x_label: format!("{} factor (-)", first.kind.name()),
+        x_label,
         log_x: false,
         panels,
     };

@@ -7,7 +7,7 @@ use super::plot::{draw, Figure, Panel, Series};
 use crate::error::{Error, Result};
 use crate::metrics::{Unit, DOF_METRICS, TRAVEL_METRICS, WHEEL_METRICS};
 use crate::model::DOF_NAMES;
-use crate::sweep::{AxisKind, CaseReader, CaseStatus};
+use crate::sweep::{AxisKind, CaseReader, CaseStatus, Param};
 use std::path::{Path, PathBuf};
 
 /// The sweep's table of results.
@@ -145,7 +145,14 @@ impl SweepTable {
         let axes = header
             .axes
             .iter()
-            .map(|a| Ok((axis_abbreviation(a.kind), find(a.kind.name())?)))
+            .map(|a| {
+                let label = match &a.param {
+                    Param::Factor(kind) => axis_abbreviation(*kind),
+                    // A key is short enough and says what it is (`run.speed_kmh=40`).
+                    Param::Key(key) => key.clone(),
+                };
+                Ok((label, find(a.param.name())?))
+            })
             .collect::<Result<Vec<_>>>()?;
         let mut rows = Vec::new();
         let mut failed = 0;

@@ -25,6 +25,8 @@ pub const SUSPENSION_MODEL: SuspensionModel = SuspensionModel::Nonlinear;
 pub const STIFFNESS_FACTOR: f64 = 1.0;
 /// `suspension.damping_factor`: multiplier of both dampers' forces (dimensionless).
 pub const DAMPING_FACTOR: f64 = 1.0;
+/// `suspension.stiffness_scaling`: the paper's F(d) x factor.
+pub const STIFFNESS_SCALING: super::StiffnessScaling = super::StiffnessScaling::FreeLength;
 /// `suspension.kinematics`.
 pub const KINEMATICS: Kinematics = Kinematics::SmallAngle;
 

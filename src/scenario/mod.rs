@@ -6,10 +6,15 @@
 //! sees TOML.
 
 pub mod defaults;
+mod files;
 pub mod names;
+mod overrides;
 pub mod presets;
 pub mod raw;
 mod validate;
+
+pub use files::FileCache;
+pub use overrides::ScenarioSource;
 
 use crate::curve::Element;
 use crate::error::{Error, Result};
@@ -52,6 +57,17 @@ impl Factors {
     };
 }
 
+/// How a stiffness factor scales a spring (`suspension.stiffness_scaling`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StiffnessScaling {
+    /// `F'(d) = factor F(d)` (paper Fig. 8): the free length stays, so the ride height changes
+    /// with the factor.
+    FreeLength,
+    /// `F'(d) = F(d_s) + factor (F(d) - F(d_s))`, with `d_s` the axle's static deflection at
+    /// factor 1: the preload is adjusted so that the vehicle keeps its ride height.
+    RideHeight,
+}
+
 /// The `[suspension]` table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Suspension {
@@ -61,6 +77,8 @@ pub struct Suspension {
     pub factors: Factors,
     /// Corner kinematics.
     pub kinematics: Kinematics,
+    /// How the stiffness factors scale the springs.
+    pub stiffness_scaling: StiffnessScaling,
 }
 
 /// Initial state of a run.
@@ -177,24 +195,47 @@ impl Scenario {
     /// Validate scenario `text`; `file` names it in messages (and gives the default name),
     /// relative paths resolve against `dir`.
     pub fn from_toml(text: &str, file: &Path, dir: &Path) -> Result<Scenario> {
-        let toml_error = |path: Option<String>, e: toml::de::Error| Error::Toml {
-            file: file.to_path_buf(),
-            key: path.filter(|p| !p.is_empty() && p != "."),
-            message: e.to_string().trim_end().to_string(),
-        };
-        // The typed pass names every unknown or mistyped key with its line and column.
-        let de = toml::Deserializer::parse(text).map_err(|e| toml_error(None, e))?;
-        let raw: RawScenario = serde_path_to_error::deserialize(de).map_err(|e| {
-            let path = e.path().to_string();
-            toml_error(Some(path), e.into_inner())
-        })?;
-        // The untyped pass tells which keys were written, for the preset overlay and the road.
-        let written: toml::Table = text.parse().map_err(|e| toml_error(None, e))?;
+        let (raw, written) = parse_text(text, file)?;
+        Scenario::from_raw(raw, &written, Ctx::new(file, dir, None))
+    }
+
+    /// [`Scenario::from_toml`] reading the curve and profile files through `files`, which reads
+    /// each file once and hands out the same text afterwards.
+    pub fn from_toml_cached(
+        text: &str,
+        file: &Path,
+        dir: &Path,
+        files: &FileCache,
+    ) -> Result<Scenario> {
+        let (raw, written) = parse_text(text, file)?;
+        Scenario::from_raw(raw, &written, Ctx::new(file, dir, Some(files)))
+    }
+
+    /// Validate a scenario given as a TOML table (a file's text already parsed, perhaps with
+    /// keys set), exactly as its text would be; messages name keys without lines.
+    pub fn from_table(
+        table: &toml::Table,
+        file: &Path,
+        dir: &Path,
+        files: Option<&FileCache>,
+    ) -> Result<Scenario> {
+        let raw: RawScenario = serde_path_to_error::deserialize(toml::Value::Table(table.clone()))
+            .map_err(|e| {
+                let path = e.path().to_string();
+                toml_error(file, Some(path), e.into_inner())
+            })?;
+        Scenario::from_raw(raw, table, Ctx::new(file, dir, files))
+    }
+
+    /// Validate the typed mirror `raw` of the TOML; `written` is the same TOML untyped, which
+    /// tells which keys were written (for the preset overlay and the road).
+    fn from_raw(raw: RawScenario, written: &toml::Table, cx: Ctx) -> Result<Scenario> {
+        let file = cx.file;
+        let toml_error = |path: Option<String>, e: toml::de::Error| toml_error(file, path, e);
         let table = |key: &str| match written.get(key) {
             Some(toml::Value::Table(t)) => t.clone(),
             _ => toml::Table::new(),
         };
-        let cx = Ctx { file, dir };
         let preset = raw.vehicle.preset.clone();
         let rv = match &preset {
             None => raw.vehicle,
@@ -247,7 +288,9 @@ impl Scenario {
         })
     }
 
-    /// The vehicle as simulated: factors applied, curves linearised for `model = "linear"`.
+    /// The vehicle as simulated with `stiffness_scaling = "free-length"`: factors applied,
+    /// curves linearised for `model = "linear"`. ([`Scenario::model`] also handles
+    /// `"ride-height"`, which needs the static equilibrium.)
     pub fn effective_vehicle(&self) -> Vehicle {
         let f = self.suspension.factors;
         let linear = self.suspension.model == SuspensionModel::Linear;
@@ -263,20 +306,82 @@ impl Scenario {
         v
     }
 
+    /// The vehicle with its curves linearised for `model = "linear"`, the springs scaled by
+    /// `stiffness` (front, rear) and the dampers by the damping factors. With `pivots` (front,
+    /// rear static deflections, m) the springs are scaled about them (`"ride-height"`), else
+    /// about the free length.
+    fn adapted_vehicle(&self, stiffness: [f64; 2], pivots: Option<[f64; 2]>) -> Result<Vehicle> {
+        let f = self.suspension.factors;
+        let linear = self.suspension.model == SuspensionModel::Linear;
+        let base = |e: &Element| if linear { e.linearised() } else { e.clone() };
+        let spring = |e: &Element, factor: f64, k: usize| match pivots {
+            None => Ok(base(e).scaled(factor)),
+            Some(p) => scaled_about(&base(e), factor, p[k]),
+        };
+        let mut v = self.vehicle.clone();
+        v.front.spring = spring(&self.vehicle.front.spring, stiffness[0], 0)?;
+        v.rear.spring = spring(&self.vehicle.rear.spring, stiffness[1], 1)?;
+        v.front.damper = base(&self.vehicle.front.damper).scaled(f.front_damping);
+        v.rear.damper = base(&self.vehicle.rear.damper).scaled(f.rear_damping);
+        Ok(v)
+    }
+
     /// The model this scenario simulates. With tyre enveloping the tracks the wheels follow are
     /// computed here, once, over the distance the run covers; an envelope that cannot be
-    /// computed (a grid too large) is an input error naming `tire.enveloping`.
+    /// computed (a grid too large) is an input error naming `tire.enveloping`. With
+    /// `stiffness_scaling = "ride-height"` the springs are scaled about each axle's static
+    /// deflection at factor 1, found here from the static equilibrium of the model with
+    /// unscaled springs (no equilibrium is an [`Error::NoEquilibrium`]).
     pub fn model(&self) -> Result<Model> {
-        let vehicle = self.effective_vehicle();
-        let model = Model::new(
-            vehicle.clone(),
-            self.road.clone(),
-            self.suspension.kinematics,
-            self.run.speed(),
-        );
+        let tracks = self.enveloped_tracks()?;
+        let build = |vehicle: Vehicle| {
+            let model = Model::new(
+                vehicle,
+                self.road.clone(),
+                self.suspension.kinematics,
+                self.run.speed(),
+            );
+            match &tracks {
+                None => model,
+                Some(t) => model.with_enveloped_road(t.clone()),
+            }
+        };
+        let f = self.suspension.factors;
+        let stiffness = [f.front_stiffness, f.rear_stiffness];
+        let vehicle = match self.suspension.stiffness_scaling {
+            StiffnessScaling::FreeLength => self.effective_vehicle(),
+            // At factor 1 both scalings are the curves themselves.
+            StiffnessScaling::RideHeight if stiffness == [1.0, 1.0] => self.effective_vehicle(),
+            StiffnessScaling::RideHeight => {
+                let unscaled = build(self.adapted_vehicle([1.0, 1.0], None)?);
+                let q = crate::analysis::static_equilibrium(&unscaled).map_err(|message| {
+                    Error::NoEquilibrium {
+                        file: self.source.clone(),
+                        message: format!(
+                            "with the springs at factor 1 (ride-height scaling): {message}"
+                        ),
+                    }
+                })?;
+                let d = unscaled
+                    .record(0.0, &crate::analysis::rest_state(&q))
+                    .susp_defl;
+                // Wheels 1 and 3 are the front axle's, 2 and 4 the rear's; they share one spring
+                // per axle, scaled about the mean of their deflections (equal when the vehicle
+                // rests level across, e.g. on any road that is flat where it starts).
+                let pivots = [0.5 * (d[0] + d[2]), 0.5 * (d[1] + d[3])];
+                self.adapted_vehicle(stiffness, Some(pivots))?
+            }
+        };
+        Ok(build(vehicle))
+    }
+
+    /// With tyre enveloping, the elevation each wheel follows (1 FL, 2 RL, 3 FR, 4 RR), over
+    /// the road distance the run covers; `None` for point contact.
+    fn enveloped_tracks(&self) -> Result<Option<[crate::curve::Curve; 4]>> {
         if self.enveloping == Enveloping::None {
-            return Ok(model);
+            return Ok(None);
         }
+        let vehicle = &self.vehicle;
         // Both axles' wheels cover [-wheelbase, v T] of road distance; a metre of margin.
         let travelled = self.run.speed() * self.run.duration;
         let (from, to) = (-vehicle.wheelbase() - 1.0, travelled + 1.0);
@@ -311,7 +416,59 @@ impl Scenario {
             tracks.push((right, r, curve));
         }
         let mut it = tracks.into_iter().map(|t| t.2);
-        let four = std::array::from_fn(|_| it.next().expect("four wheels"));
-        Ok(model.with_enveloped_road(four))
+        Ok(Some(std::array::from_fn(|_| {
+            it.next().expect("four wheels")
+        })))
     }
+}
+
+/// A TOML error of scenario `file` at key path `path` (none, or the root, for a syntax error).
+fn toml_error(file: &Path, path: Option<String>, e: toml::de::Error) -> Error {
+    Error::Toml {
+        file: file.to_path_buf(),
+        key: path.filter(|p| !p.is_empty() && p != "."),
+        message: e.to_string().trim_end().to_string(),
+    }
+}
+
+/// Parse scenario text twice: typed, which names every unknown or mistyped key with its line
+/// and column, and untyped, which tells which keys were written.
+fn parse_text(text: &str, file: &Path) -> Result<(RawScenario, toml::Table)> {
+    let de = toml::Deserializer::parse(text).map_err(|e| toml_error(file, None, e))?;
+    let raw: RawScenario = serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        toml_error(file, Some(path), e.into_inner())
+    })?;
+    let written: toml::Table = text.parse().map_err(|e| toml_error(file, None, e))?;
+    Ok((raw, written))
+}
+
+/// Half the span of the two-point table that stands for a linear spring scaled about a
+/// deflection, m: far beyond any suspension travel, so that the spring is never evaluated
+/// outside its table.
+const AFFINE_HALF_SPAN: f64 = 1.0e3;
+
+/// The spring `e` scaled by `factor` about deflection `pivot` (m):
+/// F'(d) = F(pivot) + factor (F(d) - F(pivot)), so that F'(pivot) = F(pivot). For a table that
+/// is its forces mapped y' = factor y + (1 - factor) F(pivot), exact for a piecewise-linear
+/// curve and built once, so the run evaluates it as fast as any table; a linear rate becomes
+/// the two-point table of the same straight line.
+fn scaled_about(e: &Element, factor: f64, pivot: f64) -> Result<Element> {
+    if factor == 1.0 {
+        return Ok(e.clone());
+    }
+    let preload = (1.0 - factor) * e.force(pivot);
+    let name = "spring scaled about its static deflection";
+    let (x, y) = match e {
+        Element::Table(c) => (
+            c.x().to_vec(),
+            c.y().iter().map(|y| factor * y + preload).collect(),
+        ),
+        Element::Linear(_) => {
+            let x = vec![pivot - AFFINE_HALF_SPAN, pivot + AFFINE_HALF_SPAN];
+            let y = x.iter().map(|d| factor * e.force(*d) + preload).collect();
+            (x, y)
+        }
+    };
+    Ok(Element::Table(crate::curve::Curve::new(name, x, y)?))
 }

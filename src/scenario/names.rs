@@ -1,7 +1,7 @@
 //! How scenario and model values read in user-facing text: the TOML spellings (`nonlinear`,
 //! `small-angle`, `right`, `hole 1 m x 0.15 m`), never Rust's Debug forms.
 
-use super::{Enveloping, Scenario, SuspensionModel};
+use super::{Enveloping, Scenario, StiffnessScaling, SuspensionModel};
 use crate::curve::Curve;
 use crate::model::{Feature, Kinematics, Side};
 use std::fmt;
@@ -12,6 +12,15 @@ impl fmt::Display for SuspensionModel {
         f.write_str(match self {
             SuspensionModel::Nonlinear => "nonlinear",
             SuspensionModel::Linear => "linear",
+        })
+    }
+}
+
+impl fmt::Display for StiffnessScaling {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(match self {
+            StiffnessScaling::FreeLength => "free-length",
+            StiffnessScaling::RideHeight => "ride-height",
         })
     }
 }

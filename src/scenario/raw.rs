@@ -171,6 +171,15 @@ pub struct RawSuspension {
     pub stiffness_factor: Option<f64>,
     pub damping_factor: Option<f64>,
     pub kinematics: Option<KinematicsName>,
+    pub stiffness_scaling: Option<StiffnessScalingName>,
+}
+
+/// `suspension.stiffness_scaling`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum StiffnessScalingName {
+    FreeLength,
+    RideHeight,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]

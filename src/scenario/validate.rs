@@ -1,11 +1,14 @@
 //! Validation of the serde mirror ([`super::raw`]) into the domain types: one function per TOML
 //! table, each naming the key path of anything missing or out of range.
 
+use super::files::FileCache;
+use super::raw::StiffnessScalingName;
 use super::raw::{
     road_kind_keys, ElementSpec, InitialName, InitialSpec, KinematicsName, RawAxle, RawComfort,
     RawRoad, RawRun, RawSuspension, RawVehicle, RoadKind, SideName, SuspensionModelName,
 };
 use super::raw::{CoherenceName, ContactName, EnvelopingName, RawTire, StopSpec};
+use super::StiffnessScaling;
 use super::{
     defaults, presets, Enveloping, Factors, Initial, RunSettings, SeatPoint, Suspension,
     SuspensionModel,
@@ -23,9 +26,14 @@ use std::path::{Path, PathBuf};
 pub(super) struct Ctx<'a> {
     pub file: &'a Path,
     pub dir: &'a Path,
+    /// Where curve and profile files are read through, if anywhere (else from disk each time).
+    pub files: Option<&'a FileCache>,
 }
 
-impl Ctx<'_> {
+impl<'a> Ctx<'a> {
+    pub fn new(file: &'a Path, dir: &'a Path, files: Option<&'a FileCache>) -> Ctx<'a> {
+        Ctx { file, dir, files }
+    }
     pub fn invalid(&self, key: &str, message: impl Into<String>) -> Error {
         Error::Invalid {
             file: self.file.to_path_buf(),
@@ -76,9 +84,12 @@ impl Ctx<'_> {
         self.dir.join(rel)
     }
 
-    fn read(&self, rel: &str) -> Result<(String, String)> {
+    fn read(&self, rel: &str) -> Result<(String, std::sync::Arc<str>)> {
         let path = self.path(rel);
-        let text = crate::error::read_text(&path)?;
+        let text = match self.files {
+            Some(cache) => cache.read(&path)?,
+            None => crate::error::read_text(&path)?.into(),
+        };
         Ok((path.display().to_string(), text))
     }
 
@@ -321,6 +332,7 @@ impl Ctx<'_> {
                 Some(KinematicsName::SmallAngle) => Kinematics::SmallAngle,
                 Some(KinematicsName::Exact) => Kinematics::Exact,
             },
+            stiffness_scaling: stiffness_scaling(rs.stiffness_scaling),
         })
     }
 
@@ -705,6 +717,15 @@ impl Ctx<'_> {
             return Err(self.invalid("name", format!("`{name}` cannot name an output directory")));
         }
         Ok(name)
+    }
+}
+
+/// `suspension.stiffness_scaling`, its default filled in.
+fn stiffness_scaling(name: Option<StiffnessScalingName>) -> StiffnessScaling {
+    match name {
+        None => defaults::STIFFNESS_SCALING,
+        Some(StiffnessScalingName::FreeLength) => StiffnessScaling::FreeLength,
+        Some(StiffnessScalingName::RideHeight) => StiffnessScaling::RideHeight,
     }
 }
 

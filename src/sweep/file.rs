@@ -57,7 +57,7 @@ pub fn shard_file_pattern() -> String {
 /// `message`, then the statistics of each DOF.
 pub fn csv_header(axes: &[Axis], corner_columns: &[String]) -> Vec<String> {
     let mut h = vec!["case".to_string()];
-    h.extend(axes.iter().map(|a| a.kind.name().to_string()));
+    h.extend(axes.iter().map(|a| a.param.name().to_string()));
     h.push("status".into());
     h.push("message".into());
     for dof in crate::model::DOF_NAMES {
@@ -415,16 +415,23 @@ mod tests {
 
     #[test]
     fn csv_header_names_axes_and_every_dof_statistic() {
-        let axes = [Axis {
-            kind: AxisKind::RearDamping,
-            values: vec![1.0],
-        }];
+        let axes = [
+            Axis::factor(AxisKind::RearDamping, vec![1.0]),
+            Axis::key("run.speed_kmh", vec![10.0]),
+        ];
         let h = csv_header(&axes, &["wheels.1.min_load_n".to_string()]);
         assert_eq!(
-            h[..5],
-            ["case", "rear_damping", "status", "message", "x1_amplitude"]
+            h[..6],
+            [
+                "case",
+                "rear_damping",
+                "run.speed_kmh",
+                "status",
+                "message",
+                "x1_amplitude"
+            ]
         );
-        assert_eq!(h.len(), 4 + 4 * crate::model::DOF + 1);
+        assert_eq!(h.len(), 5 + 4 * crate::model::DOF + 1);
         assert_eq!(h[h.len() - 2], "theta2_max");
         assert_eq!(h[h.len() - 1], "wheels.1.min_load_n");
     }
@@ -435,10 +442,7 @@ mod tests {
         let header = SweepHeader {
             scenario: "s".into(),
             scenario_toml: "[run]\n".into(),
-            axes: vec![Axis {
-                kind: AxisKind::Damping,
-                values: vec![0.5, 2.0],
-            }],
+            axes: vec![Axis::factor(AxisKind::Damping, vec![0.5, 2.0])],
             total_cases: 2,
             shard: Shard { index: 1, count: 2 },
             corner_columns: Vec::new(),

@@ -1,12 +1,13 @@
 //! Parameter sweeps: factor axes, their Cartesian product of cases, and deterministic parallel
 //! execution. No UI here: progress is reported through a callback.
 //!
-//! Each case is the base scenario with its suspension factors multiplied by the case's axis
-//! values, prepared and run exactly as `vdyn run` would. Cases are independent, so results are
+//! Each case is the base scenario with its suspension factors multiplied by the case's factor
+//! axis values and the keys of its key axes set in the base TOML (validated as a file with
+//! those values written in), prepared and run exactly as `vdyn run` would. Cases are independent, so results are
 //! bit-identical whatever the number of threads; they are returned in case order.
 //!
-//! - what to run: the axes ([`AxisKind`], [`Axis`]), the range syntax of their values
-//!   ([`parse_range`]), the product of cases ([`case_count`], [`case`]) and shards ([`Shard`]);
+//! - what to run: the axes ([`Axis`]: a factor [`AxisKind`] or a key, [`Param`]), the range syntax of their values
+//!   ([`parse_range`], [`parse_values`]), the product of cases ([`case_count`], [`case`]) and shards ([`Shard`]);
 //! - running it in parallel: [`Sweep`], [`CaseResult`];
 //! - the files: [`SweepWriter`], [`SweepFile`], [`CaseReader`], [`csv_header`] and the file
 //!   names ([`CSV_NAME`], [`JSON_NAME`], [`shard_file_name`]);
@@ -22,5 +23,8 @@ pub use file::{
     SweepHeader, SweepWriter, CSV_NAME, JSON_NAME,
 };
 pub use merge::{merge, Merged};
-pub use plan::{case, case_count, parse_range, Axis, AxisKind, Case, RangeError, Shard, MAX_CASES};
+pub use plan::{
+    case, case_count, parse_range, parse_values, Axis, AxisKind, Case, Param, RangeError, Shard,
+    MAX_CASES,
+};
 pub use run::{CaseResult, CaseStatus, Sweep};

@@ -84,13 +84,101 @@ impl AxisKind {
     }
 }
 
-/// One axis and its values.
+/// What an axis sets: suspension factors (the factor flags), or any numeric key of the
+/// scenario by its dotted TOML path (`run.speed_kmh`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Param {
+    /// Multiplies the factors of this kind.
+    Factor(AxisKind),
+    /// Sets this key of the base scenario's TOML, the case validated as a file would be.
+    Key(String),
+}
+
+impl Param {
+    /// The axis' column in `sweep.csv`: the factor kind's name (`front_stiffness`) or the key
+    /// (`run.speed_kmh`). The two cannot collide: every key has a dot, no factor name does.
+    pub fn name(&self) -> &str {
+        match self {
+            Param::Factor(kind) => kind.name(),
+            Param::Key(key) => key,
+        }
+    }
+
+    /// The key, for a key axis.
+    pub fn key(&self) -> Option<&str> {
+        match self {
+            Param::Factor(_) => None,
+            Param::Key(key) => Some(key),
+        }
+    }
+}
+
+/// One axis and its values. In `sweep.json` a factor axis is `{"kind": "damping", "values":
+/// [...]}` and a key axis `{"key": "run.speed_kmh", "values": [...]}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "AxisRepr", into = "AxisRepr")]
 pub struct Axis {
-    /// What the values multiply.
-    pub kind: AxisKind,
-    /// The factors, > 0.
+    /// What the values set.
+    pub param: Param,
+    /// The values: factors (> 0) or values of the key.
     pub values: Vec<f64>,
+}
+
+impl Axis {
+    /// A factor axis.
+    pub fn factor(kind: AxisKind, values: Vec<f64>) -> Axis {
+        Axis {
+            param: Param::Factor(kind),
+            values,
+        }
+    }
+
+    /// A key axis.
+    pub fn key(key: impl Into<String>, values: Vec<f64>) -> Axis {
+        Axis {
+            param: Param::Key(key.into()),
+            values,
+        }
+    }
+}
+
+/// An [`Axis`] as serialised: `kind` or `key`, exactly one of them.
+#[derive(Serialize, Deserialize)]
+struct AxisRepr {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    kind: Option<AxisKind>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    key: Option<String>,
+    values: Vec<f64>,
+}
+
+impl TryFrom<AxisRepr> for Axis {
+    type Error = String;
+    fn try_from(r: AxisRepr) -> Result<Axis, String> {
+        let param = match (r.kind, r.key) {
+            (Some(kind), None) => Param::Factor(kind),
+            (None, Some(key)) => Param::Key(key),
+            _ => return Err("an axis has either `kind` or `key`".into()),
+        };
+        Ok(Axis {
+            param,
+            values: r.values,
+        })
+    }
+}
+
+impl From<Axis> for AxisRepr {
+    fn from(a: Axis) -> AxisRepr {
+        let (kind, key) = match a.param {
+            Param::Factor(kind) => (Some(kind), None),
+            Param::Key(key) => (None, Some(key)),
+        };
+        AxisRepr {
+            kind,
+            key,
+            values: a.values,
+        }
+    }
 }
 
 /// A malformed range or axis (an input error).
@@ -106,8 +194,21 @@ fn tidy(x: f64) -> f64 {
 
 /// Parse a range: `START..END` on a grid of `default_step`, `START..END:STEP`, or a comma list
 /// `a,b,c`. Grid values are `START + i * STEP` (no accumulation), `END` included when it falls on
-/// the grid (to 1e-9 of a step). Every value must be > 0.
+/// the grid (to 1e-9 of a step). Every value must be > 0 (a factor); [`parse_values`] takes
+/// any finite value.
 pub fn parse_range(text: &str, default_step: f64) -> Result<Vec<f64>, RangeError> {
+    let values = parse_values(text, default_step)?;
+    if let Some(bad) = values.iter().find(|v| **v <= 0.0) {
+        return Err(RangeError(format!(
+            "range `{text}`: factors must be > 0, got {bad}"
+        )));
+    }
+    Ok(values)
+}
+
+/// Parse a range as [`parse_range`] does, with values of any sign (the values of a key, which
+/// the scenario's validation then checks).
+pub fn parse_values(text: &str, default_step: f64) -> Result<Vec<f64>, RangeError> {
     let err = |m: String| RangeError(format!("range `{text}`: {m}"));
     let num = |s: &str| -> Result<f64, RangeError> {
         let v: f64 = s
@@ -147,9 +248,6 @@ pub fn parse_range(text: &str, default_step: f64) -> Result<Vec<f64>, RangeError
     };
     if values.is_empty() {
         return Err(err("no values".into()));
-    }
-    if let Some(bad) = values.iter().find(|v| **v <= 0.0) {
-        return Err(err(format!("factors must be > 0, got {bad}")));
     }
     Ok(values)
 }
@@ -261,31 +359,46 @@ mod tests {
             assert!(parse_range(bad, 0.1).is_err(), "{bad}");
         }
         assert!(parse_range("1..2e7:1e-3", 0.1).is_err());
+        // Key values may have any sign; the syntax is the same.
+        assert_eq!(
+            parse_values("-0.3..-0.1:0.1", 0.1).unwrap(),
+            vec![-0.3, -0.2, -0.1]
+        );
+        assert_eq!(parse_values("0,-1,2e3", 0.1).unwrap(), vec![0.0, -1.0, 2e3]);
+        assert!(parse_range("0,-1", 0.1).is_err());
+        for bad in ["1.3..0.7", "a..1", "1,,2", "0..1:0", "inf"] {
+            assert!(parse_values(bad, 0.1).is_err(), "{bad}");
+        }
+    }
+
+    /// A factor axis is written as before (`kind`), a key axis by its key; both read back.
+    #[test]
+    fn axes_serialise_by_kind_or_key() {
+        let f = Axis::factor(AxisKind::Damping, vec![0.5]);
+        let k = Axis::key("run.speed_kmh", vec![10.0, 20.0]);
+        let fj = serde_json::to_string(&f).unwrap();
+        let kj = serde_json::to_string(&k).unwrap();
+        assert_eq!(fj, "{\"kind\":\"damping\",\"values\":[0.5]}");
+        assert_eq!(kj, "{\"key\":\"run.speed_kmh\",\"values\":[10.0,20.0]}");
+        assert_eq!(serde_json::from_str::<Axis>(&fj).unwrap(), f);
+        assert_eq!(serde_json::from_str::<Axis>(&kj).unwrap(), k);
+        assert_eq!(k.param.name(), "run.speed_kmh");
+        let both = "{\"kind\":\"damping\",\"key\":\"a.b\",\"values\":[1.0]}";
+        assert!(serde_json::from_str::<Axis>(both).is_err());
+        assert!(serde_json::from_str::<Axis>("{\"values\":[1.0]}").is_err());
     }
 
     #[test]
     fn product_is_row_major_and_bounded() {
         let axes = vec![
-            Axis {
-                kind: AxisKind::Stiffness,
-                values: vec![1.0, 2.0],
-            },
-            Axis {
-                kind: AxisKind::Damping,
-                values: vec![3.0, 4.0, 5.0],
-            },
+            Axis::factor(AxisKind::Stiffness, vec![1.0, 2.0]),
+            Axis::factor(AxisKind::Damping, vec![3.0, 4.0, 5.0]),
         ];
         assert_eq!(case_count(&axes).unwrap(), 6);
         assert_eq!(case(&axes, 0).values, vec![1.0, 3.0]);
         assert_eq!(case(&axes, 2).values, vec![1.0, 5.0]);
         assert_eq!(case(&axes, 4).values, vec![2.0, 4.0]);
-        let big = vec![
-            Axis {
-                kind: AxisKind::Stiffness,
-                values: vec![1.0; 1001]
-            };
-            2
-        ];
+        let big = vec![Axis::factor(AxisKind::Stiffness, vec![1.0; 1001]); 2];
         assert!(case_count(&big).is_err());
         assert!(case_count(&[]).is_err());
     }

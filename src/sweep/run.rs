@@ -1,14 +1,15 @@
 //! Running a sweep: each case prepared and run exactly as `vdyn run` would, in parallel, with the
 //! results delivered in case order.
 
-use super::plan::{case, case_count, Axis, Case, Shard};
+use super::plan::{case, case_count, Axis, Case, Param, Shard};
 use crate::error::{Error, Result};
 use crate::metrics::{DofStats, Flat, Summary};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, ScenarioSource};
 use crate::sim::Simulation;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// The outcome of one case.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -54,6 +55,9 @@ impl CaseStatus {
 pub struct Sweep {
     /// The base scenario.
     pub base: Scenario,
+    /// The base scenario's TOML, which key axes ([`Param::Key`]) set keys in; needed only when
+    /// there is one. `base` must be its [`ScenarioSource::scenario`].
+    pub source: Option<Arc<ScenarioSource>>,
     /// The axes.
     pub axes: Vec<Axis>,
     /// Which cases to run.
@@ -66,23 +70,83 @@ pub struct Sweep {
 const BLOCK: usize = 1024;
 
 impl Sweep {
-    /// The base scenario with case `c`'s factors applied.
-    pub fn scenario_for(&self, c: &Case) -> Scenario {
-        let mut s = self.base.clone();
+    /// The base scenario with case `c`'s keys set and factors applied. Without key axes this
+    /// is the base itself with its factors multiplied; with them, the base TOML with the keys
+    /// set, validated as a file (an invalid value is an input error naming the key).
+    pub fn scenario_for(&self, c: &Case) -> Result<Scenario> {
+        let keys: Vec<(&str, f64)> = self
+            .axes
+            .iter()
+            .zip(&c.values)
+            .filter_map(|(a, v)| Some((a.param.key()?, *v)))
+            .collect();
+        let mut s = if keys.is_empty() {
+            self.base.clone()
+        } else {
+            self.source()?.with_numbers(&keys)?
+        };
         for (axis, v) in self.axes.iter().zip(&c.values) {
-            axis.kind.apply(&mut s.suspension.factors, *v);
+            if let Param::Factor(kind) = axis.param {
+                kind.apply(&mut s.suspension.factors, *v);
+            }
         }
         s.name = format!("{}-case{}", self.base.name, c.index);
-        s
+        Ok(s)
+    }
+
+    /// Check every value of every key axis before anything runs: the base with that one key set
+    /// must be a valid scenario. A bad key (unknown, not a number) or a value out of its range
+    /// is an input error naming the key and the value. Values that are valid alone but not
+    /// together (a case's `run.duration` not a multiple of its `run.step`) fail their case.
+    pub fn check(&self) -> Result<()> {
+        for axis in &self.axes {
+            let Some(key) = axis.param.key() else {
+                continue;
+            };
+            if self
+                .axes
+                .iter()
+                .filter(|a| a.param.key() == Some(key))
+                .count()
+                > 1
+            {
+                return Err(self.invalid(key, "is swept by two axes".into()));
+            }
+            let source = self.source()?;
+            source.check_numeric(key)?;
+            for v in &axis.values {
+                source.with_numbers(&[(key, *v)])?;
+            }
+        }
+        Ok(())
+    }
+
+    fn source(&self) -> Result<&ScenarioSource> {
+        self.source.as_deref().ok_or_else(|| {
+            self.invalid(
+                "sweep axes",
+                "a key axis needs the base scenario's TOML (Sweep::source)".into(),
+            )
+        })
+    }
+
+    fn invalid(&self, key: &str, message: String) -> Error {
+        Error::Invalid {
+            file: self.base.source.clone(),
+            key: key.into(),
+            message,
+        }
     }
 
     /// Run one case; failures become a failed result, not an error.
     pub fn run_case(&self, c: &Case) -> CaseResult {
         let outcome =
-            Simulation::prepare(self.scenario_for(c)).and_then(|sim| match &self.histories {
-                None => sim.run_summary().map(|(s, _)| s),
-                Some(dir) => run_with_history(&sim, &dir.join(c.index.to_string())),
-            });
+            self.scenario_for(c)
+                .and_then(Simulation::prepare)
+                .and_then(|sim| match &self.histories {
+                    None => sim.run_summary().map(|(s, _)| s),
+                    Some(dir) => run_with_history(&sim, &dir.join(c.index.to_string())),
+                });
         match outcome {
             Ok(summary) => CaseResult {
                 case: c.index,
@@ -113,11 +177,8 @@ impl Sweep {
         progress: &(dyn Fn() + Sync),
         sink: &mut dyn FnMut(&CaseResult) -> Result<()>,
     ) -> Result<(usize, usize)> {
-        let total = case_count(&self.axes).map_err(|e| Error::Invalid {
-            file: self.base.source.clone(),
-            key: "sweep axes".into(),
-            message: e.0,
-        })?;
+        let total = case_count(&self.axes).map_err(|e| self.invalid("sweep axes", e.0))?;
+        self.check()?;
         let threads = jobs.max(1);
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
