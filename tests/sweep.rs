@@ -375,6 +375,12 @@ fn every_axis_has_a_flag_with_help_and_is_named_when_none_is_given() {
     ];
     let out = vdyn().args(["sweep", "--help"]).assert().success();
     let help = String::from_utf8_lossy(&out.get_output().stdout).into_owned();
+    let set = help
+        .lines()
+        .find(|l| l.trim_start().starts_with("--set <KEY=RANGE>"))
+        .unwrap_or_else(|| panic!("no --set in\n{help}"));
+    assert!(set.contains("numeric key"), "{set}");
+    assert!(help.contains("--set run.speed_kmh=10..80:5"), "{help}");
     for (flag, text) in flags {
         let line = help
             .lines()
@@ -386,9 +392,9 @@ fn every_axis_has_a_flag_with_help_and_is_named_when_none_is_given() {
     sweep(tmp.path(), &["-q"])
         .code(2)
         .stderr(predicate::str::contains(
-        "no sweep axis given: use --stiffness, --damping, --front-stiffness, --rear-stiffness, \
-         --front-damping or --rear-damping",
-    ));
+            "no sweep axis given: use --set KEY=RANGE, --stiffness, --damping, --front-stiffness, \
+         --rear-stiffness, --front-damping or --rear-damping",
+        ));
 }
 
 /// Axis columns follow the fixed axis order, not the order of the flags.
@@ -443,4 +449,288 @@ fn merge_of_a_directory_takes_only_shard_files() {
         .assert()
         .code(2)
         .stderr(predicate::str::contains("no shard-*-of-*.json files"));
+}
+
+/// Bad `--set` keys and values are exit 2 naming the key and the value, before any case runs:
+/// no output directory, no case history.
+#[test]
+fn bad_set_keys_and_values_are_exit_2_before_any_case_runs() {
+    let tmp = TempDir::new().unwrap();
+    let base = shipped("hole_loaded.toml");
+    let base = base.to_str().unwrap();
+    let cases: [(&str, &[&str]); 9] = [
+        // Unknown keys: in the file's tables, in the preset's vehicle, at the top.
+        (
+            "vehicle.sprung=1",
+            &["vehicle.sprung=1", "unknown field `sprung`"],
+        ),
+        (
+            "run.speedkmh=40",
+            &["run.speedkmh=40", "unknown field `speedkmh`"],
+        ),
+        (
+            "nonsense.key=1",
+            &["nonsense.key=1", "unknown field `nonsense`"],
+        ),
+        // Keys that are not numbers.
+        (
+            "road.kind=1",
+            &["road.kind=1", "is not a number", "\"hole\""],
+        ),
+        (
+            "vehicle.front.spring=1e5",
+            &[
+                "vehicle.front.spring",
+                "is not a number",
+                "builtin:front_spring",
+            ],
+        ),
+        (
+            "vehicle.front.bump_stop.at=-0.2",
+            &["vehicle.front.bump_stop.at=-0.2", "\"none\""],
+        ),
+        // Values out of their range, the first bad one named.
+        (
+            "vehicle.sprung_mass=-1",
+            &[
+                "vehicle.sprung_mass=-1",
+                "is -1, expected a positive value in kg",
+            ],
+        ),
+        (
+            "vehicle.rear.unsprung_mass=60,0,-5",
+            &[
+                "vehicle.rear.unsprung_mass=0",
+                "is 0, expected a positive value",
+            ],
+        ),
+        ("road.depth=0.1..x", &["road.depth=0.1..x", "not a number"]),
+    ];
+    for (set, needles) in cases {
+        let out = sweep(
+            tmp.path(),
+            &[base, "--set", set, "--keep-histories", "-q", "-o", "out"],
+        )
+        .code(2);
+        let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+        for n in needles {
+            assert!(stderr.contains(n), "{set}: stderr lacks `{n}`:\n{stderr}");
+        }
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        assert!(!tmp.path().join("out").exists(), "{set}: output written");
+    }
+    for (args, needle) in [
+        (&["--set", "run.speed_kmh"][..], "expected KEY=RANGE"),
+        (
+            &["--set", "run.speed_kmh=10", "--set", "run.speed_kmh=20"],
+            "given twice",
+        ),
+    ] {
+        sweep(tmp.path(), &[&[base][..], args, &["-o", "out"]].concat())
+            .code(2)
+            .stderr(predicate::str::contains(needle));
+    }
+    assert!(!tmp.path().join("out").exists());
+}
+
+/// The summary value of a sweep column: `x1_amplitude` is `dofs.x1.amplitude`,
+/// `wheels.3.min_load_n` is `wheels.3.min_load_n`.
+fn summary_value(summary: &serde_json::Value, column: &str) -> Option<f64> {
+    if let Some((dof, metric)) = vdyn::DOF_NAMES
+        .iter()
+        .find_map(|d| Some((*d, column.strip_prefix(d)?.strip_prefix('_')?)))
+    {
+        return summary["dofs"][dof][metric].as_f64();
+    }
+    let mut v = summary;
+    for part in column.split('.') {
+        v = v.get(part)?;
+    }
+    v.as_f64()
+}
+
+/// A speed sweep's rows are `vdyn run`s of the scenario with that speed written in, value for
+/// value, in every column the run's summary has (the DOF statistics, the wheel loads and the
+/// suspension travel).
+#[test]
+fn a_speed_sweep_equals_single_runs_with_the_speed_written_in() {
+    let tmp = TempDir::new().unwrap();
+    let base = shipped("hole_loaded.toml");
+    let speeds = [20.0, 40.0, 60.0];
+    sweep(
+        tmp.path(),
+        &[
+            base.to_str().unwrap(),
+            "--set",
+            "run.speed_kmh=20..60:20",
+            "-q",
+            "-o",
+            "s",
+        ],
+    )
+    .success();
+    let csv = read(&tmp.path().join("s/sweep.csv"));
+    assert_eq!(column(&csv, "run.speed_kmh"), speeds);
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let text = read(&base);
+    assert!(text.contains("speed_kmh = 40.0"));
+    for (row, speed) in speeds.iter().enumerate() {
+        let name = format!("v{row}");
+        let toml = text
+            .replace("speed_kmh = 40.0", &format!("speed_kmh = {speed:.1}"))
+            .replace("name = \"hole_loaded\"", &format!("name = \"{name}\""));
+        std::fs::write(tmp.path().join(format!("{name}.toml")), toml).unwrap();
+        vdyn()
+            .current_dir(tmp.path())
+            .args(["run", &format!("{name}.toml"), "-q", "-o", "r"])
+            .assert()
+            .success();
+        let summary: serde_json::Value =
+            serde_json::from_str(&read(&tmp.path().join(format!("r/{name}/summary.json"))))
+                .unwrap();
+        let mut compared = 0;
+        for name in &header[4..] {
+            let Some(want) = summary_value(&summary, name) else {
+                continue;
+            };
+            assert_eq!(column(&csv, name)[row], want, "{name} at {speed} km/h");
+            compared += 1;
+        }
+        assert!(
+            compared >= 7 * 4 + 4 * 4,
+            "only {compared} columns compared"
+        );
+    }
+}
+
+/// A key the vehicle preset sets and the file does not is set over the preset, as a written
+/// key would be: the case equals the run of the file with the key written under [vehicle].
+#[test]
+fn a_preset_key_absent_in_the_file_is_set_over_the_preset() {
+    let tmp = TempDir::new().unwrap();
+    let base = shipped("hole_loaded.toml");
+    sweep(
+        tmp.path(),
+        &[
+            base.to_str().unwrap(),
+            "--set",
+            "vehicle.sprung_mass=9000",
+            "-q",
+            "-o",
+            "s",
+        ],
+    )
+    .success();
+    let text = read(&base).replace(
+        "preset = \"light-truck-loaded\"",
+        "preset = \"light-truck-loaded\"\nsprung_mass = 9000.0",
+    );
+    std::fs::write(tmp.path().join("m.toml"), text).unwrap();
+    vdyn()
+        .current_dir(tmp.path())
+        .args(["run", "m.toml", "-q", "-o", "r"])
+        .assert()
+        .success();
+    let summary: serde_json::Value =
+        serde_json::from_str(&read(&tmp.path().join("r/hole_loaded/summary.json"))).unwrap();
+    let csv = read(&tmp.path().join("s/sweep.csv"));
+    for dof in vdyn::DOF_NAMES {
+        let want = summary["dofs"][dof]["amplitude"].as_f64().unwrap();
+        assert_eq!(
+            column(&csv, &format!("{dof}_amplitude")),
+            vec![want],
+            "{dof}"
+        );
+    }
+    // Not the preset's own 9700 kg: the key did something.
+    sweep(
+        tmp.path(),
+        &[base.to_str().unwrap(), "--stiffness", "1", "-q", "-o", "p"],
+    )
+    .success();
+    let preset = read(&tmp.path().join("p/sweep.csv"));
+    assert_ne!(
+        column(&preset, "xp_amplitude"),
+        column(&csv, "xp_amplitude")
+    );
+}
+
+/// Shards of a sweep with a `--set` axis and a factor axis merge into the unsharded sweep;
+/// the key names its column and its axis in sweep.json.
+#[test]
+fn shards_of_a_set_sweep_merge_into_the_whole_sweep() {
+    let tmp = TempDir::new().unwrap();
+    let base = shipped("hole_loaded.toml");
+    let args = [
+        base.to_str().unwrap(),
+        "--set",
+        "run.speed_kmh=30,50",
+        "--stiffness",
+        "0.9,1.1",
+        "-q",
+    ];
+    sweep(tmp.path(), &[&args[..], &["-o", "whole"]].concat()).success();
+    run_shards(tmp.path(), &args, 3, "shards");
+    vdyn()
+        .current_dir(tmp.path())
+        .args(["merge", "shards", "-o", "merged"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("merged 4 cases (0 failed)"));
+    let whole = read(&tmp.path().join("whole/sweep.csv"));
+    assert_eq!(whole, read(&tmp.path().join("merged/sweep.csv")));
+    assert_eq!(
+        read(&tmp.path().join("whole/sweep.json")),
+        read(&tmp.path().join("merged/sweep.json"))
+    );
+    assert!(
+        whole.starts_with("case,run.speed_kmh,stiffness,status,"),
+        "{}",
+        whole.lines().next().unwrap()
+    );
+    assert_eq!(column(&whole, "run.speed_kmh"), [30.0, 30.0, 50.0, 50.0]);
+    assert_eq!(column(&whole, "stiffness"), [0.9, 1.1, 0.9, 1.1]);
+    let json: serde_json::Value = serde_json::from_str(
+        &read(&tmp.path().join("whole/sweep.json"))
+            .replace(",\n", ",")
+            .replace('\n', ""),
+    )
+    .unwrap();
+    assert_eq!(
+        json["axes"],
+        serde_json::json!([
+            {"key": "run.speed_kmh", "values": [30.0, 50.0]},
+            {"kind": "stiffness", "values": [0.9, 1.1]}
+        ])
+    );
+    // A shard of another key is another sweep.
+    sweep(
+        tmp.path(),
+        &[
+            base.to_str().unwrap(),
+            "--set",
+            "road.depth=0.1,0.2",
+            "--stiffness",
+            "0.9,1.1",
+            "-q",
+            "--shard",
+            "1/3",
+            "-o",
+            "other",
+        ],
+    )
+    .success();
+    vdyn()
+        .current_dir(tmp.path())
+        .args([
+            "merge",
+            "shards/shard-0-of-3.json",
+            "other/shard-1-of-3.json",
+            "shards/shard-2-of-3.json",
+            "-o",
+            "bad",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("another sweep"));
 }

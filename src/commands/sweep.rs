@@ -62,9 +62,6 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     // Every value of every key, before any case runs (and before any output is written).
     for axis in &axes {
         if let Some(key) = axis.param.key() {
-            source
-                .check_numeric(key)
-                .with_context(|| format!("--set {key}"))?;
             for v in &axis.values {
                 source
                     .with_numbers(&[(key, *v)])

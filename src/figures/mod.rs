@@ -22,7 +22,7 @@ pub use curves::curve_figures;
 pub use history::History;
 pub use run::{compare_figures, run_figures};
 pub use seat::seat_figures;
-pub use sweep::{sweep_figure, SweepResults};
+pub use sweep::{amplitude_figure, sweep_figure, SweepResults};
 pub use tradeoff::{pareto_front, tradeoff_figure, Measure, SweepTable};
 
 use plot::{Figure, Panel, Series};

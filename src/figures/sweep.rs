@@ -124,10 +124,15 @@ impl SweepResults {
     }
 }
 
+/// Draw [`amplitude_figure`] into `dir/sweep_amplitudes.png` and `.svg`.
+pub fn sweep_figure(sweep: &SweepResults, dir: &Path) -> Result<Vec<PathBuf>> {
+    draw(&amplitude_figure(sweep), &dir.join("sweep_amplitudes"))
+}
+
 /// Amplitude of every DOF against the first axis (a factor, or a key labelled by the key);
 /// with two axes, one line per value of the second (paper Figs. 9-10). Failed cases are left
 /// out.
-pub fn sweep_figure(sweep: &SweepResults, dir: &Path) -> Result<Vec<PathBuf>> {
+pub fn amplitude_figure(sweep: &SweepResults) -> Figure {
     let first = &sweep.first;
     let groups: Vec<(String, Option<f64>)> = match &sweep.second {
         Some(b) => b
@@ -168,7 +173,7 @@ pub fn sweep_figure(sweep: &SweepResults, dir: &Path) -> Result<Vec<PathBuf>> {
         ),
         Param::Key(key) => (key.clone(), key.clone()),
     };
-    let fig = Figure {
+    Figure {
         title: format!(
             "{}: amplitude vs {what} (representative curves)",
             sweep.scenario
@@ -176,6 +181,5 @@ pub fn sweep_figure(sweep: &SweepResults, dir: &Path) -> Result<Vec<PathBuf>> {
         x_label,
         log_x: false,
         panels,
-    };
-    draw(&fig, &dir.join("sweep_amplitudes"))
+    }
 }
