@@ -343,3 +343,86 @@ fn equilibrium_is_found_past_free_play_and_stiff_stops() {
         }
     }
 }
+
+/// A shipped scenario with `[suspension] stiffness_scaling` set, and the given stiffness factors
+/// (front, rear).
+fn scaled(name: &str, scaling: &str, front: f64, rear: f64) -> vdyn::Simulation {
+    let text = std::fs::read_to_string(common::shipped(&format!("{name}.toml"))).unwrap();
+    assert!(text.contains("[suspension]\n"), "{name}");
+    let text = text.replace(
+        "[suspension]\n",
+        &format!("[suspension]\nstiffness_scaling = \"{scaling}\"\n"),
+    );
+    let mut s = common::scenario(&text);
+    s.suspension.factors.front_stiffness = front;
+    s.suspension.factors.rear_stiffness = rear;
+    vdyn::Simulation::prepare(s).unwrap()
+}
+
+/// `stiffness_scaling = "ride-height"`: the static equilibrium, all seven DOFs, is the same for
+/// every stiffness factor (to 1e-9 m or rad), on the nonlinear curves, with the stops and
+/// unilateral tyres, and on the linear model; with the default `"free-length"` it is not.
+/// The tangent stiffness is still the factor times the curve's.
+#[test]
+fn ride_height_scaling_keeps_the_static_equilibrium_for_every_factor() {
+    let factors = [(0.7, 0.7), (1.3, 1.3), (0.8, 1.25), (2.0, 0.5)];
+    for name in [
+        "hole_loaded",
+        "hole_loaded_realistic",
+        "cobblestone_loaded_linear",
+    ] {
+        let at_one = scaled(name, "ride-height", 1.0, 1.0).equilibrium;
+        assert_eq!(at_one, scaled(name, "free-length", 1.0, 1.0).equilibrium);
+        for (front, rear) in factors {
+            let s = scaled(name, "ride-height", front, rear);
+            for (k, (got, want)) in s.equilibrium.iter().zip(at_one).enumerate() {
+                assert!(
+                    (got - want).abs() < 1e-9,
+                    "{name} x{front}/x{rear}: DOF {k} {got} vs {want}"
+                );
+            }
+            let free = scaled(name, "free-length", front, rear).equilibrium;
+            assert!(
+                (free[4] - at_one[4]).abs() > 1e-3,
+                "{name}: free-length ride height changed by only {}",
+                free[4] - at_one[4]
+            );
+            // Same deflection at rest, `factor` times the slope there.
+            let base = scaled(name, "free-length", 1.0, 1.0);
+            let d = base.reference().static_deflection;
+            for (i, f) in [front, rear, front, rear].into_iter().enumerate() {
+                let slope =
+                    |sim: &vdyn::Simulation| sim.model.suspensions()[i].spring.tangent(d[i]);
+                let (got, want) = (slope(&s), f * slope(&base));
+                assert!(
+                    (got / want - 1.0).abs() < 1e-9,
+                    "{name} wheel {i}: {got} vs {want}"
+                );
+            }
+        }
+    }
+}
+
+/// Ride-height scaling of linear springs against the quarter car: the spring deflection at
+/// rest stays -(m_p / 4) g / k_s whatever the factor, and the frequencies are those of the
+/// quarter car with the spring rate times the factor.
+#[test]
+fn ride_height_scaling_of_a_quarter_car_matches_the_analytic_solution() {
+    let (mp, mu, ks, kt) = (1600.0, 40.0, 30_000.0, 200_000.0);
+    let g = 9.81;
+    let text = quarter_car_toml(mp, mu, ks, kt)
+        + "[suspension]\nstiffness_scaling = \"ride-height\"\nstiffness_factor = 1.5\n";
+    let s = sim(&text);
+    let want = -(mp / 4.0) * g / ks;
+    for d in s.reference().static_deflection {
+        assert!((d - want).abs() < 1e-9, "{d} vs {want}");
+    }
+    let ms = modes(&Linearisation::at(&s.model, &s.equilibrium));
+    let (f1, _) = quarter_car_hz(mp / 4.0, mu, 1.5 * ks, kt);
+    let bounce = ms.iter().find(|m| m.name == "bounce").unwrap();
+    assert!(
+        (bounce.natural_frequency_hz / f1 - 1.0).abs() < 1e-9,
+        "{} vs {f1}",
+        bounce.natural_frequency_hz
+    );
+}

@@ -922,3 +922,68 @@ fn seat_signals_are_weighted_by_their_axis() {
         ],
     );
 }
+
+/// A sweep over a key (`--set`): every DOF's amplitude against the key's values, the x axis
+/// labelled by the key. The points are those of the (hand-made) sweep file.
+#[test]
+fn a_set_sweep_figure_plots_every_dof_against_the_key() {
+    let tmp = TempDir::new().unwrap();
+    let path = tmp.path().join("speed/sweep.json");
+    let speeds = [10.0, 25.0, 80.0];
+    let amps = [0.01, 0.03, 0.02];
+    let cases: Vec<_> = (0..3)
+        .map(|k| case(k, serde_json::json!([speeds[k]]), amps[k]))
+        .collect();
+    write_sweep(
+        &path,
+        serde_json::json!([{"key": "run.speed_kmh", "values": speeds}]),
+        &cases,
+    );
+    let sweep = vdyn::figures::SweepResults::read(&path).unwrap();
+    let fig = vdyn::figures::amplitude_figure(&sweep);
+    assert_eq!(fig.x_label, "run.speed_kmh");
+    assert!(
+        fig.title.contains("amplitude vs run.speed_kmh"),
+        "{}",
+        fig.title
+    );
+    assert_eq!(fig.panels.len(), 7);
+    let want: Vec<(f64, f64)> = speeds.into_iter().zip(amps).collect();
+    for (p, dof) in fig.panels.iter().zip(vdyn::DOF_NAMES) {
+        assert!(
+            p.y_label.starts_with(&format!("{dof} amplitude")),
+            "{}",
+            p.y_label
+        );
+        assert_eq!(p.series.len(), 1);
+        assert_eq!(p.series[0].points, want, "{dof}");
+    }
+
+    // The command: a speed sweep of a shipped scenario, drawn by --plot and by plot sweep.
+    let t = tmp.path();
+    vdyn()
+        .current_dir(t)
+        .arg("sweep")
+        .arg(shipped("hole_loaded.toml"))
+        .args(["--set", "run.speed_kmh=20,40", "-q", "--plot", "-o", "sp"])
+        .assert()
+        .success();
+    check_png(&t.join("sp/sweep_amplitudes.png"), 7);
+    check_svg(
+        &t.join("sp/sweep_amplitudes.svg"),
+        &[
+            "run.speed_kmh",
+            "xp amplitude (m)",
+            "amplitude vs run.speed_kmh",
+        ],
+    );
+    vdyn()
+        .current_dir(t)
+        .args(["plot", "sweep", "sp", "-o", "sp2"])
+        .assert()
+        .success();
+    assert_eq!(
+        common::read(&t.join("sp/sweep_amplitudes.svg")),
+        common::read(&t.join("sp2/sweep_amplitudes.svg"))
+    );
+}

@@ -115,6 +115,10 @@ fn docs_state_every_default_of_the_code() {
         number(&cell(doc, susp, 0, "damping_factor", "default")),
         defaults::DAMPING_FACTOR
     );
+    assert_eq!(
+        cell(doc, susp, 0, "stiffness_scaling", "default"),
+        format!("`{}`", defaults::STIFFNESS_SCALING)
+    );
 
     let road = "## `[road]`";
     assert_eq!(
@@ -209,6 +213,10 @@ fn an_empty_scenario_gets_the_documented_defaults() {
     assert_eq!(s.suspension.model, SuspensionModel::Nonlinear);
     assert_eq!(s.suspension.kinematics, Kinematics::SmallAngle);
     assert_eq!(s.suspension.factors, vdyn::scenario::Factors::ONE);
+    assert_eq!(
+        s.suspension.stiffness_scaling,
+        vdyn::scenario::StiffnessScaling::FreeLength
+    );
     assert_eq!(
         s.road.feature,
         vdyn::model::Feature::Cobblestone {

@@ -269,4 +269,41 @@ duration = 1.0
         assert!(msg("run..speed_kmh", 1.0).contains("dotted key path"));
         assert!(msg("run.speed_kmh.x", 1.0).contains("`run.speed_kmh` the number 40"));
     }
+
+    /// The curve and profile files are read once, by the first scenario made from the source;
+    /// the cases after it do not read them again (they are gone here).
+    #[test]
+    fn files_are_read_once_per_source() {
+        let dir = tempfile::TempDir::new().unwrap();
+        let curves = Path::new(env!("CARGO_MANIFEST_DIR")).join("curves");
+        std::fs::copy(curves.join("front_spring.csv"), dir.path().join("s.csv")).unwrap();
+        std::fs::write(
+            dir.path().join("p.csv"),
+            "distance_m,left_m\n0,0\n1,0.01\n2,0\n",
+        )
+        .unwrap();
+        let text = r#"
+[vehicle]
+preset = "light-truck-loaded"
+front.spring = "s.csv"
+[road]
+kind = "profile"
+file = "p.csv"
+[run]
+speed_kmh = 40.0
+duration = 1.0
+"#;
+        let file = dir.path().join("t.toml");
+        let s = ScenarioSource::new(text.into(), &file, dir.path()).unwrap();
+        let base = s.scenario().unwrap();
+        assert_eq!(
+            s.files().paths(),
+            vec![dir.path().join("p.csv"), dir.path().join("s.csv")]
+        );
+        std::fs::remove_file(dir.path().join("s.csv")).unwrap();
+        std::fs::remove_file(dir.path().join("p.csv")).unwrap();
+        let case = s.with_numbers(&[("run.speed_kmh", 40.0)]).unwrap();
+        assert_eq!(case, base);
+        assert!(Scenario::from_toml(text, &file, dir.path()).is_err());
+    }
 }
