@@ -531,6 +531,17 @@ fn bad_set_keys_and_values_are_exit_2_before_any_case_runs() {
             .stderr(predicate::str::contains(needle));
     }
     assert!(!tmp.path().join("out").exists());
+    // A mistake in the base file itself is named with its line, as `vdyn run` names it.
+    let typo = read(&shipped("hole_loaded.toml")).replace("speed_kmh", "sped_kmh");
+    std::fs::write(tmp.path().join("typo.toml"), typo).unwrap();
+    sweep(
+        tmp.path(),
+        &["typo.toml", "--set", "road.depth=0.1", "-o", "out"],
+    )
+    .code(2)
+    .stderr(predicate::str::contains("unknown field `sped_kmh`"))
+    .stderr(predicate::str::contains("line"));
+    assert!(!tmp.path().join("out").exists());
 }
 
 /// The summary value of a sweep column: `x1_amplitude` is `dofs.x1.amplitude`,

@@ -17,6 +17,8 @@ pub struct ScenarioSource {
     file: PathBuf,
     dir: PathBuf,
     files: FileCache,
+    /// Whether [`ScenarioSource::set`] changed the table.
+    edited: bool,
 }
 
 impl ScenarioSource {
@@ -33,6 +35,7 @@ impl ScenarioSource {
             file: file.to_path_buf(),
             dir: dir.to_path_buf(),
             files: FileCache::new(),
+            edited: false,
         })
     }
 
@@ -55,11 +58,18 @@ impl ScenarioSource {
     /// made from this source has, such as a command-line flag standing for a scenario key).
     pub fn set(&mut self, key: &str, value: toml::Value) -> Result<()> {
         let path = self.path_of(key)?;
-        set_in(&mut self.table, &path, value).map_err(|m| self.invalid(key, m))
+        set_in(&mut self.table, &path, value).map_err(|m| self.invalid(key, m))?;
+        self.edited = true;
+        Ok(())
     }
 
-    /// The scenario as written (with the keys of [`ScenarioSource::set`]).
+    /// The scenario as written (with the keys of [`ScenarioSource::set`]). Its text is
+    /// validated first, so that an error in the file names its line and column.
     pub fn scenario(&self) -> Result<Scenario> {
+        let written = Scenario::from_toml_cached(&self.text, &self.file, &self.dir, &self.files)?;
+        if !self.edited {
+            return Ok(written);
+        }
         Scenario::from_table(&self.table, &self.file, &self.dir, Some(&self.files))
     }
 
