@@ -484,7 +484,7 @@ impl Run<'_> {
                     + E6 * k[5][i]
                     + E7 * k[6][i]);
             let sk = self.settings.atol + self.settings.rtol * y[i].abs().max(y1[i].abs());
-            sum += (e / sk) * (e / sk);
+            sum = f64::max(sum, (e / sk).abs());
         }
         // Dense output coefficients.
         let d = &mut self.dense;
@@ -505,7 +505,7 @@ impl Run<'_> {
                     + D6 * k[5][i]
                     + D7 * k[6][i]);
         }
-        (sum / NSTATE as f64).sqrt()
+        sum
     }
 
     /// The initial step of Hairer's code (`hinit`), for order 5.
@@ -749,57 +749,38 @@ impl Run<'_> {
                 }
             }
         }
-        // Tyre forces: an interior quarter point above (below) both neighbours is refined by
-        // golden-section search between them.
+        // Tyre forces: an interior quarter point above (below) both neighbours is refined to
+        // the vertex of the parabola through the three.
         let mut segments = [0; 4];
-        let mut tyre_forces = |th: f64| -> [f64; 4] {
-            let tt = t + th * h;
-            let state = if th == 0.0 {
-                *y
-            } else if th == 1.0 {
-                *y1
-            } else {
-                self.dense.state(tt)
-            };
-            let (z, zd) = self.model.wheel_inputs(tt, &mut segments);
+        let f: [[f64; 4]; 5] = std::array::from_fn(|k| {
+            let th = k as f64 / 4.0;
+            let (z, zd) = self.model.wheel_inputs(t + th * h, &mut segments);
             std::array::from_fn(|i| {
-                self.model.tyres()[i].force(state[i] - z[i], state[DOF + i] - zd[i])
+                let (x, xd) = match k {
+                    0 => (y[i], y[DOF + i]),
+                    4 => (y1[i], y1[DOF + i]),
+                    _ => (
+                        self.dense.component(th, i),
+                        self.dense.component(th, DOF + i),
+                    ),
+                };
+                self.model.tyres()[i].force(x - z[i], xd - zd[i])
             })
-        };
-        let f: [[f64; 4]; 5] = std::array::from_fn(|k| tyre_forces(k as f64 / 4.0));
+        });
         #[allow(clippy::needless_range_loop)] // `i` indexes the wheels of every row of `f`
         for i in 0..4 {
             for k in 1..4 {
                 let (l, c, r) = (f[k - 1][i], f[k][i], f[k + 1][i]);
-                let sign = if c > l && c >= r {
-                    1.0
-                } else if c < l && c <= r {
-                    -1.0
-                } else {
+                if !((c > l && c >= r) || (c < l && c <= r)) {
                     continue;
-                };
-                const INV_PHI: f64 = 0.618_033_988_749_894_8;
-                let (mut a, mut b) = ((k - 1) as f64 / 4.0, (k + 1) as f64 / 4.0);
-                let mut x1 = b - INV_PHI * (b - a);
-                let mut x2 = a + INV_PHI * (b - a);
-                let mut f1 = sign * tyre_forces(x1)[i];
-                let mut f2 = sign * tyre_forces(x2)[i];
-                while b - a > 1e-6 {
-                    if f1 > f2 {
-                        b = x2;
-                        x2 = x1;
-                        f2 = f1;
-                        x1 = b - INV_PHI * (b - a);
-                        f1 = sign * tyre_forces(x1)[i];
-                    } else {
-                        a = x1;
-                        x1 = x2;
-                        f1 = f2;
-                        x2 = a + INV_PHI * (b - a);
-                        f2 = sign * tyre_forces(x2)[i];
-                    }
                 }
-                let te = t + 0.5 * (a + b) * h;
+                let curvature = l - 2.0 * c + r;
+                let offset = if curvature != 0.0 {
+                    (0.5 * (l - r) / curvature).clamp(-1.0, 1.0)
+                } else {
+                    0.0
+                };
+                let te = t + (k as f64 + offset) / 4.0 * h;
                 if te > t + tol && te < t1 - tol && n < EXTREMES {
                     out[n] = Some(te);
                     n += 1;

@@ -13,6 +13,9 @@ use std::sync::{Arc, Mutex};
 #[derive(Debug, Default)]
 pub struct FileCache {
     texts: Mutex<BTreeMap<PathBuf, Arc<str>>>,
+    /// Curves parsed from those texts, by path and header (parsing a table costs more than
+    /// validating the rest of a scenario).
+    curves: Mutex<BTreeMap<(PathBuf, [&'static str; 2]), crate::curve::Curve>>,
 }
 
 impl FileCache {
@@ -33,6 +36,25 @@ impl FileCache {
             .entry(path.to_path_buf())
             .or_insert(text)
             .clone())
+    }
+
+    /// The curve `path` holds, read as a table with `header`: from the cache, or read and
+    /// parsed (and kept) the first time. Malformed tables are not kept.
+    pub fn curve(&self, path: &Path, header: [&'static str; 2]) -> Result<crate::curve::Curve> {
+        let key = (path.to_path_buf(), header);
+        if let Some(c) = self.lock_curves().get(&key) {
+            return Ok(c.clone());
+        }
+        let text = self.read(path)?;
+        let curve = crate::curve::Curve::from_csv(&path.display().to_string(), &text, header)?;
+        Ok(self.lock_curves().entry(key).or_insert(curve).clone())
+    }
+
+    fn lock_curves(
+        &self,
+    ) -> std::sync::MutexGuard<'_, BTreeMap<(PathBuf, [&'static str; 2]), crate::curve::Curve>>
+    {
+        self.curves.lock().unwrap_or_else(|p| p.into_inner())
     }
 
     /// The paths read so far, in order.

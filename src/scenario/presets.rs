@@ -98,21 +98,35 @@ const BUILTIN_CURVES: [(&str, &str); 6] = [
 /// Prefix marking an embedded curve in an [`ElementSpec::File`](super::raw::ElementSpec::File).
 pub const BUILTIN_PREFIX: &str = "builtin:";
 
-/// The embedded curve `name` (e.g. `front_spring`), if there is one.
+/// The embedded curve `name` (e.g. `front_spring`), if there is one. Each is parsed once per
+/// process (a sweep validates the scenario of every case, and parsing a table costs more than
+/// the rest of that validation).
 pub fn builtin_curve(name: &str) -> Option<Result<Curve>> {
-    BUILTIN_CURVES
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(n, text)| {
-            let header = if n.ends_with("spring") {
-                SPRING_HEADER
-            } else if n.ends_with("stop") {
-                STOP_HEADER
-            } else {
-                DAMPER_HEADER
-            };
-            Curve::from_csv(&format!("{BUILTIN_PREFIX}{n}"), text, header)
-        })
+    static PARSED: std::sync::OnceLock<Vec<Result<Curve, String>>> = std::sync::OnceLock::new();
+    let parsed = PARSED.get_or_init(|| {
+        BUILTIN_CURVES
+            .iter()
+            .map(|(n, text)| {
+                let header = if n.ends_with("spring") {
+                    SPRING_HEADER
+                } else if n.ends_with("stop") {
+                    STOP_HEADER
+                } else {
+                    DAMPER_HEADER
+                };
+                Curve::from_csv(&format!("{BUILTIN_PREFIX}{n}"), text, header)
+                    .map_err(|e| e.to_string())
+            })
+            .collect()
+    });
+    let k = BUILTIN_CURVES.iter().position(|(n, _)| *n == name)?;
+    // An embedded table that does not parse cannot happen in a tested build; it is still an
+    // error, not a panic.
+    Some(parsed[k].clone().map_err(|message| crate::Error::Table {
+        source_name: format!("{BUILTIN_PREFIX}{name}"),
+        row: None,
+        message,
+    }))
 }
 
 /// The preset's `[vehicle]` table, or `None` for an unknown name. The error (embedded text that

@@ -84,6 +84,16 @@ impl<'a> Ctx<'a> {
         self.dir.join(rel)
     }
 
+    /// The curve file `rel`, read as a table with `header` (through the cache, if any).
+    fn curve(&self, rel: &str, header: [&'static str; 2]) -> Result<Curve> {
+        match self.files {
+            Some(cache) => cache.curve(&self.path(rel), header),
+            None => self
+                .read(rel)
+                .and_then(|(name, text)| Curve::from_csv(&name, &text, header)),
+        }
+    }
+
     fn read(&self, rel: &str) -> Result<(String, std::sync::Arc<str>)> {
         let path = self.path(rel);
         let text = match self.files {
@@ -111,8 +121,7 @@ impl<'a> Ctx<'a> {
                         .map(Element::Table);
                 }
                 let header = if spring { SPRING_HEADER } else { DAMPER_HEADER };
-                self.read(f)
-                    .and_then(|(name, text)| Curve::from_csv(&name, &text, header))
+                self.curve(f, header)
                     .map(Element::Table)
                     .map_err(|e| self.referenced(key, e))
             }
@@ -283,8 +292,7 @@ impl<'a> Ctx<'a> {
                         Err(self.invalid(&fkey, format!("no built-in curve `{name}`")))
                     })?,
                     None => self
-                        .read(f)
-                        .and_then(|(name, text)| Curve::from_csv(&name, &text, STOP_HEADER))
+                        .curve(f, STOP_HEADER)
                         .map_err(|e| self.referenced(&fkey, e))?,
                 };
                 check_stop_table(&curve).map_err(|m| {
