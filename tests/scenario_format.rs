@@ -183,6 +183,17 @@ fn docs_state_every_default_of_the_code() {
         cell(doc, run, 0, "history_format", "default"),
         format!("`{}`", defaults::HISTORY_FORMAT.name())
     );
+    assert_eq!(
+        cell(doc, run, 0, "integrator", "default"),
+        format!("`{}`", defaults::RUN_INTEGRATOR.name())
+    );
+    for (key, value) in [
+        ("rtol", defaults::RUN_RTOL),
+        ("atol", defaults::RUN_ATOL),
+        ("max_step", defaults::RUN_MAX_STEP),
+    ] {
+        assert_eq!(number(&cell(doc, run, 0, key, "default")), value, "{key}");
+    }
     let initial = match defaults::RUN_INITIAL {
         Initial::Static => "`static`",
         Initial::Zero => "`zero`",
