@@ -105,7 +105,7 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     };
     let header = SweepHeader {
         scenario: sw.base.name.clone(),
-        scenario_toml: source.text().to_string(),
+        scenario_toml: source.recorded_text(),
         axes: sw.axes.clone(),
         total_cases: total,
         shard,

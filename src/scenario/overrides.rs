@@ -44,6 +44,18 @@ impl ScenarioSource {
         &self.text
     }
 
+    /// The scenario a sweep records in `sweep.json`: the file's text as written or, when keys
+    /// were set on it (the command line's `--integrator` or `--history-format`), its table with
+    /// them, written out again (comments and layout are then lost, the values kept), so that
+    /// the record says how the cases were run.
+    pub fn recorded_text(&self) -> String {
+        if self.edited {
+            toml::to_string(&self.table).unwrap_or_else(|_| self.text.clone())
+        } else {
+            self.text.clone()
+        }
+    }
+
     /// The scenario file, as messages name it.
     pub fn file(&self) -> &Path {
         &self.file
