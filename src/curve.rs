@@ -121,12 +121,14 @@ impl Curve {
     pub fn eval_from(&self, q: f64, segment: &mut usize) -> f64 {
         let segs = self.segments.as_slice();
         let mut i = (*segment).min(segs.len() - 1);
-        // The end segments are unbounded, so both walks stop inside the table. A NaN `q`
-        // compares false and leaves the segment as it was.
+        // The end segments are unbounded, so both walks stop inside the table for any finite
+        // `q`; +inf passes `q >= hi` even on the last segment (whose `hi` is +inf), so the
+        // upward walk also stops there: every `q` has a segment, +-inf the end ones. A NaN
+        // `q` compares false and leaves the segment as it was.
         while q < segs[i].lo {
             i -= 1;
         }
-        while q >= segs[i].hi {
+        while q >= segs[i].hi && i + 1 < segs.len() {
             i += 1;
         }
         *segment = i;
@@ -300,6 +302,25 @@ mod tests {
         }
         assert!(c.eval_cached(f64::NAN, &mut cache).is_nan());
         assert_eq!(c.eval_cached(1.0, &mut cache), 1.0);
+    }
+
+    #[test]
+    fn infinite_queries_take_the_end_segments() {
+        let c = tri();
+        for start in 0..2 {
+            let mut seg = start;
+            assert_eq!(c.eval_from(f64::INFINITY, &mut seg), f64::INFINITY);
+            assert_eq!(seg, 1);
+            assert_eq!(c.eval_from(f64::NEG_INFINITY, &mut seg), f64::NEG_INFINITY);
+            assert_eq!(seg, 0);
+        }
+        let mut cache = SegmentCache::default();
+        for q in [f64::INFINITY, 1.0, f64::NEG_INFINITY, f64::INFINITY] {
+            assert_eq!(c.eval_cached(q, &mut cache), c.eval(q), "q = {q}");
+        }
+        assert_eq!(c.eval(f64::INFINITY), f64::INFINITY);
+        assert_eq!(c.slope_at(f64::NEG_INFINITY), 3.0);
+        assert!(c.eval_cached(f64::NAN, &mut cache).is_nan());
     }
 
     #[test]

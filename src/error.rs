@@ -76,6 +76,11 @@ pub enum Error {
     #[error("{}: no static equilibrium found: {message}", file.display())]
     NoEquilibrium { file: PathBuf, message: String },
 
+    /// The model linearised at its static equilibrium cannot be analysed: its Jacobian is not
+    /// finite (a parameter beyond double precision's range) or an eigen-solver did not converge.
+    #[error("{}: the model linearised at its static equilibrium is unusable: {message}", file.display())]
+    Linearisation { file: PathBuf, message: String },
+
     /// The state became non-finite or absurdly large (beyond 1e6) during a run.
     #[error(
         "the simulation diverged at t = {time} s (the state is no longer finite or has passed \
@@ -195,6 +200,7 @@ impl Error {
             | Error::Read { .. }
             | Error::Unstable { .. }
             | Error::NoEquilibrium { .. }
+            | Error::Linearisation { .. }
             | Error::Merge { .. }
             | Error::ThreadPool { .. }
             | Error::MissingColumn { .. }

@@ -45,7 +45,13 @@ impl Stability {
         step: f64,
         file: &std::path::Path,
     ) -> Result<Stability> {
-        let eigenvalues = one_sided_eigenvalues(model, &rest_state(equilibrium));
+        let eigenvalues =
+            one_sided_eigenvalues(model, &rest_state(equilibrium)).map_err(|message| {
+                Error::Linearisation {
+                    file: file.to_path_buf(),
+                    message,
+                }
+            })?;
         let lambda_max = eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max);
         let step_limit = rk4::largest_stable_step(&eigenvalues);
         if !rk4::is_stable(step, &eigenvalues) {

@@ -39,7 +39,7 @@ fn quarter_car_hz(ms: f64, mu: f64, ks: f64, kt: f64) -> (f64, f64) {
 fn quarter_car_frequencies_match_the_analytic_two_dof_solution() {
     let (mp, mu, ks, kt) = (1600.0, 40.0, 30_000.0, 200_000.0);
     let s = sim(&quarter_car_toml(mp, mu, ks, kt));
-    let ms = modes(&Linearisation::at(&s.model, &s.equilibrium));
+    let ms = modes(&Linearisation::at(&s.model, &s.equilibrium).unwrap());
     let (f1, f2) = quarter_car_hz(mp / 4.0, mu, ks, kt);
     let bounce = ms
         .iter()
@@ -69,7 +69,7 @@ fn truck_roll_mode_is_decoupled_from_bounce_and_pitch() {
         let s = sim(&format!(
             "[vehicle]\npreset = \"{preset}\"\n[run]\nspeed_kmh = 40\nduration = 1\n"
         ));
-        let ms = modes(&Linearisation::at(&s.model, &s.equilibrium));
+        let ms = modes(&Linearisation::at(&s.model, &s.equilibrium).unwrap());
         let names: Vec<&str> = ms.iter().map(|m| m.name.as_str()).collect();
         for want in ["bounce", "pitch", "roll"] {
             assert_eq!(
@@ -108,7 +108,7 @@ fn mode_frequencies_match_simulated_free_response() {
     let base = "[vehicle]\npreset = \"light-truck-loaded\"\nfront.tire_damping = 0.0\nrear.tire_damping = 0.0\n\
         front.damper = 0.0\nrear.damper = 0.0\n[suspension]\nmodel = \"linear\"\n";
     let s = sim(&format!("{base}[run]\nspeed_kmh = 0\nduration = 1\n"));
-    for m in modes(&Linearisation::at(&s.model, &s.equilibrium))
+    for m in modes(&Linearisation::at(&s.model, &s.equilibrium).unwrap())
         .iter()
         .filter(|m| m.name == "bounce" || m.name == "roll")
     {
@@ -145,7 +145,7 @@ fn bounce_transmissibility_is_one_at_zero_frequency() {
         sim("[vehicle]\npreset = \"light-truck-loaded\"\n[run]\nspeed_kmh = 40\nduration = 1\n");
     let r = frf::response(
         &s.model,
-        &Linearisation::at(&s.model, &s.equilibrium),
+        &Linearisation::at(&s.model, &s.equilibrium).unwrap(),
         FrfInput::Road { delay: 0.0 },
         [0.0, 0.0],
         &[1e-4],
@@ -185,7 +185,7 @@ fn frf_matches_steady_state_sine_runs() {
         let delay = s.model.vehicle().wheelbase() / s.model.speed();
         let h = frf::response(
             &s.model,
-            &Linearisation::at(&s.model, &s.equilibrium),
+            &Linearisation::at(&s.model, &s.equilibrium).unwrap(),
             FrfInput::Road { delay },
             [0.0, 0.0],
             &[f],
@@ -417,7 +417,7 @@ fn ride_height_scaling_of_a_quarter_car_matches_the_analytic_solution() {
     for d in s.reference().static_deflection {
         assert!((d - want).abs() < 1e-9, "{d} vs {want}");
     }
-    let ms = modes(&Linearisation::at(&s.model, &s.equilibrium));
+    let ms = modes(&Linearisation::at(&s.model, &s.equilibrium).unwrap());
     let (f1, _) = quarter_car_hz(mp / 4.0, mu, 1.5 * ks, kt);
     let bounce = ms.iter().find(|m| m.name == "bounce").unwrap();
     assert!(

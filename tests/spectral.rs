@@ -289,7 +289,7 @@ fn identical_tracks_give_the_in_phase_frequency_response() {
     let delay = sim.scenario.vehicle.cg_to_front + sim.scenario.vehicle.cg_to_rear;
     let n = frf::log_frequencies(0.02, 5.0, points);
     let f: Vec<f64> = n.iter().map(|n| v * n).collect();
-    let lin = Linearisation::at(&sim.model, &sim.equilibrium);
+    let lin = Linearisation::at(&sim.model, &sim.equilibrium).unwrap();
     let h = frf::response(
         &sim.model,
         &lin,

@@ -344,7 +344,9 @@ fn crossing_frequency(samples: &[(f64, f64)]) -> f64 {
 fn eigenfrequencies_match_simulated_free_responses() {
     let q = equilibrium_of_undamped();
     let model_sim = sim(&undamped_linear("\"static\"", 1.0, 1e-4));
-    let modes = analysis::modes::undamped_modes(&analysis::Linearisation::at(&model_sim.model, &q));
+    let modes = analysis::modes::undamped_modes(
+        &analysis::Linearisation::at(&model_sim.model, &q).unwrap(),
+    );
     assert_eq!(modes.len(), DOF);
     for mode in &modes {
         let f = mode.frequency_hz;
@@ -515,7 +517,7 @@ fn zeta_053_truck(step: f64, steps: u32) -> String {
 #[test]
 fn rk4_stability_check_uses_the_whole_stability_region() {
     let probe = sim(&zeta_053_truck(1e-4, 100));
-    let eig = vdyn::analysis::one_sided_eigenvalues(&probe.model, &probe.initial_state);
+    let eig = vdyn::analysis::one_sided_eigenvalues(&probe.model, &probe.initial_state).unwrap();
     let fastest = eig
         .iter()
         .copied()

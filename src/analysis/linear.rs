@@ -3,8 +3,10 @@
 //! with the diagonal mass matrix `M`, so that `M q'' + C q' + K q = forcing` near the state.
 //! Equilibrium, modes, frequency response and the step stability check all build on this.
 
-use crate::model::{Model, State, DOF, NSTATE};
-use nalgebra::{Complex, SMatrix};
+use crate::error::Error;
+use crate::model::{Model, State, DOF, DOF_NAMES, NSTATE};
+use crate::sim::Simulation;
+use nalgebra::{Complex, SMatrix, Schur, SymmetricEigen};
 
 /// The 14x14 state matrix `A = df/dy`.
 pub type StateMatrix = SMatrix<f64, NSTATE, NSTATE>;
@@ -58,6 +60,58 @@ pub fn jacobian(model: &Model, t: f64, y: &State, diff: Difference) -> StateMatr
     a
 }
 
+/// Iterations allowed to each eigen-solver (nalgebra's Schur and symmetric QR iterations count
+/// them over the whole matrix; LAPACK allows 30 per eigenvalue, 420 for 14). A finite matrix of
+/// this size converges in a few dozen; one with non-finite or absurd entries would iterate
+/// forever without a limit.
+pub const MAX_EIGEN_ITERATIONS: usize = 100 * NSTATE;
+
+/// The name of state component `j`: a DOF's displacement or velocity.
+fn state_name(j: usize) -> String {
+    if j < DOF {
+        format!("{} displacement", DOF_NAMES[j])
+    } else {
+        format!("{} velocity", DOF_NAMES[j - DOF])
+    }
+}
+
+/// The name of the rate of state component `i`: a DOF's velocity or acceleration.
+fn rate_name(i: usize) -> String {
+    if i < DOF {
+        format!("{} velocity", DOF_NAMES[i])
+    } else {
+        format!("{} acceleration", DOF_NAMES[i - DOF])
+    }
+}
+
+/// An error naming the first non-finite entry of a Jacobian, if there is one.
+fn check_finite(a: &StateMatrix) -> Result<(), String> {
+    let Some((k, v)) = a.iter().enumerate().find(|(_, v)| !v.is_finite()) else {
+        return Ok(());
+    };
+    // Column-major: entry k is row k % NSTATE, column k / NSTATE.
+    let (i, j) = (k % NSTATE, k / NSTATE);
+    Err(format!(
+        "the derivative of the {} with respect to the {} is {v}: a vehicle parameter (a \
+         length, mass, inertia, rate or curve) is too large or too small for double precision",
+        rate_name(i),
+        state_name(j)
+    ))
+}
+
+/// The eigenvalues of a state matrix (unsorted), by a Schur decomposition limited to
+/// [`MAX_EIGEN_ITERATIONS`]; an error for a non-finite matrix or one that does not converge.
+pub fn eigenvalues_of(a: &StateMatrix) -> Result<Vec<Complex<f64>>, String> {
+    check_finite(a)?;
+    let schur = Schur::try_new(*a, f64::EPSILON, MAX_EIGEN_ITERATIONS).ok_or_else(|| {
+        format!(
+            "the eigenvalues of its state matrix did not converge in {MAX_EIGEN_ITERATIONS} \
+             iterations"
+        )
+    })?;
+    Ok(schur.complex_eigenvalues().iter().copied().collect())
+}
+
 /// The state at rest at the given displacements.
 pub fn rest_state(q: &[f64; DOF]) -> State {
     let mut y = [0.0; NSTATE];
@@ -79,43 +133,114 @@ pub struct Linearisation {
     pub k: DofMatrix,
     /// Tangent damping `C = -M d(q'')/dq'`, N s/m.
     pub c: DofMatrix,
+    /// Eigenvalues of `a`, sorted by modulus (see [`Linearisation::eigenvalues`]).
+    eigenvalues: Vec<Complex<f64>>,
+    /// The eigen-decomposition of `M^-1/2 K M^-1/2` (symmetrised), for the undamped modes.
+    symmetric: SymmetricEigen<f64, nalgebra::Const<DOF>>,
 }
 
 impl Linearisation {
-    /// Linearise `model` at rest at `q`.
-    pub fn at(model: &Model, q: &[f64; DOF]) -> Linearisation {
+    /// Linearise `model` at rest at `q`, with the eigenvalues of the state matrix and the
+    /// symmetric eigen-decomposition of the undamped problem. An error (with the reason) when
+    /// the Jacobian is not finite or an eigen-solver does not converge.
+    pub fn at(model: &Model, q: &[f64; DOF]) -> Result<Linearisation, String> {
         let a = jacobian(model, 0.0, &rest_state(q), Difference::Central);
+        let mut eigenvalues = eigenvalues_of(&a)?;
+        eigenvalues.sort_by(|x, y| x.norm().total_cmp(&y.norm()).then(x.im.total_cmp(&y.im)));
         let m = model.mass_diagonal();
-        Linearisation {
+        let sq: [f64; DOF] = std::array::from_fn(|i| m[i].sqrt());
+        let s = DofMatrix::from_fn(|i, j| -sq[i] * a[(DOF + i, j)] / sq[j]);
+        let s = (s + s.transpose()) * 0.5;
+        let symmetric = s
+            .iter()
+            .all(|v| v.is_finite())
+            .then(|| SymmetricEigen::try_new(s, f64::EPSILON, MAX_EIGEN_ITERATIONS))
+            .flatten()
+            .ok_or_else(|| {
+                "its undamped eigenproblem M^-1/2 K M^-1/2 is not finite or did not converge"
+                    .to_string()
+            })?;
+        Ok(Linearisation {
             q: *q,
             k: DofMatrix::from_fn(|i, j| -m[i] * a[(DOF + i, j)]),
             c: DofMatrix::from_fn(|i, j| -m[i] * a[(DOF + i, DOF + j)]),
             a,
             m,
-        }
+            eigenvalues,
+            symmetric,
+        })
+    }
+
+    /// [`Linearisation::at`] the static equilibrium of `sim`, road at `t = 0`; its errors are
+    /// [`Error::Linearisation`] naming the scenario file (input errors).
+    pub fn at_equilibrium(sim: &Simulation) -> crate::Result<Linearisation> {
+        Linearisation::at(&sim.model, &sim.equilibrium).map_err(|message| Error::Linearisation {
+            file: sim.scenario.source.clone(),
+            message,
+        })
     }
 
     /// Eigenvalues `lambda` (1/s) of the state matrix, sorted by modulus: complex pairs
     /// `-zeta w_n +- i w_d` for oscillating modes, real for overdamped motions.
     pub fn eigenvalues(&self) -> Vec<Complex<f64>> {
-        let mut l: Vec<Complex<f64>> = self.a.complex_eigenvalues().iter().copied().collect();
-        l.sort_by(|x, y| x.norm().total_cmp(&y.norm()).then(x.im.total_cmp(&y.im)));
-        l
+        self.eigenvalues.clone()
+    }
+
+    /// The symmetric eigen-decomposition of `M^-1/2 K M^-1/2`: `omega^2` and the mass-scaled
+    /// mode shapes of the undamped modes.
+    pub(crate) fn undamped_eigen(&self) -> &SymmetricEigen<f64, nalgebra::Const<DOF>> {
+        &self.symmetric
     }
 }
 
 /// The eigenvalues of the state matrices at `y` from forward and from backward differences
 /// (14 of each), so that a kink of a curve at the linearisation point counts with each side's
-/// slope, the stiffer one included: what an explicit step must stay stable for.
-pub fn one_sided_eigenvalues(model: &Model, y: &State) -> Vec<Complex<f64>> {
-    [Difference::Forward, Difference::Backward]
-        .into_iter()
-        .flat_map(|d| {
-            jacobian(model, 0.0, y, d)
-                .complex_eigenvalues()
-                .iter()
-                .copied()
-                .collect::<Vec<_>>()
-        })
-        .collect()
+/// slope, the stiffer one included: what an explicit step must stay stable for. An error (the
+/// reason) as for [`eigenvalues_of`].
+pub fn one_sided_eigenvalues(model: &Model, y: &State) -> Result<Vec<Complex<f64>>, String> {
+    let mut all = Vec::with_capacity(2 * NSTATE);
+    for d in [Difference::Forward, Difference::Backward] {
+        all.extend(eigenvalues_of(&jacobian(model, 0.0, y, d))?);
+    }
+    Ok(all)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn non_finite_state_matrices_are_refused_without_iterating() {
+        for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+            let mut a = StateMatrix::identity();
+            a[(DOF + 2, 2)] = bad;
+            let e = eigenvalues_of(&a).unwrap_err();
+            assert!(
+                e.contains(&format!("{} acceleration", DOF_NAMES[2]))
+                    && e.contains(&format!("{} displacement", DOF_NAMES[2])),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
+    fn bounded_eigenvalues_of_a_finite_matrix_are_nalgebras() {
+        // A damped oscillator per DOF: lambda = -1 +- 2i, |lambda|^2 = 5.
+        let mut a = StateMatrix::zeros();
+        for i in 0..DOF {
+            a[(i, DOF + i)] = 1.0;
+            a[(DOF + i, i)] = -5.0;
+            a[(DOF + i, DOF + i)] = -2.0;
+        }
+        let l = eigenvalues_of(&a).unwrap();
+        assert_eq!(l.len(), NSTATE);
+        for x in &l {
+            assert!(
+                (x.re + 1.0).abs() < 1e-9 && (x.im.abs() - 2.0).abs() < 1e-9,
+                "{x}"
+            );
+        }
+        let reference: Vec<Complex<f64>> = a.complex_eigenvalues().iter().copied().collect();
+        assert_eq!(l, reference);
+    }
 }

@@ -5,7 +5,7 @@
 
 use super::linear::Linearisation;
 use crate::model::{DOF, DOF_NAMES};
-use nalgebra::{Complex, SMatrix, SVector, SymmetricEigen};
+use nalgebra::{Complex, SVector};
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -160,11 +160,8 @@ pub struct UndampedMode {
 /// tangent stiffness `-M d(qddot)/dq`, solved in the symmetric form `M^-1/2 K M^-1/2`. Sorted
 /// by frequency.
 pub fn undamped_modes(lin: &Linearisation) -> Vec<UndampedMode> {
-    let (a, m) = (&lin.a, lin.m);
-    let sq: [f64; DOF] = std::array::from_fn(|i| m[i].sqrt());
-    let s = SMatrix::<f64, DOF, DOF>::from_fn(|i, j| -sq[i] * a[(DOF + i, j)] / sq[j]);
-    let s = (s + s.transpose()) * 0.5;
-    let eig = SymmetricEigen::new(s);
+    let sq: [f64; DOF] = std::array::from_fn(|i| lin.m[i].sqrt());
+    let eig = lin.undamped_eigen();
     let mut modes: Vec<UndampedMode> = (0..DOF)
         .map(|k| {
             let w2 = eig.eigenvalues[k].max(0.0);

@@ -164,7 +164,7 @@ pub fn spectral(sim: &Simulation, points: usize) -> Result<Spectral> {
     })?;
     let n = frf::log_frequencies(road.n_min, road.n_max, points.max(2));
     let f_hz: Vec<f64> = n.iter().map(|n| v * n).collect();
-    let lin = Linearisation::at(model, &sim.equilibrium);
+    let lin = Linearisation::at_equilibrium(sim)?;
     let left = frf::response(
         model,
         &lin,

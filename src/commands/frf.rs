@@ -54,7 +54,7 @@ pub fn run(args: &FrfArgs) -> Result<ExitCode> {
     }
     let input = parse_input(&args.input, delay)?;
     let freqs = frf::log_frequencies(args.fmin, args.fmax, args.points);
-    let lin = vdyn::analysis::Linearisation::at(&sim.model, &sim.equilibrium);
+    let lin = vdyn::analysis::Linearisation::at_equilibrium(&sim)?;
     let resp = frf::response(&sim.model, &lin, input, sim.scenario.comfort_point, &freqs);
     let csv = frf::to_csv(&freqs, &resp);
     for w in super::stops_engaged_at_rest(&sim) {

@@ -8,7 +8,7 @@ use vdyn::{Scenario, Simulation, DOF_NAMES};
 
 pub fn run(args: &ModesArgs) -> Result<ExitCode> {
     let sim = Simulation::prepare(Scenario::from_file(&args.scenario)?)?;
-    let lin = vdyn::analysis::Linearisation::at(&sim.model, &sim.equilibrium);
+    let lin = vdyn::analysis::Linearisation::at_equilibrium(&sim)?;
     let report = vdyn::analysis::modes::ModesReport::new(&sim.scenario.name, &lin);
     let modes = &report.modes;
     println!(

@@ -1,0 +1,152 @@
+//! Absurd inputs end in an error (exit code 2 for bad input naming the culprit, 1 for a run that
+//! fails), never in a panic, a hang or a half-written file.
+
+mod common;
+
+use common::{rejects, vdyn};
+use std::path::Path;
+use std::time::Duration;
+
+/// Longer than any of these commands takes; a hang fails the test instead of blocking it.
+const TIMEOUT: Duration = Duration::from_secs(60);
+
+/// A scenario of the unloaded truck on `road` (a TOML `[road]` table body), with `run` (a
+/// `[run]` table body) and `vehicle` lines.
+fn scenario(vehicle: &str, road: &str, run: &str) -> String {
+    format!(
+        "name = \"hardening\"\n[vehicle]\npreset = \"light-truck-unloaded\"\n{vehicle}\n\
+         [suspension]\nmodel = \"nonlinear\"\n[road]\n{road}\n[run]\n{run}\n"
+    )
+}
+
+/// Every file under `dir`, recursively.
+fn files_under(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                out.extend(files_under(&p));
+            } else {
+                out.push(p);
+            }
+        }
+    }
+    out
+}
+
+/// Run `vdyn ARGS` in `dir`; assert exit code `code`, every needle in stderr and no panic.
+/// Returns stderr.
+fn fails_in(dir: &Path, args: &[&str], code: i32, needles: &[&str]) -> String {
+    let out = vdyn()
+        .current_dir(dir)
+        .args(args)
+        .timeout(TIMEOUT)
+        .output()
+        .expect("vdyn starts");
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(
+        out.status.code(),
+        Some(code),
+        "vdyn {args:?}: status {:?}\n{stderr}",
+        out.status
+    );
+    for n in needles {
+        assert!(
+            stderr.contains(n),
+            "vdyn {args:?}: stderr lacks `{n}`:\n{stderr}"
+        );
+    }
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    stderr
+}
+
+/// No `.partial` file (an output left half-written) under `dir`.
+fn assert_no_partial(dir: &Path) {
+    let partial: Vec<_> = files_under(dir)
+        .into_iter()
+        .filter(|p| p.to_string_lossy().ends_with(".partial"))
+        .collect();
+    assert!(partial.is_empty(), "half-written files: {partial:?}");
+}
+
+fn write(dir: &Path, name: &str, text: &str) {
+    std::fs::write(dir.join(name), text).unwrap();
+}
+
+const SLOW: &str = "speed_kmh = 3.6\nduration = 3.0\nstep = 1.0e-4\noutput_step = 1.0e-3";
+const SLOW_ADAPTIVE: &str =
+    "integrator = \"dopri5\"\nspeed_kmh = 3.6\nduration = 3.0\noutput_step = 1.0e-3";
+
+#[test]
+fn an_overflowing_sine_road_is_a_divergence_with_no_half_written_output() {
+    for road in [
+        "kind = \"sine\"\nstart = 0.1\namplitude = -1e308\nwavelength = 1.0",
+        "kind = \"sine\"\nstart = 0.1\namplitude = -1e5\nwavelength = 1e-303",
+    ] {
+        for run in [SLOW, SLOW_ADAPTIVE] {
+            let tmp = tempfile::TempDir::new().unwrap();
+            write(tmp.path(), "case.toml", &scenario("", road, run));
+            // The input is well-formed: `check` accepts it, the run fails (exit 1).
+            vdyn()
+                .current_dir(tmp.path())
+                .args(["check", "case.toml"])
+                .timeout(TIMEOUT)
+                .assert()
+                .success();
+            fails_in(tmp.path(), &["run", "case.toml", "-o", "out"], 1, &["t = "]);
+            assert_no_partial(tmp.path());
+            assert!(
+                !tmp.path().join("out").join("history.csv").exists(),
+                "a failed run left a history"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_sweep_over_an_overflowing_road_reports_failed_cases() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    let road = "kind = \"sine\"\nstart = 0.1\namplitude = -1e308\nwavelength = 1.0";
+    write(tmp.path(), "case.toml", &scenario("", road, SLOW));
+    let stderr = fails_in(
+        tmp.path(),
+        &["sweep", "case.toml", "--stiffness", "1,2", "-o", "sw", "-q"],
+        1,
+        &["case 0 failed", "case 1 failed", "diverged"],
+    );
+    assert!(!stderr.contains("abort"), "{stderr}");
+    assert_no_partial(tmp.path());
+}
+
+#[test]
+fn a_track_past_double_precision_is_bad_input_for_every_command() {
+    let toml = scenario(
+        "track = 1e160",
+        "kind = \"flat\"",
+        "speed_kmh = 20.0\nduration = 1.0\nstep = 1.0e-4\noutput_step = 1.0e-3",
+    );
+    rejects(&toml, &[], &["case.toml", "linearised", "theta2"]);
+    let tmp = tempfile::TempDir::new().unwrap();
+    write(tmp.path(), "case.toml", &toml);
+    let adaptive = toml.replace("step = 1.0e-4\n", "integrator = \"dopri5\"\n");
+    write(tmp.path(), "adaptive.toml", &adaptive);
+    for args in [
+        &["check", "case.toml"][..],
+        &["modes", "case.toml"],
+        &["frf", "case.toml", "-o", "frf"],
+        &["sweep", "case.toml", "--stiffness", "1,2", "-o", "sw"],
+        &["modes", "adaptive.toml"],
+        &["frf", "adaptive.toml", "-o", "frf"],
+    ] {
+        fails_in(
+            tmp.path(),
+            args,
+            2,
+            &["linearised", "double precision", "theta2"],
+        );
+    }
+    assert!(files_under(tmp.path())
+        .iter()
+        .all(|p| p.extension().is_some_and(|e| e == "toml")));
+}
