@@ -150,3 +150,146 @@ fn a_track_past_double_precision_is_bad_input_for_every_command() {
         .iter()
         .all(|p| p.extension().is_some_and(|e| e == "toml")));
 }
+
+/// A short, quick scenario (0.1 s of a flat road).
+fn quick(name: &str) -> String {
+    format!(
+        "name = \"{name}\"\n[vehicle]\npreset = \"light-truck-unloaded\"\n[road]\nkind = \"flat\"\n\
+         [run]\nspeed_kmh = 20.0\nduration = 0.1\nstep = 1.0e-3\noutput_step = 1.0e-2\n"
+    )
+}
+
+#[test]
+fn more_shards_than_cases_are_refused_by_sweep_and_merge() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    write(tmp.path(), "q.toml", &quick("q"));
+    for shard in ["0/18446744073709551615", "0/3"] {
+        fails_in(
+            tmp.path(),
+            &[
+                "sweep",
+                "q.toml",
+                "--stiffness",
+                "1,2",
+                "--shard",
+                shard,
+                "-o",
+                "sw",
+            ],
+            2,
+            &["--shard", "2 case(s)"],
+        );
+    }
+    assert!(!tmp.path().join("sw").exists());
+    vdyn()
+        .current_dir(tmp.path())
+        .args([
+            "sweep",
+            "q.toml",
+            "--stiffness",
+            "1,2",
+            "--shard",
+            "0/2",
+            "-o",
+            "sh",
+            "-q",
+        ])
+        .timeout(TIMEOUT)
+        .assert()
+        .success();
+    let shard = tmp.path().join("sh").join("shard-0-of-2.json");
+    let text = std::fs::read_to_string(&shard).unwrap();
+    let claims = [
+        (
+            r#""shard":{"index":0,"count":1099511627776}"#,
+            "shard.count",
+        ),
+        (r#""shard":{"index":0,"count":0}"#, "shard"),
+    ];
+    for (claim, key) in claims {
+        let forged = text.replacen(r#""shard":{"index":0,"count":2}"#, claim, 1);
+        assert_ne!(forged, text, "the shard header is written as expected");
+        write(tmp.path(), "forged.json", &forged);
+        fails_in(
+            tmp.path(),
+            &["merge", "forged.json", "-o", "merged"],
+            2,
+            &[key],
+        );
+        assert!(!tmp.path().join("merged").exists());
+    }
+    let forged = text.replacen(r#""total_cases":2"#, r#""total_cases":1099511627776"#, 1);
+    assert_ne!(forged, text);
+    write(tmp.path(), "forged.json", &forged);
+    fails_in(
+        tmp.path(),
+        &["merge", "forged.json", "-o", "merged"],
+        2,
+        &["total_cases"],
+    );
+}
+
+#[test]
+fn a_sweep_case_without_values_is_refused_by_plot_sweep() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    write(tmp.path(), "q.toml", &quick("q"));
+    vdyn()
+        .current_dir(tmp.path())
+        .args(["sweep", "q.toml", "--stiffness", "1,2", "-o", "sw", "-q"])
+        .timeout(TIMEOUT)
+        .assert()
+        .success();
+    let json = tmp.path().join("sw").join("sweep.json");
+    let text = std::fs::read_to_string(&json).unwrap();
+    let forged = text.replacen(r#""values":[1.0]"#, r#""values":[]"#, 1);
+    assert_ne!(forged, text);
+    std::fs::write(&json, forged).unwrap();
+    fails_in(
+        tmp.path(),
+        &["plot", "sweep", "sw"],
+        2,
+        &["cases[0].values"],
+    );
+}
+
+#[test]
+fn jobs_are_bounded_and_clamped_to_the_cases() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    write(tmp.path(), "q.toml", &quick("q"));
+    for jobs in ["100000", "18446744073709551615"] {
+        fails_in(
+            tmp.path(),
+            &[
+                "sweep",
+                "q.toml",
+                "--stiffness",
+                "1,2",
+                "--jobs",
+                jobs,
+                "-o",
+                "sw",
+            ],
+            2,
+            &["--jobs", "1024"],
+        );
+    }
+    assert!(!tmp.path().join("sw").exists());
+    let out = vdyn()
+        .current_dir(tmp.path())
+        .args([
+            "sweep",
+            "q.toml",
+            "--stiffness",
+            "1,2",
+            "--jobs",
+            "1000",
+            "-o",
+            "sw",
+        ])
+        .timeout(TIMEOUT)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("on 2 thread(s)"), "{stdout}");
+}

@@ -77,12 +77,23 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
         Some(s) => Shard::parse(s).map_err(usage)?,
         None => Shard::ALL,
     };
+    shard
+        .check_fits(total)
+        .map_err(|e| usage(format!("--shard: {e}")))?;
     let jobs = match args.jobs {
         Some(0) => return Err(usage("--jobs must be at least 1")),
+        Some(n) if n > sweep::MAX_JOBS => {
+            return Err(usage(format!(
+                "--jobs {n}: at most {} threads",
+                sweep::MAX_JOBS
+            )))
+        }
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
     let n_run = shard.indices(total).count();
+    // One thread per case at most: more would only start and stop.
+    let jobs = jobs.min(n_run.max(1));
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("creating {}", args.output.display()))?;
     let source = std::sync::Arc::new(source);

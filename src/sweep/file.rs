@@ -10,7 +10,7 @@
 //! ]}
 //! ```
 
-use super::plan::{Axis, Shard};
+use super::plan::{case_count, Axis, Shard};
 use super::run::CaseResult;
 use crate::error::{Error, Result};
 use crate::metrics::{Value, DOF_METRICS, SWEEP_DOF_METRICS};
@@ -143,6 +143,34 @@ pub struct SweepFile {
     pub corner_columns: Vec<String>,
     /// Results, in case order.
     pub cases: Vec<CaseResult>,
+}
+
+impl SweepFile {
+    /// Check what the header claims before anything is sized by it: `total_cases` is the size
+    /// of the product of `axes`, and `shard` is `K/N` with `K < N <= total_cases`.
+    fn check_header(&self, path: &Path, row: Option<usize>) -> Result<()> {
+        let bad = |message: String| Error::Table {
+            source_name: path.display().to_string(),
+            row,
+            message,
+        };
+        let total = case_count(&self.axes).map_err(|e| bad(format!("`axes`: {e}")))?;
+        if self.total_cases != total {
+            return Err(bad(format!(
+                "`total_cases` is {}, but the axes give {total} cases",
+                self.total_cases
+            )));
+        }
+        let (k, n) = (self.shard.index, self.shard.count);
+        if Shard::new(k, n).is_none() {
+            return Err(bad(format!(
+                "`shard` {k}/{n}: expected K/N with 0 <= K < N"
+            )));
+        }
+        self.shard
+            .check_fits(total)
+            .map_err(|e| bad(format!("`shard.count`: {e}")))
+    }
 }
 
 /// The end of the first line of a sweep JSON file, which opens the case list...
@@ -312,6 +340,7 @@ impl CaseReader {
         if first.ends_with(CASES_OPEN) {
             let header: SweepFile = serde_json::from_str(&format!("{first}{CASES_CLOSE}"))
                 .map_err(|e| bad(Some(1), e))?;
+            header.check_header(path, Some(1))?;
             return Ok(CaseReader {
                 path: path.to_path_buf(),
                 header,
@@ -324,6 +353,7 @@ impl CaseReader {
         }
         let mut whole: SweepFile =
             serde_json::from_str(&crate::error::read_text(path)?).map_err(|e| bad(None, e))?;
+        whole.check_header(path, None)?;
         let cases = std::mem::take(&mut whole.cases);
         Ok(CaseReader {
             path: path.to_path_buf(),

@@ -27,4 +27,4 @@ pub use plan::{
     case, case_count, parse_range, parse_values, Axis, AxisKind, Case, Param, RangeError, Shard,
     MAX_CASES,
 };
-pub use run::{CaseResult, CaseStatus, Sweep};
+pub use run::{CaseResult, CaseStatus, Sweep, MAX_JOBS};

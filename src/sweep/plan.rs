@@ -317,6 +317,18 @@ impl Shard {
         Shard::new(index, count).ok_or_else(err)
     }
 
+    /// An error unless this shard fits a sweep of `total` cases: at most as many shards as
+    /// cases, so that every shard has a case.
+    pub fn check_fits(self, total: usize) -> Result<(), RangeError> {
+        if self.count > total {
+            return Err(RangeError(format!(
+                "shard {}/{}: {} shards for {total} case(s); at most one shard per case",
+                self.index, self.count, self.count
+            )));
+        }
+        Ok(())
+    }
+
     /// The case indices of this shard among `total`.
     pub fn indices(self, total: usize) -> impl Iterator<Item = usize> {
         (self.index..total).step_by(self.count)
@@ -401,6 +413,14 @@ mod tests {
         let big = vec![Axis::factor(AxisKind::Stiffness, vec![1.0; 1001]); 2];
         assert!(case_count(&big).is_err());
         assert!(case_count(&[]).is_err());
+    }
+
+    #[test]
+    fn shards_beyond_the_case_count_do_not_fit() {
+        let huge = Shard::parse("0/18446744073709551615").unwrap();
+        assert!(huge.check_fits(2).unwrap_err().0.contains("2 case(s)"));
+        assert!(Shard::parse("1/2").unwrap().check_fits(2).is_ok());
+        assert!(Shard::parse("0/3").unwrap().check_fits(2).is_err());
     }
 
     #[test]

@@ -11,6 +11,10 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+/// The most worker threads a sweep takes (`--jobs`): far more than cores on any machine that
+/// runs it, and few enough to start in a moment.
+pub const MAX_JOBS: usize = 1024;
+
 /// The outcome of one case.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CaseResult {
@@ -167,7 +171,8 @@ impl Sweep {
         }
     }
 
-    /// Run this shard's cases on a pool of `jobs` threads. Results reach `sink` in case order,
+    /// Run this shard's cases on a pool of `jobs` threads (at least 1, at most one per case of
+    /// the shard and [`MAX_JOBS`]). Results reach `sink` in case order,
     /// a block at a time, so memory does not grow with the number of cases; `progress` is
     /// called after each case. Results do not depend on `jobs`. Returns (cases run, failed).
     /// A pool that cannot start is an [`Error::ThreadPool`].
@@ -179,12 +184,12 @@ impl Sweep {
     ) -> Result<(usize, usize)> {
         let total = case_count(&self.axes).map_err(|e| self.invalid("sweep axes", e.0))?;
         self.check()?;
-        let threads = jobs.max(1);
+        let indices: Vec<usize> = self.shard.indices(total).collect();
+        let threads = jobs.clamp(1, indices.len().clamp(1, MAX_JOBS));
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .map_err(|error| Error::ThreadPool { threads, error })?;
-        let indices: Vec<usize> = self.shard.indices(total).collect();
         let (mut done, mut failed) = (0, 0);
         // Blocks are large enough to keep every thread busy and small enough that their
         // results take well under a megabyte.
