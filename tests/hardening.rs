@@ -293,3 +293,42 @@ fn jobs_are_bounded_and_clamped_to_the_cases() {
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("on 2 thread(s)"), "{stdout}");
 }
+
+#[test]
+fn extreme_factor_ranges_give_sweep_files_that_merge_and_plot_read() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    write(tmp.path(), "q.toml", &quick("q"));
+    for range in ["1e297..1e297", "1e-13..1e-13"] {
+        let _ = std::fs::remove_dir_all(tmp.path().join("sw"));
+        let _ = std::fs::remove_dir_all(tmp.path().join("merged"));
+        let out = vdyn()
+            .current_dir(tmp.path())
+            .args(["sweep", "q.toml", "--stiffness", range, "-o", "sw", "-q"])
+            .timeout(TIMEOUT)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        // The case may fail to run (exit 1); the range itself is valid input.
+        assert!(
+            matches!(out.status.code(), Some(0 | 1)),
+            "{range}: {stderr}"
+        );
+        for args in [
+            &["merge", "sw/sweep.json", "-o", "merged"][..],
+            &["plot", "sweep", "sw"],
+        ] {
+            let out = vdyn()
+                .current_dir(tmp.path())
+                .args(args)
+                .timeout(TIMEOUT)
+                .output()
+                .unwrap();
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert!(
+                matches!(out.status.code(), Some(0 | 1)),
+                "{range}: vdyn {args:?}: {stderr}"
+            );
+            assert!(!stderr.contains("finite"), "{stderr}");
+        }
+    }
+}

@@ -187,9 +187,17 @@ impl From<Axis> for AxisRepr {
 pub struct RangeError(pub String);
 
 /// Round to 12 decimals so that grid values print as written (0.7 + 3 * 0.1 is 1, not
-/// 1.0000000000000002); far below any meaningful factor resolution.
+/// 1.0000000000000002); far below any meaningful factor resolution. Outside 1e-3 <= |x| < 1e12,
+/// where 12 decimals would be fewer than 9 significant digits (1e-13 would become 0) or
+/// `x * 1e12` could overflow (1e297 would become inf), to 12 significant digits instead: a
+/// finite value stays finite and a nonzero one nonzero.
 fn tidy(x: f64) -> f64 {
-    (x * 1e12).round() / 1e12
+    if (1e-3..1e12).contains(&x.abs()) {
+        (x * 1e12).round() / 1e12
+    } else {
+        // `{:e}` and `parse` round correctly, so this is x to 12 significant digits.
+        format!("{x:.11e}").parse().unwrap_or(x)
+    }
 }
 
 /// Parse a range: `START..END` on a grid of `default_step`, `START..END:STEP`, or a comma list
@@ -413,6 +421,25 @@ mod tests {
         let big = vec![Axis::factor(AxisKind::Stiffness, vec![1.0; 1001]); 2];
         assert!(case_count(&big).is_err());
         assert!(case_count(&[]).is_err());
+    }
+
+    #[test]
+    fn tidied_values_stay_finite_and_nonzero_at_any_magnitude() {
+        for text in [
+            "1e297..1e297",
+            "1e-13..1e-13",
+            "1.7e308..1.7e308",
+            "5e-324..5e-324",
+        ] {
+            let v = parse_range(text, 0.1).unwrap();
+            let written: f64 = text.split_once("..").unwrap().0.parse().unwrap();
+            assert_eq!(v.len(), 1, "{text}");
+            assert!(v[0].is_finite() && v[0] > 0.0, "{text}: {v:?}");
+            assert!((v[0] - written).abs() <= 1e-11 * written, "{text}: {v:?}");
+        }
+        let v = parse_range("1e-13..3e-13:1e-13", 0.1).unwrap();
+        assert_eq!(v, [1e-13, 2e-13, 3e-13]);
+        assert_eq!(parse_range("0.7..1.0", 0.1).unwrap(), [0.7, 0.8, 0.9, 1.0]);
     }
 
     #[test]
