@@ -332,3 +332,44 @@ fn extreme_factor_ranges_give_sweep_files_that_merge_and_plot_read() {
         }
     }
 }
+
+#[test]
+fn runs_of_too_many_steps_or_rows_are_refused_with_the_count() {
+    let run = |r: &str| scenario("", "kind = \"flat\"", r);
+    rejects(
+        &run("speed_kmh = 20.0\nduration = 1e17\nstep = 1.0e-4\noutput_step = 1.0e-3"),
+        &[],
+        &["run.step", "1e21", "1e10"],
+    );
+    rejects(
+        &run("speed_kmh = 20.0\nduration = 1.0\nstep = 1.0e-12\noutput_step = 1.0e-3"),
+        &[],
+        &["run.step", "1e12"],
+    );
+    rejects(
+        &run("integrator = \"dopri5\"\nspeed_kmh = 20.0\nduration = 1e17\noutput_step = 1.0e-3"),
+        &[],
+        &["run.output_step", "1e20", "1e9"],
+    );
+    let tmp = tempfile::TempDir::new().unwrap();
+    write(
+        tmp.path(),
+        "case.toml",
+        &run("speed_kmh = 20.0\nduration = 1e17\nstep = 1.0e-4\noutput_step = 1.0e-3"),
+    );
+    let stderr = fails_in(tmp.path(), &["check", "case.toml"], 2, &["run.step"]);
+    assert!(!stderr.contains("18446744073709551615"), "{stderr}");
+    // Switched to RK4 on the command line, an adaptive scenario is checked as RK4.
+    write(
+        tmp.path(),
+        "adaptive.toml",
+        &run("integrator = \"dopri5\"\nspeed_kmh = 20.0\nduration = 1e7\noutput_step = 1e2"),
+    );
+    fails_in(
+        tmp.path(),
+        &["run", "adaptive.toml", "--integrator", "rk4", "-o", "out"],
+        2,
+        &["run.step", "1e10"],
+    );
+    assert!(!tmp.path().join("out").exists());
+}

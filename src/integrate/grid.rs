@@ -20,12 +20,15 @@ pub struct OutputGrid {
 
 impl OutputGrid {
     /// The grid of spacing `dt` over `[0, duration]`: the last time is the largest `k dt` not past
-    /// `duration` (to 1e-9 of a spacing).
+    /// `duration` (to 1e-9 of a spacing). Scenario validation bounds the count
+    /// (`run.output_step`).
     pub fn new(dt: f64, duration: f64) -> OutputGrid {
         let last = (duration / dt + 1e-9).floor();
         OutputGrid {
             dt,
-            count: last as u64 + 1,
+            // Saturating: a count past u64 (a grid no scenario validation lets through) must
+            // not wrap to a small one.
+            count: (last as u64).saturating_add(1),
         }
     }
 

@@ -114,7 +114,7 @@ pub struct RunSettings {
 }
 
 impl RunSettings {
-    /// Number of RK4 steps.
+    /// Number of RK4 steps: exact, as validation bounds it (at most 1e10).
     pub fn steps(&self) -> u64 {
         (self.duration / self.step).round() as u64
     }
@@ -140,6 +140,15 @@ impl Scenario {
                     "is {} s, expected a whole multiple of run.step = {} s (with --integrator rk4)",
                     run.duration, run.step
                 ),
+            });
+        }
+        if let Some((key, message)) =
+            validate::run_size_problem(run.duration, run.step, run.output_step, method)
+        {
+            return Err(Error::Invalid {
+                file: self.source.clone(),
+                key: key.into(),
+                message: format!("{message} (with --integrator {})", method.name()),
             });
         }
         self.run.integrator = method;

@@ -601,6 +601,9 @@ impl<'a> Ctx<'a> {
                 format!("is {duration} s, expected a whole multiple of run.step = {step} s"),
             ));
         }
+        if let Some((key, message)) = run_size_problem(duration, step, output_step, integrator) {
+            return Err(self.invalid(key, message));
+        }
         let adaptive = crate::integrate::dopri5::Settings {
             rtol: self.positive("run.rtol", rr.rtol.unwrap_or(defaults::RUN_RTOL), "")?,
             atol: self.positive(
@@ -751,6 +754,45 @@ fn stiffness_scaling(name: Option<StiffnessScalingName>) -> StiffnessScaling {
 }
 
 /// `value` is `k * step` for a whole `k >= 1` (to a relative 1e-9).
+/// The most RK4 steps a run may take (`run.duration / run.step`): hours of computing already.
+pub const MAX_STEPS: f64 = 1e10;
+
+/// The most rows a history may have (`run.duration / run.output_step`): tens of gigabytes.
+pub const MAX_OUTPUT_ROWS: f64 = 1e9;
+
+/// The key and message of a run too long to compute or to write: more than [`MAX_STEPS`] RK4
+/// steps (with `rk4`; the adaptive method has its own limit of steps), or a history of more
+/// than [`MAX_OUTPUT_ROWS`] rows. Both values are positive and finite here (an overflowing ratio
+/// is +inf, which is too many).
+pub(super) fn run_size_problem(
+    duration: f64,
+    step: f64,
+    output_step: f64,
+    integrator: crate::integrate::Method,
+) -> Option<(&'static str, String)> {
+    let steps = (duration / step).round();
+    if integrator == crate::integrate::Method::Rk4 && steps > MAX_STEPS {
+        return Some((
+            "run.step",
+            format!(
+                "is {step} s: run.duration = {duration} s takes {steps:e} RK4 steps, more than \
+                 the {MAX_STEPS:e} allowed"
+            ),
+        ));
+    }
+    let rows = (duration / output_step + 1e-9).floor() + 1.0;
+    if rows > MAX_OUTPUT_ROWS {
+        return Some((
+            "run.output_step",
+            format!(
+                "is {output_step} s: run.duration = {duration} s gives a history of {rows:e} \
+                 rows, more than the {MAX_OUTPUT_ROWS:e} allowed"
+            ),
+        ));
+    }
+    None
+}
+
 pub(super) fn multiple_of(value: f64, step: f64) -> bool {
     let k = (value / step).round();
     k >= 1.0 && (k * step - value).abs() <= 1e-9 * value
