@@ -373,3 +373,38 @@ fn runs_of_too_many_steps_or_rows_are_refused_with_the_count() {
     );
     assert!(!tmp.path().join("out").exists());
 }
+
+#[test]
+fn names_that_cannot_name_a_directory_are_refused_before_any_run() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    write(tmp.path(), "a.toml", &quick("a"));
+    let long = "x".repeat(256);
+    for (name, needle) in [
+        (long.as_str(), "256 bytes"),
+        ("a\\u0000b", "NUL"),
+        ("a/b", "output directory"),
+        ("a\\\\b", "output directory"),
+        ("..", "output directory"),
+        (".", "output directory"),
+    ] {
+        let bad = quick("a").replacen("name = \"a\"", &format!("name = \"{name}\""), 1);
+        write(tmp.path(), "bad.toml", &bad);
+        fails_in(
+            tmp.path(),
+            &["run", "a.toml", "bad.toml", "-o", "out"],
+            2,
+            &["bad.toml", "`name`", needle],
+        );
+        // Nothing of the valid first scenario was written either.
+        assert!(!tmp.path().join("out").exists(), "{name}");
+    }
+    // 255 bytes are a valid name.
+    write(tmp.path(), "long.toml", &quick(&"y".repeat(255)));
+    vdyn()
+        .current_dir(tmp.path())
+        .args(["run", "long.toml", "-o", "out"])
+        .timeout(TIMEOUT)
+        .assert()
+        .success();
+    assert!(tmp.path().join("out").join("y".repeat(255)).is_dir());
+}

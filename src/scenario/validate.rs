@@ -740,6 +740,26 @@ impl<'a> Ctx<'a> {
         if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." {
             return Err(self.invalid("name", format!("`{name}` cannot name an output directory")));
         }
+        if name.contains('\0') {
+            return Err(self.invalid(
+                "name",
+                format!(
+                    "`{}` contains a NUL byte, which no directory name may hold",
+                    name.escape_debug()
+                ),
+            ));
+        }
+        // NAME_MAX of the usual file systems (ext4, APFS, NTFS in UTF-16 units, at least).
+        const MAX_NAME_BYTES: usize = 255;
+        if name.len() > MAX_NAME_BYTES {
+            return Err(self.invalid(
+                "name",
+                format!(
+                    "is {} bytes long; an output directory name has at most {MAX_NAME_BYTES}",
+                    name.len()
+                ),
+            ));
+        }
         Ok(name)
     }
 }
