@@ -408,3 +408,70 @@ fn names_that_cannot_name_a_directory_are_refused_before_any_run() {
         .success();
     assert!(tmp.path().join("out").join("y".repeat(255)).is_dir());
 }
+
+/// Run `vdyn ARGS` in `dir` and assert that it succeeds within [`TIMEOUT`] with no panic.
+fn succeeds_in(dir: &Path, args: &[&str]) {
+    let out = vdyn()
+        .current_dir(dir)
+        .args(args)
+        .timeout(TIMEOUT)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success(),
+        "vdyn {args:?}: {:?}\n{stderr}",
+        out.status
+    );
+}
+
+#[test]
+fn figures_of_values_near_the_float_limits_are_drawn_in_bounded_time() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    let dir = tmp.path();
+    write(
+        dir,
+        "huge.csv",
+        "deflection_m,force_n\n-1e308,-1e308\n0,0\n1e308,1e308\n",
+    );
+    write(
+        dir,
+        "curves.toml",
+        &quick("curves").replace("[vehicle]\n", "[vehicle]\nfront.spring = \"huge.csv\"\n"),
+    );
+    succeeds_in(dir, &["plot", "curves", "curves.toml", "-o", "pc"]);
+    assert!(dir.join("pc").join("curves").join("springs.png").is_file());
+
+    write(dir, "q.toml", &quick("q"));
+    succeeds_in(dir, &["run", "q.toml", "-o", "runs"]);
+    // A copy of the run whose history has rows at +-1e308 in every column but t.
+    let copy = dir.join("huge");
+    std::fs::create_dir(&copy).unwrap();
+    for f in std::fs::read_dir(dir.join("runs").join("q")).unwrap() {
+        let f = f.unwrap().path();
+        std::fs::copy(&f, copy.join(f.file_name().unwrap())).unwrap();
+    }
+    let history = copy.join("history.csv");
+    let text = std::fs::read_to_string(&history).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    for (row, v) in [(2, "1e308"), (3, "-1e308")] {
+        let t = lines[row].split(',').next().unwrap().to_string();
+        let n = lines[row].split(',').count();
+        lines[row] = std::iter::once(t)
+            .chain(std::iter::repeat_n(v.to_string(), n - 1))
+            .collect::<Vec<_>>()
+            .join(",");
+    }
+    std::fs::write(&history, lines.join("\n") + "\n").unwrap();
+    succeeds_in(dir, &["plot", "compare", "runs/q", "huge", "-o", "cmp"]);
+
+    succeeds_in(
+        dir,
+        &[
+            "frf", "q.toml", "--plot", "--fmin", "1e-300", "--fmax", "1e300", "-o", "frf",
+        ],
+    );
+    assert!(files_under(&dir.join("frf"))
+        .iter()
+        .any(|p| p.extension().is_some_and(|e| e == "png")));
+}

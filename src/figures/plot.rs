@@ -126,9 +126,30 @@ const COLOURS: [RGBColor; 8] = [
     RGBColor(23, 190, 207),
 ];
 
+/// The largest magnitude a linear axis reaches: values beyond are clamped to it, so that the
+/// span of an axis and its padding stay finite (the tick search of the plotting library never
+/// ends on an infinite span).
+const AXIS_LIMIT: f64 = 1e300;
+/// The largest value of a logarithmic axis and the inverse of its smallest: the ratio of its
+/// ends (what the tick search divides by) stays finite, padding included.
+const LOG_AXIS_LIMIT: f64 = 1e150;
+
+/// `v` clamped to what an axis reaches (see [`AXIS_LIMIT`], [`LOG_AXIS_LIMIT`]), so that a
+/// point is never so far outside its chart that its pixel position overflows.
+fn drawable(v: f64, log: bool) -> f64 {
+    if log {
+        v.clamp(1.0 / LOG_AXIS_LIMIT, LOG_AXIS_LIMIT)
+    } else {
+        v.clamp(-AXIS_LIMIT, AXIS_LIMIT)
+    }
+}
+
+/// The padded range of an axis through `values` (finite ones, positive ones on a logarithmic
+/// axis), clamped to [`AXIS_LIMIT`] or [`LOG_AXIS_LIMIT`].
 fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite() && (!log || *v > 0.0))
+        .map(|v| drawable(v, log))
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
             (a.min(v), b.max(v))
         });
@@ -249,12 +270,17 @@ fn render<DB: DrawingBackend>(
                     .map_err(e)?;
                 for (k, s) in panel.series.iter().enumerate() {
                     let colour = COLOURS[k % COLOURS.len()];
-                    let pts = s.points.iter().copied().filter(|(x, y)| {
-                        x.is_finite()
-                            && y.is_finite()
-                            && (!panel.log_y || *y > 0.0)
-                            && (!fig.log_x || *x > 0.0)
-                    });
+                    let pts = s
+                        .points
+                        .iter()
+                        .copied()
+                        .filter(|(x, y)| {
+                            x.is_finite()
+                                && y.is_finite()
+                                && (!panel.log_y || *y > 0.0)
+                                && (!fig.log_x || *x > 0.0)
+                        })
+                        .map(|(x, y)| (drawable(x, fig.log_x), drawable(y, panel.log_y)));
                     match &s.style {
                         Style::Line => {
                             chart
@@ -304,7 +330,8 @@ fn render<DB: DrawingBackend>(
                                         && (!panel.log_y || *y > 0.0)
                                         && (!fig.log_x || *x > 0.0)
                                 })
-                                .map(|(k, p)| {
+                                .map(|(k, (x, y))| {
+                                    let p = (drawable(x, fig.log_x), drawable(y, panel.log_y));
                                     // Labels go up and right of their marker, or up and
                                     // left in the right quarter, where they would leave
                                     // the chart.

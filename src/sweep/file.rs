@@ -148,12 +148,16 @@ pub struct SweepFile {
 impl SweepFile {
     /// Check what the header claims before anything is sized by it: `total_cases` is the size
     /// of the product of `axes`, and `shard` is `K/N` with `K < N <= total_cases`.
-    fn check_header(&self, path: &Path, row: Option<usize>) -> Result<()> {
+    /// (`vdyn merge` sizes its work by them; a figure checks a sweep file its own way.)
+    pub(crate) fn check_header(&self, path: &Path) -> Result<()> {
         let bad = |message: String| Error::Table {
             source_name: path.display().to_string(),
-            row,
+            row: None,
             message,
         };
+        if let Some(i) = self.axes.iter().position(|a| a.values.is_empty()) {
+            return Err(bad(format!("`axes[{i}].values`: no values")));
+        }
         let total = case_count(&self.axes).map_err(|e| bad(format!("`axes`: {e}")))?;
         if self.total_cases != total {
             return Err(bad(format!(
@@ -340,7 +344,6 @@ impl CaseReader {
         if first.ends_with(CASES_OPEN) {
             let header: SweepFile = serde_json::from_str(&format!("{first}{CASES_CLOSE}"))
                 .map_err(|e| bad(Some(1), e))?;
-            header.check_header(path, Some(1))?;
             return Ok(CaseReader {
                 path: path.to_path_buf(),
                 header,
@@ -353,7 +356,6 @@ impl CaseReader {
         }
         let mut whole: SweepFile =
             serde_json::from_str(&crate::error::read_text(path)?).map_err(|e| bad(None, e))?;
-        whole.check_header(path, None)?;
         let cases = std::mem::take(&mut whole.cases);
         Ok(CaseReader {
             path: path.to_path_buf(),

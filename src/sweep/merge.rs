@@ -33,6 +33,9 @@ pub fn merge(paths: &[PathBuf], dir: &Path) -> Result<Merged> {
         .ok_or_else(|| problem("no shards to merge".into()))?
         .header()
         .clone();
+    for r in &readers {
+        r.header().check_header(r.path())?;
+    }
     let count = first.shard.count;
     let mut by_index: Vec<Option<usize>> = vec![None; count];
     for (k, r) in readers.iter().enumerate() {
