@@ -10,7 +10,7 @@
 //! ]}
 //! ```
 
-use super::plan::{Axis, Shard};
+use super::plan::{case_count, Axis, Shard};
 use super::run::CaseResult;
 use crate::error::{Error, Result};
 use crate::metrics::{Value, DOF_METRICS, SWEEP_DOF_METRICS};
@@ -143,6 +143,38 @@ pub struct SweepFile {
     pub corner_columns: Vec<String>,
     /// Results, in case order.
     pub cases: Vec<CaseResult>,
+}
+
+impl SweepFile {
+    /// Check what the header claims before anything is sized by it: `total_cases` is the size
+    /// of the product of `axes`, and `shard` is `K/N` with `K < N <= total_cases`.
+    /// (`vdyn merge` sizes its work by them; a figure checks a sweep file its own way.)
+    pub(crate) fn check_header(&self, path: &Path) -> Result<()> {
+        let bad = |message: String| Error::Table {
+            source_name: path.display().to_string(),
+            row: None,
+            message,
+        };
+        if let Some(i) = self.axes.iter().position(|a| a.values.is_empty()) {
+            return Err(bad(format!("`axes[{i}].values`: no values")));
+        }
+        let total = case_count(&self.axes).map_err(|e| bad(format!("`axes`: {e}")))?;
+        if self.total_cases != total {
+            return Err(bad(format!(
+                "`total_cases` is {}, but the axes give {total} cases",
+                self.total_cases
+            )));
+        }
+        let (k, n) = (self.shard.index, self.shard.count);
+        if Shard::new(k, n).is_none() {
+            return Err(bad(format!(
+                "`shard` {k}/{n}: expected K/N with 0 <= K < N"
+            )));
+        }
+        self.shard
+            .check_fits(total)
+            .map_err(|e| bad(format!("`shard.count`: {e}")))
+    }
 }
 
 /// The end of the first line of a sweep JSON file, which opens the case list...
