@@ -475,3 +475,23 @@ fn figures_of_values_near_the_float_limits_are_drawn_in_bounded_time() {
         .iter()
         .any(|p| p.extension().is_some_and(|e| e == "png")));
 }
+
+/// An output that cannot be put in place (an existing `summary.csv` that is a directory) fails
+/// the run with exit 1 naming it, and no `.partial` file stays behind.
+#[test]
+fn a_failed_commit_leaves_no_half_written_file() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    std::fs::copy(
+        common::shipped("hole_loaded.toml"),
+        tmp.path().join("hole_loaded.toml"),
+    )
+    .unwrap();
+    std::fs::create_dir_all(tmp.path().join("out/hole_loaded/summary.csv")).unwrap();
+    fails_in(
+        tmp.path(),
+        &["run", "-q", "hole_loaded.toml", "-o", "out"],
+        1,
+        &["summary.csv"],
+    );
+    assert_no_partial(tmp.path());
+}

@@ -48,19 +48,26 @@ impl AtomicFile {
         &self.target
     }
 
-    /// Flush, sync and rename into place.
+    /// Flush, sync and rename into place. On failure the `.partial` file is removed: nothing
+    /// half-written stays behind.
     pub fn commit(mut self) -> Result<()> {
         let err = |path: &Path, source| Error::Write {
             path: path.to_path_buf(),
             error: source,
         };
         let writer = self.writer.take().expect("writer present until commit");
-        let file = writer
+        let result = writer
             .into_inner()
-            .map_err(|e| err(&self.temp, e.into_error()))?;
-        file.sync_all().map_err(|e| err(&self.temp, e))?;
-        std::fs::rename(&self.temp, &self.target).map_err(|e| err(&self.target, e))?;
-        Ok(())
+            .map_err(|e| err(&self.temp, e.into_error()))
+            .and_then(|file| file.sync_all().map_err(|e| err(&self.temp, e)))
+            .and_then(|()| {
+                std::fs::rename(&self.temp, &self.target).map_err(|e| err(&self.target, e))
+            });
+        if result.is_err() {
+            // The writer is gone, so `Drop` no longer knows the file is ours to remove.
+            let _ = std::fs::remove_file(&self.temp);
+        }
+        result
     }
 }
 
@@ -114,4 +121,23 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         error: source,
     })?;
     f.commit()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A commit that cannot rename (the target is a directory) fails and leaves no `.partial`.
+    #[test]
+    fn a_failed_commit_leaves_no_partial_file() {
+        let dir = tempfile::TempDir::new().unwrap();
+        let target = dir.path().join("summary.csv");
+        std::fs::create_dir(&target).unwrap();
+        let mut f = AtomicFile::create(&target).unwrap();
+        f.writer().write_all(b"a,b\n").unwrap();
+        assert!(dir.path().join("summary.csv.partial").exists());
+        assert!(f.commit().is_err());
+        assert!(!dir.path().join("summary.csv.partial").exists());
+        assert!(target.is_dir());
+    }
 }
