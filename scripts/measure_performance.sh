@@ -58,8 +58,8 @@ echo "peak RSS $(rss "$bin" run -q benches/one_hour.toml -o "$work/out") KiB"
 echo "== scaling: 2,000-case sweep (stiffness x damping, 40 x 50, default hole_loaded case)"
 t1=(); t2=()
 for _ in $(seq 3); do
-    t1+=("$(wall "$bin" sweep -q --stiffness 0.6..1.38:0.02 --damping 0.51..1.5:0.02 --jobs 1 -o "$work/j1")")
-    t2+=("$(wall "$bin" sweep -q --stiffness 0.6..1.38:0.02 --damping 0.51..1.5:0.02 --jobs 2 -o "$work/j2")")
+    t1+=("$(wall "$bin" sweep -q --stiffness 0.6..1.38:0.02 --damping 0.52..1.5:0.02 --jobs 1 -o "$work/j1")")
+    t2+=("$(wall "$bin" sweep -q --stiffness 0.6..1.38:0.02 --damping 0.52..1.5:0.02 --jobs 2 -o "$work/j2")")
 done
 m1=$(median "${t1[@]}"); m2=$(median "${t2[@]}")
 cmp "$work/j1/sweep.csv" "$work/j2/sweep.csv" && echo "sweep.csv identical for --jobs 1 and 2"

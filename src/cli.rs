@@ -214,7 +214,7 @@ pub struct SweepArgs {
     // One range per sweep axis: --stiffness, --damping, ...
     #[command(flatten)]
     pub axes: AxisRanges,
-    /// Grid step of START..END ranges.
+    /// Grid step of START..END ranges (END must lie on the grid).
     #[arg(long, default_value_t = 0.1)]
     pub step: f64,
     /// Worker threads (default: all cores).

@@ -495,3 +495,26 @@ fn a_failed_commit_leaves_no_half_written_file() {
     );
     assert_no_partial(tmp.path());
 }
+
+/// A START..END range whose END is off the grid of its step would silently drop END: it is
+/// bad input naming the range, before any case runs.
+#[test]
+fn a_range_whose_end_is_off_the_grid_is_refused() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    fails_in(
+        tmp.path(),
+        &[
+            "sweep",
+            "--stiffness",
+            "0.7..1.3",
+            "--step",
+            "0.25",
+            "-q",
+            "-o",
+            "out",
+        ],
+        2,
+        &["0.7..1.3", "1.2", "1.45"],
+    );
+    assert!(!tmp.path().join("out").exists());
+}

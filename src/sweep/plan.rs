@@ -241,11 +241,21 @@ pub fn parse_values(text: &str, default_step: f64) -> Result<Vec<f64>, RangeErro
         if end < start {
             return Err(err(format!("empty: END {end} is below START {start}")));
         }
-        let n = ((end - start) / step + 1e-9).floor();
+        let steps = (end - start) / step;
+        let n = (steps + 1e-9).floor();
         if n + 1.0 > MAX_CASES as f64 {
             return Err(err(format!(
                 "{} values, more than the {MAX_CASES} allowed",
                 n + 1.0
+            )));
+        }
+        // An END off the grid would be silently dropped: say so instead.
+        if (steps - n).abs() > 1e-6 {
+            let last = tidy(start + n * step);
+            let next = tidy(start + (n + 1.0) * step);
+            return Err(err(format!(
+                "END {end} is not START {start} plus a whole number of steps of {step} \
+                 (the grid stops at {last}); give END {last} or {next}, or another step"
             )));
         }
         (0..=n as usize)
@@ -357,10 +367,9 @@ mod tests {
             parse_range("0.5..1.5:0.25", 0.1).unwrap(),
             vec![0.5, 0.75, 1.0, 1.25, 1.5]
         );
-        assert_eq!(
-            parse_range("0.5..1.4:0.25", 0.1).unwrap(),
-            vec![0.5, 0.75, 1.0, 1.25]
-        );
+        // An END off the grid is refused rather than dropped.
+        let off = parse_range("0.5..1.4:0.25", 0.1).unwrap_err().0;
+        assert!(off.contains("1.25") && off.contains("1.5"), "{off}");
         assert_eq!(
             parse_range("0.7,1.0,1.3", 0.1).unwrap(),
             vec![0.7, 1.0, 1.3]
