@@ -67,7 +67,12 @@ fn benches(c: &mut Criterion) {
     let jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
     g.throughput(Throughput::Elements(100));
     g.bench_function("hole_loaded_100_cases_all_cores", |b| {
-        b.iter(|| sweep.run(jobs, &|| {}, &mut |_| Ok(())).expect("sweep").0)
+        b.iter(|| {
+            sweep
+                .run(jobs, &|| {}, None, &mut |_| Ok(()))
+                .expect("sweep")
+                .done
+        })
     });
     g.finish();
 }

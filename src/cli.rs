@@ -243,6 +243,11 @@ pub struct SweepArgs {
     /// Also draw amplitude vs the first axis (whole sweeps with 1 or 2 axes).
     #[arg(long)]
     pub plot: bool,
+    /// Finish an interrupted sweep: with the same arguments, run only the cases missing from
+    /// the sweep (or shard) file in DIR; the files end as an uninterrupted run's. Without such a
+    /// file, every case runs.
+    #[arg(long)]
+    pub resume: bool,
 }
 
 /// The range given for each sweep axis, in [`AxisKind::ALL`] order: one flag per kind, named after

@@ -178,6 +178,20 @@ pub enum Error {
         file.display()
     )]
     SpectralStandstill { file: PathBuf },
+
+    /// SIGINT or SIGTERM arrived ([`crate::interrupt`]); the work stopped and what it had
+    /// half-written was removed.
+    #[error("interrupted by {} (signal {signal})", signal_name(*signal))]
+    Interrupted { signal: i32 },
+}
+
+/// `SIGINT`, `SIGTERM` or `signal N`, for messages.
+fn signal_name(signal: i32) -> &'static str {
+    match signal {
+        2 => "SIGINT",
+        15 => "SIGTERM",
+        _ => "a signal",
+    }
 }
 
 /// Read a whole text file, with the path in the error.
@@ -189,6 +203,16 @@ pub fn read_text(path: &std::path::Path) -> Result<String> {
 }
 
 impl Error {
+    /// The signal that stopped the work, if this error is [`Error::Interrupted`] (the binary
+    /// exits 128 + it).
+    pub fn signal(&self) -> Option<i32> {
+        match self {
+            Error::Interrupted { signal } => Some(*signal),
+            Error::Referenced { inner, .. } => inner.signal(),
+            _ => None,
+        }
+    }
+
     /// True when the error is the input's fault (the binary exits with code 2), false for
     /// failures of a valid run (code 1).
     pub fn is_input(&self) -> bool {
@@ -215,7 +239,8 @@ impl Error {
             | Error::Write { .. }
             | Error::Csv { .. }
             | Error::Json { .. }
-            | Error::Figure { .. } => false,
+            | Error::Figure { .. }
+            | Error::Interrupted { .. } => false,
         }
     }
 }

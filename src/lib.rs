@@ -43,6 +43,7 @@ pub mod curve;
 pub mod error;
 pub mod figures;
 pub mod integrate;
+pub mod interrupt;
 pub mod metrics;
 pub mod model;
 pub mod output;

@@ -35,8 +35,15 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
     }
 }
 
-/// 2 when the error is bad input anywhere in its chain, else 1.
+/// 128 + the signal when a signal stopped the work (130 SIGINT, 143 SIGTERM); else 2 when the
+/// error is bad input anywhere in its chain, else 1.
 pub fn exit_code(e: &anyhow::Error) -> u8 {
+    if let Some(signal) = e.chain().find_map(|c| {
+        c.downcast_ref::<vdyn::Error>()
+            .and_then(vdyn::Error::signal)
+    }) {
+        return u8::try_from(128 + signal).unwrap_or(1);
+    }
     let input = e.chain().any(|c| {
         c.downcast_ref::<vdyn::Error>()
             .is_some_and(|v| v.is_input())

@@ -9,6 +9,13 @@ use vdyn::figures::{self, Measure, SweepResults, SweepTable};
 use vdyn::{sweep, Scenario};
 
 /// Draw the amplitude figure of the sweep in `dir` into `out`.
+/// Whether `stem` names a figure drawn from a sweep's files into its directory (`sweep_*` of
+/// `vdyn plot sweep` and `sweep --plot`, `tradeoff` of `vdyn plot tradeoff`): they describe
+/// that sweep, and a new sweep there removes them.
+pub fn is_sweep_figure(stem: &str) -> bool {
+    stem.starts_with("sweep_") || stem == "tradeoff"
+}
+
 pub fn sweep_dir(dir: &Path, out: &Path) -> Result<()> {
     let sweep = SweepResults::read(&dir.join("sweep.json"))?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;

@@ -7,7 +7,7 @@ use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
-use vdyn::output::write_atomic;
+use vdyn::output::{finished, OutputSet};
 use vdyn::{Scenario, Simulation, Summary, DOF_NAMES};
 
 /// Load and prepare every scenario first, so that bad input anywhere stops the command before
@@ -50,7 +50,8 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Run one simulation into `dir`; on failure remove what it wrote.
+/// Run one simulation into `dir`. Its outputs replace the previous run's there together
+/// ([`vdyn::output::OutputSet`]): on failure the directory is as it was.
 fn run_one(sim: &Simulation, dir: &Path) -> Result<Summary> {
     let created = !dir.exists();
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
@@ -62,20 +63,35 @@ fn run_one(sim: &Simulation, dir: &Path) -> Result<Summary> {
     result
 }
 
+/// The files a run writes into its directory, besides its history (and the figures of
+/// `--plot`, [`vdyn::figures::run_figure_files`]): a run removes those it does not write.
+const RUN_FILES: [&str; 3] = ["summary.json", "summary.csv", "road.csv"];
+
 fn write_outputs(sim: &Simulation, dir: &Path) -> Result<Summary> {
     let (summary, history) = sim.run_to_history(dir)?;
-    let json_path = dir.join("summary.json");
-    let csv_path = dir.join("summary.csv");
     let json = serde_json::to_string_pretty(&summary)? + "\n";
-    // Write the summaries first and commit the history last: a directory whose history file
-    // exists is complete.
-    write_atomic(&json_path, json.as_bytes())?;
-    write_atomic(&csv_path, summary.to_csv().as_bytes())?;
+    let mut set = OutputSet::new();
+    set.add(finished(&dir.join("summary.json"), json.as_bytes())?);
+    set.add(finished(
+        &dir.join("summary.csv"),
+        summary.to_csv().as_bytes(),
+    )?);
     // A generated road (ISO 8608) is part of the run's inputs: written beside its results.
     if let Some(csv) = vdyn::roadgen::road_csv(&sim.scenario) {
-        write_atomic(&dir.join("road.csv"), csv.as_bytes())?;
+        set.add(finished(&dir.join("road.csv"), csv.as_bytes())?);
     }
-    history.commit()?;
+    history.stage(&mut set)?;
+    for name in RUN_FILES {
+        set.remove(dir.join(name));
+    }
+    // Figures of an earlier `--plot` describe the previous outputs: they go with them (this
+    // run's are drawn once its outputs are in place).
+    for f in vdyn::figures::run_figure_files(dir) {
+        set.remove(f);
+    }
+    // The last moment to stop: once committed, the run is complete.
+    vdyn::interrupt::check()?;
+    set.commit()?;
     Ok(summary)
 }
 

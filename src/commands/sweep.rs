@@ -8,9 +8,11 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
+use vdyn::output::OutputSet;
 use vdyn::scenario::ScenarioSource;
 use vdyn::sweep::{
-    self, Axis, AxisKind, CaseResult, CaseStatus, Shard, Sweep, SweepHeader, SweepWriter,
+    self, Axis, AxisKind, CaseReader, CaseResult, CaseStatus, InputFile, Previous, Shard, Sweep,
+    SweepHeader, SweepWriter,
 };
 use vdyn::{Simulation, DOF_NAMES};
 
@@ -61,6 +63,12 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     }
     if axes.is_empty() {
         return Err(usage(no_axis_message()));
+    }
+    if args.plot && axes.len() > 2 {
+        return Err(usage(format!(
+            "--plot: a sweep figure needs 1 or 2 axes, this sweep has {}",
+            axes.len()
+        )));
     }
     // Every value of every key, before any case runs (and before any output is written).
     for axis in &axes {
@@ -125,16 +133,27 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
             c.extend(vdyn::metrics::Comfort::flat_names(&sw.base.comfort_points));
             c
         },
+        files: source
+            .files()
+            .texts()
+            .iter()
+            .map(|(path, text)| InputFile::new(path, text))
+            .collect(),
     };
     let written = SweepWriter::paths(&header, &args.output);
+    let mut previous = if args.resume {
+        previous_run(&header, &written)?
+    } else {
+        None
+    };
     let mut writer = SweepWriter::create(&header, &args.output)?;
     // Only small sweeps are printed as a table; results are not otherwise kept in memory.
     let keep = !args.quiet && n_run <= 50 && shard.count == 1;
     let mut shown = Vec::new();
     let mut failures = Vec::new();
     let started = Instant::now();
-    let (done, failed) = sw
-        .run(jobs, &|| bar.inc(1), &mut |r| {
+    let outcome = sw
+        .run(jobs, &|| bar.inc(1), previous.as_mut(), &mut |r| {
             if keep {
                 shown.push(r.clone());
             }
@@ -147,8 +166,29 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
             vdyn::Error::ThreadPool { .. } => anyhow::Error::from(e).context("--jobs"),
             other => other.into(),
         })?;
-    writer.finish()?;
+    drop(previous);
+    let mut set = OutputSet::new();
+    for f in writer.finish(&outcome.missing)? {
+        set.add(f);
+    }
+    stale_sweep_files(&mut set, &args.output, shard)?;
+    set.commit()?;
+    remove_stale_histories(&args.output, &sw, total, args.keep_histories);
     bar.finish_and_clear();
+    let (done, failed) = (outcome.done, outcome.failed);
+    if let Some(signal) = outcome.signal {
+        eprintln!(
+            "interrupted: {done} of {n_run} cases written to {}; the same command with --resume \
+             runs the other {}",
+            written
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            outcome.missing.len()
+        );
+        return Err(vdyn::Error::Interrupted { signal }.into());
+    }
     let seconds = started.elapsed().as_secs_f64();
     if !args.quiet {
         if keep {
@@ -180,6 +220,90 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// The results of an earlier run of this sweep in its output directory, for `--resume`: its
+/// sweep or shard file, which must be this sweep's (same scenario, files, axes, shard). None
+/// when there is no such file (every case runs).
+fn previous_run(header: &SweepHeader, written: &[PathBuf]) -> Result<Option<Previous>> {
+    let json = written
+        .last()
+        .expect("a sweep writes its JSON file last in SweepWriter::paths");
+    if !json.exists() {
+        eprintln!(
+            "note: --resume: no {} yet, so every case runs",
+            json.display()
+        );
+        return Ok(None);
+    }
+    let reader = CaseReader::open(json)?;
+    let differ = header.differences(reader.header());
+    if !differ.is_empty() {
+        return Err(usage(format!(
+            "--resume: {} is another sweep ({} differ from this command's); resume with the \
+             arguments it was run with, or write to another directory",
+            json.display(),
+            differ.join(", ")
+        )));
+    }
+    Ok(Some(Previous::new(reader)?))
+}
+
+/// The sweep-owned files in `dir` that this run does not write, removed when its files are
+/// committed: a whole sweep's or a shard's file of another kind or split (they would mix two
+/// sweeps), and the figures of an earlier `--plot` (drawn anew from this run's files if asked).
+/// Shard files of the same split are this sweep's siblings and stay.
+fn stale_sweep_files(set: &mut OutputSet, dir: &Path, shard: Shard) -> Result<()> {
+    let entries = std::fs::read_dir(dir).map_err(|error| vdyn::Error::Read {
+        path: dir.to_path_buf(),
+        error,
+    })?;
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let stale = match sweep::shard_of_file_name(name) {
+            Some(other) => shard.count == 1 || other.count != shard.count,
+            None => shard.count > 1 && (name == sweep::CSV_NAME || name == sweep::JSON_NAME),
+        };
+        if stale {
+            set.remove(dir.join(name));
+        }
+    }
+    for f in vdyn::figures::owned_figures(dir, &super::plot::is_sweep_figure) {
+        set.remove(f);
+    }
+    Ok(())
+}
+
+/// Remove the `cases/<N>` histories that an earlier sweep left in `dir` and this one did not
+/// write: every case of this run's shard when histories are not kept, and cases beyond this
+/// sweep's when they are (other shards' cases stay). Only directories named by a case number.
+fn remove_stale_histories(dir: &Path, sw: &Sweep, total: usize, keep: bool) {
+    let cases = dir.join("cases");
+    let Ok(entries) = std::fs::read_dir(&cases) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(i) = name
+            .to_str()
+            .filter(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+            .and_then(|n| n.parse::<usize>().ok())
+        else {
+            continue;
+        };
+        let ours = i < total && sw.shard.contains(i);
+        let stale = if keep {
+            i >= total || (sw.shard.count == 1 && !ours)
+        } else {
+            ours || sw.shard.count == 1
+        };
+        if stale && e.path().is_dir() {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
+    // Only removed when empty.
+    let _ = std::fs::remove_dir(&cases);
 }
 
 fn print_table(axes: &[Axis], cases: &[CaseResult]) {

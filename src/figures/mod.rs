@@ -20,7 +20,7 @@ pub mod wheels;
 pub use bode::bode_figure;
 pub use curves::curve_figures;
 pub use history::History;
-pub use run::{compare_figures, run_figures};
+pub use run::{compare_figures, owned_figures, run_figure_files, run_figures};
 pub use seat::seat_figures;
 pub use sweep::{amplitude_figure, sweep_figure, SweepResults};
 pub use tradeoff::{pareto_front, tradeoff_figure, Measure, SweepTable};

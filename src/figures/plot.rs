@@ -203,7 +203,8 @@ fn fraction(v: f64, lo: f64, hi: f64, log: bool) -> f64 {
     }
 }
 
-/// Draw a figure to `<stem>.png` and `<stem>.svg`; returns both paths.
+/// Draw a figure to `<stem>.png` and `<stem>.svg`; returns both paths. Each file is drawn in
+/// memory and written atomically: a failure leaves no truncated figure.
 pub fn draw(fig: &Figure, stem: &Path) -> Result<Vec<PathBuf>> {
     register_font();
     let height = TITLE_HEIGHT + PANEL_HEIGHT * fig.panels.len().max(1) as u32;
@@ -213,17 +214,39 @@ pub fn draw(fig: &Figure, stem: &Path) -> Result<Vec<PathBuf>> {
         path: path.to_path_buf(),
         message,
     };
+    let mut rgb = vec![0u8; WIDTH as usize * height as usize * 3];
     {
-        let root = BitMapBackend::new(&png, (WIDTH, height)).into_drawing_area();
+        let root = BitMapBackend::with_buffer(&mut rgb, (WIDTH, height)).into_drawing_area();
         render(fig, &root).map_err(|e| fail(&png, e))?;
         root.present().map_err(|e| fail(&png, e.to_string()))?;
     }
+    let png_bytes = encode_png(&rgb, WIDTH, height).map_err(|e| fail(&png, e.to_string()))?;
+    let mut svg_text = String::new();
     {
-        let root = SVGBackend::new(&svg, (WIDTH, height)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg_text, (WIDTH, height)).into_drawing_area();
         render(fig, &root).map_err(|e| fail(&svg, e))?;
         root.present().map_err(|e| fail(&svg, e.to_string()))?;
     }
+    crate::output::write_atomic(&png, &png_bytes)?;
+    crate::output::write_atomic(&svg, svg_text.as_bytes())?;
     Ok(vec![png, svg])
+}
+
+/// An 8-bit RGB image as PNG bytes.
+fn encode_png(
+    rgb: &[u8],
+    width: u32,
+    height: u32,
+) -> std::result::Result<Vec<u8>, png::EncodingError> {
+    let mut out = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut out, width, height);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header()?;
+        writer.write_image_data(rgb)?;
+    }
+    Ok(out)
 }
 
 fn render<DB: DrawingBackend>(

@@ -11,6 +11,42 @@ use super::{panel, time_figure};
 use crate::error::Result;
 use std::path::{Path, PathBuf};
 
+/// The stems of the figures [`run_figures`] draws, besides one `seat_<point>` per seat point.
+pub const RUN_FIGURES: [&str; 6] = [
+    "road",
+    "wheels",
+    "bounce",
+    "pitch_roll",
+    "tyre_loads",
+    "suspension_travel",
+];
+
+/// The figure files of an earlier `run --plot` in `dir`: what a new run there replaces or
+/// removes (only these names, never other files).
+pub fn run_figure_files(dir: &Path) -> Vec<PathBuf> {
+    owned_figures(dir, &|stem| {
+        RUN_FIGURES.contains(&stem) || stem.starts_with("seat_")
+    })
+}
+
+/// The `.png` and `.svg` files in `dir` whose stem `owned` accepts.
+pub fn owned_figures(dir: &Path, owned: &dyn Fn(&str) -> bool) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut out: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| {
+            let ext = p.extension().and_then(|e| e.to_str());
+            let stem = p.file_stem().and_then(|s| s.to_str());
+            matches!(ext, Some("png" | "svg")) && stem.is_some_and(owned) && p.is_file()
+        })
+        .collect();
+    out.sort();
+    out
+}
+
 /// The figures of one run, next to its history: road inputs, wheel displacements, bounce,
 /// pitch and roll (a history that lacks one of their columns is an error naming the column);
 /// then, when the history has their columns, the tyre loads and the suspension travel (with

@@ -31,6 +31,17 @@ impl SweepResults {
         while let Some((case, _line)) = reader.next_case()? {
             cases.push(case);
         }
+        if let Some(c) = reader.completion().filter(|c| !c.complete) {
+            return Err(Error::Invalid {
+                file: path.to_path_buf(),
+                key: "complete".into(),
+                message: format!(
+                    "an interrupted sweep ({} case(s) missing): finish it with `vdyn sweep ... \
+                     --resume` first",
+                    c.missing.len()
+                ),
+            });
+        }
         let h = reader.header();
         Self::check(path, h.scenario.clone(), h.shard, h.axes.clone(), cases)
     }

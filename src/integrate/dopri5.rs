@@ -328,6 +328,9 @@ impl Run<'_> {
         let mut total: u64 = 0;
         while t < t_end {
             total += 1;
+            if total.is_multiple_of(crate::interrupt::CHECK_EVERY) {
+                crate::interrupt::check()?;
+            }
             if total > MAX_STEPS {
                 return Err(Error::TooManySteps {
                     time: t,

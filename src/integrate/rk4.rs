@@ -137,6 +137,9 @@ fn integrate_as<O: Observer + ?Sized, const EXACT: bool, const STOPS: bool>(
         advance::<EXACT, STOPS>(model, t, step, half, sixth, y, k1, y_end, &mut w);
         let t1 = time(n + 1);
         check_finite(t1, y_end)?;
+        if n.is_multiple_of(crate::interrupt::CHECK_EVERY) {
+            crate::interrupt::check()?;
+        }
         // The next step's first stage, and the derivative the observer sees at this sample.
         model.deriv_as::<true, EXACT, STOPS>(t1, y_end, k1_end, &mut w.scratch, &mut rec);
         let interval = Interval {

@@ -79,11 +79,18 @@ impl PendingHistory {
 
     /// Rename into place; remove a stale history of the other format.
     pub fn commit(self) -> Result<()> {
+        let mut set = super::OutputSet::new();
+        self.stage(&mut set)?;
+        set.commit()
+    }
+
+    /// Add the finished file to `set`, with the other format's file as stale.
+    pub fn stage(self, set: &mut super::OutputSet) -> Result<()> {
         let dir = self.file.target().parent().map(Path::to_path_buf);
-        self.file.commit()?;
+        set.add(self.file.finish()?);
         if let Some(dir) = dir {
             for f in HistoryFormat::ALL.into_iter().filter(|f| *f != self.format) {
-                let _ = std::fs::remove_file(dir.join(f.file_name()));
+                set.remove(dir.join(f.file_name()));
             }
         }
         Ok(())

@@ -57,6 +57,14 @@ impl FileCache {
         self.curves.lock().unwrap_or_else(|p| p.into_inner())
     }
 
+    /// The paths read so far and their texts, in path order.
+    pub fn texts(&self) -> Vec<(PathBuf, Arc<str>)> {
+        self.lock()
+            .iter()
+            .map(|(p, t)| (p.clone(), t.clone()))
+            .collect()
+    }
+
     /// The paths read so far, in order.
     pub fn paths(&self) -> Vec<PathBuf> {
         self.lock().keys().cloned().collect()

@@ -14,7 +14,7 @@ use super::plan::{case_count, Axis, Shard};
 use super::run::CaseResult;
 use crate::error::{Error, Result};
 use crate::metrics::{Value, DOF_METRICS, SWEEP_DOF_METRICS};
-use crate::output::AtomicFile;
+use crate::output::{AtomicFile, Finished};
 use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -122,6 +122,58 @@ pub struct SweepHeader {
     /// The names of the wheel and travel columns after the per-DOF ones
     /// ([`crate::metrics::flat_names`] of the base scenario's contact model).
     pub corner_columns: Vec<String>,
+    /// The curve and profile files the scenario read, with their contents.
+    pub files: Vec<InputFile>,
+}
+
+/// A file a sweep's scenario read (a curve, a stop, a profile), recorded in the sweep file so
+/// that the sweep can be reproduced when the file changes or is gone.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct InputFile {
+    /// The path, as the scenario named it (resolved against the scenario's directory).
+    pub path: String,
+    /// SHA-256 of the contents, lowercase hex.
+    pub sha256: String,
+    /// The contents.
+    pub text: String,
+}
+
+impl InputFile {
+    /// Record `text`, read at `path`.
+    pub fn new(path: &Path, text: &str) -> InputFile {
+        use sha2::Digest;
+        let digest = sha2::Sha256::digest(text.as_bytes());
+        InputFile {
+            path: path.display().to_string(),
+            sha256: digest.iter().map(|b| format!("{b:02x}")).collect(),
+            text: text.to_string(),
+        }
+    }
+}
+
+/// How a sweep file ends: whether every case of its sweep or shard is in it and, if not, which
+/// are missing (a sweep interrupted by a signal; `vdyn sweep --resume` runs them).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Completion {
+    /// Every case is in the file.
+    #[serde(default = "yes")]
+    pub complete: bool,
+    /// The cases not in the file, in case order (empty when complete).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub missing: Vec<usize>,
+}
+
+fn yes() -> bool {
+    true
+}
+
+impl Default for Completion {
+    fn default() -> Completion {
+        Completion {
+            complete: true,
+            missing: Vec::new(),
+        }
+    }
 }
 
 /// A whole `sweep.json` or shard file read back (for `vdyn merge`): the base scenario's text,
@@ -141,8 +193,17 @@ pub struct SweepFile {
     /// The wheel and travel columns of every case, in `sweep.csv` order.
     #[serde(default)]
     pub corner_columns: Vec<String>,
+    /// The curve and profile files the scenario read, with their contents.
+    #[serde(default)]
+    pub files: Vec<InputFile>,
     /// Results, in case order.
     pub cases: Vec<CaseResult>,
+    /// Whether every case is in `cases` (files written before this field existed are).
+    #[serde(default = "yes")]
+    pub complete: bool,
+    /// The cases not in `cases`, in case order (empty when complete).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub missing: Vec<usize>,
 }
 
 impl SweepFile {
@@ -179,8 +240,9 @@ impl SweepFile {
 
 /// The end of the first line of a sweep JSON file, which opens the case list...
 const CASES_OPEN: &str = "\"cases\":[";
-/// ...and what closes that list and the file, on a line of its own.
-const CASES_CLOSE: &str = "]}";
+/// ...and what closes that list, on a line of its own: `]` and the rest of the file, the
+/// [`Completion`] fields (`],"complete":true}`; files written before they existed end `]}`).
+const CASES_CLOSE: &str = "]";
 
 impl SweepHeader {
     /// The first line of the JSON file: this header as a [`SweepFile`] with its case list
@@ -193,15 +255,41 @@ impl SweepHeader {
             total_cases: self.total_cases,
             shard: self.shard,
             corner_columns: self.corner_columns.clone(),
+            files: self.files.clone(),
             cases: Vec::new(),
+            complete: true,
+            missing: Vec::new(),
         };
         let mut text = serde_json::to_string(&empty)?;
+        let tail = format!("{CASES_OPEN}],\"complete\":true}}");
         assert!(
-            text.ends_with(&format!("{CASES_OPEN}{CASES_CLOSE}")),
-            "`cases` is the last field of SweepFile"
+            text.ends_with(&tail),
+            "`cases` and then the completion are the last fields of SweepFile"
         );
-        text.truncate(text.len() - CASES_CLOSE.len());
+        text.truncate(text.len() - tail.len() + CASES_OPEN.len());
         Ok(text)
+    }
+
+    /// Whether `other` (a sweep file read back) is the same sweep as this header: same scenario
+    /// text, input files, axes, shard and columns. The fields that differ, for a message.
+    pub fn differences(&self, other: &SweepFile) -> Vec<&'static str> {
+        let mut d = Vec::new();
+        if self.scenario != other.scenario || self.scenario_toml != other.scenario_toml {
+            d.push("the scenario");
+        }
+        if self.files != other.files {
+            d.push("the curve or profile files");
+        }
+        if self.axes != other.axes || self.total_cases != other.total_cases {
+            d.push("the axes");
+        }
+        if self.shard != other.shard {
+            d.push("the shard");
+        }
+        if self.corner_columns != other.corner_columns {
+            d.push("the columns");
+        }
+        d
     }
 }
 
@@ -286,20 +374,28 @@ impl SweepWriter {
             .map_err(|e| write_err(w.target(), e))
     }
 
-    /// Close the JSON and move the files into place.
-    pub fn finish(mut self) -> Result<()> {
-        let close = format!("\n{CASES_CLOSE}\n");
+    /// Close the JSON, saying which cases of the sweep are `missing` (none: complete), and sync
+    /// the files; they are in place once committed ([`crate::output::OutputSet`]).
+    pub fn finish(mut self, missing: &[usize]) -> Result<Vec<Finished>> {
+        let completion = Completion {
+            complete: missing.is_empty(),
+            missing: missing.to_vec(),
+        };
+        let path = self.json.target().to_path_buf();
+        let tail = serde_json::to_string(&completion).map_err(|e| json_err(&path, e))?;
+        // `{"complete":...}` continues the file's object after the case list: `],"complete"...`.
+        let close = format!("\n{CASES_CLOSE},{}\n", &tail[1..]);
         self.json
             .write_all(close.as_bytes())
-            .map_err(|e| write_err(self.json.target(), e))?;
-        self.json.commit()?;
+            .map_err(|e| write_err(&path, e))?;
+        let mut files = vec![self.json.finish()?];
         if let Some((w, path, _)) = self.csv {
             let file = w
                 .into_inner()
                 .map_err(|e| write_err(&path, e.into_error()))?;
-            file.commit()?;
+            files.insert(0, file.finish()?);
         }
-        Ok(())
+        Ok(files)
     }
 }
 
@@ -316,9 +412,10 @@ enum CaseSource {
     Lines {
         lines: std::io::Lines<std::io::BufReader<std::fs::File>>,
         line: usize,
-        done: bool,
+        /// Set once the case list has closed, from the rest of its closing line.
+        end: Option<Completion>,
     },
-    Memory(std::vec::IntoIter<CaseResult>),
+    Memory(std::vec::IntoIter<CaseResult>, Completion),
 }
 
 impl CaseReader {
@@ -342,25 +439,29 @@ impl CaseReader {
             .map_err(read_err)?
             .unwrap_or_default();
         if first.ends_with(CASES_OPEN) {
-            let header: SweepFile = serde_json::from_str(&format!("{first}{CASES_CLOSE}"))
-                .map_err(|e| bad(Some(1), e))?;
+            let header: SweepFile =
+                serde_json::from_str(&format!("{first}]}}")).map_err(|e| bad(Some(1), e))?;
             return Ok(CaseReader {
                 path: path.to_path_buf(),
                 header,
                 source: CaseSource::Lines {
                     lines,
                     line: 1,
-                    done: false,
+                    end: None,
                 },
             });
         }
         let mut whole: SweepFile =
             serde_json::from_str(&crate::error::read_text(path)?).map_err(|e| bad(None, e))?;
         let cases = std::mem::take(&mut whole.cases);
+        let completion = Completion {
+            complete: whole.complete,
+            missing: std::mem::take(&mut whole.missing),
+        };
         Ok(CaseReader {
             path: path.to_path_buf(),
             header: whole,
-            source: CaseSource::Memory(cases.into_iter()),
+            source: CaseSource::Memory(cases.into_iter(), completion),
         })
     }
 
@@ -374,13 +475,28 @@ impl CaseReader {
         &self.path
     }
 
+    /// How the file ends (whether it is complete), once [`CaseReader::next_case`] has returned
+    /// `None`; before that, `None`.
+    pub fn completion(&self) -> Option<&Completion> {
+        match &self.source {
+            CaseSource::Memory(cases, c) => (cases.len() == 0).then_some(c),
+            CaseSource::Lines { end, .. } => end.as_ref(),
+        }
+    }
+
+    /// Read the rest of the cases and return how the file ends.
+    pub fn read_to_end(&mut self) -> Result<Completion> {
+        while self.next_case()?.is_some() {}
+        Ok(self.completion().cloned().unwrap_or_default())
+    }
+
     /// The next case, or `None` after the last. The second value is the line it was read from
     /// (0 for a file read whole).
     pub fn next_case(&mut self) -> Result<Option<(CaseResult, usize)>> {
         match &mut self.source {
-            CaseSource::Memory(cases) => Ok(cases.next().map(|c| (c, 0))),
-            CaseSource::Lines { lines, line, done } => {
-                if *done {
+            CaseSource::Memory(cases, _) => Ok(cases.next().map(|c| (c, 0))),
+            CaseSource::Lines { lines, line, end } => {
+                if end.is_some() {
                     return Ok(None);
                 }
                 let path = &self.path;
@@ -397,8 +513,21 @@ impl CaseReader {
                     })?,
                     None => return Err(bad(*line, "the file ends inside the case list".into())),
                 };
-                if text.trim() == CASES_CLOSE {
-                    *done = true;
+                if let Some(rest) = text.trim().strip_prefix(CASES_CLOSE) {
+                    // `]}` (complete, before the completion fields existed) or
+                    // `],"complete":...}`: the rest of the object.
+                    let fields = match rest.strip_prefix(',') {
+                        Some(f) => format!("{{{f}"),
+                        None if rest == "}" => "{}".to_string(),
+                        None => rest.to_string(),
+                    };
+                    let completion: Completion = serde_json::from_str(&fields).map_err(|e| {
+                        bad(
+                            *line,
+                            format!("not the end of a sweep file's case list: {e}"),
+                        )
+                    })?;
+                    *end = Some(completion);
                     return Ok(None);
                 }
                 let case = text.strip_suffix(',').unwrap_or(&text);
@@ -478,15 +607,16 @@ mod tests {
             total_cases: 2,
             shard: Shard { index: 1, count: 2 },
             corner_columns: Vec::new(),
+            files: Vec::new(),
         };
         let head = header.json_head().unwrap();
         assert_eq!(
             head,
             "{\"scenario\":\"s\",\"scenario_toml\":\"[run]\\n\",\"axes\":[{\"kind\":\"damping\",\
              \"values\":[0.5,2.0]}],\"total_cases\":2,\"shard\":{\"index\":1,\"count\":2},\
-             \"corner_columns\":[],\"cases\":["
+             \"corner_columns\":[],\"files\":[],\"cases\":["
         );
-        let back: SweepFile = serde_json::from_str(&format!("{head}{CASES_CLOSE}")).unwrap();
+        let back: SweepFile = serde_json::from_str(&format!("{head}]}}")).unwrap();
         assert_eq!(back.axes, header.axes);
         assert_eq!(back.shard, header.shard);
         assert!(back.cases.is_empty());

@@ -42,6 +42,7 @@ pub fn merge(paths: &[PathBuf], dir: &Path) -> Result<Merged> {
         let h = r.header();
         let name = r.path().display();
         if h.scenario_toml != first.scenario_toml
+            || h.files != first.files
             || h.axes != first.axes
             || h.total_cases != first.total_cases
         {
@@ -94,12 +95,17 @@ pub fn merge(paths: &[PathBuf], dir: &Path) -> Result<Merged> {
         total_cases: first.total_cases,
         shard: Shard::ALL,
         corner_columns: first.corner_columns.clone(),
+        files: first.files.clone(),
     };
     let mut out = SweepWriter::create(&header, dir)?;
     let mut failed = 0;
     for i in 0..first.total_cases {
         let r = &mut readers[reader_of[i % count]];
-        let Some((c, line)) = r.next_case()? else {
+        let next = r.next_case()?;
+        if next.as_ref().is_none_or(|(c, _)| c.case != i) {
+            incomplete(r)?;
+        }
+        let Some((c, line)) = next else {
             return Err(problem(format!(
                 "{}: ends before case {i} of the sweep's {}",
                 r.path().display(),
@@ -129,10 +135,37 @@ pub fn merge(paths: &[PathBuf], dir: &Path) -> Result<Merged> {
             )));
         }
     }
-    out.finish()?;
+    let mut set = crate::output::OutputSet::new();
+    for f in out.finish(&[])? {
+        set.add(f);
+    }
+    set.commit()?;
     Ok(Merged {
         cases: first.total_cases,
         failed,
         paths: SweepWriter::paths(&header, dir),
+    })
+}
+
+/// An error saying that `r`'s shard is incomplete, if it is (an interrupted shard: its cases
+/// are not all there); `Ok` otherwise, for the caller's own message.
+fn incomplete(r: &mut CaseReader) -> Result<()> {
+    let c = r.read_to_end()?;
+    if c.complete {
+        return Ok(());
+    }
+    let h = r.header();
+    Err(Error::Merge {
+        message: format!(
+            "{}: shard {}/{} is incomplete ({} case(s) missing, first: {}): finish it with \
+             `vdyn sweep ... --shard {}/{} --resume` first",
+            r.path().display(),
+            h.shard.index,
+            h.shard.count,
+            c.missing.len(),
+            c.missing.first().map_or("?".into(), |m| m.to_string()),
+            h.shard.index,
+            h.shard.count
+        ),
     })
 }

@@ -19,12 +19,12 @@ mod plan;
 mod run;
 
 pub use file::{
-    csv_header, shard_file_name, shard_file_pattern, shard_of_file_name, CaseReader, SweepFile,
-    SweepHeader, SweepWriter, CSV_NAME, JSON_NAME,
+    csv_header, shard_file_name, shard_file_pattern, shard_of_file_name, CaseReader, Completion,
+    InputFile, SweepFile, SweepHeader, SweepWriter, CSV_NAME, JSON_NAME,
 };
 pub use merge::{merge, Merged};
 pub use plan::{
     case, case_count, parse_range, parse_values, Axis, AxisKind, Case, Param, RangeError, Shard,
     MAX_CASES,
 };
-pub use run::{CaseResult, CaseStatus, Sweep, MAX_JOBS};
+pub use run::{CaseResult, CaseStatus, Outcome, Previous, Sweep, MAX_JOBS};

@@ -351,6 +351,11 @@ impl Shard {
     pub fn indices(self, total: usize) -> impl Iterator<Item = usize> {
         (self.index..total).step_by(self.count)
     }
+
+    /// Whether case `i` is one of this shard's.
+    pub fn contains(self, i: usize) -> bool {
+        i % self.count == self.index
+    }
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! Running a sweep: each case prepared and run exactly as `vdyn run` would, in parallel, with the
 //! results delivered in case order.
 
+use super::file::CaseReader;
 use super::plan::{case, case_count, Axis, Case, Param, Shard};
 use crate::error::{Error, Result};
 use crate::metrics::{DofStats, Flat, Summary};
@@ -142,46 +143,54 @@ impl Sweep {
         }
     }
 
-    /// Run one case; failures become a failed result, not an error.
-    pub fn run_case(&self, c: &Case) -> CaseResult {
-        let outcome =
-            self.scenario_for(c)
-                .and_then(Simulation::prepare)
-                .and_then(|sim| match &self.histories {
-                    None => sim.run_summary().map(|(s, _)| s),
-                    Some(dir) => run_with_history(&sim, &dir.join(c.index.to_string())),
-                });
+    /// Run one case. Its own failures (bad parameters for this case, divergence) become a
+    /// failed result; an error is what stops the whole sweep: a signal ([`Error::Interrupted`])
+    /// or a failure to write the case's history (a full disk), after which the case's history
+    /// directory is removed.
+    pub fn run_case(&self, c: &Case) -> Result<CaseResult> {
+        let sim = self.scenario_for(c).and_then(Simulation::prepare);
+        let outcome = sim.and_then(|sim| match &self.histories {
+            None => sim.run_summary().map(|(s, _)| s),
+            Some(dir) => run_with_history(&sim, &dir.join(c.index.to_string())),
+        });
         match outcome {
-            Ok(summary) => CaseResult {
+            Ok(summary) => Ok(CaseResult {
                 case: c.index,
                 values: c.values.clone(),
                 status: CaseStatus::Ok,
                 message: String::new(),
                 dofs: Some(summary.dofs.0),
                 corners: Some(summary.corner_values()),
-            },
-            Err(e) => CaseResult {
+            }),
+            Err(e) if stops_the_sweep(&e) => Err(e),
+            Err(e) => Ok(CaseResult {
                 case: c.index,
                 values: c.values.clone(),
                 status: CaseStatus::Failed,
                 message: e.to_string(),
                 dofs: None,
                 corners: None,
-            },
+            }),
         }
     }
 
     /// Run this shard's cases on a pool of `jobs` threads (at least 1, at most one per case of
-    /// the shard and [`MAX_JOBS`]). Results reach `sink` in case order,
-    /// a block at a time, so memory does not grow with the number of cases; `progress` is
-    /// called after each case. Results do not depend on `jobs`. Returns (cases run, failed).
-    /// A pool that cannot start is an [`Error::ThreadPool`].
+    /// the shard and [`MAX_JOBS`]). Results reach `sink` in case order, a block at a time, so
+    /// memory does not grow with the number of cases; `progress` is called after each case.
+    /// Results do not depend on `jobs`. A case whose result is in `previous` (the file of an
+    /// interrupted run of this sweep, [`Previous`]) is taken from it instead of being run.
+    ///
+    /// On SIGINT or SIGTERM ([`crate::interrupt`]) the cases not finished are skipped: the
+    /// outcome lists them as missing, with the signal. A pool that cannot start is an
+    /// [`Error::ThreadPool`]; an error of a case that stops the sweep ([`Sweep::run_case`]) is
+    /// returned once the cases under way have ended.
     pub fn run(
         &self,
         jobs: usize,
         progress: &(dyn Fn() + Sync),
+        mut previous: Option<&mut Previous>,
         sink: &mut dyn FnMut(&CaseResult) -> Result<()>,
-    ) -> Result<(usize, usize)> {
+    ) -> Result<Outcome> {
         let total = case_count(&self.axes).map_err(|e| self.invalid("sweep axes", e.0))?;
         self.check()?;
         let indices: Vec<usize> = self.shard.indices(total).collect();
@@ -190,38 +199,161 @@ impl Sweep {
             .num_threads(threads)
             .build()
             .map_err(|error| Error::ThreadPool { threads, error })?;
-        let (mut done, mut failed) = (0, 0);
+        let mut out = Outcome::default();
+        // Set when a case fails to write: the cases not yet started are not started.
+        let stop = std::sync::atomic::AtomicBool::new(false);
         // Blocks are large enough to keep every thread busy and small enough that their
         // results take well under a megabyte.
         for block in indices.chunks(BLOCK) {
-            let results: Vec<CaseResult> = pool.install(|| {
+            if out.signal.is_some() {
+                out.missing.extend_from_slice(block);
+                continue;
+            }
+            let mut earlier = Vec::with_capacity(block.len());
+            for &i in block {
+                earlier.push(match previous.as_deref_mut() {
+                    Some(p) => p.take(i)?,
+                    None => None,
+                });
+            }
+            // `Ok(None)`: not started, because another case stopped the sweep.
+            let results: Vec<Result<Option<CaseResult>>> = pool.install(|| {
                 block
                     .par_iter()
-                    .map(|&i| {
-                        let r = self.run_case(&case(&self.axes, i));
+                    .zip(earlier.into_par_iter())
+                    .map(|(&i, earlier)| {
+                        let r = match earlier {
+                            Some(r) => r,
+                            None => {
+                                if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                                    return Ok(None);
+                                }
+                                crate::interrupt::check()?;
+                                let r = self.run_case(&case(&self.axes, i));
+                                if r.is_err() {
+                                    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                                }
+                                r?
+                            }
+                        };
                         progress();
-                        r
+                        Ok(Some(r))
                     })
                     .collect()
             });
-            for r in &results {
-                done += 1;
-                failed += usize::from(r.status == CaseStatus::Failed);
-                sink(r)?;
+            let mut first_error = None;
+            for (&i, r) in block.iter().zip(results) {
+                match r {
+                    Ok(Some(r)) => {
+                        out.done += 1;
+                        out.failed += usize::from(r.status == CaseStatus::Failed);
+                        sink(&r)?;
+                    }
+                    Ok(None) => out.missing.push(i),
+                    Err(Error::Interrupted { signal }) => {
+                        out.signal = Some(signal);
+                        out.missing.push(i);
+                    }
+                    Err(e) => {
+                        first_error.get_or_insert(e);
+                    }
+                }
+            }
+            if let Some(e) = first_error {
+                return Err(e);
             }
         }
-        Ok((done, failed))
+        if let Some(p) = previous {
+            p.finish()?;
+        }
+        Ok(out)
+    }
+}
+
+/// What a [`Sweep::run`] did.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Outcome {
+    /// Cases with a result (run, or taken from the previous file).
+    pub done: usize,
+    /// Of those, failed.
+    pub failed: usize,
+    /// Cases without a result, in case order: the sweep was interrupted.
+    pub missing: Vec<usize>,
+    /// The signal that interrupted it.
+    pub signal: Option<i32>,
+}
+
+/// Errors of a case that stop its sweep rather than fail the case: a signal, and failures to
+/// write its files (the next case would hit the same full disk).
+fn stops_the_sweep(e: &Error) -> bool {
+    matches!(
+        e,
+        Error::Interrupted { .. } | Error::Write { .. } | Error::Csv { .. } | Error::Json { .. }
+    )
+}
+
+/// The results of an interrupted run of a sweep, read back from its file for
+/// `vdyn sweep --resume`: [`Sweep::run`] takes each case from it that it holds.
+pub struct Previous {
+    reader: CaseReader,
+    next: Option<CaseResult>,
+}
+
+impl Previous {
+    /// Read the cases of `reader` (a sweep or shard file whose header is this sweep's).
+    pub fn new(mut reader: CaseReader) -> Result<Previous> {
+        let next = reader.next_case()?.map(|(c, _)| c);
+        Ok(Previous { reader, next })
+    }
+
+    /// The result of case `index`, if the file has it. Cases must come in the order the sweep
+    /// runs them, which is the order the file lists them in.
+    fn take(&mut self, index: usize) -> Result<Option<CaseResult>> {
+        match &self.next {
+            Some(c) if c.case == index => {
+                let c = self.next.take();
+                self.next = self.reader.next_case()?.map(|(c, _)| c);
+                Ok(c)
+            }
+            Some(c) if c.case < index => Err(self.stray(c.case)),
+            _ => Ok(None),
+        }
+    }
+
+    /// Every case of the file must have been taken.
+    fn finish(&mut self) -> Result<()> {
+        match &self.next {
+            Some(c) => Err(self.stray(c.case)),
+            None => Ok(()),
+        }
+    }
+
+    fn stray(&self, case: usize) -> Error {
+        Error::Table {
+            source_name: self.reader.path().display().to_string(),
+            row: None,
+            message: format!(
+                "case {case} is not a case of this sweep or is out of order: not a file to \
+                 resume"
+            ),
+        }
     }
 }
 
 fn run_with_history(sim: &Simulation, dir: &Path) -> Result<Summary> {
+    let created = !dir.exists();
     std::fs::create_dir_all(dir).map_err(|error| Error::Write {
         path: dir.to_path_buf(),
         error,
     })?;
-    let (summary, file) = sim.run_to_history(dir)?;
-    file.commit()?;
-    Ok(summary)
+    let result = sim
+        .run_to_history(dir)
+        .and_then(|(summary, file)| file.commit().map(|()| summary));
+    if result.is_err() && created {
+        // Only removes the directory if nothing else is in it.
+        let _ = std::fs::remove_dir(dir);
+    }
+    result
 }
 
 #[cfg(test)]

@@ -1,0 +1,50 @@
+//! Stopping cleanly on SIGINT and SIGTERM.
+//!
+//! [`install`] makes the two signals set a flag instead of killing the process; long loops (the
+//! integrators, a sweep's cases) poll it with [`check`] and return [`Error::Interrupted`], which
+//! unwinds through the ordinary error path: every `Drop` runs, so half-written files are removed
+//! and the binary exits 128 + the signal's number (130 for SIGINT, 143 for SIGTERM).
+//!
+//! The flag is process-wide state, a departure from the library's explicit-argument style: a
+//! signal is process-wide too, and threading a token through every run and stepper would put it
+//! in every signature for a check that costs one relaxed load. Without [`install`] (the library
+//! used from another program) the flag is never set and [`check`] always succeeds.
+
+use crate::error::{Error, Result};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, OnceLock};
+
+/// The number of the last signal received, 0 for none.
+fn flag() -> &'static Arc<AtomicUsize> {
+    static FLAG: OnceLock<Arc<AtomicUsize>> = OnceLock::new();
+    FLAG.get_or_init(|| Arc::new(AtomicUsize::new(0)))
+}
+
+/// Catch SIGINT and SIGTERM from now on: they set the flag that [`check`] reads.
+pub fn install() -> std::io::Result<()> {
+    #[cfg(unix)]
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register_usize(signal, flag().clone(), signal as usize)?;
+    }
+    Ok(())
+}
+
+/// The signal received, if any.
+pub fn received() -> Option<i32> {
+    match flag().load(Ordering::Relaxed) {
+        0 => None,
+        s => Some(s as i32),
+    }
+}
+
+/// [`Error::Interrupted`] once a signal has arrived.
+#[inline]
+pub fn check() -> Result<()> {
+    match received() {
+        None => Ok(()),
+        Some(signal) => Err(Error::Interrupted { signal }),
+    }
+}
+
+/// How many steps of an integrator pass between two [`check`]s: a few milliseconds of work.
+pub const CHECK_EVERY: u64 = 1 << 12;
