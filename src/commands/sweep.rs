@@ -302,8 +302,11 @@ fn remove_stale_histories(dir: &Path, sw: &Sweep, total: usize, keep: bool) {
             let _ = std::fs::remove_dir_all(e.path());
         }
     }
-    // Only removed when empty.
-    let _ = std::fs::remove_dir(&cases);
+    // Only removed when empty, and only by a whole sweep: a sibling shard running beside this
+    // one may be about to create a case in it.
+    if sw.shard.count == 1 {
+        let _ = std::fs::remove_dir(&cases);
+    }
 }
 
 fn print_table(axes: &[Axis], cases: &[CaseResult]) {
