@@ -16,11 +16,6 @@ fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
-    // SIGINT and SIGTERM stop the work at its next check and unwind normally, so that nothing
-    // half-written survives (the release build aborts on panic: no Drop would run otherwise).
-    if let Err(e) = vdyn::interrupt::install() {
-        eprintln!("warning: cannot catch SIGINT/SIGTERM: {e}");
-    }
     let cli = match cli::Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {

@@ -467,7 +467,7 @@ fn a_figure_that_cannot_be_written_is_a_failure_not_bad_input() {
     let tmp = TempDir::new().unwrap();
     let t = tmp.path();
     let run = short_run(t);
-    // A directory where the PNG should go: the plotting library cannot write it.
+    // A directory where the PNG should go: the drawn figure cannot be put in place.
     let out = t.join("cmp");
     std::fs::create_dir_all(out.join("compare_wheels.png")).unwrap();
     let o = vdyn()
@@ -481,7 +481,7 @@ fn a_figure_that_cannot_be_written_is_a_failure_not_bad_input() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{stderr}");
     assert!(
-        stderr.contains("compare_wheels.png") && stderr.contains("cannot draw the figure"),
+        stderr.contains("compare_wheels.png") && stderr.contains("cannot write"),
         "{stderr}"
     );
 }

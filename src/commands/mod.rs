@@ -21,6 +21,17 @@ pub struct UsageError(pub String);
 
 /// Run a subcommand.
 pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
+    if matches!(
+        command,
+        Command::Run(_) | Command::Sweep(_) | Command::Merge(_)
+    ) {
+        // Their work polls for SIGINT and SIGTERM, stops at the next check and unwinds
+        // normally, so that nothing half-written survives (the release build aborts on panic:
+        // no Drop would run then). Other commands are short and keep the default action.
+        if let Err(e) = vdyn::interrupt::install() {
+            eprintln!("warning: cannot catch SIGINT/SIGTERM: {e}");
+        }
+    }
     match command {
         Command::Run(args) => run::run(&args),
         Command::Check(args) => check::run(&args),

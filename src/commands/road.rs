@@ -3,7 +3,7 @@
 use crate::cli::RoadArgs;
 use anyhow::{Context, Result};
 use std::process::ExitCode;
-use vdyn::output::write_atomic;
+use vdyn::output::{finished, OutputSet};
 use vdyn::roadgen::{self, TrackReport};
 use vdyn::Scenario;
 
@@ -25,12 +25,15 @@ pub fn run(args: &RoadArgs) -> Result<ExitCode> {
     let (report, psds) = roadgen::analyse(&scenario.name, &tracks);
     let dir = args.output.join(&scenario.name);
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-    write_atomic(
+    let json = serde_json::to_string_pretty(&report)? + "\n";
+    // Both replace the previous pair together.
+    let mut set = OutputSet::new();
+    set.add(finished(
         &dir.join("road.csv"),
         roadgen::tracks_csv(&tracks).as_bytes(),
-    )?;
-    let json = serde_json::to_string_pretty(&report)? + "\n";
-    write_atomic(&dir.join("road.json"), json.as_bytes())?;
+    )?);
+    set.add(finished(&dir.join("road.json"), json.as_bytes())?);
+    set.commit()?;
     println!("{}: road {}", scenario.name, scenario.road_label());
     println!(
         "  {} samples every {} m over {} m -> {}",

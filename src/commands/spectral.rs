@@ -11,7 +11,7 @@ use vdyn::analysis::spectral::{self, Spectral, WEIGHTED_SUFFIX};
 use vdyn::comfort::Axis;
 use vdyn::figures::plot::{draw, Figure, Panel, Series};
 use vdyn::model::Contact;
-use vdyn::output::write_atomic;
+use vdyn::output::{finished, OutputSet};
 use vdyn::scenario::{Enveloping, SuspensionModel};
 use vdyn::{Scenario, Simulation};
 
@@ -34,9 +34,15 @@ pub fn run(args: &SpectralArgs) -> Result<ExitCode> {
     let dir = args.output.join(&scenario.name);
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let json = dir.join("spectral.json");
-    write_atomic(&json, spectral::to_json(&scenario.name, &s)?.as_bytes())?;
     let csv = dir.join("spectral_psd.csv");
-    write_atomic(&csv, spectral::to_csv(&s).as_bytes())?;
+    // Both replace the previous pair together.
+    let mut set = OutputSet::new();
+    set.add(finished(
+        &json,
+        spectral::to_json(&scenario.name, &s)?.as_bytes(),
+    )?);
+    set.add(finished(&csv, spectral::to_csv(&s).as_bytes())?);
+    set.commit()?;
     let road = scenario
         .road_generator
         .as_ref()

@@ -100,6 +100,9 @@ pub fn merge(paths: &[PathBuf], dir: &Path) -> Result<Merged> {
     let mut out = SweepWriter::create(&header, dir)?;
     let mut failed = 0;
     for i in 0..first.total_cases {
+        if i % 4096 == 0 {
+            crate::interrupt::check()?;
+        }
         let r = &mut readers[reader_of[i % count]];
         let next = r.next_case()?;
         if next.as_ref().is_none_or(|(c, _)| c.case != i) {
