@@ -98,7 +98,10 @@ fn write_csv_row<W: Write>(
             _ => corners.iter().find(|(n, _)| n == name).map(|(_, v)| *v),
         };
         match value {
-            Some(Value::Number(x)) => w.write_field(fmt.format(x))?,
+            // A non-finite number is `null` in the JSON, so empty here too: the CSV of a
+            // resumed sweep, rebuilt from the JSON, is then the same.
+            Some(Value::Number(x)) if x.is_finite() => w.write_field(fmt.format(x))?,
+            Some(Value::Number(_)) => w.write_field("")?,
             Some(Value::Count(n)) => w.write_field(n.to_string())?,
             Some(Value::Missing) | None => w.write_field("")?,
         }
