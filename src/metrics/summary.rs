@@ -14,6 +14,7 @@ use crate::error::Result;
 use crate::integrate::{Interval, Observer, Sample};
 use crate::model::Contact;
 use crate::model::{DOF, DOF_NAMES};
+use crate::output::columns::number_cell;
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
 
@@ -360,7 +361,7 @@ impl Summary {
             out += name;
             for v in st.values() {
                 out.push(',');
-                out += &v.to_string();
+                out += &number_cell(v);
             }
             let corner = (k < 4).then_some(k);
             for m in wheel_metrics() {
@@ -395,7 +396,7 @@ impl Summary {
                         p.combined.av_health,
                     ] {
                         out.push(',');
-                        out += &v.to_string();
+                        out += &number_cell(v);
                     }
                     out.push('\n');
                 }
@@ -431,7 +432,7 @@ const COMFORT_COLUMNS: [&str; 7] = ["aw", "vdv", "mtvv", "crest", "peak", "av", 
 /// A `summary.csv` cell: numbers as elsewhere in the file, counts as integers, nothing empty.
 fn csv_cell(v: Option<Value>) -> String {
     match v {
-        Some(Value::Number(x)) => x.to_string(),
+        Some(Value::Number(x)) => number_cell(x),
         Some(Value::Count(n)) => n.to_string(),
         Some(Value::Missing) | None => String::new(),
     }
