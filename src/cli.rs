@@ -45,8 +45,13 @@ pub enum Command {
         vdyn sweep scenarios/hole_loaded.toml --front-stiffness 0.8,1.0,1.2 --rear-damping 0.5..1.5:0.25\n  \
         vdyn sweep --stiffness 0.7..1.3 --shard 0/4 -o shard0   (then: vdyn merge shard0 shard1 ...)")]
     Sweep(SweepArgs),
-    /// Merge sweep shards (directories written with --shard) into one sweep.csv and sweep.json.
-    #[command(after_help = "Example:\n  vdyn merge shard0 shard1 shard2 shard3 -o merged")]
+    /// Merge the shard files of a sweep (`shard-K-of-N.json`, written by `vdyn sweep --shard
+    /// K/N`) into the sweep's sweep.csv and sweep.json.
+    #[command(
+        after_help = "Examples:\n  vdyn merge shards -o results                    (every shard-K-of-N.json in shards/)\n  \
+        vdyn merge shard0 shard1 shard2 shard3 -o merged   (one directory per shard)\n  \
+        vdyn merge shards/shard-0-of-2.json shards/shard-1-of-2.json"
+    )]
     Merge(MergeArgs),
     /// Natural frequencies, damping ratios and mode shapes of the model linearised at its
     /// static equilibrium.
@@ -318,8 +323,9 @@ impl FromArgMatches for AxisRanges {
 
 #[derive(Debug, Args)]
 pub struct MergeArgs {
-    /// Shard files, or directories of shard-K-of-N.json files (written with --shard).
-    #[arg(required = true, value_name = "DIR")]
+    /// Shard files `shard-K-of-N.json` (written by `vdyn sweep --shard K/N`; not sweep.json),
+    /// or directories holding them.
+    #[arg(required = true, value_name = "SHARD")]
     pub shards: Vec<PathBuf>,
     /// Output directory.
     #[arg(short, long, value_name = "DIR", default_value = "out/sweep")]

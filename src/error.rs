@@ -55,11 +55,14 @@ pub enum Error {
 
     /// The requested step is outside RK4's stability region for a mode of the linearised model.
     #[error(
-        "{}: `run.step` = {step:e} s is past the RK4 stability limit of this model \
-         ({limit:.3e} s: with a larger step, |R(step lambda)| > 1 for a mode lambda of the model \
+        "{}: `run.step` = {} s is past the RK4 stability limit of this model \
+         ({} s: with a larger step, |R(step lambda)| > 1 for a mode lambda of the model \
          linearised at rest, whose largest |lambda| is {lambda_max:.1} 1/s); use a step of at \
-         most {limit:.3e} s",
-        file.display()
+         most {} s",
+        file.display(),
+        significant(*step, 4),
+        significant(*limit, 4),
+        significant_down(*limit, 4)
     )]
     Unstable {
         file: PathBuf,
@@ -217,5 +220,81 @@ impl Error {
             | Error::Json { .. }
             | Error::Figure { .. } => false,
         }
+    }
+}
+
+/// `x` to `digits` significant digits (`digits` >= 1), trailing zeros dropped: plain decimals
+/// from 1e-4 up to 1e6 (`0.02416`, `431.1`), exponent form beyond (`2.416e-5`).
+pub fn significant(x: f64, digits: usize) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return x.to_string();
+    }
+    let digits = digits.max(1);
+    // `{:.Ne}` rounds to N + 1 significant digits; its exponent is that of the rounded value.
+    let e = format!("{:.*e}", digits - 1, x);
+    let (mantissa, exp) = e.split_once('e').unwrap_or((&e, "0"));
+    let exp: i32 = exp.parse().unwrap_or(0);
+    if (-4..6).contains(&exp) {
+        let decimals = (digits as i32 - 1 - exp).max(0) as usize;
+        trim_zeros(&format!("{x:.decimals$}"))
+    } else {
+        format!("{}e{exp}", trim_zeros(mantissa))
+    }
+}
+
+/// Like [`significant`], but rounded towards zero: a limit shown this way is never past the
+/// true one ("use a step of at most ...").
+pub fn significant_down(x: f64, digits: usize) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return x.to_string();
+    }
+    let digits = digits.max(1) as i32;
+    let scale = 10f64.powi(digits - 1 - x.abs().log10().floor() as i32);
+    let down = (x * scale).trunc() / scale;
+    // `down` may be a hair below its decimal (0.006461 as 0.0064609999..): shown to `digits`
+    // digits it is the truncated value itself.
+    significant(down, digits as usize)
+}
+
+fn trim_zeros(s: &str) -> String {
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn significant_digits() {
+        assert_eq!(significant(2.4164228127596905e-2, 4), "0.02416");
+        assert_eq!(significant(6.461e-3, 4), "0.006461");
+        assert_eq!(significant(0.05, 4), "0.05");
+        assert_eq!(significant(1e-4, 4), "0.0001");
+        assert_eq!(significant(2.4168e-5, 4), "2.417e-5");
+        assert_eq!(significant(431.06, 4), "431.1");
+        assert_eq!(significant(9.99996e-3, 4), "0.01");
+        assert_eq!(significant(-1.23456e7, 4), "-1.235e7");
+        assert_eq!(significant_down(6.4619e-3, 4), "0.006461");
+        assert_eq!(significant_down(2.4164228127596905e-2, 4), "0.02416");
+        assert_eq!(significant_down(0.05, 4), "0.05");
+    }
+
+    #[test]
+    fn the_stability_message_has_four_significant_digits() {
+        let e = Error::Unstable {
+            file: PathBuf::from("s.toml"),
+            step: 2.4164228127596905e-2,
+            limit: 6.4619e-3,
+            lambda_max: 431.1,
+        };
+        let text = e.to_string();
+        assert!(text.contains("`run.step` = 0.02416 s"), "{text}");
+        assert!(text.contains("(0.006462 s:"), "{text}");
+        assert!(text.contains("at most 0.006461 s"), "{text}");
+        assert!(!text.contains("2.4164228"), "{text}");
     }
 }

@@ -296,7 +296,7 @@ fn step_past_the_stability_limit_names_the_limit() {
     rejects(
         &format!("{BASE}[run]\nspeed_kmh = 40\nduration = 1\nstep = 0.01\noutput_step = 0.01\n"),
         &[],
-        &["run.step", "stability limit", "use a step of at most 6.4"],
+        &["run.step", "stability limit", "use a step of at most 0.006"],
     );
 }
 

@@ -104,35 +104,72 @@ fn print_table(summary: &Summary, dir: &Path, seconds: f64) {
             PathBuf::from(dir).display()
         );
     }
-    println!(
-        "  {:<7} {:>12} {:>12} {:>12} {:>12}",
-        "dof", "initial", "min", "max", "amplitude"
-    );
-    for (name, st) in DOF_NAMES.iter().zip(&summary.dofs.0) {
-        println!(
-            "  {:<7} {:>12.6} {:>12.6} {:>12.6} {:>12.6}",
-            name, st.initial, st.min, st.max, st.amplitude
-        );
+    for line in dof_table(summary) {
+        println!("  {line}");
     }
-    println!(
-        "  peak |bounce acceleration| {:.3} m/s^2 at t = {:.3} s{}",
-        summary.peak_platform_acceleration.value,
-        summary.peak_platform_acceleration.t,
-        if summary.extrapolated_samples > 0 {
-            format!(
-                "; {} element evaluations outside their tables (extrapolated)",
-                summary.extrapolated_samples
-            )
-        } else {
-            String::new()
-        }
-    );
+    println!("  {}", peak_line(summary));
     for line in contact_lines(summary) {
         println!("  {line}");
     }
     for line in comfort_lines(summary) {
         println!("  {line}");
     }
+}
+
+/// The per-DOF table: a header, then one row per DOF with its unit (m for the wheels and the
+/// bounce, rad for pitch and roll) and the `summary.json` statistics of the same names.
+fn dof_table(summary: &Summary) -> Vec<String> {
+    let mut lines = vec![format!(
+        "{:<7} {:<4} {:>12} {:>12} {:>12} {:>12}",
+        "dof", "unit", "initial", "min", "max", "amplitude"
+    )];
+    for (name, st) in DOF_NAMES.iter().zip(&summary.dofs.0) {
+        let unit = if name.starts_with("theta") {
+            "rad"
+        } else {
+            "m"
+        };
+        lines.push(format!(
+            "{:<7} {:<4} {:>12} {:>12} {:>12} {:>12}",
+            name,
+            unit,
+            fixed6(st.initial),
+            fixed6(st.min),
+            fixed6(st.max),
+            fixed6(st.amplitude)
+        ));
+    }
+    lines
+}
+
+/// `x` with six decimals, or `0` when it rounds to zero (never `-0.000000`).
+fn fixed6(x: f64) -> String {
+    let s = format!("{x:.6}");
+    if s.trim_start_matches('-')
+        .bytes()
+        .all(|b| b == b'0' || b == b'.')
+    {
+        "0".into()
+    } else {
+        s
+    }
+}
+
+/// The peak platform acceleration and the extrapolation count, named by their `summary.json`
+/// keys.
+fn peak_line(summary: &Summary) -> String {
+    let p = &summary.peak_platform_acceleration;
+    let mut line = format!(
+        "peak_platform_acceleration {:.3} m/s^2 (largest |a_xp|) at t = {:.3} s",
+        p.value, p.t
+    );
+    if summary.extrapolated_samples > 0 {
+        line += &format!(
+            "; extrapolated_samples {} (spring and damper evaluations beyond their tables)",
+            summary.extrapolated_samples
+        );
+    }
+    line
 }
 
 /// One line per seat point: the total value, its reading on the comfort scale and the
@@ -193,4 +230,20 @@ fn contact_lines(summary: &Summary) -> Vec<String> {
         }
     }
     lines
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fixed6;
+
+    #[test]
+    fn values_that_round_to_zero_print_as_0() {
+        assert_eq!(fixed6(-1e-9), "0");
+        assert_eq!(fixed6(-0.0), "0");
+        assert_eq!(fixed6(7.3e-19), "0");
+        assert_eq!(fixed6(-0.0000004), "0");
+        assert_eq!(fixed6(-0.0000006), "-0.000001");
+        assert_eq!(fixed6(-0.015995), "-0.015995");
+        assert_eq!(fixed6(0.1), "0.100000");
+    }
 }

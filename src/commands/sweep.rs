@@ -19,6 +19,20 @@ use vdyn::{Simulation, DOF_NAMES};
 /// 40 km/h).
 const DEFAULT_SCENARIO: &str = include_str!("../../scenarios/hole_loaded.toml");
 
+/// The progress bar's speed: whole cases per second (`45 cases/s`), one decimal below 10, or
+/// seconds per case when a case takes longer than a second (`2.5 s/case`).
+fn case_rate(per_sec: f64) -> String {
+    if !per_sec.is_finite() || per_sec <= 0.0 {
+        "- cases/s".into()
+    } else if per_sec >= 10.0 {
+        format!("{per_sec:.0} cases/s")
+    } else if per_sec >= 1.0 {
+        format!("{per_sec:.1} cases/s")
+    } else {
+        format!("{:.1} s/case", 1.0 / per_sec)
+    }
+}
+
 fn usage<E: std::fmt::Display>(e: E) -> anyhow::Error {
     UsageError(e.to_string()).into()
 }
@@ -109,8 +123,16 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     } else {
         ProgressBar::new(n_run as u64).with_style(
             ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} cases  {per_sec}  ETA {eta}  [{elapsed_precise}]",
+                "{bar:40} {pos}/{len} cases  {rate}  ETA {eta}  [{elapsed_precise}]",
             )
+            .map(|style| {
+                style.with_key(
+                    "rate",
+                    |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                        let _ = w.write_str(&case_rate(state.per_sec()));
+                    },
+                )
+            })
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
         )
     };
@@ -237,5 +259,18 @@ fn no_axis_message() -> String {
         Some((last, [])) => format!("no sweep axis given: use {last}"),
         Some((last, rest)) => format!("no sweep axis given: use {} or {last}", rest.join(", ")),
         None => "no sweep axis given".into(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::case_rate;
+
+    #[test]
+    fn the_progress_rate_is_cases_per_second_in_few_digits() {
+        assert_eq!(case_rate(44.7343), "45 cases/s");
+        assert_eq!(case_rate(3.26), "3.3 cases/s");
+        assert_eq!(case_rate(0.4), "2.5 s/case");
+        assert_eq!(case_rate(0.0), "- cases/s");
     }
 }

@@ -603,14 +603,27 @@ impl<'a> Ctx<'a> {
         let integrator = rr.integrator.unwrap_or(defaults::RUN_INTEGRATOR);
         // RK4 steps exactly to the end; the adaptive method ends where it is told, and both
         // sample their outputs on any grid.
+        // A message about a key the file leaves out says that its value is the default.
+        let unset = |key: &str| match key {
+            "run.step" if rr.step.is_none() => {
+                format!(" (run.step is not set: {step} s is its default)")
+            }
+            "run.output_step" if rr.output_step.is_none() => {
+                format!(" (run.output_step is not set: {output_step} s is its default)")
+            }
+            _ => String::new(),
+        };
         if integrator == crate::integrate::Method::Rk4 && !multiple_of(duration, step) {
             return Err(self.invalid(
                 "run.duration",
-                format!("is {duration} s, expected a whole multiple of run.step = {step} s"),
+                format!(
+                    "is {duration} s, expected a whole multiple of run.step = {step} s{}",
+                    unset("run.step")
+                ),
             ));
         }
         if let Some((key, message)) = run_size_problem(duration, step, output_step, integrator) {
-            return Err(self.invalid(key, message));
+            return Err(self.invalid(key, message + &unset(key)));
         }
         let adaptive = crate::integrate::dopri5::Settings {
             rtol: self.positive("run.rtol", rr.rtol.unwrap_or(defaults::RUN_RTOL), "")?,
