@@ -56,7 +56,7 @@ fn run_plot_draws_the_four_history_figures() {
     let d = tmp.path().join("hole_loaded");
     for (stem, panels, label) in [
         ("road", 1, "elevation z (m)"),
-        ("wheels", 1, "displacement x (m)"),
+        ("wheels", 1, "x about static equilibrium (m)"),
         ("bounce", 1, "bounce xp (m)"),
         ("pitch_roll", 2, "roll theta2 (rad)"),
     ] {
@@ -146,10 +146,14 @@ fn compare_sweep_curves_and_bode_figures() {
         .arg(t)
         .assert()
         .success();
-    check_png(&t.join("hole_loaded/bode.png"), 2);
+    check_png(&t.join("hole_loaded/bode.png"), 3);
     check_svg(
         &t.join("hole_loaded/bode.svg"),
-        &["frequency (Hz)", "phase (deg)"],
+        &[
+            "frequency (Hz)",
+            "phase, unwrapped (deg)",
+            "magnitude (rad/m)",
+        ],
     );
 }
 

@@ -41,7 +41,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
             run_one(sim, &dir).with_context(|| format!("scenario `{}`", sim.scenario.name))?;
         if args.plot {
             let history = dir.join(sim.scenario.run.history_format.file_name());
-            vdyn::figures::run_figures(&sim.scenario.name, &history, &dir)?;
+            vdyn::figures::run_figures(&sim.scenario.name, &history, &dir, &sim.equilibrium)?;
         }
         if !args.quiet {
             print_table(&summary, &dir, started.elapsed().as_secs_f64());

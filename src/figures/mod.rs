@@ -17,12 +17,12 @@ pub mod sweep;
 pub mod tradeoff;
 pub mod wheels;
 
-pub use bode::bode_figure;
+pub use bode::{bode_chart, bode_figure, unwrap_degrees};
 pub use curves::curve_figures;
 pub use history::History;
-pub use run::{compare_figures, run_figures};
+pub use run::{compare_figures, run_figures, wheel_figure};
 pub use seat::seat_figures;
-pub use sweep::{amplitude_figure, sweep_figure, SweepResults};
+pub use sweep::{amplitude_figure, heat_figure, sweep_figure, SweepResults};
 pub use tradeoff::{pareto_front, tradeoff_figure, Measure, SweepTable};
 
 use plot::{Figure, Panel, Series};

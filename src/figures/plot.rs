@@ -115,7 +115,9 @@ fn register_font() {
     });
 }
 
-const COLOURS: [RGBColor; 8] = [
+/// The series colours, in order: the ten of Tableau 10 (matplotlib's default cycle), then five
+/// darker ones, so that a panel of up to 15 series repeats none.
+pub const COLOURS: [RGBColor; 15] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
@@ -123,7 +125,14 @@ const COLOURS: [RGBColor; 8] = [
     RGBColor(148, 103, 189),
     RGBColor(140, 86, 75),
     RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
     RGBColor(23, 190, 207),
+    RGBColor(0, 0, 0),
+    RGBColor(0, 80, 0),
+    RGBColor(120, 0, 60),
+    RGBColor(0, 40, 120),
+    RGBColor(150, 90, 0),
 ];
 
 /// The largest magnitude a linear axis reaches: values beyond are clamped to it, so that the
@@ -144,9 +153,16 @@ fn drawable(v: f64, log: bool) -> f64 {
     }
 }
 
+/// The smallest span a linear axis shows: a signal that varies less than this (in its unit:
+/// 1 nm, 1e-9 rad, 1e-9 N) is constant, its variation rounding noise (the roll of a vehicle on
+/// a symmetric road moves by 1e-18 rad).
+pub const MIN_SPAN: f64 = 1e-9;
+
 /// The padded range of an axis through `values` (finite ones, positive ones on a logarithmic
-/// axis), clamped to [`AXIS_LIMIT`] or [`LOG_AXIS_LIMIT`].
-fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
+/// axis), clamped to [`AXIS_LIMIT`] or [`LOG_AXIS_LIMIT`]. A linear axis through values that
+/// are constant to within [`MIN_SPAN`] (or to 1e-9 of their magnitude) is centred on them with
+/// a readable span: ±1 about 0 for a signal that is zero, ±5 % of the value otherwise.
+pub fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite() && (!log || *v > 0.0))
         .map(|v| drawable(v, log))
@@ -165,28 +181,112 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
         return (lo / 1.2, hi * 1.2);
     }
     let span = hi - lo;
-    let pad = if span > 0.0 {
-        0.05 * span
-    } else {
-        0.05 * lo.abs().max(1e-9)
-    };
+    let magnitude = lo.abs().max(hi.abs());
+    if span < MIN_SPAN.max(1e-9 * magnitude) {
+        let mid = 0.5 * (lo + hi);
+        if mid.abs() < MIN_SPAN {
+            return (-1.0, 1.0);
+        }
+        let pad = 0.05 * mid.abs();
+        return (mid - pad, mid + pad);
+    }
+    let pad = 0.05 * span;
     (lo - pad, hi + pad)
 }
 
 /// A readable tick label of an axis spanning `span`: plain decimals for ordinary magnitudes,
-/// otherwise scientific; a tick that rounding put a hair off zero (relative 1e-9 of the span)
-/// is 0.
-fn tick(v: f64, span: f64) -> String {
+/// otherwise scientific; a tick that rounding put a hair off zero (within 1e-6 of the span,
+/// far less than the distance between ticks) is 0.
+pub fn tick(v: f64, span: f64) -> String {
     let a = v.abs();
-    if a == 0.0 || a < 1e-9 * span.abs() {
+    if a == 0.0 || a < 1e-6 * span.abs() {
         "0".into()
     } else if (1e-3..1e5).contains(&a) {
         let s = format!("{v:.4}");
         let s = s.trim_end_matches('0').trim_end_matches('.');
-        s.to_string()
+        if s == "-0" {
+            "0".into()
+        } else {
+            s.to_string()
+        }
     } else {
         format!("{v:.2e}")
     }
+}
+
+/// A corner of a chart, where its legend goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Corner {
+    /// Top right (the default when every corner is as free).
+    UpperRight,
+    /// Top left.
+    UpperLeft,
+    /// Bottom right.
+    LowerRight,
+    /// Bottom left.
+    LowerLeft,
+}
+
+/// The corner whose legend box (`width` x `height`, fractions of the chart) covers the fewest
+/// points of `series` (points counted along the lines, so that a steep segment through a
+/// corner counts too), on the axes `x` and `y` (logarithmic with `log_x`, `log_y`). Ties go to
+/// the first of upper right, upper left, lower right, lower left.
+pub fn legend_corner(
+    series: &[Series],
+    x: (f64, f64),
+    y: (f64, f64),
+    log: (bool, bool),
+    width: f64,
+    height: f64,
+) -> Corner {
+    const CORNERS: [Corner; 4] = [
+        Corner::UpperRight,
+        Corner::UpperLeft,
+        Corner::LowerRight,
+        Corner::LowerLeft,
+    ];
+    let inside = |corner: Corner, (u, v): (f64, f64)| {
+        let right = matches!(corner, Corner::UpperRight | Corner::LowerRight);
+        let upper = matches!(corner, Corner::UpperRight | Corner::UpperLeft);
+        let in_u = if right { u >= 1.0 - width } else { u <= width };
+        let in_v = if upper {
+            v >= 1.0 - height
+        } else {
+            v <= height
+        };
+        in_u && in_v && (0.0..=1.0).contains(&u) && (0.0..=1.0).contains(&v)
+    };
+    let mut covered = [0usize; 4];
+    for s in series {
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .filter(|(a, b)| {
+                a.is_finite() && b.is_finite() && (!log.0 || *a > 0.0) && (!log.1 || *b > 0.0)
+            })
+            .map(|&(a, b)| (fraction(a, x.0, x.1, log.0), fraction(b, y.0, y.1, log.1)))
+            .collect();
+        // Each point, and points every 1 % of the chart along each segment between them.
+        let mut count = |p: (f64, f64)| {
+            for (k, c) in CORNERS.iter().enumerate() {
+                if inside(*c, p) {
+                    covered[k] += 1;
+                }
+            }
+        };
+        for (k, p) in pts.iter().enumerate() {
+            count(*p);
+            if let Some(q) = pts.get(k + 1) {
+                let n = ((q.0 - p.0).abs().max((q.1 - p.1).abs()) / 0.01).ceil() as usize;
+                for j in 1..n.min(100) {
+                    let f = j as f64 / n as f64;
+                    count((p.0 + f * (q.0 - p.0), p.1 + f * (q.1 - p.1)));
+                }
+            }
+        }
+    }
+    let best = (0..4).min_by_key(|k| covered[*k]).unwrap_or(0);
+    CORNERS[best]
 }
 
 /// Where `v` lies between `lo` and `hi`, 0 to 1 (on a logarithmic scale with `log`).
@@ -249,6 +349,17 @@ fn render<DB: DrawingBackend>(
                 .iter()
                 .flat_map(|s| s.points.iter().map(|q| q.1)),
             panel.log_y,
+        );
+        // The legend's size as a fraction of the plotting area (about 1080 x 280 px): its
+        // longest entry in 8 px characters plus the sample line, 22 px per entry.
+        let longest = panel.series.iter().map(|s| s.name.chars().count()).max();
+        let legend = legend_corner(
+            &panel.series,
+            (x0, x1),
+            (y0, y1),
+            (fig.log_x, panel.log_y),
+            (60.0 + 8.0 * longest.unwrap_or(0) as f64) / 1080.0,
+            (10.0 + 22.0 * panel.series.len() as f64) / 280.0,
         );
         macro_rules! chart {
             ($xr:expr, $yr:expr) => {{
@@ -362,7 +473,12 @@ fn render<DB: DrawingBackend>(
                     .background_style(WHITE.mix(0.85))
                     .border_style(BLACK)
                     .label_font(("sans-serif", 16))
-                    .position(SeriesLabelPosition::UpperRight)
+                    .position(match legend {
+                        Corner::UpperRight => SeriesLabelPosition::UpperRight,
+                        Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
+                        Corner::LowerRight => SeriesLabelPosition::LowerRight,
+                        Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+                    })
                     .draw()
                     .map_err(e)?;
             }};
@@ -375,4 +491,312 @@ fn render<DB: DrawingBackend>(
         }
     }
     Ok(())
+}
+
+/// One heat map: a value per cell of a grid of x and y values.
+#[derive(Debug, Clone)]
+pub struct HeatPanel {
+    /// What the colours show, with its unit (the colour bar's label).
+    pub label: String,
+    /// The x values of the columns (any order).
+    pub x: Vec<f64>,
+    /// The y values of the rows (any order).
+    pub y: Vec<f64>,
+    /// `z[j * x.len() + i]` at `(x[i], y[j])`; `None` (a failed case) is drawn grey.
+    pub z: Vec<Option<f64>>,
+}
+
+/// Heat maps over one grid, stacked vertically.
+#[derive(Debug, Clone)]
+pub struct HeatFigure {
+    /// Title (names the scenario).
+    pub title: String,
+    /// X axis label, with its unit.
+    pub x_label: String,
+    /// Y axis label, with its unit.
+    pub y_label: String,
+    /// Panels, top to bottom.
+    pub panels: Vec<HeatPanel>,
+}
+
+/// The cell boundaries of a column (or row) of cells centred on `values`: midway between
+/// neighbours after sorting, the outer cells as wide as their neighbour's half-gap on the
+/// inside (a lone value gets a cell of ±5 % of itself, or ±0.5 about 0). Returns the sorted
+/// values and their `n + 1` boundaries.
+pub fn cell_edges(values: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    let n = v.len();
+    if n == 0 {
+        return (v, vec![0.0, 1.0]);
+    }
+    if n == 1 {
+        let h = if v[0] == 0.0 { 0.5 } else { 0.05 * v[0].abs() };
+        return (v.clone(), vec![v[0] - h, v[0] + h]);
+    }
+    let mut edges = Vec::with_capacity(n + 1);
+    edges.push(v[0] - 0.5 * (v[1] - v[0]));
+    for k in 1..n {
+        edges.push(0.5 * (v[k - 1] + v[k]));
+    }
+    edges.push(v[n - 1] + 0.5 * (v[n - 1] - v[n - 2]));
+    (v, edges)
+}
+
+/// The colour of `t` (0 to 1, clamped) on the viridis scale (dark blue, teal, green, yellow):
+/// perceptually uniform and readable in grey.
+pub fn viridis(t: f64) -> RGBColor {
+    const STOPS: [(u8, u8, u8); 5] = [
+        (68, 1, 84),
+        (59, 82, 139),
+        (33, 145, 140),
+        (94, 201, 98),
+        (253, 231, 37),
+    ];
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let x = t * (STOPS.len() - 1) as f64;
+    let k = (x.floor() as usize).min(STOPS.len() - 2);
+    let f = x - k as f64;
+    let mix = |a: u8, b: u8| (f64::from(a) + f * (f64::from(b) - f64::from(a))).round() as u8;
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// Draw heat maps to `<stem>.png` and `<stem>.svg`; returns both paths.
+pub fn draw_heat(fig: &HeatFigure, stem: &Path) -> Result<Vec<PathBuf>> {
+    register_font();
+    let height = TITLE_HEIGHT + PANEL_HEIGHT * fig.panels.len().max(1) as u32;
+    let png = stem.with_extension("png");
+    let svg = stem.with_extension("svg");
+    let fail = |path: &Path, message: String| Error::Figure {
+        path: path.to_path_buf(),
+        message,
+    };
+    {
+        let root = BitMapBackend::new(&png, (WIDTH, height)).into_drawing_area();
+        render_heat(fig, &root).map_err(|e| fail(&png, e))?;
+        root.present().map_err(|e| fail(&png, e.to_string()))?;
+    }
+    {
+        let root = SVGBackend::new(&svg, (WIDTH, height)).into_drawing_area();
+        render_heat(fig, &root).map_err(|e| fail(&svg, e))?;
+        root.present().map_err(|e| fail(&svg, e.to_string()))?;
+    }
+    Ok(vec![png, svg])
+}
+
+fn render_heat<DB: DrawingBackend>(
+    fig: &HeatFigure,
+    root: &DrawingArea<DB, Shift>,
+) -> std::result::Result<(), String> {
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let root = root
+        .titled(&fig.title, ("sans-serif", 26).into_font())
+        .map_err(e)?;
+    let areas = root.split_evenly((fig.panels.len().max(1), 1));
+    for (area, panel) in areas.iter().zip(&fig.panels) {
+        let (map_area, bar_area) = area.split_horizontally(WIDTH - 190);
+        let (xs, xe) = cell_edges(&panel.x);
+        let (ys, ye) = cell_edges(&panel.y);
+        let (z0, z1) = {
+            let (lo, hi) = panel
+                .z
+                .iter()
+                .flatten()
+                .filter(|v| v.is_finite())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                    (a.min(*v), b.max(*v))
+                });
+            if !lo.is_finite() {
+                (0.0, 1.0)
+            } else if hi > lo {
+                (lo, hi)
+            } else {
+                (lo - 0.5 * lo.abs().max(1.0), hi + 0.5 * hi.abs().max(1.0))
+            }
+        };
+        let (x0, x1) = (xe[0], xe[xe.len() - 1]);
+        let (y0, y1) = (ye[0], ye[ye.len() - 1]);
+        let mut chart = ChartBuilder::on(&map_area)
+            .margin(12)
+            .x_label_area_size(46)
+            .y_label_area_size(96)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(fig.x_label.as_str())
+            .y_desc(fig.y_label.as_str())
+            .label_style(("sans-serif", 16))
+            .axis_desc_style(("sans-serif", 18))
+            .y_label_formatter(&|v| tick(*v, y1 - y0))
+            .x_label_formatter(&|v| tick(*v, x1 - x0))
+            .draw()
+            .map_err(e)?;
+        let nx = panel.x.len();
+        let mut cells = Vec::new();
+        for (j, yv) in panel.y.iter().enumerate() {
+            for (i, xv) in panel.x.iter().enumerate() {
+                let (Some(a), Some(b)) = (
+                    xs.iter().position(|v| v == xv),
+                    ys.iter().position(|v| v == yv),
+                ) else {
+                    continue;
+                };
+                let colour = match panel.z.get(j * nx + i).copied().flatten() {
+                    Some(z) if z.is_finite() => viridis((z - z0) / (z1 - z0)),
+                    _ => RGBColor(200, 200, 200),
+                };
+                cells.push(Rectangle::new(
+                    [(xe[a], ye[b]), (xe[a + 1], ye[b + 1])],
+                    colour.filled(),
+                ));
+            }
+        }
+        chart.draw_series(cells).map_err(e)?;
+        // The colour bar: the scale from z0 to z1, labelled with the panel's quantity.
+        let mut bar = ChartBuilder::on(&bar_area)
+            .margin(12)
+            .margin_left(4)
+            .x_label_area_size(46)
+            .y_label_area_size(0)
+            .right_y_label_area_size(96)
+            .build_cartesian_2d(0.0..1.0, z0..z1)
+            .map_err(e)?
+            .set_secondary_coord(0.0..1.0, z0..z1);
+        bar.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .disable_y_axis()
+            .draw()
+            .map_err(e)?;
+        bar.configure_secondary_axes()
+            .y_desc(panel.label.as_str())
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 16))
+            .y_label_formatter(&|v| tick(*v, z1 - z0))
+            .draw()
+            .map_err(e)?;
+        const STEPS: usize = 64;
+        bar.draw_series((0..STEPS).map(|k| {
+            let a = z0 + (z1 - z0) * k as f64 / STEPS as f64;
+            let b = z0 + (z1 - z0) * (k + 1) as f64 / STEPS as f64;
+            Rectangle::new(
+                [(0.0, a), (1.0, b)],
+                viridis((k as f64 + 0.5) / STEPS as f64).filled(),
+            )
+        }))
+        .map_err(e)?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn heat_map_cells_are_centred_on_the_values() {
+        let (v, e) = cell_edges(&[1.5, 0.5, 1.0]);
+        assert_eq!(v, vec![0.5, 1.0, 1.5]);
+        assert_eq!(e, vec![0.25, 0.75, 1.25, 1.75]);
+        // Uneven grid: boundaries midway.
+        let (_, e) = cell_edges(&[0.0, 1.0, 3.0]);
+        assert_eq!(e, vec![-0.5, 0.5, 2.0, 4.0]);
+        let (_, e) = cell_edges(&[2.0]);
+        assert_eq!(e, vec![1.9, 2.1]);
+    }
+
+    #[test]
+    fn the_colour_scale_runs_dark_to_light() {
+        let lum = |c: RGBColor| {
+            0.2126 * f64::from(c.0) + 0.7152 * f64::from(c.1) + 0.0722 * f64::from(c.2)
+        };
+        let l: Vec<f64> = (0..=20).map(|k| lum(viridis(k as f64 / 20.0))).collect();
+        assert!(l.windows(2).all(|w| w[1] > w[0]), "{l:?}");
+        assert_eq!(viridis(-1.0), viridis(0.0));
+        assert_eq!(viridis(2.0), viridis(1.0));
+    }
+
+    #[test]
+    fn ticks_a_hair_off_zero_read_0() {
+        // The tick search lands on lo + k * step, which is 0 only to rounding.
+        assert_eq!(tick(-2.22e-16, 1e-9), "0");
+        assert_eq!(tick(1.73e-18, 1e-9), "0");
+        assert_eq!(tick(3.47e-18, 0.09), "0");
+        assert_eq!(tick(-1e-7, 1.0), "0");
+        // Real ticks keep their value.
+        assert_eq!(tick(0.01, 0.09), "0.01");
+        assert_eq!(tick(-0.025, 0.09), "-0.025");
+        assert_eq!(tick(2e-10, 1e-9), "2.00e-10");
+    }
+
+    #[test]
+    fn a_zero_signal_of_rounding_noise_gets_a_readable_span() {
+        // Roll on a symmetric bump: zero, apart from 1e-18 rad of rounding.
+        let noise = [0.0, 7.3e-19, -1.48e-18, 4.07e-18];
+        assert_eq!(range(noise.into_iter(), false), (-1.0, 1.0));
+        assert_eq!(range([0.0, 0.0].into_iter(), false), (-1.0, 1.0));
+        // A constant away from zero, with noise in its last bits: ±5 % about it.
+        let (lo, hi) = range([0.01, 0.01 + 1e-17].into_iter(), false);
+        assert!((lo - 0.0095).abs() < 1e-12 && (hi - 0.0105).abs() < 1e-12);
+        // A small but real signal keeps its own span (5 % padding).
+        let (lo, hi) = range([-1e-6, 1e-6].into_iter(), false);
+        assert!((lo + 1.1e-6).abs() < 1e-18 && (hi - 1.1e-6).abs() < 1e-18);
+    }
+
+    #[test]
+    fn the_palette_has_fifteen_distinct_colours() {
+        assert!(COLOURS.len() >= 10);
+        for (i, a) in COLOURS.iter().enumerate() {
+            for b in &COLOURS[i + 1..] {
+                // Euclidean distance in RGB: far enough to tell the lines apart.
+                let d = [(a.0, b.0), (a.1, b.1), (a.2, b.2)]
+                    .iter()
+                    .map(|(p, q)| (f64::from(*p) - f64::from(*q)).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                assert!(d > 60.0, "{a:?} and {b:?} are {d:.0} apart");
+            }
+        }
+    }
+
+    #[test]
+    fn the_legend_goes_to_the_corner_the_data_leave_free() {
+        let chart = ((0.0, 10.0), (0.0, 1.0));
+        let at = |points: Vec<(f64, f64)>| {
+            legend_corner(
+                &[Series::line("s", points)],
+                chart.0,
+                chart.1,
+                (false, false),
+                0.2,
+                0.2,
+            )
+        };
+        // Rising to the top right: the top left is free.
+        assert_eq!(
+            at((0..=100)
+                .map(|k| (k as f64 / 10.0, k as f64 / 100.0))
+                .collect()),
+            Corner::UpperLeft
+        );
+        // High on the right and left (a U), low in the middle: an upper corner is taken,
+        // so is the other; the lower right is free first.
+        assert_eq!(
+            at(vec![(0.0, 1.0), (5.0, 0.0), (10.0, 1.0)]),
+            Corner::LowerRight
+        );
+        // Flat through the middle: every corner free, the default.
+        assert_eq!(at(vec![(0.0, 0.5), (10.0, 0.5)]), Corner::UpperRight);
+        // Only two points, but the segment between them crosses the top right corner.
+        assert_eq!(at(vec![(7.0, 1.0), (10.0, 0.7)]), Corner::UpperLeft);
+    }
 }

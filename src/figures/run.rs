@@ -4,11 +4,12 @@
 
 use super::columns::{wheel_columns, BOUNCE, PITCH, ROLL};
 use super::history::History;
-use super::plot::{draw, Series};
+use super::plot::{draw, Figure, Series};
 use super::seat::seat_figures;
 use super::wheels::{self, RunSummary};
 use super::{panel, time_figure};
 use crate::error::Result;
+use crate::model::{DOF, DOF_NAMES};
 use std::path::{Path, PathBuf};
 
 /// The figures of one run, next to its history: road inputs, wheel displacements, bounce,
@@ -16,7 +17,15 @@ use std::path::{Path, PathBuf};
 /// then, when the history has their columns, the tyre loads and the suspension travel (with
 /// levels from the `summary.json` beside the history) and one figure per seat point
 /// ([`super::seat::seat_figures`]).
-pub fn run_figures(name: &str, history: &Path, dir: &Path) -> Result<Vec<PathBuf>> {
+///
+/// `equilibrium` is the run's static equilibrium (DOF order): the wheel figure shows the
+/// wheels' motion about it.
+pub fn run_figures(
+    name: &str,
+    history: &Path,
+    dir: &Path,
+    equilibrium: &[f64; DOF],
+) -> Result<Vec<PathBuf>> {
     let h = History::read(history)?;
     let each = |prefix: &str| -> Result<Vec<Series>> {
         wheel_columns(prefix)
@@ -32,13 +41,7 @@ pub fn run_figures(name: &str, history: &Path, dir: &Path) -> Result<Vec<PathBuf
                 vec![panel("elevation z (m)", each("z")?)],
             ),
         ),
-        (
-            "wheels",
-            time_figure(
-                format!("{name}: wheel displacements"),
-                vec![panel("displacement x (m)", each("x")?)],
-            ),
-        ),
+        ("wheels", wheel_figure(name, &h, equilibrium)?),
         (
             "bounce",
             time_figure(
@@ -80,6 +83,29 @@ pub fn run_figures(name: &str, history: &Path, dir: &Path) -> Result<Vec<PathBuf
     }
     out.extend(seat_figures(name, history, dir)?);
     Ok(out)
+}
+
+/// The wheels' displacements x1 .. x4 of a run about their values in static equilibrium
+/// (`equilibrium`, DOF order): 0 is the wheel at rest, whatever its static tyre deflection.
+pub fn wheel_figure(name: &str, h: &History, equilibrium: &[f64; DOF]) -> Result<Figure> {
+    let series = wheel_columns("x")
+        .iter()
+        .map(|w| {
+            let k = DOF_NAMES
+                .iter()
+                .position(|d| *d == w.column)
+                .unwrap_or_default();
+            let mut s = h.series(w.column, &format!("{} ({})", w.column, w.wheel_label()))?;
+            for p in &mut s.points {
+                p.1 -= equilibrium[k];
+            }
+            Ok(s)
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(time_figure(
+        format!("{name}: wheel displacements about static equilibrium"),
+        vec![panel("x about static equilibrium (m)", series)],
+    ))
 }
 
 /// Overlay runs (each a directory with a history file): wheels, and bounce/pitch/roll.

@@ -3,7 +3,7 @@
 //! `sweep.json` checked before it is drawn.
 
 use super::panel;
-use super::plot::{draw, Figure, Series};
+use super::plot::{draw, draw_heat, Figure, HeatFigure, HeatPanel, Series};
 use crate::error::{Error, Result};
 use crate::model::DOF_NAMES;
 use crate::sweep::{Axis, CaseReader, CaseResult, Param, Shard, SweepFile};
@@ -124,9 +124,67 @@ impl SweepResults {
     }
 }
 
-/// Draw [`amplitude_figure`] into `dir/sweep_amplitudes.png` and `.svg`.
+/// Draw [`amplitude_figure`] into `dir/sweep_amplitudes.png` and `.svg`; with two axes also
+/// [`heat_figure`] into `dir/sweep_heatmap.png` and `.svg`.
 pub fn sweep_figure(sweep: &SweepResults, dir: &Path) -> Result<Vec<PathBuf>> {
-    draw(&amplitude_figure(sweep), &dir.join("sweep_amplitudes"))
+    let mut out = draw(&amplitude_figure(sweep), &dir.join("sweep_amplitudes"))?;
+    if let Some(heat) = heat_figure(sweep) {
+        out.extend(draw_heat(&heat, &dir.join("sweep_heatmap"))?);
+    }
+    Ok(out)
+}
+
+/// The label of an axis of the figures: a factor is dimensionless; a key is labelled by
+/// itself (its unit is in its name or in docs/scenarios.md).
+fn axis_label(axis: &Axis) -> String {
+    match &axis.param {
+        Param::Factor(kind) => format!("{} factor (-)", kind.name()),
+        Param::Key(key) => key.clone(),
+    }
+}
+
+/// With two axes, one heat map per DOF: its amplitude over the grid of the first axis (x) and
+/// the second (y); a failed case is a grey cell. `None` for a one-axis sweep.
+pub fn heat_figure(sweep: &SweepResults) -> Option<HeatFigure> {
+    let second = sweep.second.as_ref()?;
+    let first = &sweep.first;
+    let panels = DOF_NAMES
+        .iter()
+        .enumerate()
+        .map(|(k, dof)| {
+            let unit = if dof.starts_with("theta") { "rad" } else { "m" };
+            let z = second
+                .values
+                .iter()
+                .flat_map(|b| {
+                    first.values.iter().map(move |a| {
+                        sweep
+                            .cases
+                            .iter()
+                            .find(|c| c.values.first() == Some(a) && c.values.get(1) == Some(b))
+                            .and_then(|c| Some(c.dofs?[k].amplitude))
+                    })
+                })
+                .collect();
+            HeatPanel {
+                label: format!("{dof} amplitude ({unit})"),
+                x: first.values.clone(),
+                y: second.values.clone(),
+                z,
+            }
+        })
+        .collect();
+    Some(HeatFigure {
+        title: format!(
+            "{}: amplitude over {} and {} (representative curves)",
+            sweep.scenario,
+            first.param.name(),
+            second.param.name()
+        ),
+        x_label: axis_label(first),
+        y_label: axis_label(second),
+        panels,
+    })
 }
 
 /// Amplitude of every DOF against the first axis (a factor, or a key labelled by the key);
