@@ -35,6 +35,8 @@ cp "$work/seat/iso8608_class_c_loaded/seat_driver.png" "$gallery/iso8608_class_c
 $vdyn sweep -q scenarios/iso8608_class_c_loaded.toml --stiffness 0.8..1.2 --damping 0.6..1.4:0.2 -o "$work/tradeoff"
 $vdyn plot tradeoff "$work/tradeoff" >/dev/null
 cp "$work/tradeoff/tradeoff.png" "$gallery/tradeoff_iso8608_class_c_loaded.png"
+$vdyn plot sweep "$work/tradeoff" -o "$work/tradeoff_maps" >/dev/null
+cp "$work/tradeoff_maps/sweep_heatmap.png" "$gallery/sweep_iso8608_class_c_loaded_heatmap.png"
 $vdyn road --plot scenarios/iso8608_class_c_loaded.toml -o "$work/road" >/dev/null
 cp "$work/road/iso8608_class_c_loaded/road_psd.png" "$gallery/road_iso8608_class_c_psd.png"
 

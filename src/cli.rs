@@ -104,7 +104,8 @@ pub enum PlotCommand {
         vdyn plot compare out/speed_bump_unloaded out/speed_bump_loaded -o out/compare"
     )]
     Compare(PlotCompareArgs),
-    /// Amplitude of every DOF against the first axis of a sweep (a factor or a --set key).
+    /// Amplitude of every DOF against the first axis of a sweep (a factor or a --set key); with
+    /// two axes also a heat map per DOF over both (sweep_heatmap).
     #[command(
         after_help = "Examples:\n  vdyn sweep --stiffness 0.7..1.3 -o out/sweep\n  vdyn plot sweep out/sweep\n  \
         vdyn sweep scenarios/hole_loaded.toml --set run.speed_kmh=10..80:5 -o out/speed\n  vdyn plot sweep out/speed"
@@ -245,7 +246,8 @@ pub struct SweepArgs {
     /// No progress bar and no table.
     #[arg(short, long)]
     pub quiet: bool,
-    /// Also draw amplitude vs the first axis (whole sweeps with 1 or 2 axes).
+    /// Also draw amplitude vs the first axis (whole sweeps with 1 or 2 axes; with 2, heat maps
+    /// too).
     #[arg(long)]
     pub plot: bool,
 }
