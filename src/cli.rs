@@ -45,8 +45,13 @@ pub enum Command {
         vdyn sweep scenarios/hole_loaded.toml --front-stiffness 0.8,1.0,1.2 --rear-damping 0.5..1.5:0.25\n  \
         vdyn sweep --stiffness 0.7..1.3 --shard 0/4 -o shard0   (then: vdyn merge shard0 shard1 ...)")]
     Sweep(SweepArgs),
-    /// Merge sweep shards (directories written with --shard) into one sweep.csv and sweep.json.
-    #[command(after_help = "Example:\n  vdyn merge shard0 shard1 shard2 shard3 -o merged")]
+    /// Merge the shard files of a sweep (`shard-K-of-N.json`, written by `vdyn sweep --shard
+    /// K/N`) into the sweep's sweep.csv and sweep.json.
+    #[command(
+        after_help = "Examples:\n  vdyn merge shards -o results                    (every shard-K-of-N.json in shards/)\n  \
+        vdyn merge shard0 shard1 shard2 shard3 -o merged   (one directory per shard)\n  \
+        vdyn merge shards/shard-0-of-2.json shards/shard-1-of-2.json"
+    )]
     Merge(MergeArgs),
     /// Natural frequencies, damping ratios and mode shapes of the model linearised at its
     /// static equilibrium.
@@ -99,7 +104,8 @@ pub enum PlotCommand {
         vdyn plot compare out/speed_bump_unloaded out/speed_bump_loaded -o out/compare"
     )]
     Compare(PlotCompareArgs),
-    /// Amplitude of every DOF against the first axis of a sweep (a factor or a --set key).
+    /// Amplitude of every DOF against the first axis of a sweep (a factor or a --set key); with
+    /// two axes also a heat map per DOF over both (sweep_heatmap).
     #[command(
         after_help = "Examples:\n  vdyn sweep --stiffness 0.7..1.3 -o out/sweep\n  vdyn plot sweep out/sweep\n  \
         vdyn sweep scenarios/hole_loaded.toml --set run.speed_kmh=10..80:5 -o out/speed\n  vdyn plot sweep out/speed"
@@ -240,7 +246,8 @@ pub struct SweepArgs {
     /// No progress bar and no table.
     #[arg(short, long)]
     pub quiet: bool,
-    /// Also draw amplitude vs the first axis (whole sweeps with 1 or 2 axes).
+    /// Also draw amplitude vs the first axis (whole sweeps with 1 or 2 axes; with 2, heat maps
+    /// too).
     #[arg(long)]
     pub plot: bool,
     /// Finish an interrupted sweep: with the same arguments, run only the cases missing from
@@ -323,8 +330,9 @@ impl FromArgMatches for AxisRanges {
 
 #[derive(Debug, Args)]
 pub struct MergeArgs {
-    /// Shard files, or directories of shard-K-of-N.json files (written with --shard).
-    #[arg(required = true, value_name = "DIR")]
+    /// Shard files `shard-K-of-N.json` (written by `vdyn sweep --shard K/N`; not sweep.json),
+    /// or directories holding them.
+    #[arg(required = true, value_name = "SHARD")]
     pub shards: Vec<PathBuf>,
     /// Output directory.
     #[arg(short, long, value_name = "DIR", default_value = "out/sweep")]
