@@ -191,8 +191,8 @@ pub enum Error {
 /// `SIGINT`, `SIGTERM` or `signal N`, for messages.
 fn signal_name(signal: i32) -> &'static str {
     match signal {
-        2 => "SIGINT",
-        15 => "SIGTERM",
+        libc::SIGINT => "SIGINT",
+        libc::SIGTERM => "SIGTERM",
         _ => "a signal",
     }
 }

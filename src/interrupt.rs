@@ -20,19 +20,21 @@ fn flag() -> &'static Arc<AtomicUsize> {
     FLAG.get_or_init(|| Arc::new(AtomicUsize::new(0)))
 }
 
-/// Catch SIGINT and SIGTERM from now on: the first sets the flag that [`check`] reads; a second
-/// one takes the signal's default action (the process ends at once), for a user who does not
-/// want to wait for the clean stop. Only for work that polls [`check`]: elsewhere the default
-/// action is the right one.
+/// Catch SIGINT and SIGTERM from now on: they set the flag that [`check`] reads. A second
+/// SIGINT (Ctrl-C pressed again) takes the default action, ending the process at once, for a
+/// user who does not want to wait for the clean stop; repeated SIGTERMs do not, since job
+/// runners send several before their SIGKILL (GNU parallel's default `--termseq`). Only for
+/// work that polls [`check`]: elsewhere the default action is the right one.
 pub fn install() -> std::io::Result<()> {
     #[cfg(unix)]
     {
-        static SECOND: OnceLock<Arc<std::sync::atomic::AtomicBool>> = OnceLock::new();
-        let second = SECOND.get_or_init(|| Arc::new(std::sync::atomic::AtomicBool::new(false)));
-        for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-            // Registered first, so it sees the flag as it was before this signal.
-            signal_hook::flag::register_conditional_default(signal, second.clone())?;
-            signal_hook::flag::register(signal, second.clone())?;
+        use signal_hook::consts::{SIGINT, SIGTERM};
+        static AGAIN: OnceLock<Arc<std::sync::atomic::AtomicBool>> = OnceLock::new();
+        let again = AGAIN.get_or_init(|| Arc::new(std::sync::atomic::AtomicBool::new(false)));
+        // Registered first, so it sees the flag as it was before this signal.
+        signal_hook::flag::register_conditional_default(SIGINT, again.clone())?;
+        signal_hook::flag::register(SIGINT, again.clone())?;
+        for signal in [SIGINT, SIGTERM] {
             signal_hook::flag::register_usize(signal, flag().clone(), signal as usize)?;
         }
     }

@@ -177,6 +177,8 @@ fn interrupt_and_resume(extra: &[&str], signal: i32, code: i32, json: &str) {
         "{:?}",
         names(&cut)
     );
+    // Only the JSON, which says what is missing: no table of part of the cases.
+    assert!(!d.join("cut/sweep.csv").exists());
     let v = sweep_json(&d.join("cut"), json);
     assert_eq!(v["complete"], false);
     let done = v["cases"].as_array().unwrap().len();

@@ -32,7 +32,7 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
             eprintln!("warning: cannot catch SIGINT/SIGTERM: {e}");
         }
     }
-    match command {
+    let result = match command {
         Command::Run(args) => run::run(&args),
         Command::Check(args) => check::run(&args),
         Command::Sweep(args) => sweep::run(&args),
@@ -43,6 +43,12 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Plot(cmd) => plot::run(&cmd),
         Command::Road(args) => road::run(&args),
         Command::Spectral(args) => spectral::run(&args),
+    };
+    // A signal after the work's last check (during a commit or a figure) still ends the
+    // command as interrupted; what was committed stays.
+    match (result, vdyn::interrupt::received()) {
+        (Ok(_), Some(signal)) => Err(vdyn::Error::Interrupted { signal }.into()),
+        (result, _) => result,
     }
 }
 

@@ -8,14 +8,17 @@ use std::process::ExitCode;
 use vdyn::figures::{self, Measure, SweepResults, SweepTable};
 use vdyn::{sweep, Scenario};
 
-/// Draw the amplitude figure of the sweep in `dir` into `out`.
-/// Whether `stem` names a figure drawn from a sweep's files into its directory (`sweep_*` of
-/// `vdyn plot sweep` and `sweep --plot`, `tradeoff` of `vdyn plot tradeoff`): they describe
-/// that sweep, and a new sweep there removes them.
+/// The stems of the figures drawn from a sweep's files into its directory (`vdyn plot sweep`
+/// and `sweep --plot`, `vdyn plot tradeoff`): they describe that sweep, and a new sweep there
+/// removes them (these names only).
+pub const SWEEP_FIGURES: [&str; 3] = ["sweep_amplitudes", "sweep_heatmap", "tradeoff"];
+
+/// Whether `stem` is one of [`SWEEP_FIGURES`].
 pub fn is_sweep_figure(stem: &str) -> bool {
-    stem.starts_with("sweep_") || stem == "tradeoff"
+    SWEEP_FIGURES.contains(&stem)
 }
 
+/// Draw the amplitude figure of the sweep in `dir` into `out`.
 pub fn sweep_dir(dir: &Path, out: &Path) -> Result<()> {
     let sweep = SweepResults::read(&dir.join("sweep.json"))?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;

@@ -65,7 +65,8 @@ fn run_one(sim: &Simulation, dir: &Path) -> Result<Summary> {
 
 /// The files a run writes into its directory, besides its history (and the figures of
 /// `--plot`, [`vdyn::figures::run_figure_files`]): a run removes those it does not write.
-const RUN_FILES: [&str; 3] = ["summary.json", "summary.csv", "road.csv"];
+/// (`road.csv` is not one: `vdyn road` writes it there too.)
+const RUN_FILES: [&str; 2] = ["summary.json", "summary.csv"];
 
 fn write_outputs(sim: &Simulation, dir: &Path) -> Result<Summary> {
     let (summary, history) = sim.run_to_history(dir)?;

@@ -145,6 +145,7 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
         )
     };
     let header = SweepHeader {
+        vdyn_version: sweep::VERSION.into(),
         scenario: sw.base.name.clone(),
         scenario_toml: source.recorded_text(),
         axes: sw.axes.clone(),
@@ -173,14 +174,19 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     let keep = !args.quiet && n_run <= 50 && shard.count == 1;
     let mut shown = Vec::new();
     let mut failures = Vec::new();
+    // Cases without a history of this run: failed ones (and, below, missing ones).
+    let mut unkept = Vec::new();
     let started = Instant::now();
     let outcome = sw
         .run(jobs, &|| bar.inc(1), previous.as_mut(), &mut |r| {
             if keep {
                 shown.push(r.clone());
             }
-            if r.status == CaseStatus::Failed && failures.len() < 20 {
-                failures.push(format!("case {} failed: {}", r.case, r.message));
+            if r.status == CaseStatus::Failed {
+                unkept.push(r.case);
+                if failures.len() < 20 {
+                    failures.push(format!("case {} failed: {}", r.case, r.message));
+                }
             }
             writer.push(r)
         })
@@ -191,22 +197,29 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     drop(previous);
     let mut set = OutputSet::new();
     for f in writer.finish(&outcome.missing)? {
-        set.add(f);
+        // An interrupted sweep commits only its JSON file, which says what is missing: a
+        // `sweep.csv` of part of the cases would read as a finished table.
+        if outcome.missing.is_empty() || f.target().extension().is_some_and(|e| e == "json") {
+            set.add(f);
+        } else {
+            set.remove(f.target().to_path_buf());
+        }
     }
     stale_sweep_files(&mut set, &args.output, shard)?;
     set.commit()?;
-    remove_stale_histories(&args.output, &sw, total, args.keep_histories);
+    unkept.extend_from_slice(&outcome.missing);
+    unkept.sort_unstable();
+    remove_stale_histories(&args.output, &sw, total, args.keep_histories, &unkept);
     bar.finish_and_clear();
     let (done, failed) = (outcome.done, outcome.failed);
     if let Some(signal) = outcome.signal {
         eprintln!(
-            "interrupted: {done} of {n_run} cases written to {}; the same command with --resume \
-             runs the other {}",
+            "interrupted: {done} of {n_run} cases written to {} (no {} until the sweep is \
+             complete); the same command with --resume runs the other {}",
             written
-                .iter()
-                .map(|p| p.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", "),
+                .last()
+                .map_or(String::new(), |p| p.display().to_string()),
+            sweep::CSV_NAME,
             outcome.missing.len()
         );
         return Err(vdyn::Error::Interrupted { signal }.into());
@@ -251,6 +264,7 @@ fn previous_run(header: &SweepHeader, written: &[PathBuf]) -> Result<Option<Prev
     let json = written
         .last()
         .expect("a sweep writes its JSON file last in SweepWriter::paths");
+    vdyn::output::recover(json);
     if !json.exists() {
         eprintln!(
             "note: --resume: no {} yet, so every case runs",
@@ -298,9 +312,11 @@ fn stale_sweep_files(set: &mut OutputSet, dir: &Path, shard: Shard) -> Result<()
 }
 
 /// Remove the `cases/<N>` histories that an earlier sweep left in `dir` and this one did not
-/// write: every case of this run's shard when histories are not kept, and cases beyond this
-/// sweep's when they are (other shards' cases stay). Only directories named by a case number.
-fn remove_stale_histories(dir: &Path, sw: &Sweep, total: usize, keep: bool) {
+/// write: every case of this run's shard when histories are not kept; with them, the cases
+/// beyond this sweep's (a whole sweep: every case not its own), and the cases of this run's
+/// shard that failed or are missing. Only vdyn's history files (and their leftovers) are
+/// removed, then the directory if that left it empty: nothing else a user put there.
+fn remove_stale_histories(dir: &Path, sw: &Sweep, total: usize, keep: bool, unkept: &[usize]) {
     let cases = dir.join("cases");
     let Ok(entries) = std::fs::read_dir(&cases) else {
         return;
@@ -316,12 +332,22 @@ fn remove_stale_histories(dir: &Path, sw: &Sweep, total: usize, keep: bool) {
         };
         let ours = i < total && sw.shard.contains(i);
         let stale = if keep {
-            i >= total || (sw.shard.count == 1 && !ours)
+            i >= total
+                || (sw.shard.count == 1 && !ours)
+                || (ours && unkept.binary_search(&i).is_ok())
         } else {
             ours || sw.shard.count == 1
         };
         if stale && e.path().is_dir() {
-            let _ = std::fs::remove_dir_all(e.path());
+            for format in vdyn::output::HistoryFormat::ALL {
+                let file = e.path().join(format.file_name());
+                for suffix in ["", ".partial", ".previous"] {
+                    let mut name = file.as_os_str().to_os_string();
+                    name.push(suffix);
+                    let _ = std::fs::remove_file(PathBuf::from(name));
+                }
+            }
+            let _ = std::fs::remove_dir(e.path());
         }
     }
     // Only removed when empty, and only by a whole sweep: a sibling shard running beside this

@@ -346,8 +346,11 @@ fn write_figure(
         svg(&root).map_err(|e| fail(&svg_path, e))?;
         root.present().map_err(|e| fail(&svg_path, e.to_string()))?;
     }
-    crate::output::write_atomic(&png_path, &png_bytes)?;
-    crate::output::write_atomic(&svg_path, svg_text.as_bytes())?;
+    // The pair replaces the previous pair together.
+    let mut set = crate::output::OutputSet::new();
+    set.add(crate::output::finished(&png_path, &png_bytes)?);
+    set.add(crate::output::finished(&svg_path, svg_text.as_bytes())?);
+    set.commit()?;
     Ok(vec![png_path, svg_path])
 }
 

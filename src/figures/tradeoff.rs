@@ -115,7 +115,20 @@ impl SweepTable {
     /// successful cases (too few for a trade-off) are input errors naming the file; failed
     /// cases are left out (and counted).
     pub fn read(dir: &Path) -> Result<SweepTable> {
-        let header = CaseReader::open(&dir.join(SWEEP_JSON))?;
+        let json = dir.join(SWEEP_JSON);
+        let mut header = CaseReader::open(&json)?;
+        let end = header.read_to_end()?;
+        if !end.complete {
+            return Err(Error::Invalid {
+                file: json,
+                key: "complete".into(),
+                message: format!(
+                    "an interrupted sweep ({} case(s) missing): finish it with `vdyn sweep ... \
+                     --resume` first",
+                    end.missing.len()
+                ),
+            });
+        }
         let header = header.header();
         let path = dir.join(SWEEP_CSV);
         let text = crate::error::read_text(&path)?;

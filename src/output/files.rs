@@ -187,11 +187,20 @@ impl OutputSet {
         }
         let targets: Vec<&Path> = self.files.iter().map(|f| f.target.as_path()).collect();
         let temps: Vec<&Path> = self.files.iter().map(|f| f.temp.as_path()).collect();
-        self.stale
-            .retain(|p| !targets.contains(&p.as_path()) && !temps.contains(&p.as_path()));
+        // A target's own `.previous` is where it is moved aside below, not a stale file.
+        let asides: Vec<PathBuf> = targets.iter().map(|p| aside_name(p)).collect();
+        self.stale.retain(|p| {
+            !targets.contains(&p.as_path()) && !temps.contains(&p.as_path()) && !asides.contains(p)
+        });
         self.stale.dedup();
+        let n_targets = targets.len();
         let mut previous: Vec<PathBuf> = targets.iter().map(|p| p.to_path_buf()).collect();
         previous.extend(self.stale.iter().cloned());
+        // A commit killed between moving the previous files aside and placing the new ones
+        // left `<name>.previous` without `<name>`: that is the previous set, put it back first.
+        for path in &previous {
+            recover(path);
+        }
         // 1. Move the previous outputs aside.
         let mut moved: Vec<(PathBuf, PathBuf)> = Vec::new();
         let restore =
@@ -201,17 +210,21 @@ impl OutputSet {
                     let _ = rename(aside, path);
                 }
             };
-        for path in previous {
+        for (k, path) in previous.into_iter().enumerate() {
             let is_file = path.symlink_metadata().is_ok_and(|m| !m.is_dir());
             if !is_file {
                 continue;
             }
             let aside = aside_name(&path);
-            if let Err(e) = rename(&path, &aside) {
-                restore(&moved, rename);
-                return Err(write_err(&path, e));
+            match rename(&path, &aside) {
+                Ok(()) => moved.push((path, aside)),
+                // A stale file another process (a sibling shard) removed meanwhile.
+                Err(e) if k >= n_targets && e.kind() == std::io::ErrorKind::NotFound => {}
+                Err(e) => {
+                    restore(&moved, rename);
+                    return Err(write_err(&path, e));
+                }
             }
-            moved.push((path, aside));
         }
         // 2. Put the new files in place.
         let mut placed: Vec<usize> = Vec::new();
@@ -238,6 +251,16 @@ impl OutputSet {
             let _ = std::fs::remove_file(aside);
         }
         Ok(())
+    }
+}
+
+/// Put back `path` from `<path>.previous` when only the latter exists: what a commit killed
+/// half-way leaves ([`OutputSet`]). Readers of a previous output (`vdyn sweep --resume`) call
+/// it before they look.
+pub fn recover(path: &Path) {
+    let aside = aside_name(path);
+    if path.symlink_metadata().is_err() && aside.is_file() {
+        let _ = std::fs::rename(&aside, path);
     }
 }
 
@@ -396,6 +419,22 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// A commit killed after moving the previous files aside: the next commit puts them back
+    /// first, so that the previous set is what it replaces (and a stale one is still removed).
+    #[test]
+    fn a_commit_killed_half_way_is_recovered_by_the_next() {
+        let dir = previous();
+        let d = dir.path();
+        std::fs::rename(d.join("a"), d.join("a.previous")).unwrap();
+        std::fs::rename(d.join("c"), d.join("c.previous")).unwrap();
+        recover(&d.join("a"));
+        assert_eq!(read(d, "a"), "old a");
+        std::fs::rename(d.join("a"), d.join("a.previous")).unwrap();
+        new_set(d).commit().unwrap();
+        assert_eq!(names(d), ["a", "b", "d"]);
+        assert_eq!(read(d, "a"), "new a");
     }
 
     #[test]

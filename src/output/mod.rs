@@ -8,6 +8,6 @@ pub mod history;
 pub mod npy;
 
 pub use columns::{Layout, HISTORY_COLUMNS, NCOLS};
-pub use files::{finished, write_atomic, AtomicFile, Finished, OutputSet};
+pub use files::{finished, recover, write_atomic, AtomicFile, Finished, OutputSet};
 pub use history::{find_history, HistoryFormat, HistoryWriter, PendingHistory};
 pub use npy::{parse_npy, NpyHistory};

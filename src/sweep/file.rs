@@ -109,9 +109,15 @@ fn write_csv_row<W: Write>(
     w.write_record(None::<&[u8]>)
 }
 
+/// The version of vdyn that writes a sweep file (`vdyn_version`): a sweep is resumed and its
+/// shards merged only by the version that ran it.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
 /// The header of a sweep file: everything but the cases.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepHeader {
+    /// The version of vdyn that ran the sweep ([`VERSION`]).
+    pub vdyn_version: String,
     /// Base scenario name.
     pub scenario: String,
     /// The base scenario's TOML text.
@@ -183,6 +189,9 @@ impl Default for Completion {
 /// the axes, and the results.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SweepFile {
+    /// The version of vdyn that ran the sweep (empty in files written before it was recorded).
+    #[serde(default)]
+    pub vdyn_version: String,
     /// Base scenario name.
     pub scenario: String,
     /// The base scenario's TOML text, so the sweep can be reproduced.
@@ -252,6 +261,7 @@ impl SweepHeader {
     /// open. Written through `SweepFile`'s own serialisation, so the two cannot disagree.
     fn json_head(&self) -> serde_json::Result<String> {
         let empty = SweepFile {
+            vdyn_version: self.vdyn_version.clone(),
             scenario: self.scenario.clone(),
             scenario_toml: self.scenario_toml.clone(),
             axes: self.axes.clone(),
@@ -277,10 +287,15 @@ impl SweepHeader {
     /// text, input files, axes, shard and columns. The fields that differ, for a message.
     pub fn differences(&self, other: &SweepFile) -> Vec<&'static str> {
         let mut d = Vec::new();
+        if self.vdyn_version != other.vdyn_version {
+            d.push("the vdyn version");
+        }
         if self.scenario != other.scenario || self.scenario_toml != other.scenario_toml {
             d.push("the scenario");
         }
-        if self.files != other.files {
+        // By contents: the same files named from another working directory are the same.
+        let digests = |f: &[InputFile]| f.iter().map(|f| f.sha256.clone()).collect::<Vec<_>>();
+        if digests(&self.files) != digests(&other.files) {
             d.push("the curve or profile files");
         }
         if self.axes != other.axes || self.total_cases != other.total_cases {
@@ -604,6 +619,7 @@ mod tests {
     #[test]
     fn json_head_opens_the_case_list_of_a_sweep_file() {
         let header = SweepHeader {
+            vdyn_version: "1.2.3".into(),
             scenario: "s".into(),
             scenario_toml: "[run]\n".into(),
             axes: vec![Axis::factor(AxisKind::Damping, vec![0.5, 2.0])],
@@ -615,7 +631,7 @@ mod tests {
         let head = header.json_head().unwrap();
         assert_eq!(
             head,
-            "{\"scenario\":\"s\",\"scenario_toml\":\"[run]\\n\",\"axes\":[{\"kind\":\"damping\",\
+            "{\"vdyn_version\":\"1.2.3\",\"scenario\":\"s\",\"scenario_toml\":\"[run]\\n\",\"axes\":[{\"kind\":\"damping\",\
              \"values\":[0.5,2.0]}],\"total_cases\":2,\"shard\":{\"index\":1,\"count\":2},\
              \"corner_columns\":[],\"files\":[],\"cases\":["
         );
@@ -623,5 +639,65 @@ mod tests {
         assert_eq!(back.axes, header.axes);
         assert_eq!(back.shard, header.shard);
         assert!(back.cases.is_empty());
+    }
+
+    /// A streamed file ends `],"complete":...}`; one written before the completion fields
+    /// existed ends `]}` and is complete; both read back through the line reader.
+    #[test]
+    fn the_case_list_ends_with_the_completion_or_the_old_close() {
+        let dir = tempfile::TempDir::new().unwrap();
+        let header = SweepHeader {
+            vdyn_version: VERSION.into(),
+            scenario: "s".into(),
+            scenario_toml: String::new(),
+            axes: vec![Axis::factor(AxisKind::Damping, vec![0.5, 1.0, 2.0])],
+            total_cases: 3,
+            shard: Shard::ALL,
+            corner_columns: Vec::new(),
+            files: Vec::new(),
+        };
+        let case = |i: usize| CaseResult {
+            case: i,
+            values: vec![[0.5, 1.0, 2.0][i]],
+            status: super::super::run::CaseStatus::Failed,
+            message: "m".into(),
+            dofs: None,
+            corners: None,
+        };
+        let mut w = SweepWriter::create(&header, dir.path()).unwrap();
+        w.push(&case(0)).unwrap();
+        w.push(&case(2)).unwrap();
+        for f in w.finish(&[1]).unwrap() {
+            f.place().unwrap();
+        }
+        let json = dir.path().join(JSON_NAME);
+        let text = std::fs::read_to_string(&json).unwrap();
+        assert!(
+            text.ends_with("\n],\"complete\":false,\"missing\":[1]}\n"),
+            "{text}"
+        );
+        let mut r = CaseReader::open(&json).unwrap();
+        assert!(r.completion().is_none());
+        let cases: Vec<usize> = std::iter::from_fn(|| r.next_case().unwrap())
+            .map(|(c, _)| c.case)
+            .collect();
+        assert_eq!(cases, [0, 2]);
+        assert_eq!(
+            r.completion(),
+            Some(&Completion {
+                complete: false,
+                missing: vec![1]
+            })
+        );
+        // The same file read whole (reformatted by hand) says the same.
+        let whole: SweepFile = serde_json::from_str(&text).unwrap();
+        assert!(!whole.complete);
+        assert_eq!(whole.missing, [1]);
+        // The old close.
+        let old = text.replace("],\"complete\":false,\"missing\":[1]}", "]}");
+        std::fs::write(&json, old).unwrap();
+        let mut r = CaseReader::open(&json).unwrap();
+        assert_eq!(r.read_to_end().unwrap(), Completion::default());
+        assert!(r.completion().is_some_and(|c| c.complete));
     }
 }

@@ -41,13 +41,17 @@ pub fn merge(paths: &[PathBuf], dir: &Path) -> Result<Merged> {
     for (k, r) in readers.iter().enumerate() {
         let h = r.header();
         let name = r.path().display();
-        if h.scenario_toml != first.scenario_toml
-            || h.files != first.files
+        if h.vdyn_version != first.vdyn_version
+            || h.scenario_toml != first.scenario_toml
+            || h.files
+                .iter()
+                .map(|f| &f.sha256)
+                .ne(first.files.iter().map(|f| &f.sha256))
             || h.axes != first.axes
             || h.total_cases != first.total_cases
         {
             return Err(problem(format!(
-                "{name}: shard {}/{} belongs to another sweep (its scenario or axes differ)",
+                "{name}: shard {}/{} belongs to another sweep (its vdyn version, scenario, files or axes differ)",
                 h.shard.index, h.shard.count
             )));
         }
@@ -89,6 +93,7 @@ pub fn merge(paths: &[PathBuf], dir: &Path) -> Result<Merged> {
         )));
     };
     let header = SweepHeader {
+        vdyn_version: first.vdyn_version.clone(),
         scenario: first.scenario.clone(),
         scenario_toml: first.scenario_toml.clone(),
         axes: first.axes.clone(),

@@ -20,7 +20,7 @@ mod run;
 
 pub use file::{
     csv_header, shard_file_name, shard_file_pattern, shard_of_file_name, CaseReader, Completion,
-    InputFile, SweepFile, SweepHeader, SweepWriter, CSV_NAME, JSON_NAME,
+    InputFile, SweepFile, SweepHeader, SweepWriter, CSV_NAME, JSON_NAME, VERSION,
 };
 pub use merge::{merge, Merged};
 pub use plan::{

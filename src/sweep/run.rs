@@ -204,17 +204,39 @@ impl Sweep {
         let stop = std::sync::atomic::AtomicBool::new(false);
         // Blocks are large enough to keep every thread busy and small enough that their
         // results take well under a megabyte.
+        // A reused case of a sweep that keeps histories needs its history (a file of a run
+        // without --keep-histories has none): without it the case runs again.
+        let history = self
+            .histories
+            .as_ref()
+            .map(|dir| (dir, self.base.run.history_format.file_name()));
         for block in indices.chunks(BLOCK) {
-            if out.signal.is_some() {
-                out.missing.extend_from_slice(block);
-                continue;
-            }
             let mut earlier = Vec::with_capacity(block.len());
             for &i in block {
-                earlier.push(match previous.as_deref_mut() {
-                    Some(p) => p.take(i)?,
+                let reused = match previous.as_deref_mut() {
+                    Some(p) => p.take(i, &case(&self.axes, i).values)?,
                     None => None,
-                });
+                };
+                earlier.push(reused.filter(|r| {
+                    history.is_none_or(|(dir, name)| {
+                        r.status == CaseStatus::Failed
+                            || dir.join(i.to_string()).join(name).is_file()
+                    })
+                }));
+            }
+            if out.signal.is_some() {
+                // Interrupted: only what the previous file has.
+                for (&i, r) in block.iter().zip(earlier) {
+                    match r {
+                        Some(r) => {
+                            out.done += 1;
+                            out.failed += usize::from(r.status == CaseStatus::Failed);
+                            sink(&r)?;
+                        }
+                        None => out.missing.push(i),
+                    }
+                }
+                continue;
             }
             // `Ok(None)`: not started, because another case stopped the sweep.
             let results: Vec<Result<Option<CaseResult>>> = pool.install(|| {
@@ -306,10 +328,11 @@ impl Previous {
         Ok(Previous { reader, next })
     }
 
-    /// The result of case `index`, if the file has it. Cases must come in the order the sweep
-    /// runs them, which is the order the file lists them in.
-    fn take(&mut self, index: usize) -> Result<Option<CaseResult>> {
+    /// The result of case `index` (whose axis values are `values`), if the file has it. Cases
+    /// must come in the order the sweep runs them, which is the order the file lists them in.
+    fn take(&mut self, index: usize, values: &[f64]) -> Result<Option<CaseResult>> {
         match &self.next {
+            Some(c) if c.case == index && c.values != values => Err(self.stray(c.case)),
             Some(c) if c.case == index => {
                 let c = self.next.take();
                 self.next = self.reader.next_case()?.map(|(c, _)| c);
