@@ -96,6 +96,30 @@ impl Curve {
         sxy / sxx
     }
 
+    /// Indices `i` of the segments along which the curve decreases (`y[i + 1] < y[i]`), in
+    /// order: none for a non-decreasing curve.
+    pub fn decreasing_segments(&self) -> impl Iterator<Item = usize> + '_ {
+        self.y
+            .windows(2)
+            .enumerate()
+            .filter(|(_, w)| w[1] < w[0])
+            .map(|(i, _)| i)
+    }
+
+    /// The first and last tabulated abscissae.
+    pub fn range(&self) -> (f64, f64) {
+        (self.x[0], self.x[self.x.len() - 1])
+    }
+
+    /// Half the sum of the slopes of the segments either side of `q`: the tangent at a
+    /// breakpoint taken as the mean of the two one-sided slopes, the slope itself inside a
+    /// segment (where both sides are the same segment).
+    pub fn mean_slope_at(&self, q: f64) -> f64 {
+        let right = self.segment_of(q);
+        let left = self.x[1..self.x.len() - 1].partition_point(|&xi| xi < q);
+        0.5 * (self.segments[left].slope + self.segments[right].slope)
+    }
+
     /// True when `q` lies outside the tabulated range (evaluation extrapolates).
     #[inline]
     pub fn is_outside(&self, q: f64) -> bool {
@@ -226,6 +250,15 @@ impl Element {
         match self {
             Element::Linear(k) => *k,
             Element::Table(c) => c.slope_at(q),
+        }
+    }
+
+    /// Tangent stiffness (or damping) at `q`, at a breakpoint of a table the mean of the two
+    /// one-sided slopes (see [`Curve::mean_slope_at`]).
+    pub fn mean_tangent(&self, q: f64) -> f64 {
+        match self {
+            Element::Linear(k) => *k,
+            Element::Table(c) => c.mean_slope_at(q),
         }
     }
 

@@ -83,6 +83,16 @@ impl Simulation {
             Initial::Zero => [0.0; DOF],
             Initial::Displacements(q) => *q,
         };
+        // An unstable equilibrium is no state to start from or to measure against, for either
+        // method.
+        let linearisation = |message| Error::Linearisation {
+            file: scenario.source.clone(),
+            message,
+        };
+        let lin = analysis::Linearisation::at(&model, &equilibrium).map_err(linearisation)?;
+        if let Some(message) = analysis::linear::instability(&lin) {
+            return Err(linearisation(message));
+        }
         let stability = match scenario.run.integrator {
             Method::Rk4 => Some(Stability::check(
                 &model,

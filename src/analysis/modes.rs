@@ -59,7 +59,7 @@ impl ModesReport {
 }
 
 /// Name a mode by the DOF group that holds most of its kinetic energy.
-fn name_of(shape: &[f64; DOF], share: &[f64; DOF]) -> String {
+pub(crate) fn name_of(shape: &[f64; DOF], share: &[f64; DOF]) -> String {
     let groups = [
         ("front axle", share[0] + share[2]),
         ("rear axle", share[1] + share[3]),

@@ -113,17 +113,30 @@ impl<'a> Ctx<'a> {
                 }
             }
             ElementSpec::File(f) => {
-                if let Some(name) = f.strip_prefix(presets::BUILTIN_PREFIX) {
-                    return presets::builtin_curve(name)
-                        .unwrap_or_else(|| {
+                let (curve, source) = match f.strip_prefix(presets::BUILTIN_PREFIX) {
+                    Some(name) => (
+                        presets::builtin_curve(name).unwrap_or_else(|| {
                             Err(self.invalid(key, format!("no built-in curve `{name}`")))
-                        })
-                        .map(Element::Table);
-                }
-                let header = if spring { SPRING_HEADER } else { DAMPER_HEADER };
-                self.curve(f, header)
-                    .map(Element::Table)
-                    .map_err(|e| self.referenced(key, e))
+                        })?,
+                        f.clone(),
+                    ),
+                    None => {
+                        let header = if spring { SPRING_HEADER } else { DAMPER_HEADER };
+                        let curve = self.curve(f, header).map_err(|e| self.referenced(key, e))?;
+                        (curve, self.path(f).display().to_string())
+                    }
+                };
+                check_non_decreasing(&curve, spring).map_err(|message| {
+                    self.referenced(
+                        key,
+                        Error::Table {
+                            source_name: source,
+                            row: None,
+                            message,
+                        },
+                    )
+                })?;
+                Ok(Element::Table(curve))
             }
         }
     }
@@ -826,6 +839,66 @@ pub(super) fn multiple_of(value: f64, step: f64) -> bool {
     k >= 1.0 && (k * step - value).abs() <= 1e-9 * value
 }
 
+/// At most this many decreasing segments are listed in a message (then a count of the rest).
+const LISTED_SEGMENTS: usize = 3;
+
+/// The segments of `c` along which its force decreases, as "data rows i and i + 1 (x a -> b
+/// unit, force c -> d N)" (1-based data rows, the header and comments not counted), at most
+/// [`LISTED_SEGMENTS`] of them and the number of the others; `None` when there are none.
+fn decreasing_rows(c: &Curve, x_name: &str, unit: &str) -> Option<String> {
+    let all: Vec<usize> = c.decreasing_segments().collect();
+    let (x, y) = (c.x(), c.y());
+    let listed: Vec<String> = all
+        .iter()
+        .take(LISTED_SEGMENTS)
+        .map(|&i| {
+            format!(
+                "data rows {} and {} ({x_name} {} -> {} {unit}, force_n {} -> {} N)",
+                i + 1,
+                i + 2,
+                x[i],
+                x[i + 1],
+                y[i],
+                y[i + 1]
+            )
+        })
+        .collect();
+    let mut text = listed.first()?.clone();
+    for l in &listed[1..] {
+        text += "; ";
+        text += l;
+    }
+    if all.len() > LISTED_SEGMENTS {
+        text += &format!(" and {} more", all.len() - LISTED_SEGMENTS);
+    }
+    Some(text)
+}
+
+/// A spring (`spring`) or damper table must be non-decreasing: a stable passive element pushes
+/// back harder the further it is deflected (or the faster it moves).
+fn check_non_decreasing(c: &Curve, spring: bool) -> std::result::Result<(), String> {
+    let (x_name, unit) = if spring {
+        (SPRING_HEADER[0], "m")
+    } else {
+        (DAMPER_HEADER[0], "m/s")
+    };
+    let Some(rows) = decreasing_rows(c, x_name, unit) else {
+        return Ok(());
+    };
+    let rule = if spring {
+        "a spring's force must be non-decreasing in its deflection. Signs: deflection is \
+         extension + (compression -) and force is tension + (compression -), so a \
+         compressed spring has a negative deflection and a negative force, more negative the \
+         more it is compressed (e.g. -0.1 m, -10000 N then 0.1 m, 10000 N)"
+    } else {
+        "a damper's force must be non-decreasing in its velocity. Signs: velocity is the \
+         extension rate (+ extending, - compressing) and force is tension + (compression -), \
+         so a damper in compression has a negative velocity and a negative force (e.g. \
+         -1 m/s, -2600 N then 1 m/s, 5000 N)"
+    };
+    Err(format!("force_n decreases between {rows}: {rule}"))
+}
+
 /// A stop table's own rules: it starts at (0, 0) and its force is >= 0 and non-decreasing.
 fn check_stop_table(c: &Curve) -> std::result::Result<(), String> {
     let (x, y) = (c.x(), c.y());
@@ -835,16 +908,13 @@ fn check_stop_table(c: &Curve) -> std::result::Result<(), String> {
             x[0], y[0]
         ));
     }
-    for i in 1..y.len() {
-        if y[i] < y[i - 1] {
-            return Err(format!(
-                "force_n decreases from {} to {} at penetration {} m: a stop's force must be \
-                 non-decreasing",
-                y[i - 1],
-                y[i],
-                x[i]
-            ));
-        }
+    if let Some(rows) = decreasing_rows(c, STOP_HEADER[0], "m") {
+        return Err(format!(
+            "force_n decreases between {rows}: a stop's force must be non-decreasing in its \
+             penetration. Signs: a stop table is penetration into the stop (m, >= 0, from \
+             first touch) against the force it pushes back with (N, >= 0), for a bump stop \
+             and a rebound stop alike"
+        ));
     }
     Ok(())
 }
