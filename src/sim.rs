@@ -254,7 +254,14 @@ impl Simulation {
         if let Some((g, h)) = history {
             feeds.push(GridFeed::new(g, h));
         }
-        let (last, stats) = self.integrate(&mut summary, &mut feeds)?;
+        let mut extremes = analysis::warnings::Extremes::default();
+        let (last, stats) = self.integrate(
+            &mut Both {
+                first: &mut summary,
+                second: &mut extremes,
+            },
+            &mut feeds,
+        )?;
         drop(feeds);
         let run = &self.scenario.run;
         let step = match run.integrator {
@@ -265,6 +272,9 @@ impl Simulation {
         s.steps = stats.steps;
         s.integrator = stats;
         s.comfort = comfort.map(|c| c.finish());
+        s.warnings = analysis::warnings::before_run(self);
+        s.warnings
+            .extend(analysis::warnings::after_run(self, &extremes));
         Ok((s, last))
     }
 

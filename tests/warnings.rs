@@ -7,6 +7,8 @@ use common::vdyn;
 use std::path::Path;
 use tempfile::TempDir;
 
+/// Standard gravity, m/s^2 (the default `vehicle.gravity`).
+const G: f64 = 9.81;
 /// Sprung mass of the test vehicle, kg; its centre of mass is mid-wheelbase and mid-track, so
 /// each spring carries a quarter of its weight at rest.
 const MP: f64 = 4000.0;
@@ -41,6 +43,22 @@ fn vdyn_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
         String::from_utf8_lossy(&out.stdout).into_owned(),
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
+}
+
+/// `vdyn run s.toml -o out` in `dir`: its stderr and the `warnings` of its `summary.json`.
+fn run_warnings(dir: &Path) -> (String, Vec<String>) {
+    let (code, _, err) = vdyn_in(dir, &["run", "-q", "s.toml", "-o", "out"]);
+    assert_eq!(code, 0, "{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/s/summary.json")).unwrap())
+            .unwrap();
+    let warnings = json["warnings"]
+        .as_array()
+        .unwrap_or_else(|| panic!("summary.json has no `warnings` array: {json}"))
+        .iter()
+        .map(|w| w.as_str().unwrap().to_string())
+        .collect();
+    (err, warnings)
 }
 
 const FLAT_RUN: &str = "[road]\nkind = \"flat\"\n[run]\nspeed_kmh = 0.0\nduration = 0.1\n";
@@ -165,4 +183,211 @@ fn an_unstable_static_equilibrium_is_refused_by_check_run_and_sweep() {
     let (code, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("static equilibrium is unstable"), "{err}");
+}
+
+// 3. Warnings.
+
+#[test]
+fn a_run_without_anything_to_warn_about_lists_no_warnings() {
+    let dir = dir_with(&scenario("1.0e5", "1000.0", FLAT_RUN), &[]);
+    let (err, warnings) = run_warnings(dir.path());
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert!(!err.contains("warning"), "{err}");
+}
+
+/// At 36 km/h = 10 m/s for 1 s the front wheels travel 10 m and the rear ones, 3 m behind,
+/// 7 m: a hole at 100 m is never reached, one at 8 m only by the front wheels.
+#[test]
+fn a_feature_the_wheels_never_reach_is_warned_about() {
+    let road = |start: f64| {
+        format!(
+            "[road]\nkind = \"hole\"\nlength = 1.0\ndepth = 0.05\nstart = {start}\n\
+             [run]\nspeed_kmh = 36.0\nduration = 1.0\n"
+        )
+    };
+    let dir = dir_with(&scenario("1.0e5", "1000.0", &road(100.0)), &[]);
+    let (err, warnings) = run_warnings(dir.path());
+    let never: Vec<&String> = warnings
+        .iter()
+        .filter(|w| w.contains("the wheels never reach the road feature"))
+        .collect();
+    assert_eq!(never.len(), 1, "{warnings:?}");
+    assert!(
+        never[0].contains("starts at road distance 100.000 m"),
+        "{never:?}"
+    );
+    assert!(
+        never[0].contains("front wheels reach road distance 10.000 m"),
+        "{never:?}"
+    );
+    assert!(
+        err.contains("warning: ") && err.contains("never reach"),
+        "{err}"
+    );
+
+    let dir = dir_with(&scenario("1.0e5", "1000.0", &road(8.0)), &[]);
+    let (code, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("warning: the rear wheels never reach the road feature")
+            && err.contains("the rear wheels 7.000 m"),
+        "{err}"
+    );
+    let dir = dir_with(&scenario("1.0e5", "1000.0", &road(6.0)), &[]);
+    let (_, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert!(!err.contains("never reach"), "{err}");
+}
+
+/// A 5 m profile starting at road distance 2 m ends at 7 m; at 10 m/s for 1 s the front
+/// wheels reach 10 m, passing its end at t = 0.7 s.
+#[test]
+fn driving_past_the_end_of_a_profile_is_warned_about() {
+    let profile = "distance_m,left_m\n0,0\n2.5,0.01\n5,0\n";
+    let rest = "[road]\nkind = \"profile\"\nfile = \"p.csv\"\nstart = 2.0\n\
+                [run]\nspeed_kmh = 36.0\nduration = 1.0\n";
+    let dir = dir_with(&scenario("1.0e5", "1000.0", rest), &[("p.csv", profile)]);
+    let (_, warnings) = run_warnings(dir.path());
+    let past: Vec<&String> = warnings
+        .iter()
+        .filter(|w| w.contains("drive past the end"))
+        .collect();
+    assert_eq!(past.len(), 1, "{warnings:?}");
+    for part in [
+        "sampled road profile",
+        "both tracks",
+        "road distance 7.000 m",
+        "t = 0.700 s",
+        "held",
+    ] {
+        assert!(past[0].contains(part), "no `{part}` in {past:?}");
+    }
+    // Up to 0.5 s the wheels stay on it (front at 5 m).
+    let short = rest.replace("duration = 1.0", "duration = 0.5");
+    let dir = dir_with(&scenario("1.0e5", "1000.0", &short), &[("p.csv", profile)]);
+    let (_, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert!(!err.contains("past the end"), "{err}");
+}
+
+/// A linear spring tabulated over [-0.05, 0.05] m at 1e5 N/m carries a quarter of the body's
+/// weight at d = -MP G / 4 / 1e5 = -0.0981 m: outside its table.
+#[test]
+fn resting_outside_a_table_is_warned_about_per_corner() {
+    let spring = "deflection_m,force_n\n-0.05,-5000\n0.05,5000\n";
+    let dir = dir_with(
+        &scenario("\"spring.csv\"", "1000.0", FLAT_RUN),
+        &[("spring.csv", spring)],
+    );
+    let d = -MP * G / 4.0 / 1.0e5;
+    let (_, warnings) = run_warnings(dir.path());
+    for (i, (wheel, axle)) in [
+        ("front left", "front"),
+        ("rear left", "rear"),
+        ("front right", "front"),
+        ("rear right", "rear"),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let want = format!(
+            "wheel {} ({wheel}) rests outside its {axle} spring table: deflection {d:.4} m",
+            i + 1
+        );
+        assert!(
+            warnings.iter().any(|w| w.contains(&want)),
+            "no `{want}` in {warnings:?}"
+        );
+    }
+}
+
+/// Over a 0.2 m bump a spring tabulated over [-0.15, 0.05] m (span 0.2 m) is evaluated beyond
+/// its ends; a warning names each axle whose deflection passed an end by more than 10 % of the
+/// span (0.02 m), with the farthest deflection, which the summary's extremes also record.
+#[test]
+fn a_curve_evaluated_far_beyond_its_table_is_warned_about_with_the_farthest_value() {
+    let spring = "deflection_m,force_n\n-0.15,-15000\n0.05,5000\n";
+    let rest = "[road]\nkind = \"speed_bump\"\nlength = 1.5\nheight = 0.2\n\
+                [run]\nspeed_kmh = 20.0\nduration = 2.0\n";
+    let dir = dir_with(
+        &scenario("\"spring.csv\"", "1000.0", rest),
+        &[("spring.csv", spring)],
+    );
+    let (_, warnings) = run_warnings(dir.path());
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("out/s/summary.json")).unwrap(),
+    )
+    .unwrap();
+    let (lo, hi, margin) = (-0.15, 0.05, 0.1 * 0.2);
+    let mut expected = 0;
+    for (axle, wheels) in [("front", ["1", "3"]), ("rear", ["2", "4"])] {
+        let min = wheels
+            .iter()
+            .map(|w| json["wheels"][w]["susp_defl_min"].as_f64().unwrap())
+            .fold(f64::INFINITY, f64::min);
+        let max = wheels
+            .iter()
+            .map(|w| json["wheels"][w]["susp_defl_max"].as_f64().unwrap())
+            .fold(f64::NEG_INFINITY, f64::max);
+        let (below, above) = (lo - min, max - hi);
+        let farthest = if below >= above { min } else { max };
+        let far = below.max(above) > margin;
+        let found: Vec<&String> = warnings
+            .iter()
+            .filter(|w| w.starts_with(&format!("the {axle} spring was evaluated")))
+            .collect();
+        if far {
+            expected += 1;
+            assert_eq!(found.len(), 1, "{axle}: {warnings:?}");
+            assert!(
+                found[0].contains(&format!("a deflection of {farthest:.3} m")),
+                "{axle}: {farthest} in {found:?}"
+            );
+        } else {
+            assert!(found.is_empty(), "{axle}: {found:?}");
+        }
+    }
+    assert!(
+        expected > 0,
+        "the bump should push a spring off its table: {warnings:?}"
+    );
+    // The dampers are linear rates: nothing to extrapolate.
+    assert!(
+        !warnings.iter().any(|w| w.contains("damper")),
+        "{warnings:?}"
+    );
+}
+
+/// A 0.1 m hole at 100 km/h (27.78 m/s) with a 1 ms step is passed in
+/// 0.1 / (100 / 3.6) / 0.001 = 3.6 steps.
+#[test]
+fn a_feature_passed_in_fewer_than_ten_steps_is_warned_about() {
+    let rest = "[road]\nkind = \"hole\"\nlength = 0.1\ndepth = 0.01\n\
+                [run]\nspeed_kmh = 100.0\nduration = 0.5\nstep = 0.001\n";
+    let dir = dir_with(&scenario("1.0e5", "1000.0", rest), &[]);
+    let (_, warnings) = run_warnings(dir.path());
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.contains("the hole (0.1 m) is passed in 3.6 RK4 steps")),
+        "{warnings:?}"
+    );
+    // With a 0.1 ms step: 36 steps, no warning.
+    let fine = rest.replace("step = 0.001", "step = 0.0001");
+    let dir = dir_with(&scenario("1.0e5", "1000.0", &fine), &[]);
+    let (_, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert!(!err.contains("RK4 steps"), "{err}");
+}
+
+/// A bump stop at -0.05 m is engaged at rest (the spring alone would rest at -0.0981 m): the
+/// existing warning is listed in summary.json too.
+#[test]
+fn a_stop_engaged_at_rest_is_listed_in_the_summary() {
+    let toml = scenario("1.0e5", "1000.0", FLAT_RUN).replace(
+        "[vehicle.rear]",
+        "bump_stop = { at = -0.05, force = 1.0e6 }\n[vehicle.rear]",
+    );
+    let dir = dir_with(&toml, &[]);
+    let (err, warnings) = run_warnings(dir.path());
+    let want = "the bump stop of wheel 1 (front left) is engaged at rest";
+    assert!(warnings.iter().any(|w| w.contains(want)), "{warnings:?}");
+    assert!(err.contains(&format!("warning: s: {want}")), "{err}");
 }

@@ -7,6 +7,7 @@ pub mod frf;
 pub mod linear;
 pub mod modes;
 pub mod spectral;
+pub mod warnings;
 
 pub use equilibrium::static_equilibrium;
 pub use linear::{

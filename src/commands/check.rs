@@ -129,7 +129,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
             gap(to_rebound)
         );
     }
-    for w in super::stops_engaged_at_rest(&sim) {
+    for w in vdyn::analysis::warnings::before_run(&sim) {
         println!("warning: {w}");
         eprintln!("warning: {w}");
     }

@@ -52,27 +52,8 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
 /// Wheel names in the paper's order, for terminal text.
 pub const WHEELS: [&str; 4] = ["front left", "rear left", "front right", "rear right"];
 
-/// One sentence per stop that is engaged with the vehicle at rest.
+/// One sentence per stop that is engaged with the vehicle at rest (a subset of the warnings of
+/// [`vdyn::analysis::warnings::before_run`], for the commands that do not run the model).
 pub fn stops_engaged_at_rest(sim: &vdyn::Simulation) -> Vec<String> {
-    let r = sim.reference();
-    let mut out = Vec::new();
-    for (i, wheel) in WHEELS.iter().enumerate() {
-        let into = [
-            ("bump", r.bump_at[i].map(|at| at - r.static_deflection[i])),
-            (
-                "rebound",
-                r.rebound_at[i].map(|at| r.static_deflection[i] - at),
-            ),
-        ];
-        for (which, depth) in into {
-            if let Some(d) = depth.filter(|d| *d > 0.0) {
-                out.push(format!(
-                    "the {which} stop of wheel {} ({}) is engaged at rest, {d:.4} m into it",
-                    i + 1,
-                    wheel
-                ));
-            }
-        }
-    }
-    out
+    vdyn::analysis::warnings::stops_engaged_at_rest(sim)
 }

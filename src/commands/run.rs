@@ -43,6 +43,9 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
             let history = dir.join(sim.scenario.run.history_format.file_name());
             vdyn::figures::run_figures(&sim.scenario.name, &history, &dir)?;
         }
+        for w in &summary.warnings {
+            eprintln!("warning: {}: {w}", sim.scenario.name);
+        }
         if !args.quiet {
             print_table(&summary, &dir, started.elapsed().as_secs_f64());
         }

@@ -141,6 +141,9 @@ pub struct Summary {
     /// `[comfort] points`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub comfort: Option<super::comfort::Comfort>,
+    /// Inputs that ran but whose results may not mean what they seem, one sentence each
+    /// (see [`crate::analysis::warnings`]); empty when there are none.
+    pub warnings: Vec<String>,
 }
 
 /// Accumulates a [`Summary`] over every step; also stops a run whose state is no longer finite.
@@ -245,6 +248,7 @@ impl SummaryBuilder {
             wheels: ByWheel(wheels),
             travel: ByWheel(travel),
             comfort: None,
+            warnings: Vec::new(),
             integrator: crate::integrate::Stats::default(),
             extrapolated_samples: self.spring_out.iter().sum::<u64>()
                 + self.damper_out.iter().sum::<u64>(),

@@ -1,0 +1,373 @@
+//! Warnings: inputs that run, but whose results may not mean what they seem. Each is one
+//! sentence; the binary prints them as `warning: ...` and `summary.json` lists them.
+//!
+//! Some are known before the run from the scenario and the static equilibrium
+//! ([`before_run`]): a stop engaged at rest, an element resting outside its table, a road
+//! feature the wheels never reach or pass too fast for the step, a sampled profile that ends
+//! before the run does. One is known only after it ([`after_run`]): a curve evaluated far
+//! beyond its table, from the extremes of the deflections and deflection rates that
+//! [`Extremes`] records during the run by comparisons only (no allocation in the loop).
+
+use crate::curve::Element;
+use crate::error::Result;
+use crate::integrate::{Interval, Method, Observer, Sample};
+use crate::model::road::rear_distance;
+use crate::model::Feature;
+use crate::sim::Simulation;
+
+/// Wheel names in the paper's order (1 FL, 2 RL, 3 FR, 4 RR), for messages.
+pub const WHEELS: [&str; 4] = ["front left", "rear left", "front right", "rear right"];
+
+/// A curve evaluated beyond its table's end by more than this share of the table's span
+/// (last minus first abscissa) is warned about: the linear extension of the end segment is a
+/// guess that far out.
+pub const FAR_EXTRAPOLATION: f64 = 0.10;
+
+/// A road feature passed in fewer RK4 steps than this is warned about: the wheel input is
+/// resolved by too few samples for the step's accuracy.
+pub const MIN_STEPS_PER_FEATURE: f64 = 10.0;
+
+/// Extremes over a run of each corner's suspension deflection (m) and deflection rate (m/s):
+/// where its spring, stops and damper were evaluated. An observer of every sample.
+#[derive(Debug, Clone, Copy)]
+pub struct Extremes {
+    /// `(min, max)` deflection per corner, m.
+    pub deflection: [(f64, f64); 4],
+    /// `(min, max)` deflection rate per corner, m/s.
+    pub rate: [(f64, f64); 4],
+}
+
+impl Default for Extremes {
+    fn default() -> Extremes {
+        let empty = (f64::INFINITY, f64::NEG_INFINITY);
+        Extremes {
+            deflection: [empty; 4],
+            rate: [empty; 4],
+        }
+    }
+}
+
+#[inline(always)]
+fn widen(range: &mut (f64, f64), v: f64) {
+    if v < range.0 {
+        range.0 = v;
+    }
+    if v > range.1 {
+        range.1 = v;
+    }
+}
+
+impl Observer for Extremes {
+    #[inline(always)]
+    fn observe(&mut self, sample: &Sample, _: Option<&Interval>) -> Result<()> {
+        for i in 0..4 {
+            widen(&mut self.deflection[i], sample.rec.susp_defl[i]);
+            widen(&mut self.rate[i], sample.rec.susp_vel[i]);
+        }
+        Ok(())
+    }
+}
+
+/// "wheel 1 (front left)".
+fn wheel(i: usize) -> String {
+    format!("wheel {} ({})", i + 1, WHEELS[i])
+}
+
+/// "front" or "rear", the axle of corner `i`.
+fn axle(i: usize) -> &'static str {
+    if i.is_multiple_of(2) {
+        "front"
+    } else {
+        "rear"
+    }
+}
+
+/// One sentence per stop that is engaged with the vehicle at rest.
+pub fn stops_engaged_at_rest(sim: &Simulation) -> Vec<String> {
+    let r = sim.reference();
+    let mut out = Vec::new();
+    for i in 0..4 {
+        let into = [
+            ("bump", r.bump_at[i].map(|at| at - r.static_deflection[i])),
+            (
+                "rebound",
+                r.rebound_at[i].map(|at| r.static_deflection[i] - at),
+            ),
+        ];
+        for (which, depth) in into {
+            if let Some(d) = depth.filter(|d| *d > 0.0) {
+                out.push(format!(
+                    "the {which} stop of {} is engaged at rest, {d:.4} m into it",
+                    wheel(i)
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// The warnings known before the run: stops engaged at rest, elements resting outside their
+/// tables, road features never reached or passed in too few steps, a profile that ends before
+/// the run does.
+pub fn before_run(sim: &Simulation) -> Vec<String> {
+    let mut out = stops_engaged_at_rest(sim);
+    out.extend(outside_at_rest(sim));
+    out.extend(road_reach(sim));
+    out
+}
+
+/// The warnings known after the run, from the extremes it recorded: curves evaluated far
+/// beyond their tables.
+pub fn after_run(sim: &Simulation, extremes: &Extremes) -> Vec<String> {
+    far_extrapolation(sim, extremes)
+}
+
+/// One sentence per element evaluated outside its table with the vehicle at rest.
+fn outside_at_rest(sim: &Simulation) -> Vec<String> {
+    let r = sim.reference();
+    let mut out = Vec::new();
+    for (i, s) in sim.model.suspensions().iter().enumerate() {
+        let d = r.static_deflection[i];
+        let mut check = |what: &str, e: &Element, q: f64, quantity: &str, unit: &str| {
+            if let Element::Table(c) = e {
+                if c.is_outside(q) {
+                    let (lo, hi) = c.range();
+                    out.push(format!(
+                        "{} rests outside its {} {what} table: {quantity} {q:.4} {unit} at \
+                         static equilibrium, the table covers [{lo}, {hi}] {unit}, so its force \
+                         there is extrapolated",
+                        wheel(i),
+                        axle(i)
+                    ));
+                }
+            }
+        };
+        check("spring", &s.spring, d, "deflection", "m");
+        check("damper", &s.damper, 0.0, "velocity", "m/s");
+        if let Some(b) = s.bump_stop.as_ref().filter(|b| d < b.at) {
+            check("bump stop", &b.force, b.at - d, "penetration", "m");
+        }
+        if let Some(rb) = s.rebound_stop.as_ref().filter(|rb| d > rb.at) {
+            check("rebound stop", &rb.force, d - rb.at, "penetration", "m");
+        }
+    }
+    out
+}
+
+/// The road distances (front axle's frame) where the feature starts and, for a sampled
+/// profile, ends, on the tracks that carry it: `(start, end)` per track, `end` infinite for an
+/// analytic feature; none for a flat road.
+fn feature_tracks(sim: &Simulation) -> Vec<(&'static str, f64, f64)> {
+    let road = &sim.scenario.road;
+    if road.feature == Feature::Flat {
+        return Vec::new();
+    }
+    let tracks: &[(&str, bool)] = match road.side {
+        crate::model::Side::Both => &[("left", false), ("right", true)],
+        crate::model::Side::Left => &[("left", false)],
+        crate::model::Side::Right => &[("right", true)],
+    };
+    tracks
+        .iter()
+        .map(|&(name, right)| {
+            let offset = road.start + if right { road.right_offset } else { 0.0 };
+            let (lo, hi) = match &road.feature {
+                Feature::Profile { left, right: r } => (if right { r } else { left }).range(),
+                f => (f.support().0, f64::INFINITY),
+            };
+            (name, offset + lo, offset + hi)
+        })
+        .collect()
+}
+
+/// A feature's length for [`MIN_STEPS_PER_FEATURE`] and what to call it: a bump's or hole's
+/// length, a cobblestone road's groove, a sine's wavelength; none for a flat road or a
+/// sampled profile (whose samples have no one length).
+fn feature_length(f: &Feature) -> Option<(f64, &'static str)> {
+    match f {
+        Feature::SpeedBump { length, .. } => Some((*length, "speed bump")),
+        Feature::Hole { length, .. } => Some((*length, "hole")),
+        Feature::Cobblestone { gap, .. } => Some((*gap, "cobblestone groove")),
+        Feature::Sine { wavelength, .. } => Some((*wavelength, "sine wavelength")),
+        Feature::Flat | Feature::Profile { .. } => None,
+    }
+}
+
+/// Road warnings: the feature never reached by the front (or the rear) wheels, a sampled
+/// profile whose end the front wheels pass, a feature passed in fewer than
+/// [`MIN_STEPS_PER_FEATURE`] RK4 steps.
+fn road_reach(sim: &Simulation) -> Vec<String> {
+    let s = &sim.scenario;
+    let run = &s.run;
+    let v = run.speed();
+    let front_end = v * run.duration;
+    let rear_end = rear_distance(front_end, s.vehicle.wheelbase());
+    let tracks = feature_tracks(sim);
+    let mut out = Vec::new();
+    let Some(first) = tracks.iter().map(|t| t.1).min_by(f64::total_cmp) else {
+        return out;
+    };
+    let travel = format!(
+        "at run.speed_kmh = {} km/h for run.duration = {} s the front wheels reach road \
+         distance {front_end:.3} m, the rear wheels {rear_end:.3} m",
+        run.speed_kmh, run.duration
+    );
+    if front_end < first {
+        out.push(format!(
+            "the wheels never reach the road feature, which starts at road distance {first:.3} \
+             m: {travel}"
+        ));
+    } else if rear_end < first {
+        out.push(format!(
+            "the rear wheels never reach the road feature, which starts at road distance \
+             {first:.3} m: {travel}"
+        ));
+    }
+    if let Feature::Profile { .. } = &s.road.feature {
+        let passed: Vec<&(&str, f64, f64)> = tracks.iter().filter(|t| front_end > t.2).collect();
+        if let Some(end) = passed.iter().map(|t| t.2).min_by(f64::total_cmp) {
+            let on = match passed.as_slice() {
+                [one] => format!("its {} track", one.0),
+                _ => "both tracks".to_string(),
+            };
+            out.push(format!(
+                "the front wheels drive past the end of the sampled road profile ({on}) at road \
+                 distance {end:.3} m (t = {:.3} s); from there on its last elevation is held \
+                 constant ({travel})",
+                end / v
+            ));
+        }
+    }
+    if let (Method::Rk4, Some((length, what))) = (run.integrator, feature_length(&s.road.feature)) {
+        let steps = length / v / run.step;
+        if v > 0.0 && front_end >= first && steps < MIN_STEPS_PER_FEATURE {
+            out.push(format!(
+                "at {} km/h the {what} ({length} m) is passed in {steps:.1} RK4 steps of {} s, \
+                 fewer than {MIN_STEPS_PER_FEATURE}: the wheel input is resolved coarsely (a \
+                 run.step of at most {:.3e} s gives {MIN_STEPS_PER_FEATURE})",
+                run.speed_kmh,
+                run.step,
+                length / v / MIN_STEPS_PER_FEATURE
+            ));
+        }
+    }
+    out
+}
+
+/// The farthest evaluation of one element beyond its table, for a message.
+struct Farthest {
+    /// Where it was evaluated.
+    at: f64,
+    /// The table end it is beyond.
+    end: f64,
+    /// How far beyond, as a share of the table's span.
+    share: f64,
+    /// The corner.
+    corner: usize,
+}
+
+/// The farthest of `(corner, element, min, max)` evaluations beyond the table's ends, if any
+/// is beyond by more than [`FAR_EXTRAPOLATION`] of its span.
+fn farthest(evaluations: &[(usize, &Element, f64, f64)]) -> Option<Farthest> {
+    let mut best: Option<Farthest> = None;
+    for &(corner, e, lo, hi) in evaluations {
+        let Element::Table(c) = e else { continue };
+        if lo > hi {
+            continue; // never evaluated
+        }
+        let (a, b) = c.range();
+        let span = b - a;
+        for (at, end, beyond) in [(hi, b, hi - b), (lo, a, a - lo)] {
+            let share = beyond / span;
+            if share > FAR_EXTRAPOLATION && best.as_ref().is_none_or(|f| share > f.share) {
+                best = Some(Farthest {
+                    at,
+                    end,
+                    share,
+                    corner,
+                });
+            }
+        }
+    }
+    best
+}
+
+/// One sentence per axle and element (spring, damper, bump stop, rebound stop) evaluated
+/// during the run beyond its table by more than [`FAR_EXTRAPOLATION`] of the table's span,
+/// with its farthest evaluation.
+fn far_extrapolation(sim: &Simulation, x: &Extremes) -> Vec<String> {
+    let s = sim.model.suspensions();
+    let mut out = Vec::new();
+    for (axle_name, corners) in [("front", [0, 2]), ("rear", [1, 3])] {
+        let springs: Vec<_> = corners
+            .iter()
+            .map(|&i| (i, &s[i].spring, x.deflection[i].0, x.deflection[i].1))
+            .collect();
+        let dampers: Vec<_> = corners
+            .iter()
+            .map(|&i| (i, &s[i].damper, x.rate[i].0, x.rate[i].1))
+            .collect();
+        // A stop is evaluated only while engaged, at penetrations from 0 to the deepest.
+        let bumps: Vec<_> = corners
+            .iter()
+            .filter_map(|&i| {
+                let b = s[i].bump_stop.as_ref()?;
+                let deepest = b.at - x.deflection[i].0;
+                (deepest > 0.0).then_some((i, &b.force, 0.0, deepest))
+            })
+            .collect();
+        let rebounds: Vec<_> = corners
+            .iter()
+            .filter_map(|&i| {
+                let r = s[i].rebound_stop.as_ref()?;
+                let deepest = x.deflection[i].1 - r.at;
+                (deepest > 0.0).then_some((i, &r.force, 0.0, deepest))
+            })
+            .collect();
+        for (what, quantity, unit, evaluations) in [
+            ("spring", "a deflection", "m", springs),
+            ("damper", "a velocity", "m/s", dampers),
+            ("bump stop", "a penetration", "m", bumps),
+            ("rebound stop", "a penetration", "m", rebounds),
+        ] {
+            if let Some(f) = farthest(&evaluations) {
+                out.push(format!(
+                    "the {axle_name} {what} was evaluated at {quantity} of {:.3} {unit} (at \
+                     wheel {}, {}), its table ends at {} {unit}: extrapolated {:.3} {unit} \
+                     beyond it, {:.1}% of the table's span (warned beyond {:.0}%)",
+                    f.at,
+                    f.corner + 1,
+                    WHEELS[f.corner],
+                    f.end,
+                    (f.at - f.end).abs(),
+                    100.0 * f.share,
+                    100.0 * FAR_EXTRAPOLATION
+                ));
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::curve::Curve;
+
+    /// A table over [0, 2] (span 2) is far beyond its ends past 2.2 or below -0.2; the farthest
+    /// of several evaluations is the one reported, as a share of the span.
+    #[test]
+    fn far_means_beyond_an_end_by_more_than_a_tenth_of_the_span() {
+        let e = Element::Table(Curve::new("t", vec![0.0, 1.0, 2.0], vec![0.0, 1.0, 3.0]).unwrap());
+        assert!(farthest(&[(0, &e, -0.19, 2.19)]).is_none());
+        assert!(farthest(&[(0, &e, 0.5, 1.5)]).is_none());
+        let f = farthest(&[(0, &e, -0.3, 2.1), (2, &e, 0.0, 2.5)]).unwrap();
+        assert_eq!((f.corner, f.at, f.end), (2, 2.5, 2.0));
+        assert!((f.share - 0.25).abs() < 1e-12);
+        let f = farthest(&[(1, &e, -0.5, 1.0)]).unwrap();
+        assert_eq!((f.at, f.end), (-0.5, 0.0));
+        // A linear rate has no table; a range never widened (min > max) was never evaluated.
+        assert!(farthest(&[(0, &Element::Linear(1.0), -9.0, 9.0)]).is_none());
+        assert!(farthest(&[(0, &e, f64::INFINITY, f64::NEG_INFINITY)]).is_none());
+    }
+}
