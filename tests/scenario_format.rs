@@ -119,6 +119,10 @@ fn docs_state_every_default_of_the_code() {
         cell(doc, susp, 0, "stiffness_scaling", "default"),
         format!("`{}`", defaults::STIFFNESS_SCALING)
     );
+    assert_eq!(
+        cell(doc, susp, 0, "linear_fit", "default"),
+        format!("`{}`", defaults::LINEAR_FIT)
+    );
 
     let road = "## `[road]`";
     assert_eq!(
@@ -228,6 +232,7 @@ fn an_empty_scenario_gets_the_documented_defaults() {
         s.suspension.stiffness_scaling,
         vdyn::scenario::StiffnessScaling::FreeLength
     );
+    assert_eq!(s.suspension.linear_fit, vdyn::scenario::LinearFit::Table);
     assert_eq!(
         s.road.feature,
         vdyn::model::Feature::Cobblestone {

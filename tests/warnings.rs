@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::vdyn;
+use common::{root, shipped, vdyn};
 use std::path::Path;
 use tempfile::TempDir;
 
@@ -390,4 +390,132 @@ fn a_stop_engaged_at_rest_is_listed_in_the_summary() {
     let want = "the bump stop of wheel 1 (front left) is engaged at rest";
     assert!(warnings.iter().any(|w| w.contains(want)), "{warnings:?}");
     assert!(err.contains(&format!("warning: s: {want}")), "{err}");
+}
+
+// 4. `linear_fit`.
+
+/// A spring of 25 kN/m with stops built into its table (500 kN/m below -0.6 m and above
+/// 0.05 m) rests at d_s = -MP G / 4 / 25000 = -0.3924 m, inside its 25 kN/m stretch. Its table
+/// fit is sum(x F) / sum(x^2) over the rows
+/// (-0.8, -115000), (-0.6, -15000), (0.05, 1250), (0.1, 26250):
+/// 103687.5 / 1.0125 = 102407 N/m; its tangent at ride height is 25 kN/m. The damper's
+/// one-sided slopes at 0 are 1000 and 4000 N s/m (tangent 2500), its table fit
+/// (1000 + 1000) / 1.25 = 1600 N s/m.
+#[test]
+fn linear_fit_ride_height_takes_the_tangents_at_the_static_state() {
+    let spring = "deflection_m,force_n\n-0.8,-115000\n-0.6,-15000\n0.05,1250\n0.1,26250\n";
+    let damper = "velocity_m_s,force_n\n-1,-1000\n0,0\n0.5,2000\n";
+    let d_s = -MP * G / 4.0 / 25_000.0;
+    let table_k = 103_687.5 / 1.0125;
+    let dir = TempDir::new().unwrap();
+    std::fs::write(dir.path().join("spring.csv"), spring).unwrap();
+    std::fs::write(dir.path().join("damper.csv"), damper).unwrap();
+    let sim = |fit: &str| {
+        let toml = scenario(
+            "\"spring.csv\"",
+            "\"damper.csv\"",
+            &format!("[suspension]\nmodel = \"linear\"\n{fit}{FLAT_RUN}"),
+        );
+        let s = vdyn::Scenario::from_toml(&toml, &dir.path().join("s.toml"), dir.path())
+            .expect("valid scenario");
+        vdyn::Simulation::prepare(s).expect("prepares")
+    };
+    let ride = sim("linear_fit = \"ride-height\"\n");
+    let table = sim("");
+    assert_eq!(
+        table.scenario.suspension.linear_fit,
+        vdyn::scenario::LinearFit::Table
+    );
+    for i in 0..4 {
+        let s = &ride.model.suspensions()[i];
+        let d = ride.reference().static_deflection[i];
+        // The tangent line keeps the ride height of the curve.
+        assert!((d - d_s).abs() < 1e-9, "wheel {i}: {d} vs {d_s}");
+        for q in [d - 0.5, d, d + 0.5] {
+            assert!((s.spring.mean_tangent(q) - 25_000.0).abs() < 1e-6);
+        }
+        assert!((s.damper.mean_tangent(0.3) - 2500.0).abs() < 1e-9);
+        let t = &table.model.suspensions()[i];
+        assert!((t.spring.mean_tangent(0.0) - table_k).abs() < 1e-6);
+        assert!((t.damper.mean_tangent(0.0) - 1600.0).abs() < 1e-9);
+        let d = table.reference().static_deflection[i];
+        assert!((d + MP * G / 4.0 / table_k).abs() < 1e-9, "{d}");
+    }
+    // The modes follow the fit: the bounce frequency of the ride-height fit is that of
+    // 25 kN/m springs, not of 102 kN/m ones.
+    let bounce = |s: &vdyn::Simulation| {
+        let lin = vdyn::analysis::Linearisation::at_equilibrium(s).unwrap();
+        vdyn::analysis::modes::modes(&lin)
+            .into_iter()
+            .find(|m| m.name == "bounce")
+            .unwrap()
+            .natural_frequency_hz
+    };
+    // Four springs in series with their tyres (5e5 N/m) under the body, unsprung masses aside.
+    let series = |k: f64| 1.0 / (1.0 / k + 1.0 / 5.0e5);
+    let f = |k: f64| (4.0 * series(k) / MP).sqrt() / (2.0 * std::f64::consts::PI);
+    assert!(
+        (bounce(&ride) / f(25_000.0) - 1.0).abs() < 0.02,
+        "{}",
+        bounce(&ride)
+    );
+    assert!(
+        (bounce(&table) / f(table_k) - 1.0).abs() < 0.05,
+        "{}",
+        bounce(&table)
+    );
+}
+
+#[test]
+fn linear_fit_is_validated() {
+    let toml = scenario(
+        "1.0e5",
+        "1000.0",
+        &format!("[suspension]\nlinear_fit = \"tangent\"\n{FLAT_RUN}"),
+    );
+    let dir = dir_with(&toml, &[]);
+    let (code, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("linear_fit") && err.contains("ride-height"),
+        "{err}"
+    );
+}
+
+// 5. `vdyn check` shows each spring's tangent rate at rest.
+
+/// The loaded truck's rear wheels rest at the deflection `check` prints; the rate it prints is
+/// the slope of the segment of curves/rear_spring.csv holding it.
+#[test]
+fn check_shows_the_spring_rate_at_ride_height_per_wheel() {
+    let out = vdyn()
+        .arg("check")
+        .arg(shipped("hole_loaded.toml"))
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    let table: Vec<(f64, f64)> = std::fs::read_to_string(root().join("curves/rear_spring.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let (x, y) = l.split_once(',').unwrap();
+            (x.trim().parse().unwrap(), y.trim().parse().unwrap())
+        })
+        .collect();
+    let header = text
+        .lines()
+        .find(|l| l.contains("deflection (m)"))
+        .unwrap_or_else(|| panic!("{text}"));
+    assert!(header.contains("spring rate (N/m)"), "{header}");
+    let row = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("rear left"))
+        .unwrap();
+    let cells: Vec<&str> = row.split_whitespace().collect();
+    let d: f64 = cells[3].parse().unwrap();
+    let rate: f64 = cells.last().unwrap().parse().unwrap();
+    let seg = table.windows(2).find(|w| w[0].0 < d && d < w[1].0).unwrap();
+    let slope = (seg[1].1 - seg[0].1) / (seg[1].0 - seg[0].0);
+    assert!((rate - slope).abs() < 0.06, "{rate} vs {slope} at {d}");
 }

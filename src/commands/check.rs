@@ -74,9 +74,14 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
     );
     let f = s.suspension.factors;
     println!(
-        "suspension: {}, {} kinematics, stiffness factors front {} rear {}, damping factors front {} rear {}, stiffness scaling {}",
+        "suspension: {}, {} kinematics, stiffness factors front {} rear {}, damping factors front {} rear {}, stiffness scaling {}{}",
         s.suspension.model, s.suspension.kinematics, f.front_stiffness, f.rear_stiffness,
-        f.front_damping, f.rear_damping, s.suspension.stiffness_scaling
+        f.front_damping, f.rear_damping, s.suspension.stiffness_scaling,
+        match s.suspension.model {
+            vdyn::scenario::SuspensionModel::Linear =>
+                format!(", linear fit {}", s.suspension.linear_fit),
+            vdyn::scenario::SuspensionModel::Nonlinear => String::new(),
+        }
     );
     println!("road: {}", s.road_label());
     println!(
@@ -113,20 +118,26 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
     let reference = sim.reference();
     println!("at rest (static equilibrium), per wheel:");
     println!(
-        "  {:<12} {:>14} {:>16} {:>16} {:>18}",
-        "wheel", "load (N)", "deflection (m)", "to bump (m)", "to rebound (m)"
+        "  {:<12} {:>14} {:>16} {:>16} {:>18} {:>18}",
+        "wheel", "load (N)", "deflection (m)", "to bump (m)", "to rebound (m)", "spring rate (N/m)"
     );
     for (i, wheel) in WHEELS.iter().enumerate() {
         let gap = |v: Option<f64>| v.map_or("no stop".to_string(), |g| format!("{g:.4}"));
         let to_bump = reference.bump_at[i].map(|at| reference.static_deflection[i] - at);
         let to_rebound = reference.rebound_at[i].map(|at| at - reference.static_deflection[i]);
+        // The tangent rate of the spring as simulated (factors applied) at its static
+        // deflection.
+        let rate = sim.model.suspensions()[i]
+            .spring
+            .mean_tangent(reference.static_deflection[i]);
         println!(
-            "  {:<12} {:>14.1} {:>16.4} {:>16} {:>18}",
+            "  {:<12} {:>14.1} {:>16.4} {:>16} {:>18} {:>18.1}",
             wheel,
             reference.static_load[i],
             reference.static_deflection[i],
             gap(to_bump),
-            gap(to_rebound)
+            gap(to_rebound),
+            rate
         );
     }
     for w in vdyn::analysis::warnings::before_run(&sim) {

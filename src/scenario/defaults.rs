@@ -27,6 +27,8 @@ pub const STIFFNESS_FACTOR: f64 = 1.0;
 pub const DAMPING_FACTOR: f64 = 1.0;
 /// `suspension.stiffness_scaling`: the paper's F(d) x factor.
 pub const STIFFNESS_SCALING: super::StiffnessScaling = super::StiffnessScaling::FreeLength;
+/// `suspension.linear_fit`: the paper's least-squares slope over the table.
+pub const LINEAR_FIT: super::LinearFit = super::LinearFit::Table;
 /// `suspension.kinematics`.
 pub const KINEMATICS: Kinematics = Kinematics::SmallAngle;
 

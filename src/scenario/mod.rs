@@ -68,6 +68,19 @@ pub enum StiffnessScaling {
     RideHeight,
 }
 
+/// Which straight line replaces a curve with `model = "linear"` (`suspension.linear_fit`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LinearFit {
+    /// The least-squares slope through the origin over the table's points (the paper's
+    /// "equivalent" coefficient, [`Element::equivalent_rate`]).
+    Table,
+    /// The tangent at the static state: a spring becomes the tangent line of its curve at the
+    /// axle's static deflection `d_s` (`F(d_s) + k (d - d_s)`, so the ride height is kept), a
+    /// damper its tangent rate at zero velocity (through the origin). At a breakpoint the
+    /// tangent is the mean of the two one-sided slopes.
+    RideHeight,
+}
+
 /// The `[suspension]` table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Suspension {
@@ -79,6 +92,8 @@ pub struct Suspension {
     pub kinematics: Kinematics,
     /// How the stiffness factors scale the springs.
     pub stiffness_scaling: StiffnessScaling,
+    /// Which line replaces each curve with `model = "linear"`.
+    pub linear_fit: LinearFit,
 }
 
 /// Initial state of a run.
@@ -318,9 +333,10 @@ impl Scenario {
         })
     }
 
-    /// The vehicle as simulated with `stiffness_scaling = "free-length"`: factors applied,
-    /// curves linearised for `model = "linear"`. ([`Scenario::model`] also handles
-    /// `"ride-height"`, which needs the static equilibrium.)
+    /// The vehicle as simulated with `stiffness_scaling = "free-length"` and
+    /// `linear_fit = "table"`: factors applied, curves linearised for `model = "linear"`.
+    /// ([`Scenario::model`] also handles both `"ride-height"` settings, which need the static
+    /// equilibrium.)
     pub fn effective_vehicle(&self) -> Vehicle {
         let f = self.suspension.factors;
         let linear = self.suspension.model == SuspensionModel::Linear;
@@ -339,21 +355,60 @@ impl Scenario {
     /// The vehicle with its curves linearised for `model = "linear"`, the springs scaled by
     /// `stiffness` (front, rear) and the dampers by the damping factors. With `pivots` (front,
     /// rear static deflections, m) the springs are scaled about them (`"ride-height"`), else
-    /// about the free length.
-    fn adapted_vehicle(&self, stiffness: [f64; 2], pivots: Option<[f64; 2]>) -> Result<Vehicle> {
+    /// about the free length. `fit_at` (front, rear static deflections, m) is where
+    /// `linear_fit = "ride-height"` takes the springs' tangents; `None` for the table fit.
+    fn adapted_vehicle(
+        &self,
+        stiffness: [f64; 2],
+        pivots: Option<[f64; 2]>,
+        fit_at: Option<[f64; 2]>,
+    ) -> Result<Vehicle> {
         let f = self.suspension.factors;
         let linear = self.suspension.model == SuspensionModel::Linear;
-        let base = |e: &Element| if linear { e.linearised() } else { e.clone() };
-        let spring = |e: &Element, factor: f64, k: usize| match pivots {
-            None => Ok(base(e).scaled(factor)),
-            Some(p) => scaled_about(&base(e), factor, p[k]),
+        let base = |e: &Element, at: Option<f64>| -> Result<Element> {
+            if !linear {
+                return Ok(e.clone());
+            }
+            match (e, at) {
+                (Element::Table(c), Some(d)) => tangent_line(c, d),
+                _ => Ok(e.linearised()),
+            }
+        };
+        let damper = |e: &Element| match (e, fit_at) {
+            (Element::Table(c), Some(_)) if linear => Element::Linear(c.mean_slope_at(0.0)),
+            _ if linear => e.linearised(),
+            _ => e.clone(),
+        };
+        let spring = |e: &Element, factor: f64, k: usize| -> Result<Element> {
+            let e = base(e, fit_at.map(|a| a[k]))?;
+            match pivots {
+                None => Ok(e.scaled(factor)),
+                Some(p) => scaled_about(&e, factor, p[k]),
+            }
         };
         let mut v = self.vehicle.clone();
         v.front.spring = spring(&self.vehicle.front.spring, stiffness[0], 0)?;
         v.rear.spring = spring(&self.vehicle.rear.spring, stiffness[1], 1)?;
-        v.front.damper = base(&self.vehicle.front.damper).scaled(f.front_damping);
-        v.rear.damper = base(&self.vehicle.rear.damper).scaled(f.rear_damping);
+        v.front.damper = damper(&self.vehicle.front.damper).scaled(f.front_damping);
+        v.rear.damper = damper(&self.vehicle.rear.damper).scaled(f.rear_damping);
         Ok(v)
+    }
+
+    /// The static deflection of each axle (front, rear; m) of `model` at rest in static
+    /// equilibrium, road at t = 0: the mean of its two wheels' (equal when the vehicle rests
+    /// level across, e.g. on any road that is flat where it starts). `why` says in an error
+    /// what the equilibrium was needed for.
+    fn axle_rest_deflections(&self, model: &Model, why: &str) -> Result<[f64; 2]> {
+        let q =
+            crate::analysis::static_equilibrium(model).map_err(|message| Error::NoEquilibrium {
+                file: self.source.clone(),
+                message: format!("{why}: {message}"),
+            })?;
+        let d = model
+            .record(0.0, &crate::analysis::rest_state(&q))
+            .susp_defl;
+        // Wheels 1 and 3 are the front axle's, 2 and 4 the rear's.
+        Ok([0.5 * (d[0] + d[2]), 0.5 * (d[1] + d[3])])
     }
 
     /// The model this scenario simulates. With tyre enveloping the tracks the wheels follow are
@@ -361,7 +416,9 @@ impl Scenario {
     /// computed (a grid too large) is an input error naming `tire.enveloping`. With
     /// `stiffness_scaling = "ride-height"` the springs are scaled about each axle's static
     /// deflection at factor 1, found here from the static equilibrium of the model with
-    /// unscaled springs (no equilibrium is an [`Error::NoEquilibrium`]).
+    /// unscaled springs; with `model = "linear"` and `linear_fit = "ride-height"` the curves
+    /// are replaced by their tangents at the static state of the nonlinear model with unscaled
+    /// springs (no equilibrium is an [`Error::NoEquilibrium`]).
     pub fn model(&self) -> Result<Model> {
         let tracks = self.enveloped_tracks()?;
         let build = |vehicle: Vehicle| {
@@ -378,28 +435,27 @@ impl Scenario {
         };
         let f = self.suspension.factors;
         let stiffness = [f.front_stiffness, f.rear_stiffness];
+        let fit_at = match (self.suspension.model, self.suspension.linear_fit) {
+            (SuspensionModel::Linear, LinearFit::RideHeight) => Some(self.axle_rest_deflections(
+                &build(self.vehicle.clone()),
+                "with the curves as tabulated (linear_fit = \"ride-height\" takes their \
+                     tangents there)",
+            )?),
+            _ => None,
+        };
         let vehicle = match self.suspension.stiffness_scaling {
-            StiffnessScaling::FreeLength => self.effective_vehicle(),
+            StiffnessScaling::FreeLength => self.adapted_vehicle(stiffness, None, fit_at)?,
             // At factor 1 both scalings are the curves themselves.
-            StiffnessScaling::RideHeight if stiffness == [1.0, 1.0] => self.effective_vehicle(),
+            StiffnessScaling::RideHeight if stiffness == [1.0, 1.0] => {
+                self.adapted_vehicle(stiffness, None, fit_at)?
+            }
             StiffnessScaling::RideHeight => {
-                let unscaled = build(self.adapted_vehicle([1.0, 1.0], None)?);
-                let q = crate::analysis::static_equilibrium(&unscaled).map_err(|message| {
-                    Error::NoEquilibrium {
-                        file: self.source.clone(),
-                        message: format!(
-                            "with the springs at factor 1 (ride-height scaling): {message}"
-                        ),
-                    }
-                })?;
-                let d = unscaled
-                    .record(0.0, &crate::analysis::rest_state(&q))
-                    .susp_defl;
-                // Wheels 1 and 3 are the front axle's, 2 and 4 the rear's; they share one spring
-                // per axle, scaled about the mean of their deflections (equal when the vehicle
-                // rests level across, e.g. on any road that is flat where it starts).
-                let pivots = [0.5 * (d[0] + d[2]), 0.5 * (d[1] + d[3])];
-                self.adapted_vehicle(stiffness, Some(pivots))?
+                let unscaled = build(self.adapted_vehicle([1.0, 1.0], None, fit_at)?);
+                let pivots = self.axle_rest_deflections(
+                    &unscaled,
+                    "with the springs at factor 1 (ride-height scaling)",
+                )?;
+                self.adapted_vehicle(stiffness, Some(pivots), fit_at)?
             }
         };
         Ok(build(vehicle))
@@ -477,6 +533,20 @@ fn parse_text(text: &str, file: &Path) -> Result<(RawScenario, toml::Table)> {
 /// deflection, m: far beyond any suspension travel, so that the spring is never evaluated
 /// outside its table.
 const AFFINE_HALF_SPAN: f64 = 1.0e3;
+
+/// The tangent line of curve `c` at deflection `at` (m), `F(at) + k (d - at)` with `k` the
+/// mean of the one-sided slopes there, as the two-point table of that line (see
+/// [`AFFINE_HALF_SPAN`]): `linear_fit = "ride-height"`.
+fn tangent_line(c: &crate::curve::Curve, at: f64) -> Result<Element> {
+    let (f0, k) = (c.eval(at), c.mean_slope_at(at));
+    let x = vec![at - AFFINE_HALF_SPAN, at + AFFINE_HALF_SPAN];
+    let y = x.iter().map(|d| f0 + k * (d - at)).collect();
+    Ok(Element::Table(crate::curve::Curve::new(
+        "spring tangent at its static deflection",
+        x,
+        y,
+    )?))
+}
 
 /// The spring `e` scaled by `factor` about deflection `pivot` (m):
 /// F'(d) = F(pivot) + factor (F(d) - F(pivot)), so that F'(pivot) = F(pivot). For a table that

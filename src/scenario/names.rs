@@ -1,7 +1,7 @@
 //! How scenario and model values read in user-facing text: the TOML spellings (`nonlinear`,
 //! `small-angle`, `right`, `hole 1 m x 0.15 m`), never Rust's Debug forms.
 
-use super::{Enveloping, Scenario, StiffnessScaling, SuspensionModel};
+use super::{Enveloping, LinearFit, Scenario, StiffnessScaling, SuspensionModel};
 use crate::curve::Curve;
 use crate::model::{Feature, Kinematics, Side};
 use std::fmt;
@@ -21,6 +21,15 @@ impl fmt::Display for StiffnessScaling {
         f.write_str(match self {
             StiffnessScaling::FreeLength => "free-length",
             StiffnessScaling::RideHeight => "ride-height",
+        })
+    }
+}
+
+impl fmt::Display for LinearFit {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(match self {
+            LinearFit::Table => "table",
+            LinearFit::RideHeight => "ride-height",
         })
     }
 }

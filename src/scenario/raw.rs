@@ -172,6 +172,15 @@ pub struct RawSuspension {
     pub damping_factor: Option<f64>,
     pub kinematics: Option<KinematicsName>,
     pub stiffness_scaling: Option<StiffnessScalingName>,
+    pub linear_fit: Option<LinearFitName>,
+}
+
+/// `suspension.linear_fit`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum LinearFitName {
+    Table,
+    RideHeight,
 }
 
 /// `suspension.stiffness_scaling`.

@@ -2,15 +2,15 @@
 //! table, each naming the key path of anything missing or out of range.
 
 use super::files::FileCache;
-use super::raw::StiffnessScalingName;
 use super::raw::{
     road_kind_keys, ElementSpec, InitialName, InitialSpec, KinematicsName, RawAxle, RawComfort,
     RawRoad, RawRun, RawSuspension, RawVehicle, RoadKind, SideName, SuspensionModelName,
 };
 use super::raw::{CoherenceName, ContactName, EnvelopingName, RawTire, StopSpec};
+use super::raw::{LinearFitName, StiffnessScalingName};
 use super::StiffnessScaling;
 use super::{
-    defaults, presets, Enveloping, Factors, Initial, RunSettings, SeatPoint, Suspension,
+    defaults, presets, Enveloping, Factors, Initial, LinearFit, RunSettings, SeatPoint, Suspension,
     SuspensionModel,
 };
 use crate::curve::{Curve, Element, DAMPER_HEADER, SPRING_HEADER, STOP_HEADER};
@@ -354,6 +354,11 @@ impl<'a> Ctx<'a> {
                 Some(KinematicsName::Exact) => Kinematics::Exact,
             },
             stiffness_scaling: stiffness_scaling(rs.stiffness_scaling),
+            linear_fit: match rs.linear_fit {
+                None => defaults::LINEAR_FIT,
+                Some(LinearFitName::Table) => LinearFit::Table,
+                Some(LinearFitName::RideHeight) => LinearFit::RideHeight,
+            },
         })
     }
 
