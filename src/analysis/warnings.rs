@@ -224,7 +224,10 @@ fn road_reach(sim: &Simulation) -> Vec<String> {
         ));
     }
     if let Feature::Profile { .. } = &s.road.feature {
-        let passed: Vec<&(&str, f64, f64)> = tracks.iter().filter(|t| front_end > t.2).collect();
+        let passed: Vec<&(&str, f64, f64)> = tracks
+            .iter()
+            .filter(|t| v > 0.0 && front_end > t.2)
+            .collect();
         if let Some(end) = passed.iter().map(|t| t.2).min_by(f64::total_cmp) {
             let on = match passed.as_slice() {
                 [one] => format!("its {} track", one.0),
