@@ -83,6 +83,16 @@ impl Simulation {
             Initial::Zero => [0.0; DOF],
             Initial::Displacements(q) => *q,
         };
+        // An unstable equilibrium is no state to start from or to measure against, for either
+        // method.
+        let linearisation = |message| Error::Linearisation {
+            file: scenario.source.clone(),
+            message,
+        };
+        let lin = analysis::Linearisation::at(&model, &equilibrium).map_err(linearisation)?;
+        if let Some(message) = analysis::linear::instability(&lin) {
+            return Err(linearisation(message));
+        }
         let stability = match scenario.run.integrator {
             Method::Rk4 => Some(Stability::check(
                 &model,
@@ -244,7 +254,14 @@ impl Simulation {
         if let Some((g, h)) = history {
             feeds.push(GridFeed::new(g, h));
         }
-        let (last, stats) = self.integrate(&mut summary, &mut feeds)?;
+        let mut extremes = analysis::warnings::Extremes::default();
+        let (last, stats) = self.integrate(
+            &mut Both {
+                first: &mut summary,
+                second: &mut extremes,
+            },
+            &mut feeds,
+        )?;
         drop(feeds);
         let run = &self.scenario.run;
         let step = match run.integrator {
@@ -255,6 +272,9 @@ impl Simulation {
         s.steps = stats.steps;
         s.integrator = stats;
         s.comfort = comfort.map(|c| c.finish());
+        s.warnings = analysis::warnings::before_run(self);
+        s.warnings
+            .extend(analysis::warnings::after_run(self, &extremes));
         Ok((s, last))
     }
 

@@ -1,0 +1,521 @@
+//! Inputs that run but cannot mean anything are refused (exit 2); inputs whose results may not
+//! mean what they seem are warned about, on stderr and in `summary.json` `warnings`.
+
+mod common;
+
+use common::{root, shipped, vdyn};
+use std::path::Path;
+use tempfile::TempDir;
+
+/// Standard gravity, m/s^2 (the default `vehicle.gravity`).
+const G: f64 = 9.81;
+/// Sprung mass of the test vehicle, kg; its centre of mass is mid-wheelbase and mid-track, so
+/// each spring carries a quarter of its weight at rest.
+const MP: f64 = 4000.0;
+
+/// A vehicle with the same `spring` and `damper` (TOML values) on both axles, then `rest`.
+fn scenario(spring: &str, damper: &str, rest: &str) -> String {
+    let axle = format!(
+        "unsprung_mass = 40.0\ntire_stiffness = 5.0e5\nspring = {spring}\ndamper = {damper}\n"
+    );
+    format!(
+        "[vehicle]\nsprung_mass = {MP}\ncg_to_front = 1.5\ncg_to_rear = 1.5\ntrack = 1.6\n\
+         roll_inertia = 1500.0\npitch_inertia = 4000.0\n[vehicle.front]\n{axle}\
+         [vehicle.rear]\n{axle}{rest}"
+    )
+}
+
+/// A temporary directory holding `s.toml` and the given files.
+fn dir_with(toml: &str, files: &[(&str, &str)]) -> TempDir {
+    let dir = TempDir::new().unwrap();
+    std::fs::write(dir.path().join("s.toml"), toml).unwrap();
+    for (name, text) in files {
+        std::fs::write(dir.path().join(name), text).unwrap();
+    }
+    dir
+}
+
+/// Run `vdyn ARGS` in `dir`; (exit code, stdout, stderr).
+fn vdyn_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
+    let out = vdyn().current_dir(dir).args(args).output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// `vdyn run s.toml -o out` in `dir`: its stderr and the `warnings` of its `summary.json`.
+fn run_warnings(dir: &Path) -> (String, Vec<String>) {
+    let (code, _, err) = vdyn_in(dir, &["run", "-q", "s.toml", "-o", "out"]);
+    assert_eq!(code, 0, "{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/s/summary.json")).unwrap())
+            .unwrap();
+    let warnings = json["warnings"]
+        .as_array()
+        .unwrap_or_else(|| panic!("summary.json has no `warnings` array: {json}"))
+        .iter()
+        .map(|w| w.as_str().unwrap().to_string())
+        .collect();
+    (err, warnings)
+}
+
+const FLAT_RUN: &str = "[road]\nkind = \"flat\"\n[run]\nspeed_kmh = 0.0\nduration = 0.1\n";
+
+// 1. Curves whose force decreases.
+
+/// A spring tabulated with force positive in compression (the opposite of the project's
+/// tension +) decreases everywhere: -25000 N/m. It is refused, naming the file, its rows and
+/// the sign convention.
+#[test]
+fn a_decreasing_spring_table_is_refused_with_its_rows_and_the_sign_convention() {
+    let spring = "deflection_m,force_n\n-0.1,2500\n0.0,0\n0.1,-2500\n";
+    let toml = scenario("\"spring.csv\"", "1000.0", FLAT_RUN);
+    let dir = dir_with(&toml, &[("spring.csv", spring)]);
+    for cmd in ["check", "run"] {
+        let (code, _, err) = vdyn_in(
+            dir.path(),
+            &[cmd, "s.toml", "-o", "out"][..if cmd == "check" { 2 } else { 4 }],
+        );
+        assert_eq!(code, 2, "{cmd}: {err}");
+        for part in [
+            "spring.csv",
+            "vehicle.front.spring",
+            "data rows 1 and 2",
+            "data rows 2 and 3",
+            "non-decreasing in its deflection",
+            "extension +",
+            "tension +",
+        ] {
+            assert!(err.contains(part), "{cmd}: no `{part}` in: {err}");
+        }
+    }
+    assert!(!dir.path().join("out").exists());
+}
+
+#[test]
+fn a_decreasing_damper_table_is_refused_with_its_rows_and_the_sign_convention() {
+    // Rises, then falls between its 3rd and 4th rows.
+    let damper = "velocity_m_s,force_n\n-1,-2000\n0,0\n0.5,3000\n1,1000\n";
+    let toml = scenario("1.0e5", "\"damper.csv\"", FLAT_RUN);
+    let dir = dir_with(&toml, &[("damper.csv", damper)]);
+    let (code, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert_eq!(code, 2, "{err}");
+    for part in [
+        "damper.csv",
+        "vehicle.front.damper",
+        "data rows 3 and 4",
+        "velocity_m_s 0.5 -> 1",
+        "non-decreasing in its velocity",
+        "extension rate",
+    ] {
+        assert!(err.contains(part), "no `{part}` in: {err}");
+    }
+    assert!(!err.contains("data rows 1 and 2"), "{err}");
+}
+
+/// A flat stretch is allowed (free play); only a decrease is refused.
+#[test]
+fn a_stop_table_that_decreases_names_its_rows_and_its_own_convention() {
+    let stop = "penetration_m,force_n\n0,0\n0.01,1000\n0.02,500\n";
+    let toml = scenario("1.0e5", "1000.0", FLAT_RUN).replace(
+        "[vehicle.rear]",
+        "bump_stop = { at = -0.2, force = \"stop.csv\" }\n[vehicle.rear]",
+    );
+    let dir = dir_with(&toml, &[("stop.csv", stop)]);
+    let (code, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert_eq!(code, 2, "{err}");
+    for part in ["stop.csv", "data rows 2 and 3", "penetration into the stop"] {
+        assert!(err.contains(part), "no `{part}` in: {err}");
+    }
+}
+
+// 2. Unstable equilibria.
+
+/// A spring table that rises (1818 N/m) but lies mostly at positive deflections with negative
+/// forces has a negative least-squares slope through the origin:
+/// sum(x F) / sum(x^2) = (0.05 * 10000 - 0.5 * 9000) / (0.05^2 + 0.5^2) = -15842 N/m. With
+/// `model = "linear"` every spring pushes the body away from its equilibrium: unstable.
+#[test]
+fn an_unstable_static_equilibrium_is_refused_by_check_run_and_sweep() {
+    let spring = "deflection_m,force_n\n-0.05,-10000\n0.5,-9000\n";
+    let rest = "[suspension]\nmodel = \"linear\"\n[road]\nkind = \"flat\"\n\
+                [run]\nspeed_kmh = 0.0\nduration = 0.1\nintegrator = \"dopri5\"\n";
+    let dir = dir_with(
+        &scenario("\"spring.csv\"", "1000.0", rest),
+        &[("spring.csv", spring)],
+    );
+    for args in [
+        &["check", "s.toml"][..],
+        &["run", "s.toml", "-o", "out"],
+        &[
+            "sweep",
+            "s.toml",
+            "--stiffness",
+            "0.9,1.1",
+            "-q",
+            "-o",
+            "sw",
+        ],
+    ] {
+        let (code, _, err) = vdyn_in(dir.path(), args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains("s.toml"), "{err}");
+        assert!(err.contains("static equilibrium is unstable"), "{err}");
+        // The real part named is positive.
+        let re: f64 = err
+            .split("eigenvalue ")
+            .nth(1)
+            .and_then(|t| t.split_whitespace().next())
+            .and_then(|t| t.parse().ok())
+            .unwrap_or_else(|| panic!("no eigenvalue in: {err}"));
+        assert!(re > 0.0, "{err}");
+        assert!(err.contains("tangent stiffness is negative"), "{err}");
+    }
+    assert!(!dir.path().join("out").exists());
+    // With RK4 the same scenario is refused as unstable too (not as a step too large).
+    let rk4 = rest.replace("integrator = \"dopri5\"\n", "");
+    let dir = dir_with(
+        &scenario("\"spring.csv\"", "1000.0", &rk4),
+        &[("spring.csv", spring)],
+    );
+    let (code, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("static equilibrium is unstable"), "{err}");
+}
+
+// 3. Warnings.
+
+#[test]
+fn a_run_without_anything_to_warn_about_lists_no_warnings() {
+    let dir = dir_with(&scenario("1.0e5", "1000.0", FLAT_RUN), &[]);
+    let (err, warnings) = run_warnings(dir.path());
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert!(!err.contains("warning"), "{err}");
+}
+
+/// At 36 km/h = 10 m/s for 1 s the front wheels travel 10 m and the rear ones, 3 m behind,
+/// 7 m: a hole at 100 m is never reached, one at 8 m only by the front wheels.
+#[test]
+fn a_feature_the_wheels_never_reach_is_warned_about() {
+    let road = |start: f64| {
+        format!(
+            "[road]\nkind = \"hole\"\nlength = 1.0\ndepth = 0.05\nstart = {start}\n\
+             [run]\nspeed_kmh = 36.0\nduration = 1.0\n"
+        )
+    };
+    let dir = dir_with(&scenario("1.0e5", "1000.0", &road(100.0)), &[]);
+    let (err, warnings) = run_warnings(dir.path());
+    let never: Vec<&String> = warnings
+        .iter()
+        .filter(|w| w.contains("the wheels never reach the road feature"))
+        .collect();
+    assert_eq!(never.len(), 1, "{warnings:?}");
+    assert!(
+        never[0].contains("starts at road distance 100.000 m"),
+        "{never:?}"
+    );
+    assert!(
+        never[0].contains("front wheels reach road distance 10.000 m"),
+        "{never:?}"
+    );
+    assert!(
+        err.contains("warning: ") && err.contains("never reach"),
+        "{err}"
+    );
+
+    let dir = dir_with(&scenario("1.0e5", "1000.0", &road(8.0)), &[]);
+    let (code, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("warning: the rear wheels never reach the road feature")
+            && err.contains("the rear wheels 7.000 m"),
+        "{err}"
+    );
+    let dir = dir_with(&scenario("1.0e5", "1000.0", &road(6.0)), &[]);
+    let (_, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert!(!err.contains("never reach"), "{err}");
+}
+
+/// A 5 m profile starting at road distance 2 m ends at 7 m; at 10 m/s for 1 s the front
+/// wheels reach 10 m, passing its end at t = 0.7 s.
+#[test]
+fn driving_past_the_end_of_a_profile_is_warned_about() {
+    let profile = "distance_m,left_m\n0,0\n2.5,0.01\n5,0\n";
+    let rest = "[road]\nkind = \"profile\"\nfile = \"p.csv\"\nstart = 2.0\n\
+                [run]\nspeed_kmh = 36.0\nduration = 1.0\n";
+    let dir = dir_with(&scenario("1.0e5", "1000.0", rest), &[("p.csv", profile)]);
+    let (_, warnings) = run_warnings(dir.path());
+    let past: Vec<&String> = warnings
+        .iter()
+        .filter(|w| w.contains("drive past the end"))
+        .collect();
+    assert_eq!(past.len(), 1, "{warnings:?}");
+    for part in [
+        "sampled road profile",
+        "both tracks",
+        "road distance 7.000 m",
+        "t = 0.700 s",
+        "held",
+    ] {
+        assert!(past[0].contains(part), "no `{part}` in {past:?}");
+    }
+    // Up to 0.5 s the wheels stay on it (front at 5 m).
+    let short = rest.replace("duration = 1.0", "duration = 0.5");
+    let dir = dir_with(&scenario("1.0e5", "1000.0", &short), &[("p.csv", profile)]);
+    let (_, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert!(!err.contains("past the end"), "{err}");
+}
+
+/// A linear spring tabulated over [-0.05, 0.05] m at 1e5 N/m carries a quarter of the body's
+/// weight at d = -MP G / 4 / 1e5 = -0.0981 m: outside its table.
+#[test]
+fn resting_outside_a_table_is_warned_about_per_corner() {
+    let spring = "deflection_m,force_n\n-0.05,-5000\n0.05,5000\n";
+    let dir = dir_with(
+        &scenario("\"spring.csv\"", "1000.0", FLAT_RUN),
+        &[("spring.csv", spring)],
+    );
+    let d = -MP * G / 4.0 / 1.0e5;
+    let (_, warnings) = run_warnings(dir.path());
+    for (i, (wheel, axle)) in [
+        ("front left", "front"),
+        ("rear left", "rear"),
+        ("front right", "front"),
+        ("rear right", "rear"),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let want = format!(
+            "wheel {} ({wheel}) rests outside its {axle} spring table: deflection {d:.4} m",
+            i + 1
+        );
+        assert!(
+            warnings.iter().any(|w| w.contains(&want)),
+            "no `{want}` in {warnings:?}"
+        );
+    }
+}
+
+/// Over a 0.2 m bump a spring tabulated over [-0.15, 0.05] m (span 0.2 m) is evaluated beyond
+/// its ends; a warning names each axle whose deflection passed an end by more than 10 % of the
+/// span (0.02 m), with the farthest deflection, which the summary's extremes also record.
+#[test]
+fn a_curve_evaluated_far_beyond_its_table_is_warned_about_with_the_farthest_value() {
+    let spring = "deflection_m,force_n\n-0.15,-15000\n0.05,5000\n";
+    let rest = "[road]\nkind = \"speed_bump\"\nlength = 1.5\nheight = 0.2\n\
+                [run]\nspeed_kmh = 20.0\nduration = 2.0\n";
+    let dir = dir_with(
+        &scenario("\"spring.csv\"", "1000.0", rest),
+        &[("spring.csv", spring)],
+    );
+    let (_, warnings) = run_warnings(dir.path());
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("out/s/summary.json")).unwrap(),
+    )
+    .unwrap();
+    let (lo, hi, margin) = (-0.15, 0.05, 0.1 * 0.2);
+    let mut expected = 0;
+    for (axle, wheels) in [("front", ["1", "3"]), ("rear", ["2", "4"])] {
+        let min = wheels
+            .iter()
+            .map(|w| json["wheels"][w]["susp_defl_min"].as_f64().unwrap())
+            .fold(f64::INFINITY, f64::min);
+        let max = wheels
+            .iter()
+            .map(|w| json["wheels"][w]["susp_defl_max"].as_f64().unwrap())
+            .fold(f64::NEG_INFINITY, f64::max);
+        let (below, above) = (lo - min, max - hi);
+        let farthest = if below >= above { min } else { max };
+        let far = below.max(above) > margin;
+        let found: Vec<&String> = warnings
+            .iter()
+            .filter(|w| w.starts_with(&format!("the {axle} spring was evaluated")))
+            .collect();
+        if far {
+            expected += 1;
+            assert_eq!(found.len(), 1, "{axle}: {warnings:?}");
+            assert!(
+                found[0].contains(&format!("a deflection of {farthest:.3} m")),
+                "{axle}: {farthest} in {found:?}"
+            );
+        } else {
+            assert!(found.is_empty(), "{axle}: {found:?}");
+        }
+    }
+    assert!(
+        expected > 0,
+        "the bump should push a spring off its table: {warnings:?}"
+    );
+    // The dampers are linear rates: nothing to extrapolate.
+    assert!(
+        !warnings.iter().any(|w| w.contains("damper")),
+        "{warnings:?}"
+    );
+}
+
+/// A 0.1 m hole at 100 km/h (27.78 m/s) with a 1 ms step is passed in
+/// 0.1 / (100 / 3.6) / 0.001 = 3.6 steps.
+#[test]
+fn a_feature_passed_in_fewer_than_ten_steps_is_warned_about() {
+    let rest = "[road]\nkind = \"hole\"\nlength = 0.1\ndepth = 0.01\n\
+                [run]\nspeed_kmh = 100.0\nduration = 0.5\nstep = 0.001\n";
+    let dir = dir_with(&scenario("1.0e5", "1000.0", rest), &[]);
+    let (_, warnings) = run_warnings(dir.path());
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.contains("the hole (0.1 m) is passed in 3.6 RK4 steps")),
+        "{warnings:?}"
+    );
+    // With a 0.1 ms step: 36 steps, no warning.
+    let fine = rest.replace("step = 0.001", "step = 0.0001");
+    let dir = dir_with(&scenario("1.0e5", "1000.0", &fine), &[]);
+    let (_, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert!(!err.contains("RK4 steps"), "{err}");
+}
+
+/// A bump stop at -0.05 m is engaged at rest (the spring alone would rest at -0.0981 m): the
+/// existing warning is listed in summary.json too.
+#[test]
+fn a_stop_engaged_at_rest_is_listed_in_the_summary() {
+    let toml = scenario("1.0e5", "1000.0", FLAT_RUN).replace(
+        "[vehicle.rear]",
+        "bump_stop = { at = -0.05, force = 1.0e6 }\n[vehicle.rear]",
+    );
+    let dir = dir_with(&toml, &[]);
+    let (err, warnings) = run_warnings(dir.path());
+    let want = "the bump stop of wheel 1 (front left) is engaged at rest";
+    assert!(warnings.iter().any(|w| w.contains(want)), "{warnings:?}");
+    assert!(err.contains(&format!("warning: s: {want}")), "{err}");
+}
+
+// 4. `linear_fit`.
+
+/// A spring of 25 kN/m with stops built into its table (500 kN/m below -0.6 m and above
+/// 0.05 m) rests at d_s = -MP G / 4 / 25000 = -0.3924 m, inside its 25 kN/m stretch. Its table
+/// fit is sum(x F) / sum(x^2) over the rows
+/// (-0.8, -115000), (-0.6, -15000), (0.05, 1250), (0.1, 26250):
+/// 103687.5 / 1.0125 = 102407 N/m; its tangent at ride height is 25 kN/m. The damper's
+/// one-sided slopes at 0 are 1000 and 4000 N s/m (tangent 2500), its table fit
+/// (1000 + 1000) / 1.25 = 1600 N s/m.
+#[test]
+fn linear_fit_ride_height_takes_the_tangents_at_the_static_state() {
+    let spring = "deflection_m,force_n\n-0.8,-115000\n-0.6,-15000\n0.05,1250\n0.1,26250\n";
+    let damper = "velocity_m_s,force_n\n-1,-1000\n0,0\n0.5,2000\n";
+    let d_s = -MP * G / 4.0 / 25_000.0;
+    let table_k = 103_687.5 / 1.0125;
+    let dir = TempDir::new().unwrap();
+    std::fs::write(dir.path().join("spring.csv"), spring).unwrap();
+    std::fs::write(dir.path().join("damper.csv"), damper).unwrap();
+    let sim = |fit: &str| {
+        let toml = scenario(
+            "\"spring.csv\"",
+            "\"damper.csv\"",
+            &format!("[suspension]\nmodel = \"linear\"\n{fit}{FLAT_RUN}"),
+        );
+        let s = vdyn::Scenario::from_toml(&toml, &dir.path().join("s.toml"), dir.path())
+            .expect("valid scenario");
+        vdyn::Simulation::prepare(s).expect("prepares")
+    };
+    let ride = sim("linear_fit = \"ride-height\"\n");
+    let table = sim("");
+    assert_eq!(
+        table.scenario.suspension.linear_fit,
+        vdyn::scenario::LinearFit::Table
+    );
+    for i in 0..4 {
+        let s = &ride.model.suspensions()[i];
+        let d = ride.reference().static_deflection[i];
+        // The tangent line keeps the ride height of the curve.
+        assert!((d - d_s).abs() < 1e-9, "wheel {i}: {d} vs {d_s}");
+        for q in [d - 0.5, d, d + 0.5] {
+            assert!((s.spring.mean_tangent(q) - 25_000.0).abs() < 1e-6);
+        }
+        assert!((s.damper.mean_tangent(0.3) - 2500.0).abs() < 1e-9);
+        let t = &table.model.suspensions()[i];
+        assert!((t.spring.mean_tangent(0.0) - table_k).abs() < 1e-6);
+        assert!((t.damper.mean_tangent(0.0) - 1600.0).abs() < 1e-9);
+        let d = table.reference().static_deflection[i];
+        assert!((d + MP * G / 4.0 / table_k).abs() < 1e-9, "{d}");
+    }
+    // The modes follow the fit: the bounce frequency of the ride-height fit is that of
+    // 25 kN/m springs, not of 102 kN/m ones.
+    let bounce = |s: &vdyn::Simulation| {
+        let lin = vdyn::analysis::Linearisation::at_equilibrium(s).unwrap();
+        vdyn::analysis::modes::modes(&lin)
+            .into_iter()
+            .find(|m| m.name == "bounce")
+            .unwrap()
+            .natural_frequency_hz
+    };
+    // Four springs in series with their tyres (5e5 N/m) under the body, unsprung masses aside.
+    let series = |k: f64| 1.0 / (1.0 / k + 1.0 / 5.0e5);
+    let f = |k: f64| (4.0 * series(k) / MP).sqrt() / (2.0 * std::f64::consts::PI);
+    assert!(
+        (bounce(&ride) / f(25_000.0) - 1.0).abs() < 0.02,
+        "{}",
+        bounce(&ride)
+    );
+    assert!(
+        (bounce(&table) / f(table_k) - 1.0).abs() < 0.05,
+        "{}",
+        bounce(&table)
+    );
+}
+
+#[test]
+fn linear_fit_is_validated() {
+    let toml = scenario(
+        "1.0e5",
+        "1000.0",
+        &format!("[suspension]\nlinear_fit = \"tangent\"\n{FLAT_RUN}"),
+    );
+    let dir = dir_with(&toml, &[]);
+    let (code, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("linear_fit") && err.contains("ride-height"),
+        "{err}"
+    );
+}
+
+// 5. `vdyn check` shows each spring's tangent rate at rest.
+
+/// The loaded truck's rear wheels rest at the deflection `check` prints; the rate it prints is
+/// the slope of the segment of curves/rear_spring.csv holding it.
+#[test]
+fn check_shows_the_spring_rate_at_ride_height_per_wheel() {
+    let out = vdyn()
+        .arg("check")
+        .arg(shipped("hole_loaded.toml"))
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    let table: Vec<(f64, f64)> = std::fs::read_to_string(root().join("curves/rear_spring.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let (x, y) = l.split_once(',').unwrap();
+            (x.trim().parse().unwrap(), y.trim().parse().unwrap())
+        })
+        .collect();
+    let header = text
+        .lines()
+        .find(|l| l.contains("deflection (m)"))
+        .unwrap_or_else(|| panic!("{text}"));
+    assert!(header.contains("spring rate (N/m)"), "{header}");
+    let row = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("rear left"))
+        .unwrap();
+    let cells: Vec<&str> = row.split_whitespace().collect();
+    let d: f64 = cells[3].parse().unwrap();
+    let rate: f64 = cells.last().unwrap().parse().unwrap();
+    let seg = table.windows(2).find(|w| w[0].0 < d && d < w[1].0).unwrap();
+    let slope = (seg[1].1 - seg[0].1) / (seg[1].0 - seg[0].0);
+    assert!((rate - slope).abs() < 0.06, "{rate} vs {slope} at {d}");
+}
