@@ -371,16 +371,26 @@ fn encode_png(
     Ok(out)
 }
 
+/// Fill `root` white, title it and split what is left into `n` panels, one above the other.
+fn titled_panels<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    n: usize,
+) -> std::result::Result<Vec<DrawingArea<DB, Shift>>, String> {
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let root = root
+        .titled(title, ("sans-serif", 26).into_font())
+        .map_err(e)?;
+    Ok(root.split_evenly((n.max(1), 1)))
+}
+
 fn render<DB: DrawingBackend>(
     fig: &Figure,
     root: &DrawingArea<DB, Shift>,
 ) -> std::result::Result<(), String> {
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
-    root.fill(&WHITE).map_err(e)?;
-    let root = root
-        .titled(&fig.title, ("sans-serif", 26).into_font())
-        .map_err(e)?;
-    let areas = root.split_evenly((fig.panels.len().max(1), 1));
+    let areas = titled_panels(root, &fig.title, fig.panels.len())?;
     let (x0, x1) = range(
         fig.panels
             .iter()
@@ -624,11 +634,7 @@ fn render_heat<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
 ) -> std::result::Result<(), String> {
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
-    root.fill(&WHITE).map_err(e)?;
-    let root = root
-        .titled(&fig.title, ("sans-serif", 26).into_font())
-        .map_err(e)?;
-    let areas = root.split_evenly((fig.panels.len().max(1), 1));
+    let areas = titled_panels(root, &fig.title, fig.panels.len())?;
     for (area, panel) in areas.iter().zip(&fig.panels) {
         let (map_area, bar_area) = area.split_horizontally(WIDTH - 190);
         let (xs, xe) = cell_edges(&panel.x);
