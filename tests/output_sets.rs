@@ -288,3 +288,33 @@ fn a_sweep_records_the_curve_files_it_read() {
     assert_eq!(f["sha256"], digest.as_str());
     assert_eq!(v["complete"], true);
 }
+
+/// A figure is a PNG and an SVG that replace the previous pair together: when the SVG cannot be
+/// put in place (a directory has its name), the earlier PNG stays and no new one appears, and
+/// nothing half-written is left.
+#[test]
+fn a_figure_pair_that_cannot_be_written_leaves_the_previous_pair() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    let d = tmp.path();
+    std::fs::write(d.join("a.toml"), scenario("a", 20.0)).unwrap();
+    ok(d, &["run", "a.toml", "-q", "-o", "out"]);
+    ok(d, &["plot", "compare", "out/a", "out/a", "-o", "fig"]);
+    let png = std::fs::read(d.join("fig/compare_wheels.png")).unwrap();
+    std::fs::remove_file(d.join("fig/compare_wheels.svg")).unwrap();
+    std::fs::create_dir(d.join("fig/compare_wheels.svg")).unwrap();
+    std::fs::write(d.join("a.toml"), scenario("a", 30.0)).unwrap();
+    ok(d, &["run", "a.toml", "-q", "-o", "out"]);
+    let err = fails(d, &["plot", "compare", "out/a", "out/a", "-o", "fig"], 1);
+    assert!(err.contains("compare_wheels.svg"), "{err}");
+    assert_eq!(
+        std::fs::read(d.join("fig/compare_wheels.png")).unwrap(),
+        png
+    );
+    let listed = names(&d.join("fig"));
+    assert!(
+        !listed
+            .iter()
+            .any(|n| n.ends_with(".partial") || n.ends_with(".previous")),
+        "{listed:?}"
+    );
+}
