@@ -83,6 +83,23 @@ impl Simulation {
             Initial::Zero => [0.0; DOF],
             Initial::Displacements(q) => *q,
         };
+        if scenario.run.integrator == Method::Dopri5 {
+            // Each road breakpoint ends a step: past the method's step limit the run cannot
+            // finish, and the list alone could exhaust the memory.
+            let count = model.input_breakpoint_bound(scenario.run.duration);
+            if count > dopri5::MAX_STEPS as f64 {
+                return Err(Error::Invalid {
+                    file: scenario.source.clone(),
+                    key: "road".into(),
+                    message: format!(
+                        "has about {count:e} kinks (groove edges) within the run, more than the \
+                         {} steps the adaptive method may take: give wider stones, a shorter \
+                         run or integrator = \"rk4\"",
+                        dopri5::MAX_STEPS
+                    ),
+                });
+            }
+        }
         let stability = match scenario.run.integrator {
             Method::Rk4 => Some(Stability::check(
                 &model,
@@ -283,5 +300,33 @@ impl Simulation {
     /// Run for the summary only.
     pub fn run_summary(&self) -> Result<(Summary, State)> {
         self.run_observed(None)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    /// An adaptive run on stones so narrow that their edges outnumber its steps is an input
+    /// error found by `prepare`, instead of a list of billions of breakpoints (found by
+    /// fuzzing: 1e-7 m stones took 2 GB and 30 s to fail, 1e-9 m ones exhausted the memory).
+    #[test]
+    fn adaptive_run_on_countless_kinks_is_refused_up_front() {
+        let toml = |integrator: &str| {
+            format!(
+                "[vehicle]\npreset = \"light-truck-loaded\"\n[road]\nkind = \"cobblestone\"\n\
+                 stone_width = 1e-9\ngap = 1e-9\n[run]\nspeed_kmh = 30.0\nduration = 1.0\n\
+                 integrator = \"{integrator}\"\n"
+            )
+        };
+        let scenario = |integrator| {
+            Scenario::from_toml(&toml(integrator), Path::new("fine.toml"), Path::new(".")).unwrap()
+        };
+        let e = Simulation::prepare(scenario("dopri5")).unwrap_err();
+        assert!(e.is_input(), "{e}");
+        assert!(e.to_string().contains("kinks"), "{e}");
+        // RK4 lists no breakpoints: the scenario is prepared as before.
+        assert!(Simulation::prepare(scenario("rk4")).is_ok());
     }
 }

@@ -61,6 +61,30 @@ impl Model {
         times
     }
 
+    /// An upper bound of the number of [`Model::input_breakpoints`] before `t_end`, found
+    /// without listing them: on a cobblestone road of narrow stones they are too many to list
+    /// (and far more than the adaptive method's [`crate::integrate::dopri5::MAX_STEPS`], each
+    /// ending a step).
+    pub fn input_breakpoint_bound(&self, t_end: f64) -> f64 {
+        let v = self.speed();
+        if v.is_nan() || v <= 0.0 || !t_end.is_finite() || self.enveloped_road().is_some() {
+            return 0.0;
+        }
+        let wheelbase = self.vehicle().wheelbase();
+        [
+            (false, 0.0),
+            (false, wheelbase),
+            (true, 0.0),
+            (true, wheelbase),
+        ]
+        .iter()
+        .map(|&(right, behind)| {
+            self.road()
+                .track_breakpoint_bound(right, -behind, v * t_end - behind)
+        })
+        .sum()
+    }
+
     /// Longest step the road allows, s: a sampled profile's smallest sample spacing over the
     /// speed (the wheels then cross at most one sample per step), infinite otherwise.
     pub fn input_step_cap(&self) -> f64 {

@@ -18,7 +18,6 @@ use crate::error::{Error, Result};
 use crate::model::vehicle::{pitch_inertia_eq5, roll_inertia_eq5};
 use crate::model::{Axle, Contact, Feature, Kinematics, Road, Side, Stop, Vehicle, DOF};
 use crate::roadgen::iso8608::{Class, Coherence, Iso8608, Level, CLASS_NAMES};
-use crate::table;
 use std::path::{Path, PathBuf};
 
 /// Where a scenario comes from: its file (named in messages) and the directory its relative
@@ -438,14 +437,7 @@ impl<'a> Ctx<'a> {
                 })?;
                 let load = || -> Result<Feature> {
                     let (name, text) = self.read(rel)?;
-                    let t = table::parse(&name, &text, &["distance_m", "left_m"], &["right_m"])?;
-                    let x = &t.columns[0];
-                    let left = Curve::new(&name, x.clone(), t.columns[1].clone())?;
-                    let right = match t.columns.get(2) {
-                        Some(r) => Curve::new(&name, x.clone(), r.clone())?,
-                        None => left.clone(),
-                    };
-                    Ok(Feature::Profile { left, right })
+                    Feature::profile_from_csv(&name, &text)
                 };
                 let feature = load().map_err(|e| self.referenced("road.file", e))?;
                 file = Some(self.path(rel));

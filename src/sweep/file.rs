@@ -314,7 +314,7 @@ pub struct CaseReader {
 
 enum CaseSource {
     Lines {
-        lines: std::io::Lines<std::io::BufReader<std::fs::File>>,
+        lines: std::io::Lines<Box<dyn std::io::BufRead>>,
         line: usize,
         done: bool,
     },
@@ -324,6 +324,34 @@ enum CaseSource {
 impl CaseReader {
     /// Open `path` and read its header.
     pub fn open(path: &Path) -> Result<CaseReader> {
+        let file = std::fs::File::open(path).map_err(|error| Error::Read {
+            path: path.to_path_buf(),
+            error,
+        })?;
+        Self::from_reader(path, Box::new(std::io::BufReader::new(file)), || {
+            crate::error::read_text(path)
+        })
+    }
+
+    /// Read the header of a sweep or shard file held in memory, as [`CaseReader::open`] reads
+    /// it from disk; `path` names it in messages.
+    pub fn from_bytes(path: &Path, bytes: Vec<u8>) -> Result<CaseReader> {
+        let whole = bytes.clone();
+        Self::from_reader(path, Box::new(std::io::Cursor::new(bytes)), move || {
+            String::from_utf8(whole).map_err(|e| Error::Read {
+                path: path.to_path_buf(),
+                error: std::io::Error::new(std::io::ErrorKind::InvalidData, e),
+            })
+        })
+    }
+
+    /// Read the header from `reader`; `whole` gives the entire text when the file is not laid
+    /// out one case per line.
+    fn from_reader(
+        path: &Path,
+        reader: Box<dyn std::io::BufRead>,
+        whole: impl FnOnce() -> Result<String>,
+    ) -> Result<CaseReader> {
         use std::io::BufRead;
         let read_err = |error| Error::Read {
             path: path.to_path_buf(),
@@ -334,8 +362,7 @@ impl CaseReader {
             row,
             message: format!("not a vdyn sweep or shard file: {e}"),
         };
-        let file = std::fs::File::open(path).map_err(read_err)?;
-        let mut lines = std::io::BufReader::new(file).lines();
+        let mut lines = reader.lines();
         let first = lines
             .next()
             .transpose()
@@ -354,8 +381,7 @@ impl CaseReader {
                 },
             });
         }
-        let mut whole: SweepFile =
-            serde_json::from_str(&crate::error::read_text(path)?).map_err(|e| bad(None, e))?;
+        let mut whole: SweepFile = serde_json::from_str(&whole()?).map_err(|e| bad(None, e))?;
         let cases = std::mem::take(&mut whole.cases);
         Ok(CaseReader {
             path: path.to_path_buf(),
@@ -490,5 +516,37 @@ mod tests {
         assert_eq!(back.axes, header.axes);
         assert_eq!(back.shard, header.shard);
         assert!(back.cases.is_empty());
+    }
+
+    /// A file in memory reads as the same file on disk, in both layouts (one case per line,
+    /// and any other JSON read whole); bytes that are not UTF-8 are an error, not a panic.
+    #[test]
+    fn from_bytes_reads_as_open_does() {
+        let dir = tempfile::TempDir::new().unwrap();
+        let header = SweepHeader {
+            scenario: "s".into(),
+            scenario_toml: "[run]\n".into(),
+            axes: vec![Axis::factor(AxisKind::Damping, vec![0.5])],
+            total_cases: 1,
+            shard: Shard::ALL,
+            corner_columns: Vec::new(),
+        };
+        let streamed = format!(
+            "{}\n{{\"case\":0,\"values\":[0.5],\"status\":\"failed\",\"message\":\"m\",\
+             \"dofs\":null}}\n]}}\n",
+            header.json_head().unwrap()
+        );
+        let whole = streamed.replace('\n', " ");
+        for text in [streamed, whole] {
+            let path = dir.path().join("sweep.json");
+            std::fs::write(&path, &text).unwrap();
+            let mut disk = CaseReader::open(&path).unwrap();
+            let mut memory = CaseReader::from_bytes(&path, text.into_bytes()).unwrap();
+            assert_eq!(disk.header(), memory.header());
+            let (a, b) = (disk.next_case().unwrap(), memory.next_case().unwrap());
+            assert_eq!(a.unwrap(), b.unwrap());
+            assert!(disk.next_case().unwrap().is_none() && memory.next_case().unwrap().is_none());
+        }
+        assert!(CaseReader::from_bytes(Path::new("x.json"), vec![b'{', 0xff]).is_err());
     }
 }

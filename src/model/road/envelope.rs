@@ -171,8 +171,16 @@ pub fn rolling_circle(
 /// [`rolling_circle`] of one track of `road` (`right` selects the right wheels' track), with
 /// the track's breakpoints.
 pub fn envelope_track(road: &Road, right: bool, from: f64, to: f64, radius: f64) -> Result<Curve> {
-    // Validate before listing breakpoints, whose number grows with the range.
+    // Validate before listing breakpoints, whose number grows with the range: no more of them
+    // than grid points (narrower features than the grid resolves are refused, not listed).
     let grid = Grid::new(from, to, radius)?;
+    let count = road.track_breakpoint_bound(right, from - radius, to + radius);
+    if count > MAX_GRID_POINTS as f64 {
+        return Err(invalid(format!(
+            "the road has about {count:e} kinks within [{from}, {to}] m, more than the \
+             {MAX_GRID_POINTS} grid points an envelope may have"
+        )));
+    }
     let breakpoints = road.track_breakpoints(right, from - radius, to + radius);
     let hint = Cell::new(0);
     let h = |s: f64| {
@@ -605,6 +613,25 @@ fn bracketed_max(g: &dyn Fn(f64) -> f64, a: (f64, f64), x: (f64, f64), b: (f64, 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Stones narrower than any grid resolves are refused before their edges are listed
+    /// (found by fuzzing: the list of 1e-12 m stones' edges could not be held in memory).
+    #[test]
+    fn kinks_beyond_the_grid_limit_are_refused_not_listed() {
+        let road = Road {
+            feature: crate::model::Feature::Cobblestone {
+                stone_width: 1e-12,
+                gap: 1e-12,
+                depth: 0.01,
+                length: f64::INFINITY,
+            },
+            start: 0.0,
+            side: crate::model::Side::Both,
+            right_offset: 0.0,
+        };
+        let e = envelope_track(&road, false, -1.0, 1.0, 0.38).unwrap_err();
+        assert!(e.to_string().contains("kinks"), "{e}");
+    }
     use crate::model::road::{Feature, Side};
 
     /// A road carrying `feature` from 0 on both tracks.

@@ -74,6 +74,26 @@ fn haversine(s: f64, length: f64, amplitude: f64) -> (f64, f64) {
     (amplitude / 2.0 * (1.0 - cos), amplitude / 2.0 * w * sin)
 }
 
+/// Column names of a road profile table: distance, left track elevation...
+pub const PROFILE_HEADER: [&str; 2] = ["distance_m", "left_m"];
+/// ...and the optional right track elevation (the left one when absent).
+pub const PROFILE_OPTIONAL: [&str; 1] = ["right_m"];
+
+impl Feature {
+    /// Parse a road profile CSV (`distance_m,left_m[,right_m]`, see [`PROFILE_HEADER`]) into a
+    /// [`Feature::Profile`]; `source_name` names it in errors. The rules of a curve table apply.
+    pub fn profile_from_csv(source_name: &str, text: &str) -> crate::error::Result<Feature> {
+        let t = crate::table::parse(source_name, text, &PROFILE_HEADER, &PROFILE_OPTIONAL)?;
+        let x = &t.columns[0];
+        let left = Curve::new(source_name, x.clone(), t.columns[1].clone())?;
+        let right = match t.columns.get(2) {
+            Some(r) => Curve::new(source_name, x.clone(), r.clone())?,
+            None => left.clone(),
+        };
+        Ok(Feature::Profile { left, right })
+    }
+}
+
 impl Feature {
     /// Elevation (m) and slope dh/ds of the left (`right == false`) or right track at local
     /// distance `s` from the feature's start. `segment` is a look-up hint for profiles.
@@ -141,6 +161,29 @@ impl Feature {
     /// only: its edges cannot all be listed.
     pub fn breakpoints(&self, right: bool, up_to: f64) -> Vec<f64> {
         self.breakpoints_within(right, f64::NEG_INFINITY, up_to)
+    }
+
+    /// An upper bound of the number of [`Feature::breakpoints`] within `[lo, hi]` (local
+    /// distances), found without listing them: a cobblestone road's grow with the range (two
+    /// edges a period), without bound as its stones get narrower.
+    pub fn breakpoint_bound(&self, lo: f64, hi: f64) -> f64 {
+        match self {
+            Feature::Cobblestone {
+                stone_width,
+                gap,
+                length,
+                ..
+            } => {
+                let period = stone_width + gap;
+                let (lo, hi) = (lo.max(0.0), hi.min(*length));
+                if !(period > 0.0 && period.is_finite() && hi.is_finite() && lo <= hi) {
+                    return 2.0;
+                }
+                2.0 * ((hi / period).floor() - (lo / period).floor() + 1.0) + 2.0
+            }
+            Feature::Profile { left, .. } => left.x().len() as f64,
+            _ => 2.0,
+        }
     }
 
     /// The [`Feature::breakpoints`] within `[lo, hi]` (local distances).
@@ -284,6 +327,25 @@ impl Road {
         out
     }
 
+    /// An upper bound of the number of [`Road::track_breakpoints`] within `[from, to]`, found
+    /// without listing them (see [`Feature::breakpoint_bound`]).
+    pub fn track_breakpoint_bound(&self, right: bool, from: f64, to: f64) -> f64 {
+        let on = match self.side {
+            Side::Both => true,
+            Side::Left => !right,
+            Side::Right => right,
+        };
+        if !on {
+            return 0.0;
+        }
+        let offset = if right {
+            self.start + self.right_offset
+        } else {
+            self.start
+        };
+        self.feature.breakpoint_bound(from - offset, to - offset)
+    }
+
     /// Wheel inputs at time `t`: elevations `z` (m) and rates `zdot` (m/s) of wheels
     /// 1 FL, 2 RL, 3 FR, 4 RR, for speed `v` (m/s) and wheelbase `wheelbase` (m).
     #[inline]
@@ -321,6 +383,62 @@ impl Road {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A profile without `right_m` has its left track on both sides; the table rules apply.
+    #[test]
+    fn profiles_parse_from_text() {
+        let one = Feature::profile_from_csv("p.csv", "distance_m,left_m\n0,0\n1,0.1\n").unwrap();
+        let Feature::Profile { left, right } = &one else {
+            panic!("{one:?}")
+        };
+        assert_eq!(left, right);
+        let two = "distance_m,left_m,right_m\n0,0,0\n1,0.1,-0.1\n";
+        let Feature::Profile { right, .. } = Feature::profile_from_csv("p.csv", two).unwrap() else {
+            panic!()
+        };
+        assert_eq!(right.y(), [0.0, -0.1]);
+        for bad in ["distance_m,left_m\n0,0\n", "distance_m,right_m\n0,0\n1,1\n", "x"] {
+            assert!(Feature::profile_from_csv("p.csv", bad).is_err(), "{bad}");
+        }
+    }
+
+    /// The bound holds without listing, and counts the edges of stones too narrow to list
+    /// (found by fuzzing: 1e-9 m stones made an adaptive run list billions of edges).
+    #[test]
+    fn breakpoint_bound_covers_the_list_without_listing() {
+        let cob = Feature::Cobblestone {
+            stone_width: 0.1,
+            gap: 0.01,
+            depth: 0.01,
+            length: 5.0,
+        };
+        for (lo, hi) in [
+            (0.0, 0.5),
+            (-1.0, 10.0),
+            (0.3, 0.31),
+            (2.0, 1.0),
+            (4.0, 1e300),
+        ] {
+            let listed = cob.breakpoints_within(false, lo, hi).len() as f64;
+            assert!(listed <= cob.breakpoint_bound(lo, hi), "[{lo}, {hi}]");
+        }
+        let fine = Feature::Cobblestone {
+            stone_width: 1e-12,
+            gap: 1e-12,
+            depth: 0.01,
+            length: f64::INFINITY,
+        };
+        assert!(fine.breakpoint_bound(0.0, 1e3) > 1e15);
+        assert_eq!(fine.breakpoint_bound(0.0, f64::INFINITY), 2.0);
+        let road = Road {
+            feature: fine,
+            start: 2.0,
+            side: Side::Right,
+            right_offset: 0.0,
+        };
+        assert_eq!(road.track_breakpoint_bound(false, 0.0, 1e3), 0.0);
+        assert!(road.track_breakpoint_bound(true, 0.0, 1e3) > 1e15);
+    }
 
     fn slope_matches_derivative(f: &Feature, s_values: &[f64]) {
         let mut seg = 0;
