@@ -48,10 +48,15 @@ fn check(c: &Curve) {
         let _ = c.slope_at(*q);
         assert_eq!(c.is_outside(*q), *q < x[0] || *q > x[x.len() - 1]);
     }
-    // Through its points, up to the rounding of `intercept + slope x`.
+    // Through its points, up to the rounding of `intercept + slope x`: the intercept holds the
+    // rounding of the table's largest terms (a -1e300 N row leaves ~1e284 N of it everywhere).
+    let (xmax, ymax) = (
+        x.iter().fold(0.0_f64, |m, v| m.max(v.abs())),
+        y.iter().fold(0.0_f64, |m, v| m.max(v.abs())),
+    );
     for (xi, yi) in x.iter().zip(y) {
         let v = c.eval(*xi);
-        let scale = yi.abs().max(1.0) + (c.slope_at(*xi) * xi).abs();
+        let scale = 1.0 + ymax + c.slope_at(*xi).abs() * xmax;
         if scale.is_finite() {
             assert!(
                 (v - yi).abs() <= 1e-9 * scale,
