@@ -321,3 +321,32 @@ fn run_plot_wheels_are_drawn_about_static_equilibrium() {
         );
     }
 }
+
+/// The sweep's terminal table names the unit of each amplitude column, and `vdyn modes` prints
+/// a mode-shape component that rounds to zero as `0.000`, never `-0.000`.
+#[test]
+fn the_sweep_table_has_units_and_mode_shapes_no_negative_zero() {
+    let out = vdyn()
+        .args(["sweep", "--stiffness", "0.9,1.1", "-o"])
+        .arg(tempfile::TempDir::new().unwrap().path())
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    assert!(
+        stdout.contains("xp_amp (m)") && stdout.contains("theta2_amp (rad)"),
+        "{stdout}"
+    );
+    let out = vdyn()
+        .args(["modes"])
+        .arg(common::shipped("speed_bump_unloaded.toml"))
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    assert!(stdout.contains("0.000"), "{stdout}");
+    assert!(
+        !stdout.split_whitespace().any(|w| w == "-0.000"),
+        "{stdout}"
+    );
+}

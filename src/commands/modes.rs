@@ -37,6 +37,12 @@ pub fn run(args: &ModesArgs) -> Result<ExitCode> {
             m.name, m.natural_frequency_hz, m.damped_frequency_hz, m.damping_ratio
         );
         for s in m.shape {
+            // A component that rounds to zero prints as 0.000, not -0.000.
+            let s = if format!("{s:.3}").trim_start_matches('-') == "0.000" {
+                0.0
+            } else {
+                s
+            };
             line += &format!(" {s:>7.3}");
         }
         println!("{line}");

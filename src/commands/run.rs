@@ -163,7 +163,7 @@ fn dof_table(summary: &Summary) -> Vec<String> {
 }
 
 /// `x` with six decimals, or `0` when it rounds to zero (never `-0.000000`).
-fn fixed6(x: f64) -> String {
+pub(super) fn fixed6(x: f64) -> String {
     let s = format!("{x:.6}");
     if s.trim_start_matches('-')
         .bytes()

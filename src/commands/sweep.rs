@@ -363,8 +363,10 @@ fn print_table(axes: &[Axis], cases: &[CaseResult]) {
     for (a, w) in axes.iter().zip(&widths) {
         head += &format!(" {:>w$}", a.param.name());
     }
+    // Amplitudes, with the unit of each DOF.
     for d in DOF_NAMES {
-        head += &format!(" {:>10}", format!("{d}_amp"));
+        let unit = if d.starts_with("theta") { "rad" } else { "m" };
+        head += &format!(" {:>16}", format!("{d}_amp ({unit})"));
     }
     println!("{head}");
     for r in cases {
@@ -375,7 +377,7 @@ fn print_table(axes: &[Axis], cases: &[CaseResult]) {
         match &r.dofs {
             Some(d) => {
                 for st in d {
-                    line += &format!(" {:>10.6}", st.amplitude);
+                    line += &format!(" {:>16}", super::run::fixed6(st.amplitude));
                 }
             }
             None => line += "  failed",
