@@ -128,14 +128,14 @@ fn an_interrupted_run_leaves_the_previous_outputs_and_no_partial_file() {
     }
 }
 
-/// The sweep of these tests: 161 short cases of a speed sweep, histories kept (a finished case
+/// The sweep of these tests: 401 short cases of a speed sweep, histories kept (a finished case
 /// shows as its directory), on one thread so that cases finish one at a time.
 fn sweep_args<'a>(out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
     let mut a = vec![
         "sweep",
         "base.toml",
         "--set",
-        "run.speed_kmh=20..60:0.25",
+        "run.speed_kmh=20..60:0.1",
         "--keep-histories",
         "-j",
         "1",
