@@ -590,6 +590,44 @@ impl CaseReader {
     }
 }
 
+/// Test data: a 3-case damping sweep (factors 0.5, 1, 2) interrupted with case 1 missing,
+/// committed to `dir/sweep.json`; returns the case results in it (0 and 2, failed with message
+/// `case <i>`).
+#[cfg(test)]
+pub(crate) fn write_interrupted_file(dir: &Path) -> Vec<CaseResult> {
+    use super::plan::AxisKind;
+    let values = [0.5, 1.0, 2.0];
+    let header = SweepHeader {
+        vdyn_version: VERSION.into(),
+        scenario: "s".into(),
+        scenario_toml: String::new(),
+        axes: vec![Axis::factor(AxisKind::Damping, values.to_vec())],
+        total_cases: 3,
+        shard: Shard::ALL,
+        corner_columns: Vec::new(),
+        files: Vec::new(),
+    };
+    let cases: Vec<CaseResult> = [0, 2]
+        .into_iter()
+        .map(|i| CaseResult {
+            case: i,
+            values: vec![values[i]],
+            status: super::run::CaseStatus::Failed,
+            message: format!("case {i}"),
+            dofs: None,
+            corners: None,
+        })
+        .collect();
+    let mut w = SweepWriter::create(&header, dir).unwrap();
+    for c in &cases {
+        w.push(c).unwrap();
+    }
+    for f in w.finish(&[1]).unwrap() {
+        f.place().unwrap();
+    }
+    cases
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::plan::AxisKind;
@@ -672,30 +710,7 @@ mod tests {
     #[test]
     fn the_case_list_ends_with_the_completion_or_the_old_close() {
         let dir = tempfile::TempDir::new().unwrap();
-        let header = SweepHeader {
-            vdyn_version: VERSION.into(),
-            scenario: "s".into(),
-            scenario_toml: String::new(),
-            axes: vec![Axis::factor(AxisKind::Damping, vec![0.5, 1.0, 2.0])],
-            total_cases: 3,
-            shard: Shard::ALL,
-            corner_columns: Vec::new(),
-            files: Vec::new(),
-        };
-        let case = |i: usize| CaseResult {
-            case: i,
-            values: vec![[0.5, 1.0, 2.0][i]],
-            status: super::super::run::CaseStatus::Failed,
-            message: "m".into(),
-            dofs: None,
-            corners: None,
-        };
-        let mut w = SweepWriter::create(&header, dir.path()).unwrap();
-        w.push(&case(0)).unwrap();
-        w.push(&case(2)).unwrap();
-        for f in w.finish(&[1]).unwrap() {
-            f.place().unwrap();
-        }
+        write_interrupted_file(dir.path());
         let json = dir.path().join(JSON_NAME);
         let text = std::fs::read_to_string(&json).unwrap();
         assert!(

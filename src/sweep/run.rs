@@ -398,39 +398,15 @@ mod tests {
     /// case 1 is not there; a case with other values, or one left over, is not a file to resume.
     #[test]
     fn previous_results_are_taken_in_order_and_checked() {
-        use super::super::file::{SweepHeader, SweepWriter, JSON_NAME, VERSION};
-        use super::super::plan::AxisKind;
+        use super::super::file::{write_interrupted_file, JSON_NAME};
         let dir = tempfile::TempDir::new().unwrap();
-        let values = [0.5, 1.0, 2.0];
-        let header = SweepHeader {
-            vdyn_version: VERSION.into(),
-            scenario: "s".into(),
-            scenario_toml: String::new(),
-            axes: vec![Axis::factor(AxisKind::Damping, values.to_vec())],
-            total_cases: 3,
-            shard: Shard::ALL,
-            corner_columns: Vec::new(),
-            files: Vec::new(),
-        };
-        let case = |i: usize| CaseResult {
-            case: i,
-            values: vec![values[i]],
-            status: CaseStatus::Failed,
-            message: format!("case {i}"),
-            dofs: None,
-            corners: None,
-        };
-        let mut w = SweepWriter::create(&header, dir.path()).unwrap();
-        w.push(&case(0)).unwrap();
-        w.push(&case(2)).unwrap();
-        for f in w.finish(&[1]).unwrap() {
-            f.place().unwrap();
-        }
+        let written = write_interrupted_file(dir.path());
+        let case = |i: usize| Some(written[i / 2].clone());
         let open = || Previous::new(CaseReader::open(&dir.path().join(JSON_NAME)).unwrap());
         let mut p = open().unwrap();
-        assert_eq!(p.take(0, &[0.5]).unwrap(), Some(case(0)));
+        assert_eq!(p.take(0, &[0.5]).unwrap(), case(0));
         assert_eq!(p.take(1, &[1.0]).unwrap(), None);
-        assert_eq!(p.take(2, &[2.0]).unwrap(), Some(case(2)));
+        assert_eq!(p.take(2, &[2.0]).unwrap(), case(2));
         assert!(p.finish().is_ok());
         // Other values for the same case: another sweep's result.
         let mut p = open().unwrap();
@@ -440,7 +416,7 @@ mod tests {
         assert!(p.take(1, &[1.0]).is_err());
         // Case 2 never asked for: left over.
         let mut p = open().unwrap();
-        assert_eq!(p.take(0, &[0.5]).unwrap(), Some(case(0)));
+        assert_eq!(p.take(0, &[0.5]).unwrap(), case(0));
         assert!(p.finish().is_err());
     }
 }
