@@ -131,9 +131,14 @@ impl Default for Dense {
 
 impl Dense {
     /// State at time `t` (inside the step).
-    #[inline]
+    #[inline(always)]
     pub fn state(&self, t: f64) -> State {
-        let th = (t - self.t0) / self.h;
+        self.state_at((t - self.t0) / self.h)
+    }
+
+    /// State at the fraction `th` of the step.
+    #[inline(always)]
+    fn state_at(&self, th: f64) -> State {
         std::array::from_fn(|i| self.component(th, i))
     }
 
@@ -215,7 +220,21 @@ pub fn integrate<O: Observer + ?Sized, W: Switches>(
     stream: Stream<'_, O>,
     feeds: &mut [GridFeed<'_>],
 ) -> Result<(State, Stats)> {
-    let mut run = Run {
+    match (model.exact_kinematics(), model.has_stops()) {
+        (false, false) => Run::<false, false>::new(model, settings, switches.count())
+            .solve(y0, t_end, breakpoints, switches, stream, feeds),
+        (false, true) => Run::<false, true>::new(model, settings, switches.count())
+            .solve(y0, t_end, breakpoints, switches, stream, feeds),
+        (true, false) => Run::<true, false>::new(model, settings, switches.count())
+            .solve(y0, t_end, breakpoints, switches, stream, feeds),
+        (true, true) => Run::<true, true>::new(model, settings, switches.count())
+            .solve(y0, t_end, breakpoints, switches, stream, feeds),
+    }
+}
+
+impl<'m, const EXACT: bool, const STOPS: bool> Run<'m, EXACT, STOPS> {
+    fn new(model: &'m Model, settings: &Settings, switches: usize) -> Self {
+        Run {
         model,
         settings: *settings,
         scratch: Scratch::default(),
@@ -226,18 +245,19 @@ pub fn integrate<O: Observer + ?Sized, W: Switches>(
         k: [[0.0; NSTATE]; 7],
         rec_end: CornerRecord::default(),
         unused: CornerRecord::default(),
+        tyre_end: (f64::NAN, [0.0; 4]),
         y1: [0.0; NSTATE],
         dense: Dense::default(),
-        sides: Vec::with_capacity(switches.count()),
-        stream_grid: stream.grid,
+        sides: Vec::with_capacity(switches),
+        stream_grid: OutputGrid::new(1.0, 0.0),
         stream_next: 0,
         prev: Prev {
             t: 0.0,
             y: [0.0; NSTATE],
             dy: [0.0; NSTATE],
         },
-    };
-    run.solve(y0, t_end, breakpoints, switches, stream.observer, feeds)
+    }
+    }
 }
 
 /// The last sample the stream's observer saw, for the next interval.
@@ -247,7 +267,9 @@ struct Prev {
     dy: State,
 }
 
-struct Run<'m> {
+/// One integration, for the model variant chosen at compile time (`EXACT` kinematics, `STOPS`;
+/// see [`Model::deriv_as`]) so that the hot loop has no dispatch.
+struct Run<'m, const EXACT: bool, const STOPS: bool> {
     model: &'m Model,
     settings: Settings,
     scratch: Scratch,
@@ -256,6 +278,8 @@ struct Run<'m> {
     k: [State; 7],
     rec_end: CornerRecord,
     unused: CornerRecord,
+    /// The time of the last step's end and the tyre forces [`Run::extremes`] found there.
+    tyre_end: (f64, [f64; 4]),
     y1: State,
     dense: Dense,
     /// Piece of every switch at the current time.
@@ -265,14 +289,17 @@ struct Run<'m> {
     prev: Prev,
 }
 
-impl Run<'_> {
+impl<const EXACT: bool, const STOPS: bool> Run<'_, EXACT, STOPS> {
     #[inline(always)]
     fn eval(&mut self, t: f64, y: &State, into: usize) {
         self.stats.evaluations += 1;
-        let mut dy = [0.0; NSTATE];
-        self.model
-            .deriv::<false>(t, y, &mut dy, &mut self.scratch, &mut self.unused);
-        self.k[into] = dy;
+        self.model.deriv_as::<false, EXACT, STOPS>(
+            t,
+            y,
+            &mut self.k[into],
+            &mut self.scratch,
+            &mut self.unused,
+        );
     }
 
     fn solve<O: Observer + ?Sized, W: Switches>(
@@ -281,9 +308,11 @@ impl Run<'_> {
         t_end: f64,
         breakpoints: &[f64],
         switches: &mut W,
-        observer: &mut O,
+        stream: Stream<'_, O>,
         feeds: &mut [GridFeed<'_>],
     ) -> Result<(State, Stats)> {
+        let observer = stream.observer;
+        self.stream_grid = stream.grid;
         let mut t = 0.0;
         let mut y = y0;
         check_finite(0.0, &y)?;
@@ -291,7 +320,7 @@ impl Run<'_> {
         {
             let mut dy = [0.0; NSTATE];
             self.model
-                .deriv::<true>(0.0, &y, &mut dy, &mut self.scratch, &mut rec);
+                .deriv_as::<true, EXACT, STOPS>(0.0, &y, &mut dy, &mut self.scratch, &mut rec);
             self.stats.evaluations += 1;
             self.k[0] = dy;
         }
@@ -472,10 +501,13 @@ impl Run<'_> {
         }
         let y1 = self.y1;
         self.stats.evaluations += 1;
-        let mut dy = [0.0; NSTATE];
-        self.model
-            .deriv::<true>(t1, &y1, &mut dy, &mut self.scratch, &mut self.rec_end);
-        self.k[6] = dy;
+        self.model.deriv_as::<true, EXACT, STOPS>(
+            t1,
+            &y1,
+            &mut self.k[6],
+            &mut self.scratch,
+            &mut self.rec_end,
+        );
         let k = &self.k;
         let mut sum = 0.0;
         for i in 0..NSTATE {
@@ -539,7 +571,7 @@ impl Run<'_> {
         let mut f1 = [0.0; NSTATE];
         self.stats.evaluations += 1;
         self.model
-            .deriv::<false>(h, &y1, &mut f1, &mut self.scratch, &mut self.unused);
+            .deriv_as::<false, EXACT, STOPS>(h, &y1, &mut f1, &mut self.scratch, &mut self.unused);
         let diff: State = std::array::from_fn(|i| f1[i] - f0[i]);
         let der2 = norm(&diff) / h;
         let der12 = der2.max(dnf);
@@ -640,7 +672,7 @@ impl Run<'_> {
             let ys = self.dense.state(next);
             let mut dys = [0.0; NSTATE];
             self.model
-                .deriv::<true>(next, &ys, &mut dys, &mut self.scratch, &mut rec);
+                .deriv_as::<true, EXACT, STOPS>(next, &ys, &mut dys, &mut self.scratch, &mut rec);
             self.stats.output_evaluations += 1;
             let sample = Sample {
                 t: next,
@@ -710,7 +742,7 @@ impl Run<'_> {
     /// value at an interior quarter point passes both neighbours (then refined by golden-section
     /// search to 1e-6 of the step). Sorted.
     fn extremes(
-        &self,
+        &mut self,
         t: f64,
         y: &State,
         t1: f64,
@@ -720,26 +752,31 @@ impl Run<'_> {
         let h = t1 - t;
         let mut out = [None; EXTREMES];
         let mut n = 0;
-        let vel = |th: f64, i: usize| -> f64 {
-            if th == 0.0 {
-                y[DOF + i]
-            } else if th == 1.0 {
-                y1[DOF + i]
-            } else {
-                self.dense.component(th, DOF + i)
+        // Displacements and velocities at the quarter points (the ends are the step's own).
+        let mut x = [[0.0; DOF]; 5];
+        let mut v = [[0.0; DOF]; 5];
+        x[0].copy_from_slice(&y[..DOF]);
+        v[0].copy_from_slice(&y[DOF..]);
+        x[4].copy_from_slice(&y1[..DOF]);
+        v[4].copy_from_slice(&y1[DOF..]);
+        for q in 1..4 {
+            let th = q as f64 / 4.0;
+            for i in 0..DOF {
+                x[q][i] = self.dense.component(th, i);
+                v[q][i] = self.dense.component(th, DOF + i);
             }
-        };
+        }
         for i in 0..DOF {
             for q in 0..4 {
-                let (mut a, mut b) = (q as f64 / 4.0, (q + 1) as f64 / 4.0);
-                let (va, vb) = (vel(a, i), vel(b, i));
+                let (va, vb) = (v[q][i], v[q + 1][i]);
                 if (va < 0.0) == (vb < 0.0) {
                     continue;
                 }
+                let (mut a, mut b) = (q as f64 / 4.0, (q + 1) as f64 / 4.0);
                 let neg_a = va < 0.0;
                 while (b - a) * h > 1e-6 * h.max(1e-9) && b - a > 1e-12 {
                     let m = 0.5 * (a + b);
-                    if (vel(m, i) < 0.0) == neg_a {
+                    if (self.dense.component(m, DOF + i) < 0.0) == neg_a {
                         a = m;
                     } else {
                         b = m;
@@ -753,23 +790,25 @@ impl Run<'_> {
             }
         }
         // Tyre forces: an interior quarter point above (below) both neighbours is refined to
-        // the vertex of the parabola through the three.
+        // the vertex of the parabola through the three. The forces at the start are those the
+        // step before computed at its end, when it ended at this very time.
         let mut segments = [0; 4];
-        let f: [[f64; 4]; 5] = std::array::from_fn(|k| {
-            let th = k as f64 / 4.0;
-            let (z, zd) = self.model.wheel_inputs(t + th * h, &mut segments);
-            std::array::from_fn(|i| {
-                let (x, xd) = match k {
-                    0 => (y[i], y[DOF + i]),
-                    4 => (y1[i], y1[DOF + i]),
-                    _ => (
-                        self.dense.component(th, i),
-                        self.dense.component(th, DOF + i),
-                    ),
-                };
-                self.model.tyres()[i].force(x - z[i], xd - zd[i])
-            })
-        });
+        let mut f = [[0.0; 4]; 5];
+        let first = if self.tyre_end.0 == t {
+            f[0] = self.tyre_end.1;
+            1
+        } else {
+            0
+        };
+        for (k, row) in f.iter_mut().enumerate().skip(first) {
+            let (z, zd) = self
+                .model
+                .wheel_inputs(t + k as f64 / 4.0 * h, &mut segments);
+            for i in 0..4 {
+                row[i] = self.model.tyres()[i].force(x[k][i] - z[i], v[k][i] - zd[i]);
+            }
+        }
+        self.tyre_end = (t + h, f[4]);
         #[allow(clippy::needless_range_loop)] // `i` indexes the wheels of every row of `f`
         for i in 0..4 {
             for k in 1..4 {
