@@ -221,42 +221,66 @@ pub fn integrate<O: Observer + ?Sized, W: Switches>(
     feeds: &mut [GridFeed<'_>],
 ) -> Result<(State, Stats)> {
     match (model.exact_kinematics(), model.has_stops()) {
-        (false, false) => Run::<false, false>::new(model, settings, switches.count())
-            .solve(y0, t_end, breakpoints, switches, stream, feeds),
-        (false, true) => Run::<false, true>::new(model, settings, switches.count())
-            .solve(y0, t_end, breakpoints, switches, stream, feeds),
-        (true, false) => Run::<true, false>::new(model, settings, switches.count())
-            .solve(y0, t_end, breakpoints, switches, stream, feeds),
-        (true, true) => Run::<true, true>::new(model, settings, switches.count())
-            .solve(y0, t_end, breakpoints, switches, stream, feeds),
+        (false, false) => Run::<false, false>::new(model, settings, switches.count()).solve(
+            y0,
+            t_end,
+            breakpoints,
+            switches,
+            stream,
+            feeds,
+        ),
+        (false, true) => Run::<false, true>::new(model, settings, switches.count()).solve(
+            y0,
+            t_end,
+            breakpoints,
+            switches,
+            stream,
+            feeds,
+        ),
+        (true, false) => Run::<true, false>::new(model, settings, switches.count()).solve(
+            y0,
+            t_end,
+            breakpoints,
+            switches,
+            stream,
+            feeds,
+        ),
+        (true, true) => Run::<true, true>::new(model, settings, switches.count()).solve(
+            y0,
+            t_end,
+            breakpoints,
+            switches,
+            stream,
+            feeds,
+        ),
     }
 }
 
 impl<'m, const EXACT: bool, const STOPS: bool> Run<'m, EXACT, STOPS> {
     fn new(model: &'m Model, settings: &Settings, switches: usize) -> Self {
         Run {
-        model,
-        settings: *settings,
-        scratch: Scratch::default(),
-        stats: Stats {
-            method: "dopri5",
-            ..Stats::default()
-        },
-        k: [[0.0; NSTATE]; 7],
-        rec_end: CornerRecord::default(),
-        unused: CornerRecord::default(),
-        tyre_end: (f64::NAN, [0.0; 4]),
-        y1: [0.0; NSTATE],
-        dense: Dense::default(),
-        sides: Vec::with_capacity(switches),
-        stream_grid: OutputGrid::new(1.0, 0.0),
-        stream_next: 0,
-        prev: Prev {
-            t: 0.0,
-            y: [0.0; NSTATE],
-            dy: [0.0; NSTATE],
-        },
-    }
+            model,
+            settings: *settings,
+            scratch: Scratch::default(),
+            stats: Stats {
+                method: "dopri5",
+                ..Stats::default()
+            },
+            k: [[0.0; NSTATE]; 7],
+            rec_end: CornerRecord::default(),
+            unused: CornerRecord::default(),
+            tyre_end: (f64::NAN, [0.0; 4]),
+            y1: [0.0; NSTATE],
+            dense: Dense::default(),
+            sides: Vec::with_capacity(switches),
+            stream_grid: OutputGrid::new(1.0, 0.0),
+            stream_next: 0,
+            prev: Prev {
+                t: 0.0,
+                y: [0.0; NSTATE],
+                dy: [0.0; NSTATE],
+            },
+        }
     }
 }
 
@@ -319,8 +343,13 @@ impl<const EXACT: bool, const STOPS: bool> Run<'_, EXACT, STOPS> {
         let mut rec = CornerRecord::default();
         {
             let mut dy = [0.0; NSTATE];
-            self.model
-                .deriv_as::<true, EXACT, STOPS>(0.0, &y, &mut dy, &mut self.scratch, &mut rec);
+            self.model.deriv_as::<true, EXACT, STOPS>(
+                0.0,
+                &y,
+                &mut dy,
+                &mut self.scratch,
+                &mut rec,
+            );
             self.stats.evaluations += 1;
             self.k[0] = dy;
         }
@@ -570,8 +599,13 @@ impl<const EXACT: bool, const STOPS: bool> Run<'_, EXACT, STOPS> {
         let y1: State = std::array::from_fn(|i| y[i] + h * f0[i]);
         let mut f1 = [0.0; NSTATE];
         self.stats.evaluations += 1;
-        self.model
-            .deriv_as::<false, EXACT, STOPS>(h, &y1, &mut f1, &mut self.scratch, &mut self.unused);
+        self.model.deriv_as::<false, EXACT, STOPS>(
+            h,
+            &y1,
+            &mut f1,
+            &mut self.scratch,
+            &mut self.unused,
+        );
         let diff: State = std::array::from_fn(|i| f1[i] - f0[i]);
         let der2 = norm(&diff) / h;
         let der12 = der2.max(dnf);
@@ -671,8 +705,13 @@ impl<const EXACT: bool, const STOPS: bool> Run<'_, EXACT, STOPS> {
             }
             let ys = self.dense.state(next);
             let mut dys = [0.0; NSTATE];
-            self.model
-                .deriv_as::<true, EXACT, STOPS>(next, &ys, &mut dys, &mut self.scratch, &mut rec);
+            self.model.deriv_as::<true, EXACT, STOPS>(
+                next,
+                &ys,
+                &mut dys,
+                &mut self.scratch,
+                &mut rec,
+            );
             self.stats.output_evaluations += 1;
             let sample = Sample {
                 t: next,
@@ -766,6 +805,7 @@ impl<const EXACT: bool, const STOPS: bool> Run<'_, EXACT, STOPS> {
                 v[q][i] = self.dense.component(th, DOF + i);
             }
         }
+        #[allow(clippy::needless_range_loop)] // `i` indexes the DOFs of every row of `v`
         for i in 0..DOF {
             for q in 0..4 {
                 let (va, vb) = (v[q][i], v[q + 1][i]);
