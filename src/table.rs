@@ -2,6 +2,7 @@
 //! profiles, so both report malformed input the same way (source, line, what was expected).
 
 use crate::error::{Error, Result};
+use crate::output::columns::number_cell;
 
 /// A validated numeric table: `columns[j][i]` is row `i` of column `j`. The first column is
 /// strictly increasing and every value is finite.
@@ -62,12 +63,14 @@ pub(crate) fn parse(
         ));
     }
     let mut columns = vec![Vec::new(); ncols];
+    let mut lines = Vec::new();
     for record in reader.records() {
         let record = record.map_err(|e| {
             let line = e.position().map(|p| p.line() as usize);
             err(line, format!("cannot read the row: {e}"))
         })?;
         let line = record.position().map(|p| p.line() as usize);
+        lines.push(line);
         if record.len() != ncols {
             return Err(err(
                 line,
@@ -118,7 +121,38 @@ pub(crate) fn parse(
             ),
         ));
     }
+    for j in 1..ncols {
+        if let Some(i) = overflowing_segment(&columns[0], &columns[j]) {
+            let name = |k: usize| headers.get(k).unwrap_or("?").to_string();
+            let at = |k: usize| lines[k].map_or(String::from("?"), |l| l.to_string());
+            return Err(err(
+                lines[i + 1],
+                format!(
+                    "the line from line {} to line {} (`{}` from {} to {} over `{}` from {} to {}) \
+                     is too steep for double precision: its slope or its value at 0 overflows",
+                    at(i),
+                    at(i + 1),
+                    name(j),
+                    number_cell(columns[j][i]),
+                    number_cell(columns[j][i + 1]),
+                    name(0),
+                    number_cell(columns[0][i]),
+                    number_cell(columns[0][i + 1])
+                ),
+            ));
+        }
+    }
     Ok(Table { columns })
+}
+
+/// The first `i` whose segment from point `i` to `i + 1` cannot be evaluated in double
+/// precision: its slope or its intercept (the line's value at 0, which every evaluation goes
+/// through) is not finite, as for 1e300 over 1e-300. Such a table would give NaN forces.
+fn overflowing_segment(x: &[f64], y: &[f64]) -> Option<usize> {
+    (0..x.len().saturating_sub(1)).find(|&i| {
+        let slope = (y[i + 1] - y[i]) / (x[i + 1] - x[i]);
+        !(slope.is_finite() && (y[i] - slope * x[i]).is_finite())
+    })
 }
 
 /// The rules of [`parse`] for points given in memory: same length, at least two, all finite,
@@ -153,6 +187,14 @@ pub(crate) fn check_points(source_name: &str, x: &[f64], y: &[f64]) -> Result<()
             )));
         }
     }
+    if let Some(i) = overflowing_segment(x, y) {
+        return Err(err(format!(
+            "the line from point {} to point {} is too steep for double precision: its slope or \
+             its value at 0 overflows",
+            i + 1,
+            i + 2
+        )));
+    }
     Ok(())
 }
 
@@ -162,6 +204,34 @@ mod tests {
 
     fn msg(r: Result<Table>) -> String {
         r.unwrap_err().to_string()
+    }
+
+    /// A segment whose slope (1e300 N over 1e-300 m) or value at 0 overflows is refused with
+    /// its rows, in a file and in memory; steep but representable segments are kept.
+    #[test]
+    fn segments_too_steep_for_double_precision_are_refused() {
+        let m = msg(parse(
+            "s.csv",
+            "a,b\n0,0\n1e-300,1e300\n1,1e300\n",
+            &["a", "b"],
+            &[],
+        ));
+        assert!(
+            m.contains("s.csv") && m.contains("line 2 to line 3") && m.contains("too steep"),
+            "{m}"
+        );
+        // Finite slope, but the line's value at 0 overflows.
+        let m = msg(parse(
+            "s.csv",
+            "a,b\n1e300,0\n1.00001e300,1e305\n",
+            &["a", "b"],
+            &[],
+        ));
+        assert!(m.contains("line 2 to line 3"), "{m}");
+        assert!(parse("s.csv", "a,b\n0,0\n1e-9,1e6\n", &["a", "b"], &[]).is_ok());
+        let e = check_points("p", &[0.0, 1e-300], &[0.0, 1e300]).unwrap_err();
+        assert!(e.to_string().contains("point 1 to point 2"), "{e}");
+        assert!(check_points("p", &[0.0, 1.0], &[-1e300, 1e300]).is_ok());
     }
 
     #[test]

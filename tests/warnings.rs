@@ -115,6 +115,43 @@ fn a_decreasing_damper_table_is_refused_with_its_rows_and_the_sign_convention() 
     assert!(!err.contains("data rows 1 and 2"), "{err}");
 }
 
+/// A spring that rises by 1e300 N over 1e-300 m has a slope that overflows double precision
+/// (before, it was accepted and its forces were NaN): refused by check, run and sweep with its
+/// file, lines and values, nothing written. A decreasing table's values are printed in their
+/// shortest form, not as 300 digits.
+#[test]
+fn a_table_too_steep_for_double_precision_is_refused_with_its_lines() {
+    let steep = "deflection_m,force_n\n-0.3,-30000\n0,0\n1e-300,1e300\n0.3,1e300\n";
+    let toml = scenario("\"spring.csv\"", "1000.0", FLAT_RUN);
+    let dir = dir_with(&toml, &[("spring.csv", steep)]);
+    for args in [
+        &["check", "s.toml"][..],
+        &["run", "s.toml", "-o", "out"],
+        &["sweep", "s.toml", "--stiffness", "1..1", "-o", "out"],
+    ] {
+        let (code, _, err) = vdyn_in(dir.path(), args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        for part in [
+            "spring.csv",
+            "line 4",
+            "from line 3 to line 4",
+            "from 0 to 1e300",
+            "too steep for double precision",
+        ] {
+            assert!(err.contains(part), "{args:?}: no `{part}` in: {err}");
+        }
+    }
+    assert!(!dir.path().join("out").exists());
+    let falling = "deflection_m,force_n\n-0.3,-30000\n-1e-300,-1e300\n0.3,30000\n";
+    let dir = dir_with(&toml, &[("spring.csv", falling)]);
+    let (code, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("deflection_m -0.3 -> -1e-300 m, force_n -30000 -> -1e300 N"),
+        "{err}"
+    );
+}
+
 /// A flat stretch is allowed (free play); only a decrease is refused.
 #[test]
 fn a_stop_table_that_decreases_names_its_rows_and_its_own_convention() {

@@ -17,6 +17,7 @@ use crate::curve::{Curve, Element, DAMPER_HEADER, SPRING_HEADER, STOP_HEADER};
 use crate::error::{Error, Result};
 use crate::model::vehicle::{pitch_inertia_eq5, roll_inertia_eq5};
 use crate::model::{Axle, Contact, Feature, Kinematics, Road, Side, Stop, Vehicle, DOF};
+use crate::output::columns::number_cell;
 use crate::roadgen::iso8608::{Class, Coherence, Iso8608, Level, CLASS_NAMES};
 use std::path::{Path, PathBuf};
 
@@ -866,10 +867,10 @@ fn decreasing_rows(c: &Curve, x_name: &str, unit: &str) -> Option<String> {
                 "data rows {} and {} ({x_name} {} -> {} {unit}, force_n {} -> {} N)",
                 i + 1,
                 i + 2,
-                x[i],
-                x[i + 1],
-                y[i],
-                y[i + 1]
+                number_cell(x[i]),
+                number_cell(x[i + 1]),
+                number_cell(y[i]),
+                number_cell(y[i + 1])
             )
         })
         .collect();
