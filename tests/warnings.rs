@@ -45,6 +45,16 @@ fn vdyn_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
     )
 }
 
+/// `vdyn ARGS` in `dir` exits 2 with every one of `parts` in its message; the message.
+fn refused(dir: &Path, args: &[&str], parts: &[&str]) -> String {
+    let (code, _, err) = vdyn_in(dir, args);
+    assert_eq!(code, 2, "{args:?}: {err}");
+    for part in parts {
+        assert!(err.contains(part), "{args:?}: no `{part}` in: {err}");
+    }
+    err
+}
+
 /// `vdyn run s.toml -o out` in `dir`: its stderr and the `warnings` of its `summary.json`.
 fn run_warnings(dir: &Path) -> (String, Vec<String>) {
     let (code, _, err) = vdyn_in(dir, &["run", "-q", "s.toml", "-o", "out"]);
@@ -73,23 +83,20 @@ fn a_decreasing_spring_table_is_refused_with_its_rows_and_the_sign_convention() 
     let spring = "deflection_m,force_n\n-0.1,2500\n0.0,0\n0.1,-2500\n";
     let toml = scenario("\"spring.csv\"", "1000.0", FLAT_RUN);
     let dir = dir_with(&toml, &[("spring.csv", spring)]);
-    for cmd in ["check", "run"] {
-        let (code, _, err) = vdyn_in(
+    for args in [&["check", "s.toml"][..], &["run", "s.toml", "-o", "out"]] {
+        refused(
             dir.path(),
-            &[cmd, "s.toml", "-o", "out"][..if cmd == "check" { 2 } else { 4 }],
+            args,
+            &[
+                "spring.csv",
+                "vehicle.front.spring",
+                "data rows 1 and 2",
+                "data rows 2 and 3",
+                "non-decreasing in its deflection",
+                "extension +",
+                "tension +",
+            ],
         );
-        assert_eq!(code, 2, "{cmd}: {err}");
-        for part in [
-            "spring.csv",
-            "vehicle.front.spring",
-            "data rows 1 and 2",
-            "data rows 2 and 3",
-            "non-decreasing in its deflection",
-            "extension +",
-            "tension +",
-        ] {
-            assert!(err.contains(part), "{cmd}: no `{part}` in: {err}");
-        }
     }
     assert!(!dir.path().join("out").exists());
 }
@@ -100,18 +107,18 @@ fn a_decreasing_damper_table_is_refused_with_its_rows_and_the_sign_convention() 
     let damper = "velocity_m_s,force_n\n-1,-2000\n0,0\n0.5,3000\n1,1000\n";
     let toml = scenario("1.0e5", "\"damper.csv\"", FLAT_RUN);
     let dir = dir_with(&toml, &[("damper.csv", damper)]);
-    let (code, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
-    assert_eq!(code, 2, "{err}");
-    for part in [
-        "damper.csv",
-        "vehicle.front.damper",
-        "data rows 3 and 4",
-        "velocity_m_s 0.5 -> 1",
-        "non-decreasing in its velocity",
-        "extension rate",
-    ] {
-        assert!(err.contains(part), "no `{part}` in: {err}");
-    }
+    let err = refused(
+        dir.path(),
+        &["check", "s.toml"],
+        &[
+            "damper.csv",
+            "vehicle.front.damper",
+            "data rows 3 and 4",
+            "velocity_m_s 0.5 -> 1",
+            "non-decreasing in its velocity",
+            "extension rate",
+        ],
+    );
     assert!(!err.contains("data rows 1 and 2"), "{err}");
 }
 
@@ -129,26 +136,25 @@ fn a_table_too_steep_for_double_precision_is_refused_with_its_lines() {
         &["run", "s.toml", "-o", "out"],
         &["sweep", "s.toml", "--stiffness", "1..1", "-o", "out"],
     ] {
-        let (code, _, err) = vdyn_in(dir.path(), args);
-        assert_eq!(code, 2, "{args:?}: {err}");
-        for part in [
-            "spring.csv",
-            "line 4",
-            "from line 3 to line 4",
-            "from 0 to 1e300",
-            "too steep for double precision",
-        ] {
-            assert!(err.contains(part), "{args:?}: no `{part}` in: {err}");
-        }
+        refused(
+            dir.path(),
+            args,
+            &[
+                "spring.csv",
+                "line 4",
+                "from line 3 to line 4",
+                "from 0 to 1e300",
+                "too steep for double precision",
+            ],
+        );
     }
     assert!(!dir.path().join("out").exists());
     let falling = "deflection_m,force_n\n-0.3,-30000\n-1e-300,-1e300\n0.3,30000\n";
     let dir = dir_with(&toml, &[("spring.csv", falling)]);
-    let (code, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
-    assert_eq!(code, 2, "{err}");
-    assert!(
-        err.contains("deflection_m -0.3 -> -1e-300 m, force_n -30000 -> -1e300 N"),
-        "{err}"
+    refused(
+        dir.path(),
+        &["check", "s.toml"],
+        &["deflection_m -0.3 -> -1e-300 m, force_n -30000 -> -1e300 N"],
     );
 }
 
@@ -161,11 +167,11 @@ fn a_stop_table_that_decreases_names_its_rows_and_its_own_convention() {
         "bump_stop = { at = -0.2, force = \"stop.csv\" }\n[vehicle.rear]",
     );
     let dir = dir_with(&toml, &[("stop.csv", stop)]);
-    let (code, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
-    assert_eq!(code, 2, "{err}");
-    for part in ["stop.csv", "data rows 2 and 3", "penetration into the stop"] {
-        assert!(err.contains(part), "no `{part}` in: {err}");
-    }
+    refused(
+        dir.path(),
+        &["check", "s.toml"],
+        &["stop.csv", "data rows 2 and 3", "penetration into the stop"],
+    );
 }
 
 // 2. Unstable equilibria.

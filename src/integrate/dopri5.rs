@@ -220,39 +220,24 @@ pub fn integrate<O: Observer + ?Sized, W: Switches>(
     stream: Stream<'_, O>,
     feeds: &mut [GridFeed<'_>],
 ) -> Result<(State, Stats)> {
+    // One copy of the loop per model variant, chosen here once.
+    macro_rules! run_as {
+        ($exact:literal, $stops:literal) => {
+            Run::<$exact, $stops>::new(model, settings, switches.count()).solve(
+                y0,
+                t_end,
+                breakpoints,
+                switches,
+                stream,
+                feeds,
+            )
+        };
+    }
     match (model.exact_kinematics(), model.has_stops()) {
-        (false, false) => Run::<false, false>::new(model, settings, switches.count()).solve(
-            y0,
-            t_end,
-            breakpoints,
-            switches,
-            stream,
-            feeds,
-        ),
-        (false, true) => Run::<false, true>::new(model, settings, switches.count()).solve(
-            y0,
-            t_end,
-            breakpoints,
-            switches,
-            stream,
-            feeds,
-        ),
-        (true, false) => Run::<true, false>::new(model, settings, switches.count()).solve(
-            y0,
-            t_end,
-            breakpoints,
-            switches,
-            stream,
-            feeds,
-        ),
-        (true, true) => Run::<true, true>::new(model, settings, switches.count()).solve(
-            y0,
-            t_end,
-            breakpoints,
-            switches,
-            stream,
-            feeds,
-        ),
+        (false, false) => run_as!(false, false),
+        (false, true) => run_as!(false, true),
+        (true, false) => run_as!(true, false),
+        (true, true) => run_as!(true, true),
     }
 }
 
