@@ -69,7 +69,7 @@ pub(crate) fn parse(
             let line = e.position().map(|p| p.line() as usize);
             err(line, format!("cannot read the row: {e}"))
         })?;
-        let line = record.position().map(|p| p.line() as usize);
+        let line = record.position().map(|p| data_line(text, p));
         lines.push(line);
         if record.len() != ncols {
             return Err(err(
@@ -102,8 +102,10 @@ pub(crate) fn parse(
                         return Err(err(
                             line,
                             format!(
-                                "`{}` must be strictly increasing, but {value} follows {prev}",
-                                headers.get(0).unwrap_or("?")
+                                "`{}` must be strictly increasing, but {} follows {}",
+                                headers.get(0).unwrap_or("?"),
+                                number_cell(value),
+                                number_cell(prev)
                             ),
                         ));
                     }
@@ -122,14 +124,14 @@ pub(crate) fn parse(
         ));
     }
     for j in 1..ncols {
-        if let Some(i) = overflowing_segment(&columns[0], &columns[j]) {
+        if let Some((i, reason)) = overflowing_segment(&columns[0], &columns[j]) {
             let name = |k: usize| headers.get(k).unwrap_or("?").to_string();
             let at = |k: usize| lines[k].map_or(String::from("?"), |l| l.to_string());
             return Err(err(
                 lines[i + 1],
                 format!(
-                    "the line from line {} to line {} (`{}` from {} to {} over `{}` from {} to {}) \
-                     is too steep for double precision: its slope or its value at 0 overflows",
+                    "the segment between lines {} and {} (`{}` {} -> {} over `{}` {} -> {}) \
+                     cannot be evaluated in double precision: {reason}",
                     at(i),
                     at(i + 1),
                     name(j),
@@ -137,7 +139,7 @@ pub(crate) fn parse(
                     number_cell(columns[j][i + 1]),
                     name(0),
                     number_cell(columns[0][i]),
-                    number_cell(columns[0][i + 1])
+                    number_cell(columns[0][i + 1]),
                 ),
             ));
         }
@@ -146,13 +148,43 @@ pub(crate) fn parse(
 }
 
 /// The first `i` whose segment from point `i` to `i + 1` cannot be evaluated in double
-/// precision: its slope or its intercept (the line's value at 0, which every evaluation goes
-/// through) is not finite, as for 1e300 over 1e-300. Such a table would give NaN forces.
-fn overflowing_segment(x: &[f64], y: &[f64]) -> Option<usize> {
-    (0..x.len().saturating_sub(1)).find(|&i| {
-        let slope = (y[i + 1] - y[i]) / (x[i + 1] - x[i]);
-        !(slope.is_finite() && (y[i] - slope * x[i]).is_finite())
+/// precision, and why: the span of its abscissae or its slope overflows (1e300 over 1e-300), or
+/// its line, `intercept + slope q` as every evaluation computes it, overflows at one of its own
+/// points. Such a table would give infinite or NaN forces.
+fn overflowing_segment(x: &[f64], y: &[f64]) -> Option<(usize, &'static str)> {
+    (0..x.len().saturating_sub(1)).find_map(|i| {
+        let (dx, dy) = (x[i + 1] - x[i], y[i + 1] - y[i]);
+        let slope = dy / dx;
+        let intercept = y[i] - slope * x[i];
+        let reason = if !dx.is_finite() || !dy.is_finite() {
+            "the difference of its values overflows"
+        } else if !slope.is_finite() {
+            "its slope overflows"
+        } else if !(intercept.is_finite()
+            && (intercept + slope * x[i]).is_finite()
+            && (intercept + slope * x[i + 1]).is_finite())
+        {
+            "its line, extended to 0 as it is evaluated, overflows"
+        } else {
+            return None;
+        };
+        Some((i, reason))
     })
+}
+
+/// The 1-based line of the record read from `pos`: the reader reports where it started
+/// reading, before the comment (`#`) and empty lines it skips, so those are skipped here too.
+fn data_line(text: &str, pos: &csv::Position) -> usize {
+    let mut line = pos.line() as usize;
+    let rest = text.get(pos.byte() as usize..).unwrap_or("");
+    for l in rest.split('\n') {
+        let l = l.strip_suffix('\r').unwrap_or(l);
+        if !(l.is_empty() || l.starts_with('#')) {
+            break;
+        }
+        line += 1;
+    }
+    line
 }
 
 /// The rules of [`parse`] for points given in memory: same length, at least two, all finite,
@@ -178,7 +210,12 @@ pub(crate) fn check_points(source_name: &str, x: &[f64], y: &[f64]) -> Result<()
     }
     for (i, (a, b)) in x.iter().zip(y).enumerate() {
         if !a.is_finite() || !b.is_finite() {
-            return Err(err(format!("point {} ({a}, {b}) is not finite", i + 1)));
+            return Err(err(format!(
+                "point {} ({}, {}) is not finite",
+                i + 1,
+                number_cell(*a),
+                number_cell(*b)
+            )));
         }
         if i > 0 && *a <= x[i - 1] {
             return Err(err(format!(
@@ -187,12 +224,16 @@ pub(crate) fn check_points(source_name: &str, x: &[f64], y: &[f64]) -> Result<()
             )));
         }
     }
-    if let Some(i) = overflowing_segment(x, y) {
+    if let Some((i, reason)) = overflowing_segment(x, y) {
         return Err(err(format!(
-            "the line from point {} to point {} is too steep for double precision: its slope or \
-             its value at 0 overflows",
+            "the segment between points {} ({}, {}) and {} ({}, {}) cannot be evaluated in \
+             double precision: {reason}",
             i + 1,
-            i + 2
+            number_cell(x[i]),
+            number_cell(y[i]),
+            i + 2,
+            number_cell(x[i + 1]),
+            number_cell(y[i + 1])
         )));
     }
     Ok(())
@@ -206,32 +247,57 @@ mod tests {
         r.unwrap_err().to_string()
     }
 
-    /// A segment whose slope (1e300 N over 1e-300 m) or value at 0 overflows is refused with
-    /// its rows, in a file and in memory; steep but representable segments are kept.
+    /// A segment whose slope (1e300 over 1e-300), span of values, or line overflows is
+    /// refused with its lines and the reason, in a file and in memory; steep but representable
+    /// segments are kept. Lines are counted past comment lines.
     #[test]
-    fn segments_too_steep_for_double_precision_are_refused() {
-        let m = msg(parse(
-            "s.csv",
-            "a,b\n0,0\n1e-300,1e300\n1,1e300\n",
-            &["a", "b"],
-            &[],
-        ));
+    fn segments_that_overflow_double_precision_are_refused() {
+        let parts = |text: &str| msg(parse("s.csv", text, &["a", "b"], &[]));
+        let m = parts("a,b\n0,0\n1e-300,1e300\n1,1e300\n");
         assert!(
-            m.contains("s.csv") && m.contains("line 2 to line 3") && m.contains("too steep"),
+            m.contains("s.csv, line 3:")
+                && m.contains("between lines 2 and 3")
+                && m.contains("`b` 0 -> 1e300 over `a` 0 -> 1e-300")
+                && m.contains("its slope overflows"),
             "{m}"
         );
-        // Finite slope, but the line's value at 0 overflows.
+        // A comment line between the rows: the lines are those of the file.
+        let m = parts("a,b\n0,0\n# c\n\n1e-300,1e300\n");
+        assert!(
+            m.contains("line 5:") && m.contains("between lines 2 and 5"),
+            "{m}"
+        );
+        // Finite slope and intercept, but the line overflows at the second point.
+        let m = parts("a,b\n1,0\n3,1.5e308\n");
+        assert!(m.contains("extended to 0"), "{m}");
+        // Finite slope, the intercept overflows.
+        let m = parts("a,b\n1e300,0\n1.00001e300,1e305\n");
+        assert!(m.contains("extended to 0"), "{m}");
+        // The span of the abscissae overflows.
+        let m = parts("a,b\n-1e308,0\n1e308,1\n");
+        assert!(m.contains("difference of its values overflows"), "{m}");
+        assert!(parse("s.csv", "a,b\n0,0\n1e-9,1e6\n", &["a", "b"], &[]).is_ok());
+        let e = check_points("p", &[0.0, 1e-300], &[0.0, 1e300]).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("points 1 (0, 0) and 2 (1e-300, 1e300)"),
+            "{e}"
+        );
+        assert!(check_points("p", &[0.0, 1.0], &[-1e300, 1e300]).is_ok());
+    }
+
+    /// A row error after a comment line names the row's own line.
+    #[test]
+    fn row_errors_after_comment_lines_name_their_own_line() {
         let m = msg(parse(
             "s.csv",
-            "a,b\n1e300,0\n1.00001e300,1e305\n",
+            "a,b\n0,0\n# c\n# d\nx,1\n",
             &["a", "b"],
             &[],
         ));
-        assert!(m.contains("line 2 to line 3"), "{m}");
-        assert!(parse("s.csv", "a,b\n0,0\n1e-9,1e6\n", &["a", "b"], &[]).is_ok());
-        let e = check_points("p", &[0.0, 1e-300], &[0.0, 1e300]).unwrap_err();
-        assert!(e.to_string().contains("point 1 to point 2"), "{e}");
-        assert!(check_points("p", &[0.0, 1.0], &[-1e300, 1e300]).is_ok());
+        assert!(m.contains("line 5"), "{m}");
+        let m = msg(parse("s.csv", "a,b\n1,0\n#\n0.5,1\n", &["a", "b"], &[]));
+        assert!(m.contains("line 4") && m.contains("0.5 follows 1"), "{m}");
     }
 
     #[test]

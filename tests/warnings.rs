@@ -122,10 +122,10 @@ fn a_decreasing_damper_table_is_refused_with_its_rows_and_the_sign_convention() 
     assert!(!err.contains("data rows 1 and 2"), "{err}");
 }
 
-/// A spring that rises by 1e300 N over 1e-300 m has a slope that overflows double precision
-/// (before, it was accepted and its forces were NaN): refused by check, run and sweep with its
-/// file, lines and values, nothing written. A decreasing table's values are printed in their
-/// shortest form, not as 300 digits.
+/// A spring that rises by 1e300 N over 1e-300 m has a slope that overflows double precision:
+/// refused by check, run and sweep with its file, lines and values, nothing written; so is a
+/// road profile with such a segment. A decreasing table's values are printed in their shortest
+/// form, not as 300 digits.
 #[test]
 fn a_table_too_steep_for_double_precision_is_refused_with_its_lines() {
     let steep = "deflection_m,force_n\n-0.3,-30000\n0,0\n1e-300,1e300\n0.3,1e300\n";
@@ -140,15 +140,26 @@ fn a_table_too_steep_for_double_precision_is_refused_with_its_lines() {
             dir.path(),
             args,
             &[
-                "spring.csv",
-                "line 4",
-                "from line 3 to line 4",
-                "from 0 to 1e300",
-                "too steep for double precision",
+                "spring.csv, line 4:",
+                "between lines 3 and 4",
+                "`force_n` 0 -> 1e300 over `deflection_m` 0 -> 1e-300",
+                "cannot be evaluated in double precision: its slope overflows",
             ],
         );
     }
     assert!(!dir.path().join("out").exists());
+    let rest = "[road]\nkind = \"profile\"\nfile = \"p.csv\"\n";
+    let profile = "distance_m,left_m\n0,0\n# a comment line\n1e-300,1e300\n";
+    let dir = dir_with(&scenario("1.0e5", "1000.0", rest), &[("p.csv", profile)]);
+    refused(
+        dir.path(),
+        &["check", "s.toml"],
+        &[
+            "p.csv, line 4:",
+            "between lines 2 and 4",
+            "its slope overflows",
+        ],
+    );
     let falling = "deflection_m,force_n\n-0.3,-30000\n-1e-300,-1e300\n0.3,30000\n";
     let dir = dir_with(&toml, &[("spring.csv", falling)]);
     refused(

@@ -6,8 +6,9 @@
 //! (FSAL: it is the next step's first), the embedded fourth-order solution for the error
 //! estimate and the fourth-order continuous extension for dense output.
 //!
-//! **Step control.** The error of a step is the root mean square over the 14 state components of
-//! `err_i / (atol + rtol max(|y0_i|, |y1_i|))`; a step with error `<= 1` is accepted. The next
+//! **Step control.** The error of a step is the largest over the 14 state components of
+//! `|err_i| / (atol + rtol max(|y0_i|, |y1_i|))` (the maximum, not Hairer's root mean square,
+//! so that every component stays within its tolerance; see docs/model.md); a step with error `<= 1` is accepted. The next
 //! step is `h / fac` with the PI controller of Hairer's code: `fac = err^0.17 / err_prev^0.04 /
 //! 0.9`, limited to `[1/10, 5]` (at most five times longer, at most ten times shorter); after a
 //! rejection the step may not grow. `err_prev` is the error of the last accepted step (at least
@@ -26,9 +27,10 @@
 //! hair on the old side) is not an event.
 //!
 //! **Output.** The observer of the run (the summary) sees the initial sample, every accepted
-//! step's end, and the points of its grid and the extremes of the seven displacements inside
-//! each step, taken from the dense output (an extreme is where the dense velocity changes sign,
-//! located by bisection). Every [`GridFeed`] (history, comfort filters) sees the times of its own
+//! step's end, and the points of its grid and the extremes of the seven displacements and the
+//! four tyre forces inside each step, taken from the dense output (a displacement's extreme is
+//! where the dense velocity changes sign, located by bisection; a tyre force's is refined from
+//! the quarter points, see [`Run::extremes`]). Every [`GridFeed`] (history, comfort filters) sees the times of its own
 //! grid, also from the dense output. Each sample inside a step costs one evaluation of the
 //! equations of motion (for its derivative and corner record), counted apart from the method's.
 
@@ -223,7 +225,7 @@ pub fn integrate<O: Observer + ?Sized, W: Switches>(
     // One copy of the loop per model variant, chosen here once.
     macro_rules! run_as {
         ($exact:literal, $stops:literal) => {
-            Run::<$exact, $stops>::new(model, settings, switches.count()).solve(
+            Run::<$exact, $stops>::new(model, settings, switches.count(), stream.grid).solve(
                 y0,
                 t_end,
                 breakpoints,
@@ -242,7 +244,7 @@ pub fn integrate<O: Observer + ?Sized, W: Switches>(
 }
 
 impl<'m, const EXACT: bool, const STOPS: bool> Run<'m, EXACT, STOPS> {
-    fn new(model: &'m Model, settings: &Settings, switches: usize) -> Self {
+    fn new(model: &'m Model, settings: &Settings, switch_count: usize, grid: OutputGrid) -> Self {
         Run {
             model,
             settings: *settings,
@@ -257,8 +259,8 @@ impl<'m, const EXACT: bool, const STOPS: bool> Run<'m, EXACT, STOPS> {
             tyre_end: (f64::NAN, [0.0; 4]),
             y1: [0.0; NSTATE],
             dense: Dense::default(),
-            sides: Vec::with_capacity(switches),
-            stream_grid: OutputGrid::new(1.0, 0.0),
+            sides: Vec::with_capacity(switch_count),
+            stream_grid: grid,
             stream_next: 0,
             prev: Prev {
                 t: 0.0,
@@ -287,7 +289,10 @@ struct Run<'m, const EXACT: bool, const STOPS: bool> {
     k: [State; 7],
     rec_end: CornerRecord,
     unused: CornerRecord,
-    /// The time of the last step's end and the tyre forces [`Run::extremes`] found there.
+    /// The tyre forces [`Run::extremes`] computed at the end of the last accepted step and the
+    /// time they were computed for (`t + h` as computed there, which may be an ulp from the
+    /// step's end; they are reused only when the next step starts at exactly that time, so that
+    /// the forces are bit for bit those computed afresh). NaN before the first step.
     tyre_end: (f64, [f64; 4]),
     y1: State,
     dense: Dense,
@@ -321,7 +326,6 @@ impl<const EXACT: bool, const STOPS: bool> Run<'_, EXACT, STOPS> {
         feeds: &mut [GridFeed<'_>],
     ) -> Result<(State, Stats)> {
         let observer = stream.observer;
-        self.stream_grid = stream.grid;
         let mut t = 0.0;
         let mut y = y0;
         check_finite(0.0, &y)?;
@@ -763,8 +767,11 @@ impl<const EXACT: bool, const STOPS: bool> Run<'_, EXACT, STOPS> {
     /// Times inside the step (farther than `tol` from its ends) where a displacement or a tyre
     /// force has an extreme on the dense output: a displacement where its velocity changes sign
     /// (checked at quarter steps, then bisected to 1e-6 of the step), a tyre force where its
-    /// value at an interior quarter point passes both neighbours (then refined by golden-section
-    /// search to 1e-6 of the step). Sorted.
+    /// value at an interior quarter point passes both neighbours (then moved to the vertex of
+    /// the parabola through the three). Sorted.
+    ///
+    /// Must be called once for every accepted step, in order, and for no other: it keeps the
+    /// tyre forces at the step's end for the next call.
     fn extremes(
         &mut self,
         t: f64,
