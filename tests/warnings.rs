@@ -45,6 +45,16 @@ fn vdyn_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
     )
 }
 
+/// The one warning of `warnings` that contains `marker` (asserted to be exactly one) holds every
+/// one of `parts`.
+fn the_one_warning(warnings: &[String], marker: &str, parts: &[&str]) {
+    let found: Vec<&String> = warnings.iter().filter(|w| w.contains(marker)).collect();
+    assert_eq!(found.len(), 1, "`{marker}` in {warnings:?}");
+    for part in parts {
+        assert!(found[0].contains(part), "no `{part}` in {found:?}");
+    }
+}
+
 /// `vdyn ARGS` in `dir` exits 2 with every one of `parts` in its message; the message.
 fn refused(dir: &Path, args: &[&str], parts: &[&str]) -> String {
     let (code, _, err) = vdyn_in(dir, args);
@@ -261,18 +271,13 @@ fn a_feature_the_wheels_never_reach_is_warned_about() {
     };
     let dir = dir_with(&scenario("1.0e5", "1000.0", &road(100.0)), &[]);
     let (err, warnings) = run_warnings(dir.path());
-    let never: Vec<&String> = warnings
-        .iter()
-        .filter(|w| w.contains("the wheels never reach the road feature"))
-        .collect();
-    assert_eq!(never.len(), 1, "{warnings:?}");
-    assert!(
-        never[0].contains("starts at road distance 100.000 m"),
-        "{never:?}"
-    );
-    assert!(
-        never[0].contains("front wheels reach road distance 10.000 m"),
-        "{never:?}"
+    the_one_warning(
+        &warnings,
+        "the wheels never reach the road feature",
+        &[
+            "starts at road distance 100.000 m",
+            "front wheels reach road distance 10.000 m",
+        ],
     );
     assert!(
         err.contains("warning: ") && err.contains("never reach"),
@@ -301,20 +306,17 @@ fn driving_past_the_end_of_a_profile_is_warned_about() {
                 [run]\nspeed_kmh = 36.0\nduration = 1.0\n";
     let dir = dir_with(&scenario("1.0e5", "1000.0", rest), &[("p.csv", profile)]);
     let (_, warnings) = run_warnings(dir.path());
-    let past: Vec<&String> = warnings
-        .iter()
-        .filter(|w| w.contains("drive past the end"))
-        .collect();
-    assert_eq!(past.len(), 1, "{warnings:?}");
-    for part in [
-        "sampled road profile",
-        "both tracks",
-        "road distance 7.000 m",
-        "t = 0.700 s",
-        "held",
-    ] {
-        assert!(past[0].contains(part), "no `{part}` in {past:?}");
-    }
+    the_one_warning(
+        &warnings,
+        "drive past the end",
+        &[
+            "sampled road profile",
+            "both tracks",
+            "road distance 7.000 m",
+            "t = 0.700 s",
+            "held",
+        ],
+    );
     // Up to 0.5 s the wheels stay on it (front at 5 m).
     let short = rest.replace("duration = 1.0", "duration = 0.5");
     let dir = dir_with(&scenario("1.0e5", "1000.0", &short), &[("p.csv", profile)]);
