@@ -76,7 +76,7 @@ fn run_warnings(dir: &Path) -> (String, Vec<String>) {
         .as_array()
         .unwrap_or_else(|| panic!("summary.json has no `warnings` array: {json}"))
         .iter()
-        .map(|w| w.as_str().unwrap().to_string())
+        .map(|w| w["message"].as_str().unwrap().to_string())
         .collect();
     (err, warnings)
 }

@@ -1,5 +1,7 @@
-//! Warnings: inputs that run, but whose results may not mean what they seem. Each is one
-//! sentence; the binary prints them as `warning: ...` and `summary.json` lists them.
+//! Warnings: inputs that run, but whose results may not mean what they seem. Each is a
+//! [`Warning`]: a stable [`WarningKind`], one sentence, and the fields its kind has (wheel,
+//! element, value, limit); the binary prints the sentence as `warning: ...`, `summary.json` and
+//! every sweep case list the objects.
 //!
 //! Some are known before the run from the scenario and the static equilibrium
 //! ([`before_run`]): a stop engaged at rest, an element resting outside its table, a road
@@ -14,6 +16,123 @@ use crate::integrate::{Interval, Method, Observer, Sample};
 use crate::model::road::rear_distance;
 use crate::model::Feature;
 use crate::sim::Simulation;
+use serde::{Deserialize, Serialize};
+
+/// What a warning is about: a stable snake_case name that scripts may match on (listed in
+/// docs/outputs.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WarningKind {
+    /// The wheels (or the rear wheels) never reach the road feature.
+    FeatureNotReached,
+    /// The front wheels drive past the end of a sampled road profile.
+    PastProfileEnd,
+    /// A curve evaluated during the run far beyond its table.
+    Extrapolation,
+    /// A road feature passed in too few RK4 steps.
+    CoarseStep,
+    /// A bump or rebound stop engaged with the vehicle at rest.
+    StopEngagedAtRest,
+    /// An element resting outside its table at static equilibrium.
+    RestOutsideTable,
+    /// An input that runs but looks physically wrong (a mode frequency or damping out of the
+    /// usual range, too few history rows).
+    Implausible,
+}
+
+impl WarningKind {
+    /// Every kind, in the order of the docs.
+    pub const ALL: [WarningKind; 7] = [
+        WarningKind::FeatureNotReached,
+        WarningKind::PastProfileEnd,
+        WarningKind::Extrapolation,
+        WarningKind::CoarseStep,
+        WarningKind::StopEngagedAtRest,
+        WarningKind::RestOutsideTable,
+        WarningKind::Implausible,
+    ];
+
+    /// The kind's name, as in `summary.json`, `sweep.json` and `sweep.csv`.
+    pub fn name(self) -> &'static str {
+        match self {
+            WarningKind::FeatureNotReached => "feature_not_reached",
+            WarningKind::PastProfileEnd => "past_profile_end",
+            WarningKind::Extrapolation => "extrapolation",
+            WarningKind::CoarseStep => "coarse_step",
+            WarningKind::StopEngagedAtRest => "stop_engaged_at_rest",
+            WarningKind::RestOutsideTable => "rest_outside_table",
+            WarningKind::Implausible => "implausible",
+        }
+    }
+}
+
+impl std::fmt::Display for WarningKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// One warning: its kind, a sentence, and the fields its kind has. In JSON an object
+/// `{ "kind", "message", "wheel"?, "element"?, "value"?, "limit"? }` (absent fields left out).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Warning {
+    /// What it is about.
+    pub kind: WarningKind,
+    /// One sentence for people.
+    pub message: String,
+    /// The wheel it concerns, 1 to 4 in the paper's order (1 FL, 2 RL, 3 FR, 4 RR).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheel: Option<usize>,
+    /// The element or quantity it concerns (`front spring`, `bump stop`, `road`, ...).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub element: Option<String>,
+    /// The value found, in the unit of the message.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub value: Option<f64>,
+    /// The limit it was compared with, in the same unit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limit: Option<f64>,
+}
+
+impl Warning {
+    /// A warning of `kind` with `message` and no fields yet.
+    pub fn new(kind: WarningKind, message: String) -> Warning {
+        Warning {
+            kind,
+            message,
+            wheel: None,
+            element: None,
+            value: None,
+            limit: None,
+        }
+    }
+
+    /// The same, about wheel `corner` (0-based; stored 1-based).
+    pub fn at_corner(mut self, corner: usize) -> Warning {
+        self.wheel = Some(corner + 1);
+        self
+    }
+
+    /// The same, about `element`.
+    pub fn element(mut self, element: impl Into<String>) -> Warning {
+        self.element = Some(element.into());
+        self
+    }
+
+    /// The same, with the value found and the limit it was compared with.
+    pub fn value(mut self, value: f64, limit: f64) -> Warning {
+        self.value = Some(value);
+        self.limit = Some(limit);
+        self
+    }
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
 
 /// Wheel names in the paper's order (1 FL, 2 RL, 3 FR, 4 RR), for messages.
 pub const WHEELS: [&str; 4] = ["front left", "rear left", "front right", "rear right"];
@@ -83,7 +202,7 @@ fn axle(i: usize) -> &'static str {
 }
 
 /// One sentence per stop that is engaged with the vehicle at rest.
-pub fn stops_engaged_at_rest(sim: &Simulation) -> Vec<String> {
+pub fn stops_engaged_at_rest(sim: &Simulation) -> Vec<Warning> {
     let r = sim.reference();
     let mut out = Vec::new();
     for i in 0..4 {
@@ -96,10 +215,18 @@ pub fn stops_engaged_at_rest(sim: &Simulation) -> Vec<String> {
         ];
         for (which, depth) in into {
             if let Some(d) = depth.filter(|d| *d > 0.0) {
-                out.push(format!(
-                    "the {which} stop of {} is engaged at rest, {d:.4} m into it",
-                    wheel(i)
-                ));
+                out.push(
+                    Warning::new(
+                        WarningKind::StopEngagedAtRest,
+                        format!(
+                            "the {which} stop of {} is engaged at rest, {d:.4} m into it",
+                            wheel(i)
+                        ),
+                    )
+                    .at_corner(i)
+                    .element(format!("{which} stop"))
+                    .value(d, 0.0),
+                );
             }
         }
     }
@@ -109,7 +236,7 @@ pub fn stops_engaged_at_rest(sim: &Simulation) -> Vec<String> {
 /// The warnings known before the run: stops engaged at rest, elements resting outside their
 /// tables, road features never reached or passed in too few steps, a profile that ends before
 /// the run does.
-pub fn before_run(sim: &Simulation) -> Vec<String> {
+pub fn before_run(sim: &Simulation) -> Vec<Warning> {
     let mut out = stops_engaged_at_rest(sim);
     out.extend(outside_at_rest(sim));
     out.extend(road_reach(sim));
@@ -118,12 +245,12 @@ pub fn before_run(sim: &Simulation) -> Vec<String> {
 
 /// The warnings known after the run, from the extremes it recorded: curves evaluated far
 /// beyond their tables.
-pub fn after_run(sim: &Simulation, extremes: &Extremes) -> Vec<String> {
+pub fn after_run(sim: &Simulation, extremes: &Extremes) -> Vec<Warning> {
     far_extrapolation(sim, extremes)
 }
 
 /// One sentence per element evaluated outside its table with the vehicle at rest.
-fn outside_at_rest(sim: &Simulation) -> Vec<String> {
+fn outside_at_rest(sim: &Simulation) -> Vec<Warning> {
     let r = sim.reference();
     let mut out = Vec::new();
     for (i, s) in sim.model.suspensions().iter().enumerate() {
@@ -132,13 +259,22 @@ fn outside_at_rest(sim: &Simulation) -> Vec<String> {
             if let Element::Table(c) = e {
                 if c.is_outside(q) {
                     let (lo, hi) = c.range();
-                    out.push(format!(
-                        "{} rests outside its {} {what} table: {quantity} {q:.4} {unit} at \
-                         static equilibrium, the table covers [{lo}, {hi}] {unit}, so its force \
-                         there is extrapolated",
-                        wheel(i),
-                        axle(i)
-                    ));
+                    let end = if q < lo { lo } else { hi };
+                    out.push(
+                        Warning::new(
+                            WarningKind::RestOutsideTable,
+                            format!(
+                                "{} rests outside its {} {what} table: {quantity} {q:.4} {unit} \
+                                 at static equilibrium, the table covers [{lo}, {hi}] {unit}, \
+                                 so its force there is extrapolated",
+                                wheel(i),
+                                axle(i)
+                            ),
+                        )
+                        .at_corner(i)
+                        .element(format!("{} {what}", axle(i)))
+                        .value(q, end),
+                    );
                 }
             }
         };
@@ -196,7 +332,7 @@ fn feature_length(f: &Feature) -> Option<(f64, &'static str)> {
 /// Road warnings: the feature never reached by the front (or the rear) wheels, a sampled
 /// profile whose end the front wheels pass, a feature passed in fewer than
 /// [`MIN_STEPS_PER_FEATURE`] RK4 steps.
-fn road_reach(sim: &Simulation) -> Vec<String> {
+fn road_reach(sim: &Simulation) -> Vec<Warning> {
     let s = &sim.scenario;
     let run = &s.run;
     let v = run.speed();
@@ -212,15 +348,26 @@ fn road_reach(sim: &Simulation) -> Vec<String> {
          distance {front_end:.3} m, the rear wheels {rear_end:.3} m",
         run.speed_kmh, run.duration
     );
+    let not_reached = |message: String, reach: f64| {
+        Warning::new(WarningKind::FeatureNotReached, message)
+            .element("road")
+            .value(reach, first)
+    };
     if front_end < first {
-        out.push(format!(
-            "the wheels never reach the road feature, which starts at road distance {first:.3} \
-             m: {travel}"
+        out.push(not_reached(
+            format!(
+                "the wheels never reach the road feature, which starts at road distance \
+                 {first:.3} m: {travel}"
+            ),
+            front_end,
         ));
     } else if rear_end < first {
-        out.push(format!(
-            "the rear wheels never reach the road feature, which starts at road distance \
-             {first:.3} m: {travel}"
+        out.push(not_reached(
+            format!(
+                "the rear wheels never reach the road feature, which starts at road distance \
+                 {first:.3} m: {travel}"
+            ),
+            rear_end,
         ));
     }
     if let Feature::Profile { .. } = &s.road.feature {
@@ -233,25 +380,39 @@ fn road_reach(sim: &Simulation) -> Vec<String> {
                 [one] => format!("its {} track", one.0),
                 _ => "both tracks".to_string(),
             };
-            out.push(format!(
-                "the front wheels drive past the end of the sampled road profile ({on}) at road \
-                 distance {end:.3} m (t = {:.3} s); from there on its last elevation is held \
-                 constant ({travel})",
-                end / v
-            ));
+            out.push(
+                Warning::new(
+                    WarningKind::PastProfileEnd,
+                    format!(
+                        "the front wheels drive past the end of the sampled road profile ({on}) \
+                         at road distance {end:.3} m (t = {:.3} s); from there on its last \
+                         elevation is held constant ({travel})",
+                        end / v
+                    ),
+                )
+                .element("road")
+                .value(front_end, end),
+            );
         }
     }
     if let (Method::Rk4, Some((length, what))) = (run.integrator, feature_length(&s.road.feature)) {
         let steps = length / v / run.step;
         if v > 0.0 && front_end >= first && steps < MIN_STEPS_PER_FEATURE {
-            out.push(format!(
-                "at {} km/h the {what} ({length} m) is passed in {steps:.1} RK4 steps of {} s, \
-                 fewer than {MIN_STEPS_PER_FEATURE}: the wheel input is resolved coarsely (a \
-                 run.step of at most {:.3e} s gives {MIN_STEPS_PER_FEATURE})",
-                run.speed_kmh,
-                run.step,
-                length / v / MIN_STEPS_PER_FEATURE
-            ));
+            out.push(
+                Warning::new(
+                    WarningKind::CoarseStep,
+                    format!(
+                        "at {} km/h the {what} ({length} m) is passed in {steps:.1} RK4 steps of \
+                         {} s, fewer than {MIN_STEPS_PER_FEATURE}: the wheel input is resolved \
+                         coarsely (a run.step of at most {:.3e} s gives {MIN_STEPS_PER_FEATURE})",
+                        run.speed_kmh,
+                        run.step,
+                        length / v / MIN_STEPS_PER_FEATURE
+                    ),
+                )
+                .element(what)
+                .value(steps, MIN_STEPS_PER_FEATURE),
+            );
         }
     }
     out
@@ -298,7 +459,7 @@ fn farthest(evaluations: &[(usize, &Element, f64, f64)]) -> Option<Farthest> {
 /// One sentence per axle and element (spring, damper, bump stop, rebound stop) evaluated
 /// during the run beyond its table by more than [`FAR_EXTRAPOLATION`] of the table's span,
 /// with its farthest evaluation.
-fn far_extrapolation(sim: &Simulation, x: &Extremes) -> Vec<String> {
+fn far_extrapolation(sim: &Simulation, x: &Extremes) -> Vec<Warning> {
     let s = sim.model.suspensions();
     let mut out = Vec::new();
     for (axle_name, corners) in [("front", [0, 2]), ("rear", [1, 3])] {
@@ -334,18 +495,26 @@ fn far_extrapolation(sim: &Simulation, x: &Extremes) -> Vec<String> {
             ("rebound stop", "a penetration", "m", rebounds),
         ] {
             if let Some(f) = farthest(&evaluations) {
-                out.push(format!(
-                    "the {axle_name} {what} was evaluated at {quantity} of {:.3} {unit} (at \
-                     wheel {}, {}), its table ends at {} {unit}: extrapolated {:.3} {unit} \
-                     beyond it, {:.1}% of the table's span (warned beyond {:.0}%)",
-                    f.at,
-                    f.corner + 1,
-                    WHEELS[f.corner],
-                    f.end,
-                    (f.at - f.end).abs(),
-                    100.0 * f.share,
-                    100.0 * FAR_EXTRAPOLATION
-                ));
+                out.push(
+                    Warning::new(
+                        WarningKind::Extrapolation,
+                        format!(
+                            "the {axle_name} {what} was evaluated at {quantity} of {:.3} {unit} \
+                             (at wheel {}, {}), its table ends at {} {unit}: extrapolated {:.3} \
+                             {unit} beyond it, {:.1}% of the table's span (warned beyond {:.0}%)",
+                            f.at,
+                            f.corner + 1,
+                            WHEELS[f.corner],
+                            f.end,
+                            (f.at - f.end).abs(),
+                            100.0 * f.share,
+                            100.0 * FAR_EXTRAPOLATION
+                        ),
+                    )
+                    .at_corner(f.corner)
+                    .element(format!("{axle_name} {what}"))
+                    .value(f.at, f.end),
+                );
             }
         }
     }

@@ -141,7 +141,6 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
         );
     }
     for w in vdyn::analysis::warnings::before_run(&sim) {
-        println!("warning: {w}");
         eprintln!("warning: {w}");
     }
     match &sim.stability {

@@ -78,6 +78,6 @@ pub const WHEELS: [&str; 4] = ["front left", "rear left", "front right", "rear r
 
 /// One sentence per stop that is engaged with the vehicle at rest (a subset of the warnings of
 /// [`vdyn::analysis::warnings::before_run`], for the commands that do not run the model).
-pub fn stops_engaged_at_rest(sim: &vdyn::Simulation) -> Vec<String> {
+pub fn stops_engaged_at_rest(sim: &vdyn::Simulation) -> Vec<vdyn::analysis::warnings::Warning> {
     vdyn::analysis::warnings::stops_engaged_at_rest(sim)
 }

@@ -142,9 +142,9 @@ pub struct Summary {
     /// `[comfort] points`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub comfort: Option<super::comfort::Comfort>,
-    /// Inputs that ran but whose results may not mean what they seem, one sentence each
-    /// (see [`crate::analysis::warnings`]); empty when there are none.
-    pub warnings: Vec<String>,
+    /// Inputs that ran but whose results may not mean what they seem, each a kind, a sentence
+    /// and its fields (see [`crate::analysis::warnings`]); empty when there are none.
+    pub warnings: Vec<crate::analysis::warnings::Warning>,
 }
 
 /// Accumulates a [`Summary`] over every step; also stops a run whose state is no longer finite.
