@@ -1,5 +1,6 @@
 //! ISO 8608 random road profiles: the displacement PSD of a road class, the coherence of the two
-//! wheel tracks, and the synthesis of a seeded realisation as a sum of cosines.
+//! wheel tracks, and the synthesis of a seeded realisation as a sum of cosines (evaluated by an
+//! inverse FFT, see [`Iso8608::generate`]).
 //!
 //! ISO 8608:2016 Eq. (4): `Gd(n) = Gd(n0) (n / n0)^-w`, `n0 = 0.1` cycles/m, `Gd` the one-sided
 //! displacement PSD in m^2 per cycle/m (m^3). The classes A..H have geometric-mean `Gd(n0)` of
@@ -37,10 +38,6 @@ pub const FADE_LENGTH: f64 = 5.0;
 /// Samples per shortest wavelength: the default spacing is `1 / (SAMPLES_PER_WAVELENGTH n_max)`,
 /// and a spacing coarser than that is an error.
 pub const SAMPLES_PER_WAVELENGTH: f64 = 10.0;
-
-/// Recurrence block: every this many samples each cosine is evaluated afresh (see
-/// [`Iso8608::generate`]).
-const BLOCK: usize = 64;
 
 /// An ISO 8608 road class, A (0) .. H (7).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -245,63 +242,48 @@ impl Iso8608 {
 
     /// Generate both tracks for a vehicle of track `track` (m) on `[0, length]`.
     ///
-    /// Each track is `Re sum_k C_k exp(i theta_k(s))`, `theta_k = 2 pi n_k s`, with
-    /// `C_k = A_k e^{i phi_k}` (left) and `A_k (rho_k e^{i phi_k} + sqrt(1 - rho_k^2)
-    /// e^{i psi_k})` (right). Each term obeys the exact recurrence `y_{j+1} = 2 cos(delta_k)
-    /// y_j - y_{j-1}` between samples (`delta_k = 2 pi n_k h`); every [`BLOCK`] samples it is
-    /// evaluated afresh with `libm`'s sin and cos, which bounds the recurrence's rounding drift
-    /// (relative 1e-11 at the lowest frequencies). Only IEEE arithmetic and the pure-Rust `libm`
-    /// enter the sum, in a fixed order, on one thread: the same seed gives the same bits on any
-    /// machine (the isotropic coherence goes through `puruspe`, which uses the platform's
-    /// `exp`/`ln`).
+    /// Each track is `Re sum_k C_k exp(i 2 pi n_k s)` with `C_k = A_k e^{i phi_k}` (left) and
+    /// `A_k (rho_k e^{i phi_k} + sqrt(1 - rho_k^2) e^{i psi_k})` (right). At the samples
+    /// `s_j = j h`, `h = length / m`, the phase splits as `2 pi n_k s_j = 2 pi n_c s_j +
+    /// 2 pi k j / m` with `n_c = n_min + 1/(2 length)` (the half-bin offset), so
+    /// `z_j = Re[e^{i 2 pi n_c s_j} X_{j mod m}]`, `X` the inverse DFT of length `m` of the
+    /// `C_k`: O(m log m) instead of the O(K m) of the direct sum (a 5 km road took a minute
+    /// that way). The DFT is rustfft's scalar planner: its SIMD planners pick their kernels by
+    /// the CPU they run on, and a road should not change in its last bits from one machine to
+    /// the next with the same seed (the twiddles and the isotropic coherence still go through
+    /// the platform's `sin`, `cos`, `exp`, so the bits may differ in round-off across
+    /// platforms). `K < m` always (`n_max <= 1 / (10 spacing)`); a component past `m` would
+    /// alias onto `k mod m`, which the sum does exactly.
     pub fn generate(&self, track: f64) -> Tracks {
+        use rustfft::num_complex::Complex64;
         let m = self.intervals();
-        let h = self.length / m as f64;
         let distance: Vec<f64> = (0..=m).map(|j| j as f64 * self.length / m as f64).collect();
         let n = self.frequencies();
         let (phi, psi) = self.phases();
         let dn = 1.0 / self.length;
-        let mut left = vec![0.0; m + 1];
-        let mut right = vec![0.0; m + 1];
+        let mut cl = vec![Complex64::new(0.0, 0.0); m];
+        let mut cr = cl.clone();
         for k in 0..n.len() {
             let a = (2.0 * self.gd(n[k]) * dn).sqrt();
             let rho = self.coherence_at(n[k], track);
             let (sp, cp) = libm::sincos(phi[k]);
             let (sq, cq) = libm::sincos(psi[k]);
-            let cl = (a * cp, a * sp);
             let q = (1.0 - rho * rho).max(0.0).sqrt();
-            let cr = (a * (rho * cp + q * cq), a * (rho * sp + q * sq));
-            let two_cos = 2.0 * libm::cos(2.0 * PI * n[k] * h);
-            let w = 2.0 * PI * n[k];
-            let exact = |j: usize| {
-                let (s, c) = libm::sincos(w * distance[j]);
-                (cl.0 * c - cl.1 * s, cr.0 * c - cr.1 * s)
-            };
-            let mut start = 0;
-            while start <= m {
-                let end = (start + BLOCK).min(m + 1);
-                let (mut l0, mut r0) = exact(start);
-                left[start] += l0;
-                right[start] += r0;
-                if start + 1 < end {
-                    let (mut l1, mut r1) = exact(start + 1);
-                    left[start + 1] += l1;
-                    right[start + 1] += r1;
-                    for j in start + 2..end {
-                        let l2 = two_cos * l1 - l0;
-                        let r2 = two_cos * r1 - r0;
-                        left[j] += l2;
-                        right[j] += r2;
-                        (l0, l1, r0, r1) = (l1, l2, r1, r2);
-                    }
-                }
-                start = end;
-            }
+            cl[k % m] += Complex64::new(a * cp, a * sp);
+            cr[k % m] += Complex64::new(a * (rho * cp + q * cq), a * (rho * sp + q * sq));
         }
+        let fft = rustfft::FftPlannerScalar::new().plan_fft_inverse(m);
+        fft.process(&mut cl);
+        fft.process(&mut cr);
+        let w = 2.0 * PI * (self.n_min + 0.5 * dn);
+        let mut left = vec![0.0; m + 1];
+        let mut right = vec![0.0; m + 1];
         for j in 0..=m {
+            let (s, c) = libm::sincos(w * distance[j]);
             let f = self.fade(distance[j]);
-            left[j] *= f;
-            right[j] *= f;
+            let (l, r) = (cl[j % m], cr[j % m]);
+            left[j] = f * (c * l.re - s * l.im);
+            right[j] = f * (c * r.re - s * r.im);
         }
         if self.coherence == Coherence::Identical {
             // The same sums in the same order: bit-identical already; kept explicit.
@@ -420,7 +402,7 @@ mod tests {
     }
 
     #[test]
-    fn recurrence_matches_the_direct_sum() {
+    fn the_fft_synthesis_matches_the_direct_sum_of_cosines() {
         let s = spec();
         let t = s.generate(1.7);
         let n = s.frequencies();
@@ -446,6 +428,50 @@ mod tests {
         assert_eq!(*t.left.last().unwrap(), 0.0);
         assert_eq!(t.distance.len(), 1001);
         assert_eq!(t.distance[20], 1.0);
+    }
+
+    /// A road of 5 km (100 000 samples, not a power of two; 9 750 cosines) and one whose
+    /// sample count is prime (1009) both match the direct sum:
+    /// the FFT path holds for any length, and the long road is made in a moment (the direct
+    /// sum over every sample took over a minute).
+    #[test]
+    fn long_roads_and_prime_sample_counts_match_the_direct_sum() {
+        for (length, spacing) in [(5000.0, 0.05), (50.0, 50.0 / 1009.0)] {
+            let s = Iso8608 {
+                length,
+                spacing,
+                ..spec()
+            };
+            let t = s.generate(1.5);
+            assert_eq!(t.distance.len(), s.intervals() + 1);
+            let n = s.frequencies();
+            let (phi, psi) = s.phases();
+            let dn = 1.0 / s.length;
+            let rms = s.target_rms();
+            let m = s.intervals();
+            for j in [1, 7, m / 3, m / 2 + 1, m - 1] {
+                let x = t.distance[j];
+                let (mut l, mut r) = (0.0, 0.0);
+                for k in 0..n.len() {
+                    let a = (2.0 * s.gd(n[k]) * dn).sqrt();
+                    let rho = s.coherence_at(n[k], 1.5);
+                    let th = 2.0 * PI * n[k] * x;
+                    l += a * (th + phi[k]).cos();
+                    r += a
+                        * (rho * (th + phi[k]).cos()
+                            + (1.0 - rho * rho).sqrt() * (th + psi[k]).cos());
+                }
+                let f = s.fade(x);
+                assert!(
+                    (t.left[j] - f * l).abs() < 1e-10 * rms,
+                    "{length} m left {j}"
+                );
+                assert!(
+                    (t.right[j] - f * r).abs() < 1e-10 * rms,
+                    "{length} m right {j}"
+                );
+            }
+        }
     }
 
     #[test]
