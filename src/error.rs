@@ -158,12 +158,11 @@ pub enum Error {
         message: String,
     },
 
-    /// A sample rate below what the ISO 2631-1 weighting filters are made for.
-    #[error(
-        "a sample rate of {rate_hz} Hz is below the {min_hz} Hz the ISO 2631-1 weighting \
-         filters need (a step of at most 1 ms)"
-    )]
-    SampleRate { rate_hz: f64, min_hz: f64 },
+    /// A sample rate the ISO 2631-1 weighting filters cannot run at: not finite, below what
+    /// they are made for, or (for a file) past what a bounded evaluation allows; `message`
+    /// says which.
+    #[error("a sample rate of {rate_hz} Hz {message}")]
+    SampleRate { rate_hz: f64, message: String },
 
     /// The spectral method needs a generated random road (`road.kind = "iso8608"`, whose PSD
     /// it integrates); `road` describes the scenario's road.

@@ -505,3 +505,108 @@ fn cli_help_has_an_example_and_unknown_axes_are_refused() {
         .code(2)
         .stderr(predicates::str::contains("roll"));
 }
+
+/// A file whose rows are 1e-10 s apart would need a 1 s MTVV window of 1e10 samples (80 GB):
+/// refused at its second row, before anything is allocated, with the rate and the way out.
+#[test]
+fn cli_rejects_a_file_rate_past_the_bound_before_allocating() {
+    cli_rejects(
+        &["--column", "a_xp"],
+        |p| {
+            let mut text = String::from("t,a_xp\n");
+            for k in 0..2001 {
+                text += &format!("{:e},0.5\n", k as f64 * 1e-10);
+            }
+            std::fs::write(p, text).unwrap();
+        },
+        &["bad.csv, line 3", "1e6 Hz", "--rate"],
+    );
+    cli_rejects(
+        &["--column", "a_xp", "--rate", "2e6"],
+        |p| write_csv(p, 1000.0, 2.0, 4.0, keep),
+        &["2000000 Hz", "1e6 Hz", "lower --rate"],
+    );
+}
+
+/// Rows 1e9 s apart resampled to 1 kHz would be 1e12 filter samples per row (days of work):
+/// refused at the second row.
+#[test]
+fn cli_rejects_a_file_too_sparse_to_resample() {
+    cli_rejects(
+        &["--column", "a_xp"],
+        |p| {
+            let mut text = String::from("t,a_xp\n");
+            for k in 0..11 {
+                text += &format!("{:e},0.5\n", k as f64 * 1e9);
+            }
+            std::fs::write(p, text).unwrap();
+        },
+        &["bad.csv, line 3", "1e9 s", "1e4 samples"],
+    );
+}
+
+/// An acceleration of 1e100 m/s^2 (finite) has a fourth power past double precision: the VDV
+/// would be written as infinity. Refused, naming the row and the bound.
+#[test]
+fn cli_rejects_accelerations_whose_powers_overflow() {
+    cli_rejects(
+        &["--column", "a_xp"],
+        |p| {
+            write_csv(p, 1000.0, 2.0, 4.0, |k, t, a| {
+                if k == 10 {
+                    (t, "1e100".into())
+                } else {
+                    (t, a)
+                }
+            })
+        },
+        &["bad.csv, line 12", "1e100", "1e50"],
+    );
+}
+
+/// `--rate inf` is said to be not finite (it was called "below 1000 Hz").
+#[test]
+fn cli_rejects_an_infinite_rate_as_not_finite() {
+    cli_rejects(
+        &["--column", "a_xp", "--rate", "inf"],
+        |p| write_csv(p, 1000.0, 2.0, 4.0, keep),
+        &["--rate", "not a finite rate"],
+    );
+}
+
+/// A header that names a column twice is refused with both positions (the first was used).
+#[test]
+fn cli_rejects_a_column_named_twice() {
+    cli_rejects(
+        &["--column", "a_xp"],
+        |p| {
+            let mut text = String::from("t,a_xp,a_xp\n");
+            for k in 0..=2000 {
+                text += &format!("{},0.5,1.0\n", k as f64 / 1000.0);
+            }
+            std::fs::write(p, text).unwrap();
+        },
+        &["bad.csv, line 1", "`a_xp` twice", "column 2 and column 3"],
+    );
+}
+
+/// `--json` naming the input file is refused; the input is left as it was.
+#[test]
+fn cli_refuses_to_write_its_json_over_the_input() {
+    let dir = TempDir::new().unwrap();
+    let csv = dir.path().join("history.csv");
+    write_csv(&csv, 1000.0, 2.0, 4.0, keep);
+    let before = std::fs::read(&csv).unwrap();
+    let out = vdyn()
+        .current_dir(dir.path())
+        .args(["comfort", "--column", "a_xp", "--json", "./history.csv"])
+        .arg(&csv)
+        .assert()
+        .code(2);
+    let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+    assert!(
+        stderr.contains("--json") && stderr.contains("input file"),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read(&csv).unwrap(), before);
+}

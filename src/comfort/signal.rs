@@ -15,6 +15,21 @@ pub const MIN_DURATION_S: f64 = super::metrics::MTVV_TAU_S;
 /// Relative tolerance on the steps of `t`: every step must equal the first within this.
 pub const STEP_TOLERANCE: f64 = 0.01;
 
+/// The highest rate a file is evaluated at, Hz: the weightings' MTVV window of 1 s holds one
+/// sample per `1 / rate`, so this bounds its memory (8 MB). A file sampled faster is
+/// resampled with `--rate`.
+pub const MAX_RATE_HZ: f64 = 1.0e6;
+
+/// The most filter samples one interval of the file may be resampled into: a file whose rate
+/// is more than this many times below the filter's holds nothing of the weightings' band
+/// (0.1 to 400 Hz), and the bound keeps the work proportional to the file's length.
+pub const MAX_UPSAMPLING: f64 = 1.0e4;
+
+/// Accelerations beyond this magnitude are refused, m/s^2: the fourth powers summed for the
+/// VDV (ISO 2631-1 Eq. (5)) would overflow double precision near 1e77, and no measured or
+/// simulated ride comes within many orders of it.
+pub const MAX_ACCELERATION: f64 = 1.0e50;
+
 /// What is evaluated: a column of a file, on an axis, at a rate.
 #[derive(Debug, Clone)]
 pub struct CsvSignal {
@@ -91,6 +106,20 @@ impl Resampler {
     }
 }
 
+/// Reject a rate past [`MAX_RATE_HZ`] (`what` says whose rate it is, `advice` what to do).
+fn check_file_rate(rate_hz: f64, what: &str, advice: &str) -> Result<()> {
+    if rate_hz > MAX_RATE_HZ {
+        return Err(Error::SampleRate {
+            rate_hz,
+            message: format!(
+                "{what} the {MAX_RATE_HZ:e} Hz a file is evaluated at (the 1 s MTVV window \
+                 would hold more samples than that): {advice}"
+            ),
+        });
+    }
+    Ok(())
+}
+
 impl CsvSignal {
     /// Read the file and evaluate the column. Errors name the file, and the line or the
     /// column: a missing column ([`Error::SignalColumn`], with the columns there are), a cell
@@ -99,6 +128,7 @@ impl CsvSignal {
     pub fn evaluate(&self) -> Result<CsvEvaluation> {
         if let Some(rate) = self.rate_hz {
             check_rate(rate)?;
+            check_file_rate(rate, "is past", "give a lower --rate")?;
         }
         let path = &self.path;
         let file = std::fs::File::open(path).map_err(|error| Error::Read {
@@ -125,6 +155,19 @@ impl CsvSignal {
                     available: headers.iter().map(str::to_string).collect(),
                 })
         };
+        for (j, name) in headers.iter().enumerate() {
+            if let Some(first) = headers.iter().take(j).position(|h| h == name) {
+                return Err(bad(
+                    Some(1),
+                    format!(
+                        "the header names `{name}` twice, as column {} and column {}: which one \
+                         is meant cannot be told",
+                        first + 1,
+                        j + 1
+                    ),
+                ));
+            }
+        }
         let (it, ix) = (find(TIME_COLUMN)?, find(&self.column)?);
 
         let mut record = csv::StringRecord::new();
@@ -167,6 +210,16 @@ impl CsvSignal {
                 }
             };
             let (t, x) = (cell(it)?, cell(ix)?);
+            if x.abs() > MAX_ACCELERATION {
+                return Err(bad(
+                    line,
+                    format!(
+                        "`{}` = {x:e} is beyond the {MAX_ACCELERATION:e} (m/s^2 or rad/s^2) \
+                         that can be evaluated: the fourth powers of the VDV would overflow",
+                        self.column
+                    ),
+                ));
+            }
             rows += 1;
             if let Some(t0) = first {
                 let dt = t - last_t;
@@ -185,6 +238,26 @@ impl CsvSignal {
                         None if check_rate(file_rate).is_ok() => (file_rate, Resampling::None),
                         None => (MIN_RATE_HZ, Resampling::RaisedToMinimum),
                     };
+                    // Both bounds before the evaluator (whose window is sized by the rate)
+                    // and the resampler (which fills every interval) exist.
+                    if resampling == Resampling::None {
+                        check_file_rate(
+                            rate,
+                            "(the file's, from its first step) is past",
+                            "resample it with --rate",
+                        )
+                        .map_err(|e| bad(line, format!("{e}")))?;
+                    }
+                    if rate * step > MAX_UPSAMPLING {
+                        return Err(bad(
+                            line,
+                            format!(
+                                "the first step of `t` is {step:e} s ({file_rate:e} Hz), more \
+                                 than {MAX_UPSAMPLING:e} samples of the filter's {rate} Hz: a \
+                                 file this sparse holds nothing of the ISO 2631-1 band"
+                            ),
+                        ));
+                    }
                     let mut eval = AxisEvaluator::for_axis(self.axis, rate)?;
                     let mut resampler =
                         (resampling != Resampling::None).then(|| Resampler::new(t0, rate));

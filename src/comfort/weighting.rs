@@ -269,17 +269,20 @@ impl WeightingFilter {
     }
 }
 
-/// Reject sample rates below [`MIN_RATE_HZ`] with [`Error::SampleRate`] (a relative 1e-9 of
-/// slack lets `1 / 0.001` pass).
+/// Reject sample rates that are not finite or below [`MIN_RATE_HZ`] with
+/// [`Error::SampleRate`] (a relative 1e-9 of slack lets `1 / 0.001` pass).
 pub fn check_rate(rate_hz: f64) -> Result<()> {
-    if rate_hz.is_finite() && rate_hz >= MIN_RATE_HZ * (1.0 - 1e-9) {
-        Ok(())
+    let message = if !rate_hz.is_finite() {
+        "is not a finite rate".to_string()
+    } else if rate_hz < MIN_RATE_HZ * (1.0 - 1e-9) {
+        format!(
+            "is below the {MIN_RATE_HZ} Hz the ISO 2631-1 weighting filters need (a step of at \
+             most 1 ms)"
+        )
     } else {
-        Err(Error::SampleRate {
-            rate_hz,
-            min_hz: MIN_RATE_HZ,
-        })
-    }
+        return Ok(());
+    };
+    Err(Error::SampleRate { rate_hz, message })
 }
 
 #[cfg(test)]

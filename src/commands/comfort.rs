@@ -11,6 +11,19 @@ pub fn run(args: &ComfortArgs) -> Result<ExitCode> {
     if let Some(rate) = args.rate {
         check_rate(rate).context("--rate")?;
     }
+    if let Some(json) = &args.json {
+        if same_file(json, &args.file) {
+            return Err(vdyn::Error::Invalid {
+                file: args.file.clone(),
+                key: "--json".into(),
+                message: format!(
+                    "names the input file itself ({}): the evaluation would overwrite it",
+                    json.display()
+                ),
+            }
+            .into());
+        }
+    }
     let signal = CsvSignal {
         path: args.file.clone(),
         column: args.column.clone(),
@@ -70,4 +83,19 @@ pub fn run(args: &ComfortArgs) -> Result<ExitCode> {
         write_atomic(path, (serde_json::to_string_pretty(&m)? + "\n").as_bytes())?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Whether `a` and `b` name one file: the same canonical path (`a` need not exist yet; its
+/// directory is canonicalised then).
+fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
+    let canonical = |p: &std::path::Path| {
+        p.canonicalize().ok().or_else(|| {
+            let dir = match p.parent() {
+                Some(d) if !d.as_os_str().is_empty() => d,
+                _ => std::path::Path::new("."),
+            };
+            Some(dir.canonicalize().ok()?.join(p.file_name()?))
+        })
+    };
+    matches!((canonical(a), canonical(b)), (Some(x), Some(y)) if x == y)
 }
