@@ -169,6 +169,50 @@ fn ensemble_coherence_is_isotropic() {
     eprintln!("worst coherence error {worst:.4}");
 }
 
+/// A PSD whose integral over `[n_min, n_max]` is more than a metre r.m.s. is refused, naming
+/// the keys and the r.m.s. it implies: by ISO 8608 Eq. (4) with w = 2 the integral is
+/// `Gd(n0) n0^2 (1/n_min - 1/n_max)`, so class C (256e-6 m^3) reaches 1 m^2 at n_min of
+/// about 2.56e-6 cycles/m. Below it (n_min = 1e-160: `Gd` overflows) every command that reads
+/// the scenario refuses it: `spectral` gave every r.m.s. as infinity.
+#[test]
+fn roads_beyond_a_metre_rms_are_refused_with_their_keys() {
+    let gd = 256e-6 * 0.1f64.powi(2);
+    let rms = |n_min: f64| (gd * (1.0 / n_min - 1.0 / 2.0)).sqrt();
+    assert!(rms(2.4e-6) > 1.0 && rms(2.7e-6) < 1.0);
+    let road = |n_min: f64| {
+        with_road(&format!(
+            "class = \"C\"\nn_min = {n_min:e}\nn_max = 2.0\nlength = 50.0"
+        ))
+    };
+    rejects(
+        &road(2.4e-6),
+        &[],
+        &["road.n_min", "road.class", "1.0", "m, more than the 1 m"],
+    );
+    // Just inside the bound the scenario is accepted (checked, not run: 50 m of road).
+    let tmp = TempDir::new().unwrap();
+    std::fs::write(tmp.path().join("ok.toml"), road(2.7e-6)).unwrap();
+    std::fs::write(tmp.path().join("tiny.toml"), road(1e-160)).unwrap();
+    vdyn()
+        .current_dir(tmp.path())
+        .args(["check", "ok.toml"])
+        .assert()
+        .success();
+    for command in ["check", "run", "spectral", "road"] {
+        let mut args = vec![command, "tiny.toml"];
+        if command != "check" {
+            args.extend(["-o", "out"]);
+        }
+        let out = vdyn().current_dir(tmp.path()).args(args).assert().code(2);
+        let err = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+        assert!(
+            err.contains("road.n_min") && err.contains("r.m.s."),
+            "{command}: {err}"
+        );
+    }
+    assert!(!tmp.path().join("out").exists());
+}
+
 #[test]
 fn the_same_seed_writes_the_same_bytes_and_another_seed_another_road() {
     let road = "class = \"B\"\nlength = 30.0\nn_max = 4.0";
@@ -279,6 +323,19 @@ fn bad_generated_roads_are_rejected_naming_the_key() {
             vec!["road.coherence", "partial"],
         ),
         ("class = \"C\"\nwaviness = 0.0", vec!["road.waviness"]),
+        // Outside the physical range (a road of 1e42 m r.m.s.; a coherence that never ended).
+        (
+            "class = \"C\"\nwaviness = 100.0",
+            vec!["road.waviness", "100", "0.5 to 5"],
+        ),
+        (
+            "class = \"C\"\nwaviness = 1e10",
+            vec!["road.waviness", "10000000000"],
+        ),
+        (
+            "class = \"C\"\nwaviness = 0.4",
+            vec!["road.waviness", "0.5 to 5"],
+        ),
         ("class = \"C\"\nlength = -5.0", vec!["road.length"]),
         ("class = \"C\"\nseed = -1", vec!["road.seed"]),
         ("class = \"C\"\nseed = 1.5", vec!["road.seed"]),

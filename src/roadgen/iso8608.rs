@@ -39,6 +39,18 @@ pub const FADE_LENGTH: f64 = 5.0;
 /// and a spacing coarser than that is an error.
 pub const SAMPLES_PER_WAVELENGTH: f64 = 10.0;
 
+/// The waviness `w` a road may have (inclusive): ISO 8608 takes w = 2; measured roads lie
+/// between about 1.5 and 3.5 (Dodds and Robson, J. Sound Vib. 31(2), 1973; Andren, Int. J.
+/// Vehicle Design 40, 2006), and this range holds them with room to spare. Beyond it the PSD
+/// is no road's, and the isotropic coherence's Bessel function of order w/2 grows costly.
+pub const WAVINESS_RANGE: (f64, f64) = (0.5, 5.0);
+
+/// The largest r.m.s. elevation a generated road may have, m ([`Iso8608::target_rms`], the
+/// square root of the PSD integrated over `[n_min, n_max]`): a road a metre r.m.s. is a
+/// terrain no wheel follows, and past it the PSD's low-frequency end (a tiny `n_min`, a steep
+/// waviness) has left the physical range, up to the overflow of `Gd` itself.
+pub const MAX_RMS: f64 = 1.0;
+
 /// An ISO 8608 road class, A (0) .. H (7).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub struct Class(u8);

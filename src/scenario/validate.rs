@@ -516,11 +516,18 @@ impl<'a> Ctx<'a> {
             })?),
             (None, Some(g)) => Level::GdN0(self.positive("road.gd_n0", g, "m^3")?),
         };
-        let waviness = self.positive(
-            "road.waviness",
-            raw.waviness.unwrap_or(defaults::ISO8608_WAVINESS),
-            "(the exponent w)",
-        )?;
+        let waviness = raw.waviness.unwrap_or(defaults::ISO8608_WAVINESS);
+        let (w_lo, w_hi) = crate::roadgen::iso8608::WAVINESS_RANGE;
+        if !(w_lo..=w_hi).contains(&waviness) {
+            return Err(self.invalid(
+                "road.waviness",
+                format!(
+                    "is {waviness}, expected the exponent w of Gd(n) = Gd(n0) (n/n0)^-w from \
+                     {w_lo} to {w_hi} (ISO 8608 takes 2; measured roads lie between about 1.5 \
+                     and 3.5)"
+                ),
+            ));
+        }
         let n_min = self.positive(
             "road.n_min",
             raw.n_min.unwrap_or(defaults::ISO8608_N_MIN),
@@ -566,6 +573,33 @@ impl<'a> Ctx<'a> {
                      allowed",
                     (length / spacing).ceil(),
                     defaults::ISO8608_MAX_SAMPLES
+                ),
+            ));
+        }
+        let spec_rms = Iso8608 {
+            level,
+            waviness,
+            n_min,
+            n_max,
+            length,
+            spacing,
+            seed: 0,
+            coherence: Coherence::Identical,
+        }
+        .target_rms();
+        let max_rms = crate::roadgen::iso8608::MAX_RMS;
+        if !(spec_rms <= max_rms) {
+            let level_key = match level {
+                Level::Class(_) => "road.class",
+                Level::GdN0(_) => "road.gd_n0",
+            };
+            return Err(self.invalid(
+                "road.n_min",
+                format!(
+                    "is {n_min} cycles/m: with {level_key}, road.waviness = {waviness} and \
+                     road.n_max = {n_max} cycles/m the road's PSD integrates to an r.m.s. \
+                     elevation of {spec_rms:.3e} m, more than the {max_rms} m a road may have \
+                     (a larger road.n_min, a smaller waviness or a lower class)"
                 ),
             ));
         }
