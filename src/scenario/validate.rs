@@ -588,7 +588,7 @@ impl<'a> Ctx<'a> {
         }
         .target_rms();
         let max_rms = crate::roadgen::iso8608::MAX_RMS;
-        if !(spec_rms <= max_rms) {
+        if spec_rms.is_nan() || spec_rms > max_rms {
             let level_key = match level {
                 Level::Class(_) => "road.class",
                 Level::GdN0(_) => "road.gd_n0",
