@@ -268,6 +268,17 @@ fn bad_contact_and_stop_input_is_exit_2_naming_the_key() {
         &[],
         &["vehicle.front.tire_radius", "positive"],
     );
+    // A radius in mm (or 1e20, which panicked in the envelope) is refused before the envelope
+    // is sized by it.
+    for radius in ["380.0", "1e20"] {
+        rejects(
+            &format!(
+                "{truck}front.tire_radius = {radius}\n[tire]\nenveloping = \"rolling-circle\"\n{run}"
+            ),
+            &[],
+            &["vehicle.front.tire_radius", "at most 3 m", "in mm"],
+        );
+    }
 }
 
 /// The bilateral runs of the paper report where their tyres pulled instead of lift-offs.

@@ -239,7 +239,21 @@ impl<'a> Ctx<'a> {
         }
         let tire_radius =
             match raw.tire_radius {
-                Some(r) => Some(self.positive(&k("tire_radius"), r, "m")?),
+                Some(r) => {
+                    let r = self.positive(&k("tire_radius"), r, "m")?;
+                    if r > crate::model::road::envelope::MAX_RADIUS {
+                        return Err(self.invalid(
+                            &k("tire_radius"),
+                            format!(
+                                "is {r} m, expected at most {} m (the largest road-vehicle \
+                                 tyres, on mining haul trucks, are about 2 m in radius; is the \
+                                 value in mm?)",
+                                crate::model::road::envelope::MAX_RADIUS
+                            ),
+                        ));
+                    }
+                    Some(r)
+                }
                 None if enveloping == Enveloping::RollingCircle => return Err(self.invalid(
                     &k("tire_radius"),
                     "missing: `tire.enveloping = \"rolling-circle\"` needs the tyre radius in m",

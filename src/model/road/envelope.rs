@@ -65,6 +65,11 @@ pub const SPACING_DIVISOR: f64 = 200.0;
 /// Most grid points an envelope may have (a 20 km track at 1 mm): more is refused rather than
 /// risking an allocation the machine cannot hold.
 pub const MAX_GRID_POINTS: usize = 20_000_000;
+/// The largest circle radius (m): a tyre's (the largest road-vehicle tyres, on mining haul
+/// trucks, are about 2 m in radius). The window of each grid point spans `2 R / dx` cells, so
+/// the radius bounds the work per point (at most 6 000 cells at 1 mm) and the table of the
+/// circle's drop.
+pub const MAX_RADIUS: f64 = 3.0;
 /// Most local maxima of one window refined.
 pub const MAX_SEEDS: usize = 8;
 /// Bracket width (m) at which a search for the contact point stops. At a smooth maximum the
@@ -121,9 +126,9 @@ impl Grid {
                 "the range [{from}, {to}] must be finite and increasing"
             )));
         }
-        if !(radius.is_finite() && radius > 0.0) {
+        if !(radius.is_finite() && radius > 0.0 && radius <= MAX_RADIUS) {
             return Err(invalid(format!(
-                "the radius {radius} m must be finite and positive"
+                "the radius {radius} m must be positive and at most {MAX_RADIUS} m"
             )));
         }
         let dx_max = MAX_SPACING.min(radius / SPACING_DIVISOR);
@@ -941,6 +946,11 @@ mod tests {
             (f64::NAN, 1.0, 0.3),
             (0.0, f64::INFINITY, 0.3),
             (0.0, 1.0, f64::NAN),
+            // A radius past the bound: 1e20 panicked (an index past the drop table), 1e7
+            // asked for 160 GB.
+            (0.0, 1.0, 1e20),
+            (0.0, 1.0, 1e7),
+            (0.0, 1.0, MAX_RADIUS * 1.001),
             (0.0, 1e9, 0.3),
             (-1e308, 1e308, 0.3),
             (1e17, 1e17 + 64.0, 0.3),
