@@ -242,6 +242,9 @@ fn modes_and_frf_commands_work_and_reject_bad_arguments() {
     for bad in [
         &["--fmin", "0"][..],
         &["--fmin", "10", "--fmax", "5"],
+        // Past the bound: at 1e150 Hz a third of the rows were NaN, written and drawn.
+        &["--fmax", "1e150"],
+        &["--fmax", "inf"],
         &["--points", "1"],
         &["--input", "wheel9"],
     ] {

@@ -126,6 +126,11 @@ where
     [ax, ay, az, qdd[6], qdd[5]]
 }
 
+/// The highest frequency a response is computed at, Hz: far above every mode of a ride model
+/// (wheel hop at 10-20 Hz) and the ISO 2631-1 band (to 80 Hz), and far below where `w^2 M`
+/// overflows the complex solve (about 1e100 Hz, which wrote NaN).
+pub const MAX_FREQUENCY_HZ: f64 = 1.0e4;
+
 /// `n` frequencies spaced logarithmically from `fmin` to `fmax` (both included).
 pub fn log_frequencies(fmin: f64, fmax: f64, n: usize) -> Vec<f64> {
     if n == 1 {

@@ -27,10 +27,13 @@ fn parse_input(text: &str, delay: f64) -> Result<FrfInput> {
 pub fn run(args: &FrfArgs) -> Result<ExitCode> {
     let sim = Simulation::prepare(Scenario::from_file(&args.scenario)?)?;
     let bad = |m: String| -> anyhow::Error { UsageError(m).into() };
-    if !(args.fmin > 0.0 && args.fmax > args.fmin && args.fmax.is_finite()) {
+    if !(args.fmin > 0.0 && args.fmax > args.fmin && args.fmax <= frf::MAX_FREQUENCY_HZ) {
         return Err(bad(format!(
-            "--fmin {} / --fmax {}: expected 0 < fmin < fmax",
-            args.fmin, args.fmax
+            "--fmin {} / --fmax {}: expected 0 < fmin < fmax <= {:e} Hz (far above every mode \
+             of a ride model and the ISO 2631-1 band; past about 1e100 Hz the solve overflows)",
+            args.fmin,
+            args.fmax,
+            frf::MAX_FREQUENCY_HZ
         )));
     }
     if args.points < 2 || args.points > 1_000_000 {
@@ -56,6 +59,19 @@ pub fn run(args: &FrfArgs) -> Result<ExitCode> {
     let freqs = frf::log_frequencies(args.fmin, args.fmax, args.points);
     let lin = vdyn::analysis::Linearisation::at_equilibrium(&sim)?;
     let resp = frf::response(&sim.model, &lin, input, sim.scenario.comfort_point, &freqs);
+    // A value that is not finite is written nowhere: the bound above keeps the solve in range,
+    // and this is the rule for every output.
+    if let Some((f, _)) = freqs
+        .iter()
+        .zip(&resp)
+        .find(|(_, r)| r.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())))
+    {
+        anyhow::bail!(
+            "{}: the frequency response at {f:e} Hz is not finite (the linearised model is \
+             singular there); nothing written",
+            args.scenario.display()
+        );
+    }
     let csv = frf::to_csv(&freqs, &resp);
     for w in super::stops_engaged_at_rest(&sim) {
         println!("note: {w}; the linearisation includes the stop as it is at rest");
