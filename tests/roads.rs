@@ -391,6 +391,33 @@ fn iri_of_sines_matches_the_golden_cars_frequency_response() {
     assert_eq!(iri::iri(&vec![0.0; 1000], 0.25), Some(0.0));
 }
 
+/// An analytic road driven for 1e5 s at 100 km/h is 2.8e6 m: 2.8e8 samples at 1 cm (over
+/// 6 GB of tracks, and a 1e8 s run asked for 2.2 TB and aborted). `vdyn road` refuses it
+/// before sampling, naming `run.duration`; `check` accepts the scenario.
+#[test]
+fn road_command_refuses_a_road_too_long_to_sample() {
+    let tmp = TempDir::new().unwrap();
+    std::fs::write(
+        tmp.path().join("long.toml"),
+        format!(
+            "{VEHICLE}[road]\nkind = \"sine\"\namplitude = 0.01\nwavelength = 5.0\n\
+             [run]\nspeed_kmh = 100.0\nduration = 1e5\n"
+        ),
+    )
+    .unwrap();
+    let out = vdyn()
+        .current_dir(tmp.path())
+        .args(["road", "long.toml", "-o", "out"])
+        .assert()
+        .code(2);
+    let err = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+    assert!(
+        err.contains("run.duration") && err.contains("2e8 samples"),
+        "{err}"
+    );
+    assert!(!tmp.path().join("out").exists());
+}
+
 #[test]
 fn road_command_reports_an_analytic_road() {
     let tmp = TempDir::new().unwrap();

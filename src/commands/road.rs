@@ -21,7 +21,7 @@ fn line(name: &str, t: &TrackReport) -> String {
 
 pub fn run(args: &RoadArgs) -> Result<ExitCode> {
     let scenario = Scenario::from_file(&args.scenario)?;
-    let tracks = roadgen::driven_tracks(&scenario);
+    let tracks = roadgen::driven_tracks(&scenario)?;
     let (report, psds) = roadgen::analyse(&scenario.name, &tracks);
     let dir = args.output.join(&scenario.name);
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;

@@ -26,6 +26,10 @@ pub const ROAD_CSV_HEADER: [&str; 3] = ["distance_m", "left_m", "right_m"];
 /// profiles): every 1 cm.
 pub const SAMPLES_PER_METRE: f64 = 100.0;
 
+/// Most samples [`driven_tracks`] takes of a road (2 000 km at 1 cm, 480 MB of tracks): a
+/// longer road is an error naming what sets its length, not an allocation that aborts.
+pub const MAX_DRIVEN_SAMPLES: f64 = 2.0e8;
+
 /// `road.csv` text of `tracks`: the header, then one row per sample, each number in the
 /// shortest form that reads back to the same `f64`.
 pub fn tracks_csv(tracks: &Tracks) -> String {
@@ -69,8 +73,9 @@ fn uniform(x: &[f64]) -> bool {
 /// `road.start`, `road.side` and `road.right_offset` applied: a profile (measured or generated)
 /// at its own samples when they are uniform, else at 1 cm over its extent; an
 /// analytic kind at 1 cm over the front axle's travel in the run
-/// (`speed * duration`, at least two samples).
-pub fn driven_tracks(scenario: &Scenario) -> Tracks {
+/// (`speed * duration`, at least two samples). More than [`MAX_DRIVEN_SAMPLES`] samples is an
+/// input error naming `run.duration` (an analytic road) or `road.file` (a non-uniform profile).
+pub fn driven_tracks(scenario: &Scenario) -> crate::Result<Tracks> {
     let road = &scenario.road;
     let (left_on, right_on) = match road.side {
         Side::Both => (true, true),
@@ -92,7 +97,7 @@ pub fn driven_tracks(scenario: &Scenario) -> Tracks {
                     .map(|&s| road.feature.eval(s - road.right_offset, true, &mut seg).0)
                     .collect()
             };
-            return Tracks {
+            return Ok(Tracks {
                 distance: x.to_vec(),
                 left: if left_on {
                     left.y().to_vec()
@@ -100,19 +105,33 @@ pub fn driven_tracks(scenario: &Scenario) -> Tracks {
                     vec![0.0; x.len()]
                 },
                 right: r,
-            };
+            });
         }
     }
-    let grid: Vec<f64> = match &road.feature {
+    let (a, b, key) = match &road.feature {
         Feature::Profile { left, .. } => {
             let x = left.x();
-            spaced(x[0], x[x.len() - 1])
+            (x[0], x[x.len() - 1], "road.file")
         }
         _ => {
             let travel = scenario.run.speed() * scenario.run.duration;
-            spaced(-road.start, travel - road.start)
+            (-road.start, travel - road.start, "run.duration")
         }
     };
+    let samples = (b - a) * SAMPLES_PER_METRE;
+    if !samples.is_finite() || samples > MAX_DRIVEN_SAMPLES {
+        return Err(crate::Error::Invalid {
+            file: scenario.source.clone(),
+            key: key.into(),
+            message: format!(
+                "gives a road of {:e} m to sample every {} m, more than the {MAX_DRIVEN_SAMPLES:e} \
+                 samples `vdyn road` takes: a shorter run or road",
+                b - a,
+                1.0 / SAMPLES_PER_METRE
+            ),
+        });
+    }
+    let grid = spaced(a, b);
     let mut segs = [0usize; 2];
     let mut left = Vec::with_capacity(grid.len());
     let mut right = Vec::with_capacity(grid.len());
@@ -120,11 +139,11 @@ pub fn driven_tracks(scenario: &Scenario) -> Tracks {
         left.push(road.track(road.start + x, false, &mut segs[0]).0);
         right.push(road.track(road.start + x, true, &mut segs[1]).0);
     }
-    Tracks {
+    Ok(Tracks {
         distance: grid,
         left,
         right,
-    }
+    })
 }
 
 /// `[a, b]` every `1 / SAMPLES_PER_METRE` m, at least two samples: `(a S + j) / S`, which for
