@@ -296,3 +296,60 @@ fn resume_merge_and_plot_refuse_what_they_cannot_complete() {
         "{err}"
     );
 }
+
+/// Every file under `dir` whose name ends `.partial` or `.previous`.
+fn leftovers(dir: &Path) -> Vec<String> {
+    names(&tree(dir))
+        .into_iter()
+        .filter(|n| n.ends_with(".partial") || n.ends_with(".previous"))
+        .collect()
+}
+
+/// `vdyn spectral` stopped by a signal while it writes its outputs exits 128 + the signal and
+/// leaves no `.partial` file (it had no handling: a Ctrl-C left `spectral.json.partial` and a
+/// quarter-gigabyte `spectral_psd.csv.partial`). The signal is sent once the first output
+/// exists as a `.partial`; the second is then being formatted or written.
+#[test]
+fn an_interrupted_spectral_run_leaves_no_partial_file() {
+    for (signal, code) in [(libc::SIGINT, 130), (libc::SIGTERM, 143)] {
+        let tmp = tempfile::TempDir::new().unwrap();
+        let d = tmp.path();
+        let scenario = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenarios/iso8608_class_c_loaded.toml");
+        let scenario = scenario.to_str().unwrap();
+        let child = spawn(
+            d,
+            &["spectral", scenario, "--points", "100000", "-o", "out"],
+        );
+        let json = d.join("out/iso8608_class_c_loaded/spectral.json.partial");
+        wait_until("spectral.json.partial", || json.exists());
+        send(&child, signal);
+        let (got, err) = finish(child);
+        assert_eq!(got, Some(code), "{err}");
+        assert!(err.contains("interrupted"), "{err}");
+        assert_eq!(leftovers(&d.join("out")), Vec::<String>::new());
+    }
+}
+
+/// `vdyn road` likewise (a Ctrl-C left `road.csv.partial`): a sine road of 10 km, 1e6 samples,
+/// signalled once `road.csv.partial` exists.
+#[test]
+fn an_interrupted_road_command_leaves_no_partial_file() {
+    for (signal, code) in [(libc::SIGINT, 130), (libc::SIGTERM, 143)] {
+        let tmp = tempfile::TempDir::new().unwrap();
+        let d = tmp.path();
+        std::fs::write(
+            d.join("long.toml"),
+            "[vehicle]\npreset = \"light-truck-loaded\"\n[road]\nkind = \"sine\"\n\
+             amplitude = 0.01\nwavelength = 5.0\n[run]\nspeed_kmh = 100.0\nduration = 360.0\n",
+        )
+        .unwrap();
+        let child = spawn(d, &["road", "long.toml", "-o", "out"]);
+        let csv = d.join("out/long/road.csv.partial");
+        wait_until("road.csv.partial", || csv.exists());
+        send(&child, signal);
+        let (got, err) = finish(child);
+        assert_eq!(got, Some(code), "{err}");
+        assert_eq!(leftovers(&d.join("out")), Vec::<String>::new());
+    }
+}

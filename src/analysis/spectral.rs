@@ -210,6 +210,10 @@ pub fn spectral(sim: &Simulation, points: usize) -> Result<Spectral> {
     let mut hl = vec![Complex::new(0.0, 0.0); nq];
     let mut hr = vec![Complex::new(0.0, 0.0); nq];
     for j in 0..n.len() {
+        if j % 4096 == 0 {
+            // A million frequencies take seconds: a signal stops them (see crate::interrupt).
+            crate::interrupt::check()?;
+        }
         let w = 2.0 * PI * f_hz[j];
         let shift = Complex::from_polar(1.0, -w * right_lag);
         let on = |b: bool| if b { 1.0 } else { 0.0 };

@@ -21,13 +21,12 @@ pub struct UsageError(pub String);
 
 /// Run a subcommand.
 pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
-    if matches!(
-        command,
-        Command::Run(_) | Command::Sweep(_) | Command::Merge(_)
-    ) {
-        // Their work polls for SIGINT and SIGTERM, stops at the next check and unwinds
-        // normally, so that nothing half-written survives (the release build aborts on panic:
-        // no Drop would run then). Other commands are short and keep the default action.
+    if !matches!(command, Command::Check(_) | Command::Modes(_)) {
+        // Every command that writes files: their work polls for SIGINT and SIGTERM (the
+        // integrators, a sweep's cases, and every write of an output file), stops at the next
+        // check and unwinds normally, so that nothing half-written survives (the release build
+        // aborts on panic: no Drop would run then). `check` and `modes` only print, and keep
+        // the default action.
         if let Err(e) = vdyn::interrupt::install() {
             eprintln!("warning: cannot catch SIGINT/SIGTERM: {e}");
         }
@@ -48,8 +47,19 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
     // command as interrupted; what was committed stays.
     match (result, vdyn::interrupt::received()) {
         (Ok(_), Some(signal)) => Err(vdyn::Error::Interrupted { signal }.into()),
+        // A failure while a signal was pending (a write stopped by it, say) ends as
+        // interrupted too: exit 128 + the signal, the failure kept in the message.
+        (Err(e), Some(signal)) if !e.chain().any(is_interruption) => {
+            Err(e.context(vdyn::Error::Interrupted { signal }))
+        }
         (result, _) => result,
     }
+}
+
+/// Whether `e` is the interruption itself.
+fn is_interruption(e: &(dyn std::error::Error + 'static)) -> bool {
+    e.downcast_ref::<vdyn::Error>()
+        .is_some_and(|v| v.signal().is_some())
 }
 
 /// 128 + the signal when a signal stopped the work (130 SIGINT, 143 SIGTERM); else 2 when the

@@ -33,6 +33,15 @@ pub fn run(args: &RoadArgs) -> Result<ExitCode> {
         roadgen::tracks_csv(&tracks).as_bytes(),
     )?);
     set.add(finished(&dir.join("road.json"), json.as_bytes())?);
+    if !args.plot {
+        // The figures of an earlier `--plot` would stand beside a road they do not show.
+        let owned = |stem: &str| matches!(stem, "road_profile" | "road_psd");
+        for f in vdyn::figures::owned_figures(&dir, &owned) {
+            set.remove(f);
+        }
+    }
+    // A signal during the work leaves the previous outputs (the staged files are removed).
+    vdyn::interrupt::check()?;
     set.commit()?;
     println!("{}: road {}", scenario.name, scenario.road_label());
     println!(

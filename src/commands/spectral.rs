@@ -42,6 +42,14 @@ pub fn run(args: &SpectralArgs) -> Result<ExitCode> {
         spectral::to_json(&scenario.name, &s)?.as_bytes(),
     )?);
     set.add(finished(&csv, spectral::to_csv(&s).as_bytes())?);
+    if !args.plot {
+        // The figures of an earlier `--plot` would stand beside results they do not show.
+        for f in vdyn::figures::owned_figures(&dir, &|stem| stem == "spectral_psd") {
+            set.remove(f);
+        }
+    }
+    // A signal during the work leaves the previous outputs (the staged files are removed).
+    vdyn::interrupt::check()?;
     set.commit()?;
     let road = scenario
         .road_generator
