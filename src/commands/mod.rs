@@ -21,12 +21,19 @@ pub struct UsageError(pub String);
 
 /// Run a subcommand.
 pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
-    if !matches!(command, Command::Check(_) | Command::Modes(_)) {
-        // Every command that writes files: their work polls for SIGINT and SIGTERM (the
-        // integrators, a sweep's cases, and every write of an output file), stops at the next
-        // check and unwinds normally, so that nothing half-written survives (the release build
-        // aborts on panic: no Drop would run then). `check` and `modes` only print, and keep
-        // the default action.
+    if matches!(
+        command,
+        Command::Run(_)
+            | Command::Sweep(_)
+            | Command::Merge(_)
+            | Command::Spectral(_)
+            | Command::Road(_)
+    ) {
+        // Their work polls for SIGINT and SIGTERM (the integrators, a sweep's cases, the
+        // spectral method's frequencies, and each before it puts its outputs in place), stops
+        // at the next check and unwinds normally, so that nothing half-written survives (the
+        // release build aborts on panic: no Drop would run then). The other commands are short
+        // or write one file atomically, and keep the default action.
         if let Err(e) = vdyn::interrupt::install() {
             eprintln!("warning: cannot catch SIGINT/SIGTERM: {e}");
         }
