@@ -183,9 +183,13 @@ pub struct RunArgs {
     /// Output directory; each scenario writes to DIR/<name>/.
     #[arg(short, long, value_name = "DIR", default_value = "out")]
     pub output: PathBuf,
-    /// Print nothing but errors.
+    /// Print nothing but errors: no table and no warnings (they stay in summary.json).
     #[arg(short, long)]
     pub quiet: bool,
+    /// Write the outputs as usual, then exit 1 if there were warnings, with one line saying how
+    /// many of which kinds (for CI).
+    #[arg(long)]
+    pub deny_warnings: bool,
     /// Also draw figures (PNG and SVG) next to the history.
     #[arg(long)]
     pub plot: bool,
@@ -204,6 +208,9 @@ pub struct CheckArgs {
     /// Scenario TOML file.
     #[arg(value_name = "SCENARIO")]
     pub scenario: PathBuf,
+    /// Print nothing but errors: no description and no warnings.
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Args)]
@@ -243,9 +250,14 @@ pub struct SweepArgs {
     /// Output directory.
     #[arg(short, long, value_name = "DIR", default_value = "out/sweep")]
     pub output: PathBuf,
-    /// No progress bar and no table.
+    /// No progress bar, no table and no warning lines (the warnings stay in sweep.csv and
+    /// sweep.json).
     #[arg(short, long)]
     pub quiet: bool,
+    /// Write the outputs as usual, then exit 1 if there were warnings, with one line saying how
+    /// many of which kinds (for CI).
+    #[arg(long)]
+    pub deny_warnings: bool,
     /// Also draw amplitude vs the first axis (whole sweeps with 1 or 2 axes; with 2, heat maps
     /// too).
     #[arg(long)]
@@ -337,6 +349,13 @@ pub struct MergeArgs {
     /// Output directory.
     #[arg(short, long, value_name = "DIR", default_value = "out/sweep")]
     pub output: PathBuf,
+    /// Print nothing but errors: no summary line and no warning lines.
+    #[arg(short, long)]
+    pub quiet: bool,
+    /// Write the outputs as usual, then exit 1 if there were warnings, with one line saying how
+    /// many of which kinds (for CI).
+    #[arg(long)]
+    pub deny_warnings: bool,
 }
 
 #[derive(Debug, Args)]

@@ -330,10 +330,13 @@ fn bad_ranges_and_arguments_are_exit_2() {
 #[test]
 fn default_sweep_runs_from_any_directory() {
     let tmp = TempDir::new().unwrap();
-    sweep(tmp.path(), &["--stiffness", "0.9..1.1", "--keep-histories"])
+    let done = sweep(tmp.path(), &["--stiffness", "0.9..1.1", "--keep-histories"])
         .success()
-        .stderr("")
         .stdout(predicate::str::contains("3 of 3 cases (0 failed)"));
+    // No progress bar: stderr has only the lines of the cases' warnings (the paper's dampers
+    // are extrapolated over the hole).
+    let err = String::from_utf8_lossy(&done.get_output().stderr).into_owned();
+    assert!(err.lines().all(|l| l.starts_with("warning: ")), "{err}");
     assert!(tmp.path().join("out/sweep/sweep.csv").exists());
     for c in 0..3 {
         assert!(tmp
@@ -415,7 +418,10 @@ fn axis_columns_follow_the_axis_order() {
     sweep(tmp.path(), &args).success();
     let csv = read(&tmp.path().join("s/sweep.csv"));
     assert!(
-        csv.starts_with("case,damping,front_stiffness,rear_damping,status,message,x1_amplitude,"),
+        csv.starts_with(
+            "case,damping,front_stiffness,rear_damping,status,message,warnings,warning_kinds,\
+             x1_amplitude,"
+        ),
         "{}",
         csv.lines().next().unwrap_or("")
     );

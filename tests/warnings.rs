@@ -65,9 +65,10 @@ fn refused(dir: &Path, args: &[&str], parts: &[&str]) -> String {
     err
 }
 
-/// `vdyn run s.toml -o out` in `dir`: its stderr and the `warnings` of its `summary.json`.
+/// `vdyn run s.toml -o out` in `dir`: its stderr (the warnings, which `-q` would silence) and
+/// the `warnings` of its `summary.json`.
 fn run_warnings(dir: &Path) -> (String, Vec<String>) {
-    let (code, _, err) = vdyn_in(dir, &["run", "-q", "s.toml", "-o", "out"]);
+    let (code, _, err) = vdyn_in(dir, &["run", "s.toml", "-o", "out"]);
     assert_eq!(code, 0, "{err}");
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("out/s/summary.json")).unwrap())
@@ -574,4 +575,333 @@ fn check_shows_the_spring_rate_at_ride_height_per_wheel() {
     let seg = table.windows(2).find(|w| w[0].0 < d && d < w[1].0).unwrap();
     let slope = (seg[1].1 - seg[0].1) / (seg[1].0 - seg[0].0);
     assert!((rate - slope).abs() < 0.06, "{rate} vs {slope} at {d}");
+}
+
+// 6. Warnings in sweeps, and for CI.
+
+/// The hole_loaded speed sweep of the issue, run in `dir` with `extra` arguments into `-o out`.
+const SPEEDS: [&str; 4] = ["sweep", "--set", "run.speed_kmh=0,2,40", "-o"];
+
+fn speed_sweep(dir: &Path, out: &str, extra: &[&str]) -> (i32, String, String) {
+    let scenario = shipped("hole_loaded.toml");
+    let scenario = scenario.to_str().unwrap();
+    vdyn_in(
+        dir,
+        &[&[SPEEDS[0], scenario], &SPEEDS[1..], &[out], extra].concat(),
+    )
+}
+
+/// The rows of `sweep.csv` in `dir` as column name -> cell maps.
+fn csv_rows(dir: &Path) -> Vec<std::collections::HashMap<String, String>> {
+    let mut r = csv::Reader::from_path(dir.join("sweep.csv")).unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    r.records()
+        .map(|rec| {
+            header
+                .iter()
+                .cloned()
+                .zip(rec.unwrap().iter().map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+/// The `cases` of `sweep.json` in `dir`.
+fn json_cases(dir: &Path) -> Vec<serde_json::Value> {
+    let text = std::fs::read_to_string(dir.join("sweep.json")).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    json["cases"].as_array().unwrap().clone()
+}
+
+/// hole_loaded.toml puts the hole at `road.start` on a vehicle of wheelbase cg_to_front +
+/// cg_to_rear (its preset's), for `run.duration`: (hole start m, wheelbase m, duration s).
+fn hole_geometry() -> (f64, f64, f64) {
+    let text = std::fs::read_to_string(shipped("hole_loaded.toml")).unwrap();
+    let t: toml::Value = toml::from_str(&text).unwrap();
+    let start = t["road"]["start"].as_float().unwrap();
+    let duration = t["run"]["duration"].as_float().unwrap();
+    let s = common::scenario(&text);
+    (start, s.vehicle.wheelbase(), duration)
+}
+
+/// At 0 and 2 km/h for 3 s the front wheels travel 0 and 1.667 m, short of the hole at 2 m:
+/// those cases carry `feature_not_reached` (value: the distance reached, limit: the hole's
+/// start) in sweep.json and sweep.csv. At 40 km/h the rear wheels, a wheelbase behind, travel
+/// 33.3 - 3.9 m, past the whole 1 m hole: no such warning (the paper's dampers are extrapolated
+/// there instead). The terminal has one line per kind, with the first case and its speed.
+#[test]
+fn every_sweep_case_keeps_its_warnings_in_sweep_json_and_sweep_csv() {
+    let (start, wheelbase, duration) = hole_geometry();
+    let tmp = TempDir::new().unwrap();
+    let (code, out, err) = speed_sweep(tmp.path(), "out", &[]);
+    assert_eq!(code, 0, "{err}");
+    let dir = tmp.path().join("out");
+    let (rows, cases) = (csv_rows(&dir), json_cases(&dir));
+    assert_eq!((rows.len(), cases.len()), (3, 3));
+    for (i, speed_kmh) in [0.0, 2.0, 40.0].into_iter().enumerate() {
+        let front = speed_kmh / 3.6 * duration;
+        let short = front < start;
+        assert_eq!(short, i < 2, "case {i}: front wheels reach {front} m");
+        if !short {
+            assert!(front - wheelbase > start + 1.0, "case {i}");
+        }
+        let warnings = cases[i]["warnings"].as_array().unwrap();
+        let not_reached: Vec<_> = warnings
+            .iter()
+            .filter(|w| w["kind"] == "feature_not_reached")
+            .collect();
+        let row = &rows[i];
+        assert_eq!(row["status"], "ok");
+        assert_eq!(row["warnings"], warnings.len().to_string(), "case {i}");
+        let kinds: Vec<&str> = row["warning_kinds"].split(';').collect();
+        if short {
+            assert_eq!(not_reached.len(), 1, "case {i}: {warnings:?}");
+            let w = not_reached[0];
+            assert_eq!(w["element"], "road");
+            assert!((w["value"].as_f64().unwrap() - front).abs() < 1e-9, "{w}");
+            assert!((w["limit"].as_f64().unwrap() - start).abs() < 1e-12, "{w}");
+            assert!(
+                w["message"].as_str().unwrap().contains("never reach"),
+                "{w}"
+            );
+            assert!(kinds.contains(&"feature_not_reached"), "{row:?}");
+        } else {
+            assert!(not_reached.is_empty(), "case {i}: {warnings:?}");
+            assert!(!kinds.contains(&"feature_not_reached"), "{row:?}");
+            assert!(kinds.contains(&"extrapolation"), "{row:?}");
+        }
+        // Each kind once, as the kinds of the JSON objects.
+        let mut distinct: Vec<&str> = warnings
+            .iter()
+            .map(|w| w["kind"].as_str().unwrap())
+            .collect();
+        distinct.dedup();
+        assert_eq!(kinds.len(), distinct.len(), "{row:?}");
+    }
+    // One line per kind on stderr, none on stdout.
+    assert!(!out.contains("warning"), "{out}");
+    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("warning: ")).collect();
+    assert_eq!(lines.len(), 2, "{err}");
+    assert!(
+        lines[0].starts_with(
+            "warning: feature_not_reached in 2 of 3 cases; first case 0 (run.speed_kmh = 0): \
+             the wheels never reach the road feature"
+        ),
+        "{err}"
+    );
+    assert!(
+        lines[1].starts_with(
+            "warning: extrapolation in 1 of 3 cases; first case 2 (run.speed_kmh = 40): the \
+             front damper"
+        ),
+        "{err}"
+    );
+}
+
+/// Shards merged give the whole sweep's files, warnings included; so does a sweep resumed from
+/// a file that lacks its last case. A file written before cases had warnings still merges,
+/// with a count of 0 and no kinds.
+#[test]
+fn merged_shards_and_resumed_sweeps_keep_the_warnings() {
+    let tmp = TempDir::new().unwrap();
+    let p = tmp.path();
+    assert_eq!(speed_sweep(p, "whole", &["-q"]).0, 0);
+    for k in ["0/2", "1/2"] {
+        assert_eq!(speed_sweep(p, "shards", &["-q", "--shard", k]).0, 0);
+    }
+    let (code, out, err) = vdyn_in(p, &["merge", "shards", "-o", "merged"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("merged 3 cases"), "{out}");
+    assert!(
+        err.contains("warning: feature_not_reached in 2 of 3 cases; first case 0"),
+        "{err}"
+    );
+    let whole = |name: &str| std::fs::read_to_string(p.join("whole").join(name)).unwrap();
+    for name in ["sweep.csv", "sweep.json"] {
+        assert_eq!(
+            std::fs::read_to_string(p.join("merged").join(name)).unwrap(),
+            whole(name),
+            "{name}"
+        );
+    }
+    let rows = csv_rows(&p.join("merged"));
+    assert_eq!(rows[1]["warning_kinds"], "feature_not_reached");
+
+    // Interrupted before case 2: resumed, cases 0 and 1 come from the file with their warnings.
+    let json = whole("sweep.json");
+    let lines: Vec<&str> = json.lines().collect();
+    assert_eq!(lines.len(), 5, "{json}");
+    let interrupted = format!(
+        "{}\n{}\n{}\n],\"complete\":false,\"missing\":[2]}}\n",
+        lines[0],
+        lines[1],
+        lines[2].strip_suffix(',').unwrap()
+    );
+    std::fs::create_dir(p.join("resumed")).unwrap();
+    std::fs::write(p.join("resumed/sweep.json"), interrupted).unwrap();
+    let (code, _, err) = speed_sweep(p, "resumed", &["-q", "--resume"]);
+    assert_eq!(code, 0, "{err}");
+    for name in ["sweep.csv", "sweep.json"] {
+        assert_eq!(
+            std::fs::read_to_string(p.join("resumed").join(name)).unwrap(),
+            whole(name),
+            "{name}"
+        );
+    }
+
+    // A file of an older vdyn, whose cases have no `warnings`.
+    let old: String = json
+        .lines()
+        .map(
+            |l| match (l.find(",\"warnings\":["), l.find("],\"dofs\"")) {
+                (Some(a), Some(b)) => format!("{}{}\n", &l[..a], &l[b + 1..]),
+                _ => format!("{l}\n"),
+            },
+        )
+        .collect();
+    assert!(!old.contains("\"warnings\""), "{old}");
+    std::fs::create_dir(p.join("old")).unwrap();
+    std::fs::write(p.join("old/sweep.json"), old).unwrap();
+    let (code, _, err) = vdyn_in(p, &["merge", "old/sweep.json", "-o", "remerged"]);
+    assert_eq!(code, 0, "{err}");
+    for row in csv_rows(&p.join("remerged")) {
+        assert_eq!(
+            (row["warnings"].as_str(), row["warning_kinds"].as_str()),
+            ("0", "")
+        );
+    }
+    assert!(!err.contains("warning"), "{err}");
+}
+
+/// `--deny-warnings`: with warnings, the outputs are written as usual and the command exits 1
+/// with one line of how many warnings of which kinds; without any, it exits 0.
+#[test]
+fn deny_warnings_exits_1_after_writing_the_outputs() {
+    let tmp = TempDir::new().unwrap();
+    let p = tmp.path();
+    // A sweep: 2 feature_not_reached (cases 0, 1) and the extrapolations of case 2.
+    let (code, _, err) = speed_sweep(p, "sw", &["-q", "--deny-warnings"]);
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(csv_rows(&p.join("sw")).len(), 3);
+    assert_eq!(json_cases(&p.join("sw")).len(), 3);
+    let extrapolations = json_cases(&p.join("sw"))[2]["warnings"]
+        .as_array()
+        .unwrap()
+        .len();
+    let line = format!(
+        "error: --deny-warnings: {} warnings (2 feature_not_reached, {extrapolations} \
+         extrapolation) in 3 of 3 cases",
+        2 + extrapolations
+    );
+    assert_eq!(err.trim_end(), line, "{err}");
+    // Merging its shards, likewise.
+    for k in ["0/2", "1/2"] {
+        assert_eq!(speed_sweep(p, "shards", &["-q", "--shard", k]).0, 0);
+    }
+    let (code, _, err) = vdyn_in(p, &["merge", "-q", "shards", "-o", "m", "--deny-warnings"]);
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(err.trim_end(), line, "{err}");
+    assert_eq!(csv_rows(&p.join("m")).len(), 3);
+    assert_eq!(vdyn_in(p, &["merge", "-q", "shards", "-o", "m"]).0, 0);
+    // A run.
+    let hole = shipped("hole_loaded.toml");
+    let (code, _, err) = vdyn_in(
+        p,
+        &[
+            "run",
+            "-q",
+            "--deny-warnings",
+            hole.to_str().unwrap(),
+            "-o",
+            "r",
+        ],
+    );
+    assert_eq!(code, 1, "{err}");
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(p.join("r/hole_loaded/summary.json")).unwrap(),
+    )
+    .unwrap();
+    let n = summary["warnings"].as_array().unwrap().len();
+    assert!(n > 0);
+    assert_eq!(
+        err.trim_end(),
+        format!("error: --deny-warnings: {n} warnings ({n} extrapolation) in 1 of 1 scenario")
+    );
+    assert!(p.join("r/hole_loaded/history.csv").is_file());
+    // Nothing to warn about: exit 0, for a run and a sweep.
+    let clean = shipped("cobblestone_loaded_linear.toml");
+    let clean = clean.to_str().unwrap();
+    let (code, _, err) = vdyn_in(p, &["run", "--deny-warnings", clean, "-o", "c"]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let (code, _, err) = vdyn_in(
+        p,
+        &[
+            "sweep",
+            clean,
+            "--set",
+            "run.speed_kmh=25,30",
+            "-q",
+            "--deny-warnings",
+            "-o",
+            "cs",
+        ],
+    );
+    assert_eq!((code, err.as_str()), (0, ""));
+    assert!(csv_rows(&p.join("cs")).iter().all(|r| r["warnings"] == "0"));
+}
+
+/// `vdyn run` and `vdyn check` print each warning once, on stderr only; `-q` silences them on
+/// the terminal (run, check, sweep), and they stay in the files.
+#[test]
+fn warnings_are_printed_once_on_stderr_and_q_silences_them() {
+    let tmp = TempDir::new().unwrap();
+    let p = tmp.path();
+    let hole = shipped("hole_loaded.toml");
+    let hole = hole.to_str().unwrap();
+    let (code, out, err) = vdyn_in(p, &["run", hole, "-o", "r"]);
+    assert_eq!(code, 0, "{err}");
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(p.join("r/hole_loaded/summary.json")).unwrap(),
+    )
+    .unwrap();
+    let messages: Vec<&str> = summary["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w["message"].as_str().unwrap())
+        .collect();
+    assert!(!messages.is_empty());
+    for m in &messages {
+        assert_eq!(err.matches(m).count(), 1, "{m}: {err}");
+        assert!(!out.contains(m), "{out}");
+    }
+    assert_eq!(err.lines().count(), messages.len(), "{err}");
+    let (code, out, err) = vdyn_in(p, &["run", "-q", hole, "-o", "r"]);
+    assert_eq!((code, out.as_str(), err.as_str()), (0, "", ""));
+    let again: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(p.join("r/hole_loaded/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(again["warnings"], summary["warnings"]);
+
+    // check: the warnings known before the run (the 2 km/h case: the hole is not reached).
+    let slow = std::fs::read_to_string(hole)
+        .unwrap()
+        .replace("speed_kmh = 40.0", "speed_kmh = 2.0");
+    std::fs::write(p.join("slow.toml"), slow).unwrap();
+    let (code, out, err) = vdyn_in(p, &["check", "slow.toml"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(err.matches("never reach").count(), 1, "{err}");
+    assert!(err.starts_with("warning: the wheels never reach"), "{err}");
+    assert!(!out.contains("never reach"), "{out}");
+    let (code, out, err) = vdyn_in(p, &["check", "-q", "slow.toml"]);
+    assert_eq!((code, out.as_str(), err.as_str()), (0, "", ""));
+
+    // sweep -q: no warning lines; the files have them.
+    let (code, out, err) = speed_sweep(p, "sw", &["-q"]);
+    assert_eq!((code, out.as_str(), err.as_str()), (0, "", ""));
+    assert_eq!(
+        csv_rows(&p.join("sw"))[0]["warning_kinds"],
+        "feature_not_reached"
+    );
 }

@@ -23,6 +23,9 @@ fn element(e: &Element, unit: &str) -> String {
 pub fn run(args: &CheckArgs) -> Result<ExitCode> {
     let scenario = Scenario::from_file(&args.scenario)?;
     let sim = Simulation::prepare(scenario)?;
+    if args.quiet {
+        return Ok(ExitCode::SUCCESS);
+    }
     let s = &sim.scenario;
     let v = &s.vehicle;
     println!("{}: ok", args.scenario.display());

@@ -56,12 +56,18 @@ pub fn run(args: &MergeArgs) -> Result<ExitCode> {
             return Err(e.into());
         }
     };
-    println!(
-        "merged {} cases ({} failed) -> {}",
-        merged.cases,
-        merged.failed,
-        merged.paths[0].display()
-    );
+    if !args.quiet {
+        println!(
+            "merged {} cases ({} failed) -> {}",
+            merged.cases,
+            merged.failed,
+            merged.paths[0].display()
+        );
+        super::print_warning_kinds(&merged.axes, &merged.warnings);
+    }
+    if let Some(e) = super::denied(&merged.warnings, "case").filter(|_| args.deny_warnings) {
+        return Err(e);
+    }
     Ok(if merged.failed > 0 {
         ExitCode::from(1)
     } else {

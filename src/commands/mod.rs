@@ -81,3 +81,48 @@ pub const WHEELS: [&str; 4] = ["front left", "rear left", "front right", "rear r
 pub fn stops_engaged_at_rest(sim: &vdyn::Simulation) -> Vec<vdyn::analysis::warnings::Warning> {
     vdyn::analysis::warnings::stops_engaged_at_rest(sim)
 }
+
+/// One line per kind of warning among a sweep's cases, on stderr: how many cases have it, and
+/// the first of them with its axis values and warning, e.g. `warning: feature_not_reached in 2
+/// of 3 cases; first case 0 (run.speed_kmh = 0): the wheels never reach ...`.
+pub fn print_warning_kinds(axes: &[vdyn::sweep::Axis], tally: &vdyn::sweep::WarningTally) {
+    for k in tally.kinds() {
+        let values: Vec<String> = axes
+            .iter()
+            .zip(&k.first.values)
+            .map(|(a, v)| format!("{} = {v}", a.param.name()))
+            .collect();
+        eprintln!(
+            "warning: {} in {} of {} case{}; first case {} ({}): {}",
+            k.kind,
+            k.cases,
+            tally.cases,
+            if tally.cases == 1 { "" } else { "s" },
+            k.first.case,
+            values.join(", "),
+            k.first.warning.message
+        );
+    }
+}
+
+/// The error of `--deny-warnings` when `tally` holds any (exit 1): one line with how many
+/// warnings of which kinds, and in how many of the `what`s (cases, scenarios) counted.
+pub fn denied(tally: &vdyn::sweep::WarningTally, what: &str) -> Option<anyhow::Error> {
+    let total = tally.total();
+    if total == 0 {
+        return None;
+    }
+    let kinds: Vec<String> = tally
+        .kinds()
+        .iter()
+        .map(|k| format!("{} {}", k.warnings, k.kind))
+        .collect();
+    Some(anyhow::anyhow!(
+        "--deny-warnings: {total} warning{} ({}) in {} of {} {what}{}",
+        if total == 1 { "" } else { "s" },
+        kinds.join(", "),
+        tally.cases_warned,
+        tally.cases,
+        if tally.cases == 1 { "" } else { "s" },
+    ))
+}

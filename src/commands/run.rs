@@ -34,7 +34,9 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
         }
         sims.push(Simulation::prepare(scenario)?);
     }
-    for sim in &sims {
+    // Over the scenarios, for --deny-warnings.
+    let mut warnings = vdyn::sweep::WarningTally::default();
+    for (i, sim) in sims.iter().enumerate() {
         let dir = args.output.join(&sim.scenario.name);
         let started = Instant::now();
         let summary =
@@ -43,14 +45,18 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
             let history = dir.join(sim.scenario.run.history_format.file_name());
             vdyn::figures::run_figures(&sim.scenario.name, &history, &dir, &sim.equilibrium)?;
         }
-        for w in &summary.warnings {
-            eprintln!("warning: {}: {w}", sim.scenario.name);
-        }
+        warnings.add(i, &[], &summary.warnings);
         if !args.quiet {
+            for w in &summary.warnings {
+                eprintln!("warning: {}: {w}", sim.scenario.name);
+            }
             print_table(&summary, &dir, started.elapsed().as_secs_f64());
         }
     }
-    Ok(ExitCode::SUCCESS)
+    match super::denied(&warnings, "scenario").filter(|_| args.deny_warnings) {
+        Some(e) => Err(e),
+        None => Ok(ExitCode::SUCCESS),
+    }
 }
 
 /// Run one simulation into `dir`. Its outputs replace the previous run's there together

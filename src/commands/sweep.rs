@@ -174,6 +174,7 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     let keep = !args.quiet && n_run <= 50 && shard.count == 1;
     let mut shown = Vec::new();
     let mut failures = Vec::new();
+    let mut warnings = sweep::WarningTally::default();
     // Cases without a history of this run: failed ones (and, below, missing ones).
     let mut unkept = Vec::new();
     let started = Instant::now();
@@ -182,6 +183,7 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
             if keep {
                 shown.push(r.clone());
             }
+            warnings.add_case(r);
             if r.status == CaseStatus::Failed {
                 unkept.push(r.case);
                 if failures.len() < 20 {
@@ -241,6 +243,9 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     if args.plot && shard.count == 1 {
         super::plot::sweep_dir(&args.output, &args.output)?;
     }
+    if !args.quiet {
+        super::print_warning_kinds(&sw.axes, &warnings);
+    }
     for f in &failures {
         eprintln!("{f}");
     }
@@ -249,6 +254,9 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
             "... and {} more failed cases (see the status column)",
             failed - failures.len()
         );
+    }
+    if let Some(e) = super::denied(&warnings, "case").filter(|_| args.deny_warnings) {
+        return Err(e);
     }
     Ok(if failed > 0 {
         ExitCode::from(1)

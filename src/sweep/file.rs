@@ -53,13 +53,20 @@ pub fn shard_file_pattern() -> String {
     SHARD_NAME.join("*")
 }
 
+/// The `sweep.csv` column of a case's warning count...
+pub const WARNINGS_COLUMN: &str = "warnings";
+/// ...and of the distinct kinds of its warnings, `;`-separated ([`super::kinds_column`]).
+pub const WARNING_KINDS_COLUMN: &str = "warning_kinds";
+
 /// The header of `sweep.csv` for these axes: `case`, one column per axis, `status`,
-/// `message`, then the statistics of each DOF.
+/// `message`, `warnings`, `warning_kinds`, then the statistics of each DOF.
 pub fn csv_header(axes: &[Axis], corner_columns: &[String]) -> Vec<String> {
     let mut h = vec!["case".to_string()];
     h.extend(axes.iter().map(|a| a.param.name().to_string()));
     h.push("status".into());
     h.push("message".into());
+    h.push(WARNINGS_COLUMN.into());
+    h.push(WARNING_KINDS_COLUMN.into());
     for dof in crate::model::DOF_NAMES {
         for k in SWEEP_DOF_METRICS {
             h.push(format!("{dof}_{}", DOF_METRICS[k].name));
@@ -82,6 +89,8 @@ fn write_csv_row<W: Write>(
     }
     w.write_field(r.status.name())?;
     w.write_field(&r.message)?;
+    w.write_field(r.warnings.len().to_string())?;
+    w.write_field(super::tally::kinds_column(&r.warnings))?;
     for k in 0..crate::model::DOF {
         for m in SWEEP_DOF_METRICS {
             match &r.dofs {
@@ -614,6 +623,7 @@ pub(crate) fn write_interrupted_file(dir: &Path) -> Vec<CaseResult> {
             values: vec![values[i]],
             status: super::run::CaseStatus::Failed,
             message: format!("case {i}"),
+            warnings: Vec::new(),
             dofs: None,
             corners: None,
         })
@@ -664,17 +674,19 @@ mod tests {
         ];
         let h = csv_header(&axes, &["wheels.1.min_load_n".to_string()]);
         assert_eq!(
-            h[..6],
+            h[..7],
             [
                 "case",
                 "rear_damping",
                 "run.speed_kmh",
                 "status",
                 "message",
-                "x1_amplitude"
+                "warnings",
+                "warning_kinds",
             ]
         );
-        assert_eq!(h.len(), 5 + 4 * crate::model::DOF + 1);
+        assert_eq!(h[7], "x1_amplitude");
+        assert_eq!(h.len(), 7 + 4 * crate::model::DOF + 1);
         assert_eq!(h[h.len() - 2], "theta2_max");
         assert_eq!(h[h.len() - 1], "wheels.1.min_load_n");
     }

@@ -3,6 +3,7 @@
 use super::file::{CaseReader, SweepHeader, SweepWriter};
 use super::plan::Shard;
 use super::run::CaseStatus;
+use super::tally::WarningTally;
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
 
@@ -13,6 +14,10 @@ pub struct Merged {
     pub cases: usize,
     /// Of which failed.
     pub failed: usize,
+    /// Their warnings, per kind.
+    pub warnings: WarningTally,
+    /// The sweep's axes.
+    pub axes: Vec<super::plan::Axis>,
     /// The files written.
     pub paths: Vec<PathBuf>,
 }
@@ -104,6 +109,7 @@ pub fn merge(paths: &[PathBuf], dir: &Path) -> Result<Merged> {
     };
     let mut out = SweepWriter::create(&header, dir)?;
     let mut failed = 0;
+    let mut warnings = WarningTally::default();
     for i in 0..first.total_cases {
         if i % 4096 == 0 {
             crate::interrupt::check()?;
@@ -131,6 +137,7 @@ pub fn merge(paths: &[PathBuf], dir: &Path) -> Result<Merged> {
             )));
         }
         failed += usize::from(c.status == CaseStatus::Failed);
+        warnings.add_case(&c);
         out.push(&c)?;
     }
     for r in &mut readers {
@@ -151,7 +158,9 @@ pub fn merge(paths: &[PathBuf], dir: &Path) -> Result<Merged> {
     Ok(Merged {
         cases: first.total_cases,
         failed,
+        warnings,
         paths: SweepWriter::paths(&header, dir),
+        axes: header.axes,
     })
 }
 

@@ -11,16 +11,20 @@
 //! - running it in parallel: [`Sweep`], [`CaseResult`];
 //! - the files: [`SweepWriter`], [`SweepFile`], [`CaseReader`], [`csv_header`] and the file
 //!   names ([`CSV_NAME`], [`JSON_NAME`], [`shard_file_name`]);
-//! - [`merge`] of shard files into one sweep.
+//! - [`merge`] of shard files into one sweep;
+//! - the cases' warnings counted per kind ([`WarningTally`]) and their `sweep.csv` column
+//!   ([`kinds_column`]).
 
 mod file;
 mod merge;
 mod plan;
 mod run;
+mod tally;
 
 pub use file::{
     csv_header, shard_file_name, shard_file_pattern, shard_of_file_name, CaseReader, Completion,
-    InputFile, SweepFile, SweepHeader, SweepWriter, CSV_NAME, JSON_NAME, VERSION,
+    InputFile, SweepFile, SweepHeader, SweepWriter, CSV_NAME, JSON_NAME, VERSION, WARNINGS_COLUMN,
+    WARNING_KINDS_COLUMN,
 };
 pub use merge::{merge, Merged};
 pub use plan::{
@@ -28,3 +32,4 @@ pub use plan::{
     MAX_CASES,
 };
 pub use run::{CaseResult, CaseStatus, Outcome, Previous, Sweep, MAX_JOBS};
+pub use tally::{kinds_column, FirstCase, KindCount, WarningTally};

@@ -3,6 +3,7 @@
 
 use super::file::CaseReader;
 use super::plan::{case, case_count, Axis, Case, Param, Shard};
+use crate::analysis::warnings::Warning;
 use crate::error::{Error, Result};
 use crate::metrics::{DofStats, Flat, Summary};
 use crate::scenario::{Scenario, ScenarioSource};
@@ -27,6 +28,10 @@ pub struct CaseResult {
     pub status: CaseStatus,
     /// Why it failed; empty when ok.
     pub message: String,
+    /// The case's warnings, as in its `summary.json` (empty when failed; files written before
+    /// they were recorded have none).
+    #[serde(default)]
+    pub warnings: Vec<Warning>,
     /// Per-DOF statistics (absent when failed).
     pub dofs: Option<[DofStats; crate::model::DOF]>,
     /// Road holding and travel of every wheel, named as the sweep's `corner_columns`
@@ -161,6 +166,7 @@ impl Sweep {
                 message: String::new(),
                 dofs: Some(summary.dofs.0),
                 corners: Some(summary.corner_values()),
+                warnings: summary.warnings,
             }),
             Err(e) if stops_the_sweep(&e) => Err(e),
             Err(e) => Ok(CaseResult {
@@ -168,6 +174,7 @@ impl Sweep {
                 values: c.values.clone(),
                 status: CaseStatus::Failed,
                 message: e.to_string(),
+                warnings: Vec::new(),
                 dofs: None,
                 corners: None,
             }),
