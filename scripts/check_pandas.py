@@ -50,6 +50,14 @@ with tempfile.TemporaryDirectory() as tmp:
     assert len(sweep) == 2 and list(sweep["status"]) == ["ok", "ok"], sweep
     assert list(sweep["stiffness"]) == [0.9, 1.1]
     assert (sweep["xp_amplitude"] > 0).all()
+    # Each case's warnings: a count and the distinct kinds, right after `message` (the paper's
+    # dampers are extrapolated over the hole); sweep.json has the objects.
+    cols = list(sweep.columns)
+    assert cols[cols.index("message") + 1 : cols.index("message") + 3] == ["warnings", "warning_kinds"], cols
+    assert list(sweep["warning_kinds"]) == ["extrapolation", "extrapolation"], sweep["warning_kinds"]
+    cases = json.loads((tmp / "sw/sweep.json").read_text())["cases"]
+    assert list(sweep["warnings"]) == [len(c["warnings"]) for c in cases]
+    assert all(w["kind"] == "extrapolation" for c in cases for w in c["warnings"])
     # The paper's bilateral tyres report where they pulled; json_normalize names the summary's
     # wheel figures as the sweep columns are named.
     assert (sweep["wheels.4.max_tension_n"] > 0).all()

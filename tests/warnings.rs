@@ -905,3 +905,23 @@ fn warnings_are_printed_once_on_stderr_and_q_silences_them() {
         "feature_not_reached"
     );
 }
+
+/// docs/outputs.md lists every warning kind (as a table row) and the sweep.csv columns and the
+/// flag of this section.
+#[test]
+fn the_outputs_doc_lists_every_warning_kind_and_the_sweep_columns() {
+    let doc = common::read(&root().join("docs/outputs.md"));
+    for kind in vdyn::analysis::warnings::WarningKind::ALL {
+        assert!(
+            doc.contains(&format!("| `{}` |", kind.name())),
+            "docs/outputs.md has no row for the warning kind `{kind}`"
+        );
+    }
+    for name in [
+        vdyn::sweep::WARNINGS_COLUMN,
+        vdyn::sweep::WARNING_KINDS_COLUMN,
+    ] {
+        assert!(doc.contains(&format!("| `{name}` |")), "no column `{name}`");
+    }
+    assert!(doc.contains("--deny-warnings"));
+}
