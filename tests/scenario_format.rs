@@ -205,15 +205,11 @@ fn docs_state_every_default_of_the_code() {
     };
     assert_eq!(cell(doc, run, 0, "initial", "default"), initial);
 
+    // `point` is written from the front axle, its default is the centre of mass: x = y = 0 in
+    // the centre-of-mass frame.
     let point = cell(doc, "## `[comfort]`", 0, "point", "default");
-    let point: toml::Table = format!("p = {}", point.trim_matches('`')).parse().unwrap();
-    let point: Vec<f64> = point["p"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_float().unwrap())
-        .collect();
-    assert_eq!(point, defaults::COMFORT_POINT);
+    assert_eq!(point, "the centre of mass");
+    assert_eq!(defaults::COMFORT_POINT, [0.0, 0.0]);
 }
 
 /// The defaults take effect: a scenario that sets nothing optional gets them.
@@ -507,6 +503,70 @@ fn outputs_doc_lists_every_column_and_metric() {
         assert!(
             doc.contains(&format!("`{m}`")),
             "travel key `{m}` undocumented"
+        );
+    }
+}
+
+/// `vdyn check` gives each seat point's place from the centre of mass: the shipped loaded and
+/// unloaded scenarios name one driver's seat (0.613 m behind the front axle, 0.45 m left, 0.8 m
+/// above the centre of mass), which is x = a1 - 0.613 ahead of the centre of mass, with
+/// a1 = 2.613 m loaded and 1.218 m unloaded (paper Section 3).
+#[test]
+fn check_prints_each_seat_point_from_the_centre_of_mass() {
+    for (name, a1) in [
+        ("iso8608_class_c_loaded", 2.613),
+        ("iso8608_class_c_unloaded", 1.218),
+    ] {
+        let out = check(&shipped(&format!("{name}.toml")));
+        line_starting(
+            &out,
+            "comfort points (m; from the centre of mass: x forward, y left, z up)",
+        );
+        let line = line_starting(&out, "  driver: ");
+        let value = |key: &str| -> f64 {
+            let at = line
+                .find(&format!(" {key} = "))
+                .or_else(|| line.find(&format!("({key} = ")))
+                .unwrap_or_else(|| panic!("no `{key}` in {line}"));
+            let rest = &line[at + key.len() + 4..];
+            rest.split([',', ' ', ')']).next().unwrap().parse().unwrap()
+        };
+        assert!((value("x") - (a1 - 0.613)).abs() < 1e-12, "{name}: {line}");
+        assert_eq!((value("y"), value("z")), (0.45, 0.8), "{name}: {line}");
+        assert_eq!(value("behind_front_axle"), 0.613, "{name}: {line}");
+        assert_eq!(
+            (value("left_of_centre"), value("above_cg")),
+            (0.45, 0.8),
+            "{name}: {line}"
+        );
+    }
+}
+
+/// `point = [a, b]` is `[behind_front_axle, left_of_centre]`: on the loaded truck (a1 = 2.613 m,
+/// paper Section 3) the point 0.613 m behind the front axle is 2.0 m ahead of the centre of mass,
+/// on the unloaded one (a1 = 1.218 m) 0.605 m; at the height of the centre of mass.
+#[test]
+fn the_point_shorthand_is_measured_from_the_front_axle() {
+    for (preset, a1) in [
+        ("light-truck-loaded", 2.613),
+        ("light-truck-unloaded", 1.218),
+    ] {
+        let s = common::scenario(&format!(
+            "[vehicle]\npreset = \"{preset}\"\n[run]\nspeed_kmh = 30.0\nduration = 1.0\n\
+             [comfort]\npoint = [0.613, -0.3]\n"
+        ));
+        let x = a1 - 0.613;
+        assert!(
+            (s.comfort_point[0] - x).abs() < 1e-12,
+            "{preset}: {:?}",
+            s.comfort_point
+        );
+        assert_eq!(s.comfort_point[1], -0.3, "{preset}");
+        let p = &s.comfort_points[0];
+        assert_eq!(p.name, "point");
+        assert!(
+            (p.x - x).abs() < 1e-12 && p.y == -0.3 && p.z == 0.0,
+            "{preset}: {p:?}"
         );
     }
 }

@@ -44,7 +44,7 @@ waviness = 2.0
 speed_kmh = {speed_kmh}
 {run}
 [comfort]
-points = [{{ name = "driver", x = 1.6, y = 0.45, z = 0.6 }}, {{ name = "rear", x = -1.5, y = -0.6, z = 0.4 }}]
+points = [{{ name = "driver", behind_front_axle = 1.013, left_of_centre = 0.45, above_cg = 0.6 }}, {{ name = "rear", behind_front_axle = 4.113, left_of_centre = -0.6, above_cg = 0.4 }}]
 "#
     )
 }
@@ -234,7 +234,7 @@ coherence = "identical"
 speed_kmh = 72.0
 duration = 1.0
 [comfort]
-points = [{{ name = "cg", x = 0.0, y = 0.0, z = 0.0 }}]
+points = [{{ name = "cg", behind_front_axle = 2.613, left_of_centre = 0.0, above_cg = 0.0 }}]
 "#
     );
     let sim = sim(&toml);

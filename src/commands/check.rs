@@ -83,6 +83,16 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
             vdyn::scenario::SuspensionModel::Nonlinear => String::new(),
         }
     );
+    if !s.comfort_points.is_empty() {
+        println!("comfort points (m; from the centre of mass: x forward, y left, z up):");
+        for p in &s.comfort_points {
+            println!(
+                "  {}: x = {}, y = {}, z = {} (behind_front_axle = {}, left_of_centre = {}, \
+                 above_cg = {})",
+                p.name, p.x, p.y, p.z, p.behind_front_axle, p.y, p.z
+            );
+        }
+    }
     println!("road: {}", s.road_label());
     println!(
         "  start {} m, side {}, right_offset {} m",

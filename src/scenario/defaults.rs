@@ -98,5 +98,6 @@ pub const RUN_INITIAL: Initial = Initial::Static;
 /// `run.history_format`.
 pub const HISTORY_FORMAT: HistoryFormat = HistoryFormat::Csv;
 
-/// `comfort.point`: `[x, y]` in chassis coordinates, m (the centre of mass).
+/// Where `vdyn frf` reports the vertical acceleration without `[comfort] point` or `points`:
+/// `[x, y]` in the centre-of-mass frame, m (the centre of mass itself).
 pub const COMFORT_POINT: [f64; 2] = [0.0, 0.0];

@@ -192,9 +192,9 @@ pub struct Scenario {
     pub road_file: Option<PathBuf>,
     /// Run settings.
     pub run: RunSettings,
-    /// `[comfort] point`: `[x, y]` in chassis coordinates (m, x forward from the centre of
-    /// mass, y to the left) where `vdyn frf` reports the vertical acceleration: the first of
-    /// `comfort_points`, or the centre of mass.
+    /// Where `vdyn frf` reports the vertical acceleration: `[x, y]` in the centre-of-mass frame
+    /// (m, x forward from the centre of mass, y to the left) of the first of `comfort_points`
+    /// (`[comfort] point` is a one-point shorthand), or the centre of mass.
     pub comfort_point: [f64; 2],
     /// `[comfort] points`: the seat points evaluated by ISO 2631-1 (empty: none).
     pub comfort_points: Vec<SeatPoint>,
@@ -205,17 +205,22 @@ pub struct Scenario {
     pub road_generator: Option<crate::roadgen::Iso8608>,
 }
 
-/// A point of the chassis where ride comfort is evaluated (a seat).
+/// A point of the chassis where ride comfort is evaluated (a seat). It is written in the body
+/// (`behind_front_axle`, `left_of_centre`, `above_cg`) and held here in the centre-of-mass frame
+/// of the model (paper Eq. (2): x forward, y left, z up), `x = cg_to_front - behind_front_axle`,
+/// so that it stays at the same physical place when the payload moves the centre of mass.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SeatPoint {
     /// Name: a plain identifier (letters, digits, `_`; not starting with a digit), unique.
     pub name: String,
     /// Forward of the centre of mass, m.
     pub x: f64,
-    /// To the left of it, m.
+    /// To the left of it (and of the centre line), m.
     pub y: f64,
     /// Above it, m.
     pub z: f64,
+    /// Behind the front axle, m (rearward +), as written.
+    pub behind_front_axle: f64,
 }
 
 /// How a tyre follows the road's shape (`[tire] enveloping`).
@@ -311,11 +316,10 @@ impl Scenario {
             cx.road(&raw.road, &table("road"), vehicle.track)?;
         let run = cx.run(&raw.run)?;
         let name = cx.name(raw.name)?;
-        let comfort_points = cx.comfort_points(&raw.comfort)?;
-        let comfort_point = match comfort_points.first() {
-            Some(p) => [p.x, p.y],
-            None => cx.comfort(&raw.comfort)?,
-        };
+        let comfort_points = cx.comfort_points(&raw.comfort, vehicle.cg_to_front)?;
+        let comfort_point = comfort_points
+            .first()
+            .map_or(defaults::COMFORT_POINT, |p| [p.x, p.y]);
         Ok(Scenario {
             comfort_point,
             comfort_points,

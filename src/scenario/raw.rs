@@ -49,17 +49,26 @@ pub enum EnvelopingName {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawComfort {
+    /// `[behind_front_axle, left_of_centre]`, m.
     pub point: Option<[f64; 2]>,
     pub points: Option<Vec<RawSeatPoint>>,
 }
 
+/// A `[comfort] points` entry, placed in the body: from the front axle, the centre line and the
+/// centre of mass's height.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawSeatPoint {
     pub name: Option<String>,
-    pub x: Option<f64>,
-    pub y: Option<f64>,
-    pub z: Option<f64>,
+    pub behind_front_axle: Option<f64>,
+    pub left_of_centre: Option<f64>,
+    pub above_cg: Option<f64>,
+    /// The former keys, from the centre of mass (which moves with the payload). They are read
+    /// only to be refused with a message naming the keys that replace them, so that an old file
+    /// is never misread.
+    pub x: Option<toml::Value>,
+    pub y: Option<toml::Value>,
+    pub z: Option<toml::Value>,
 }
 
 #[derive(Debug, Default, Deserialize)]

@@ -21,6 +21,9 @@ use crate::output::columns::number_cell;
 use crate::roadgen::iso8608::{Class, Coherence, Iso8608, Level, CLASS_NAMES};
 use std::path::{Path, PathBuf};
 
+/// The position keys of a `[comfort] points` entry, in the order messages list them.
+const SEAT_KEYS: [&str; 3] = ["behind_front_axle", "left_of_centre", "above_cg"];
+
 /// Where a scenario comes from: its file (named in messages) and the directory its relative
 /// paths resolve against.
 pub(super) struct Ctx<'a> {
@@ -690,8 +693,11 @@ impl<'a> Ctx<'a> {
         })
     }
 
-    /// `[comfort] points` (or the one-point shorthand `point = [x, y]`, named `point`, at z = 0).
-    pub fn comfort_points(&self, raw: &RawComfort) -> Result<Vec<SeatPoint>> {
+    /// `[comfort] points` (or the one-point shorthand `point = [behind_front_axle,
+    /// left_of_centre]`, named `point`, at `above_cg = 0`), each converted to the centre-of-mass
+    /// frame of a vehicle whose front axle is `cg_to_front` (m) ahead of its centre of mass:
+    /// x = cg_to_front - behind_front_axle (forward +), y = left_of_centre, z = above_cg.
+    pub fn comfort_points(&self, raw: &RawComfort, cg_to_front: f64) -> Result<Vec<SeatPoint>> {
         let list = match (&raw.points, raw.point) {
             (Some(_), Some(_)) => {
                 return Err(self.invalid(
@@ -700,19 +706,40 @@ impl<'a> Ctx<'a> {
                 ))
             }
             (None, None) => return Ok(Vec::new()),
-            (None, Some([x, y])) => {
+            (None, Some([b, y])) => {
+                let b = self.finite("comfort.point", b, "m (behind the front axle)")?;
                 return Ok(vec![SeatPoint {
                     name: "point".into(),
-                    x: self.finite("comfort.point", x, "m")?,
-                    y: self.finite("comfort.point", y, "m")?,
+                    x: cg_to_front - b,
+                    y: self.finite("comfort.point", y, "m (left of the centre line)")?,
                     z: 0.0,
-                }])
+                    behind_front_axle: b,
+                }]);
             }
             (Some(list), None) => list,
         };
         let mut out: Vec<SeatPoint> = Vec::new();
         for (i, p) in list.iter().enumerate() {
             let key = |k: &str| format!("comfort.points[{i}].{k}");
+            for (old, p_old) in [("x", &p.x), ("y", &p.y), ("z", &p.z)] {
+                if p_old.is_some() {
+                    return Err(self.invalid(
+                        &key(old),
+                        format!(
+                            "is no longer a key: points are placed in the body, not from the \
+                             centre of mass (which moves with the payload); give `{}`, `{}` \
+                             and `{}` instead (m; from the former keys: {} = cg_to_front - x, \
+                             {} = y, {} = z)",
+                            SEAT_KEYS[0],
+                            SEAT_KEYS[1],
+                            SEAT_KEYS[2],
+                            SEAT_KEYS[0],
+                            SEAT_KEYS[1],
+                            SEAT_KEYS[2]
+                        ),
+                    ));
+                }
+            }
             let name = p
                 .name
                 .clone()
@@ -736,29 +763,28 @@ impl<'a> Ctx<'a> {
                     self.invalid(&key("name"), format!("`{name}` is used by another point"))
                 );
             }
-            let coordinate = |k: &str, v: Option<f64>| -> Result<f64> {
-                let v = self.required(&key(k), v, "a coordinate in m from the centre of mass")?;
+            let coordinate = |k: &str, v: Option<f64>, what: &str| -> Result<f64> {
+                let v = self.required(&key(k), v, &format!("a distance in m {what}"))?;
                 self.finite(&key(k), v, "m")
             };
+            let b = coordinate(
+                SEAT_KEYS[0],
+                p.behind_front_axle,
+                "behind the front axle (rearward +)",
+            )?;
             out.push(SeatPoint {
-                x: coordinate("x", p.x)?,
-                y: coordinate("y", p.y)?,
-                z: coordinate("z", p.z)?,
+                x: cg_to_front - b,
+                y: coordinate(
+                    SEAT_KEYS[1],
+                    p.left_of_centre,
+                    "left of the centre line (left +)",
+                )?,
+                z: coordinate(SEAT_KEYS[2], p.above_cg, "above the centre of mass (up +)")?,
+                behind_front_axle: b,
                 name,
             });
         }
         Ok(out)
-    }
-
-    /// `[comfort]`.
-    pub fn comfort(&self, raw: &RawComfort) -> Result<[f64; 2]> {
-        match raw.point {
-            Some([x, y]) => Ok([
-                self.finite("comfort.point", x, "m")?,
-                self.finite("comfort.point", y, "m")?,
-            ]),
-            None => Ok(defaults::COMFORT_POINT),
-        }
     }
 
     /// The top-level `name`, by default the scenario file's stem.
