@@ -426,3 +426,127 @@ fn ride_height_scaling_of_a_quarter_car_matches_the_analytic_solution() {
         bounce.natural_frequency_hz
     );
 }
+
+// ---- a preset's inertias follow an overridden sprung mass ----
+
+/// The presets' sprung masses and inertias (paper Section 3): (preset, m_p, I_xx, I_yy).
+const PRESET_MASSES: [(&str, f64, f64, f64); 2] = [
+    ("light-truck-unloaded", 3240.0, 2084.0, 7138.0),
+    ("light-truck-loaded", 9700.0, 6240.0, 20432.0),
+];
+
+/// A scenario on `preset` with the `[vehicle]` keys `vehicle` added.
+fn preset_toml(preset: &str, vehicle: &str) -> String {
+    format!(
+        "[vehicle]\npreset = \"{preset}\"\n{vehicle}\n[run]\nspeed_kmh = 30.0\nduration = 1.0\n"
+    )
+}
+
+/// Natural frequencies (Hz) and damping ratios of every mode, by name.
+fn modal(s: &vdyn::Simulation) -> Vec<(String, f64, f64)> {
+    modes(&Linearisation::at(&s.model, &s.equilibrium).unwrap())
+        .into_iter()
+        .map(|m| (m.name, m.natural_frequency_hz, m.damping_ratio))
+        .collect()
+}
+
+/// Asserts that two mode lists are the same modes within `tol` (relative).
+fn same_modes(a: &[(String, f64, f64)], b: &[(String, f64, f64)], tol: f64, what: &str) {
+    assert_eq!(a.len(), b.len(), "{what}");
+    for ((na, fa, za), (nb, fb, zb)) in a.iter().zip(b) {
+        assert_eq!(na, nb, "{what}");
+        assert!(
+            (fa / fb - 1.0).abs() < tol,
+            "{what}: {na} {fa} Hz vs {fb} Hz"
+        );
+        assert!(
+            (za - zb).abs() < tol * zb.abs().max(1.0),
+            "{what}: {na} {za} vs {zb}"
+        );
+    }
+}
+
+/// The pitch mode's natural frequency, Hz.
+fn pitch_hz(modes: &[(String, f64, f64)]) -> f64 {
+    modes
+        .iter()
+        .find(|m| m.0 == "pitch")
+        .expect("a pitch mode")
+        .1
+}
+
+/// A scenario that overrides a preset's `sprung_mass` and writes no inertia has the modes of
+/// the same scenario written with the preset's inertias scaled by the mass ratio (radii of
+/// gyration kept), not those of the preset's inertias with the new mass.
+#[test]
+fn an_overridden_preset_mass_scales_its_inertias_as_if_written() {
+    for (preset, m0, ixx, iyy) in PRESET_MASSES {
+        for m in [0.8 * m0, 1.25 * m0] {
+            let (roll, pitch) = (ixx * m / m0, iyy * m / m0);
+            let overridden = modal(&sim(&preset_toml(preset, &format!("sprung_mass = {m:?}"))));
+            let written = modal(&sim(&preset_toml(
+                preset,
+                &format!("sprung_mass = {m:?}\nroll_inertia = {roll:?}\npitch_inertia = {pitch:?}"),
+            )));
+            same_modes(&overridden, &written, 1e-9, &format!("{preset} at {m} kg"));
+            // The test can tell: the preset's inertias with the new mass pitch at another
+            // frequency.
+            let kept = modal(&sim(&preset_toml(
+                preset,
+                &format!("sprung_mass = {m:?}\nroll_inertia = {ixx:?}\npitch_inertia = {iyy:?}"),
+            )));
+            let (a, b) = (pitch_hz(&overridden), pitch_hz(&kept));
+            assert!(
+                (a / b - 1.0).abs() > 0.03,
+                "{preset} at {m} kg: pitch {a} Hz vs {b} Hz"
+            );
+        }
+    }
+}
+
+/// An inertia the scenario writes is kept; the other one is scaled.
+#[test]
+fn an_inertia_written_with_an_overridden_mass_is_kept_and_the_other_scaled() {
+    let (preset, m0, ixx, _) = PRESET_MASSES[1];
+    let m = 8000.0;
+    let s = common::scenario(&preset_toml(
+        preset,
+        &format!("sprung_mass = {m:?}\npitch_inertia = 18000.0"),
+    ));
+    assert_eq!(s.vehicle.pitch_inertia, 18000.0);
+    assert!((s.vehicle.roll_inertia / (ixx * m / m0) - 1.0).abs() < 1e-12);
+    let sc = s.scaled_inertias.expect("roll_inertia was scaled");
+    assert_eq!((sc.roll, sc.pitch), (Some(ixx), None));
+    // Both written, the mass not overridden, or overridden to the preset's own: nothing scaled.
+    for vehicle in [
+        format!("sprung_mass = {m:?}\nroll_inertia = 5000.0\npitch_inertia = 18000.0"),
+        "cg_to_front = 2.5".to_string(),
+        format!("sprung_mass = {m0:?}"),
+    ] {
+        let s = common::scenario(&preset_toml(preset, &vehicle));
+        assert_eq!(s.scaled_inertias, None, "{vehicle}");
+    }
+}
+
+/// Each case of a `--set vehicle.sprung_mass` sweep is the scenario written with the scaled
+/// inertias: the library's sweep path (`ScenarioSource::with_numbers`) gives its modes.
+#[test]
+fn each_case_of_a_sprung_mass_sweep_scales_the_presets_inertias() {
+    let (preset, m0, ixx, iyy) = PRESET_MASSES[1];
+    let dir = common::root().join("scenarios");
+    let file = dir.join("test.toml");
+    let source = vdyn::scenario::ScenarioSource::new(preset_toml(preset, ""), &file, &dir).unwrap();
+    for m in [8000.0, 11000.0] {
+        let case = source.with_numbers(&[("vehicle.sprung_mass", m)]).unwrap();
+        let case = modal(&vdyn::Simulation::prepare(case).unwrap());
+        let written = modal(&sim(&preset_toml(
+            preset,
+            &format!(
+                "sprung_mass = {m:?}\nroll_inertia = {:?}\npitch_inertia = {:?}",
+                ixx * m / m0,
+                iyy * m / m0
+            ),
+        )));
+        same_modes(&case, &written, 1e-9, &format!("case {m} kg"));
+    }
+}

@@ -570,3 +570,48 @@ fn the_point_shorthand_is_measured_from_the_front_axle() {
         );
     }
 }
+
+/// `vdyn check` says when a preset's inertias were scaled to an overridden sprung mass, and
+/// prints the scaled values: 6240 and 20432 kg m^2 (paper Section 3) times 8000 / 9700.
+#[test]
+fn check_says_when_the_presets_inertias_follow_the_sprung_mass() {
+    let tmp = TempDir::new().unwrap();
+    let path = tmp.path().join("heavy.toml");
+    std::fs::write(
+        &path,
+        "[vehicle]\npreset = \"light-truck-loaded\"\nsprung_mass = 8000.0\n\
+         [run]\nspeed_kmh = 30.0\nduration = 1.0\n",
+    )
+    .unwrap();
+    let out = check(&path);
+    let number = |prefix: &str| -> f64 {
+        let line = line_starting(&out, prefix);
+        line[prefix.len()..]
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let ratio = 8000.0 / 9700.0;
+    assert!(
+        (number("  roll_inertia") / (6240.0 * ratio) - 1.0).abs() < 1e-12,
+        "{out}"
+    );
+    assert!(
+        (number("  pitch_inertia") / (20432.0 * ratio) - 1.0).abs() < 1e-12,
+        "{out}"
+    );
+    let note = line_starting(&out, "  (scaled with sprung_mass");
+    for part in [
+        "roll_inertia 6240",
+        "pitch_inertia 20432",
+        "8000 / 9700",
+        "radii of gyration kept",
+    ] {
+        assert!(note.contains(part), "`{part}` not in {note}");
+    }
+    // A shipped scenario keeps its preset's mass: no note.
+    let out = check(&shipped("hole_loaded.toml"));
+    assert!(!out.contains("scaled with sprung_mass"), "{out}");
+}

@@ -745,3 +745,76 @@ fn shards_of_a_set_sweep_merge_into_the_whole_sweep() {
         .code(2)
         .stderr(predicate::str::contains("another sweep"));
 }
+
+/// Each case of a `--set vehicle.sprung_mass` sweep over a preset scales the preset's inertias
+/// by the mass ratio (paper Section 3: 9700 kg, I_xx 6240, I_yy 20432 kg m^2 loaded): its
+/// amplitudes are those of `vdyn run` on the scenario written with the scaled inertias, and not
+/// those of the preset's inertias with the new mass.
+#[test]
+fn a_sprung_mass_sweep_scales_the_presets_inertias_in_every_case() {
+    let tmp = TempDir::new().unwrap();
+    let base = "[vehicle]\npreset = \"light-truck-loaded\"\n{vehicle}\n\
+        [road]\nkind = \"speed_bump\"\nstart = 0.3\nlength = 1.0\nheight = 0.03\nside = \"left\"\n\
+        [run]\nspeed_kmh = 30.0\nduration = 0.8\n";
+    let write = |name: &str, vehicle: &str| {
+        let text = base
+            .replace("{vehicle}", vehicle)
+            .replace("[vehicle]", &format!("name = \"{name}\"\n[vehicle]"));
+        std::fs::write(tmp.path().join(format!("{name}.toml")), text).unwrap();
+    };
+    write("base", "");
+    sweep(
+        tmp.path(),
+        &[
+            "base.toml",
+            "--set",
+            "vehicle.sprung_mass=8000,11000",
+            "-q",
+            "-o",
+            "s",
+        ],
+    )
+    .success();
+    let csv = read(&tmp.path().join("s/sweep.csv"));
+    let (m0, ixx, iyy) = (9700.0, 6240.0, 20432.0);
+    let amplitudes = |name: &str| -> Vec<f64> {
+        vdyn()
+            .current_dir(tmp.path())
+            .args(["run", &format!("{name}.toml"), "-q", "-o", "r"])
+            .assert()
+            .success();
+        let path = tmp.path().join(format!("r/{name}/summary.json"));
+        let summary: serde_json::Value = serde_json::from_str(&read(&path)).unwrap();
+        ["xp", "theta1", "theta2"]
+            .iter()
+            .map(|d| summary["dofs"][d]["amplitude"].as_f64().unwrap())
+            .collect()
+    };
+    for (case, m) in [8000.0_f64, 11000.0].into_iter().enumerate() {
+        let (roll, pitch) = (ixx * m / m0, iyy * m / m0);
+        write(
+            "scaled",
+            &format!("sprung_mass = {m:?}\nroll_inertia = {roll:?}\npitch_inertia = {pitch:?}"),
+        );
+        write(
+            "kept",
+            &format!("sprung_mass = {m:?}\nroll_inertia = {ixx:?}\npitch_inertia = {iyy:?}"),
+        );
+        let (scaled, kept) = (amplitudes("scaled"), amplitudes("kept"));
+        for (k, dof) in ["xp", "theta1", "theta2"].into_iter().enumerate() {
+            let swept = column(&csv, &format!("{dof}_amplitude"))[case];
+            assert!(
+                (swept / scaled[k] - 1.0).abs() < 1e-9,
+                "{m} kg, {dof}: sweep {swept}, scaled inertias {}",
+                scaled[k]
+            );
+        }
+        // The pitch of the body the preset's inertias would give is another one.
+        assert!(
+            (kept[1] / scaled[1] - 1.0).abs() > 0.01,
+            "{m} kg: theta1 amplitude {} with the preset's inertias, {} scaled",
+            kept[1],
+            scaled[1]
+        );
+    }
+}

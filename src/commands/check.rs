@@ -43,6 +43,20 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
     println!("  track          {} m", v.track);
     println!("  roll_inertia   {} kg m^2", v.roll_inertia);
     println!("  pitch_inertia  {} kg m^2", v.pitch_inertia);
+    if let Some(sc) = &s.scaled_inertias {
+        let scaled: Vec<String> = [("roll_inertia", sc.roll), ("pitch_inertia", sc.pitch)]
+            .into_iter()
+            .filter_map(|(key, preset)| preset.map(|i| format!("{key} {i}")))
+            .collect();
+        println!(
+            "  (scaled with sprung_mass, which overrides the preset's: the preset's {} kg m^2 \
+             times {} / {} = {}, radii of gyration kept; write an inertia to set it)",
+            scaled.join(" and "),
+            v.sprung_mass,
+            sc.preset_mass,
+            sc.ratio
+        );
+    }
     println!("  gravity        {} m/s^2", v.gravity);
     for (name, axle) in [("front", &v.front), ("rear", &v.rear)] {
         println!("  {name}:");

@@ -182,6 +182,9 @@ pub struct Scenario {
     pub source: PathBuf,
     /// The preset the vehicle started from, if any.
     pub preset: Option<String>,
+    /// When the scenario overrides the preset's `sprung_mass` and not its inertias: how the
+    /// preset's inertias were scaled to the new mass.
+    pub scaled_inertias: Option<ScaledInertias>,
     /// The vehicle, with its curves as given (before factors and linearisation).
     pub vehicle: Vehicle,
     /// Suspension settings.
@@ -203,6 +206,21 @@ pub struct Scenario {
     /// For a generated road (`kind = "iso8608"`), its parameters; `road.feature` holds the
     /// generated profile (see [`crate::roadgen`]).
     pub road_generator: Option<crate::roadgen::Iso8608>,
+}
+
+/// A preset's inertias scaled to the sprung mass a scenario gives it: I = I_preset m / m_preset
+/// for each inertia the scenario does not write, so that the radii of gyration sqrt(I / m) stay
+/// the preset's (a heavier body of the same shape).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScaledInertias {
+    /// The preset's sprung mass, kg.
+    pub preset_mass: f64,
+    /// The scenario's sprung mass over the preset's (> 0, not 1).
+    pub ratio: f64,
+    /// The preset's `roll_inertia`, kg m^2, if it was scaled (`None`: the scenario writes it).
+    pub roll: Option<f64>,
+    /// The preset's `pitch_inertia`, kg m^2, if it was scaled (`None`: the scenario writes it).
+    pub pitch: Option<f64>,
 }
 
 /// A point of the chassis where ride comfort is evaluated (a seat). It is written in the body
@@ -287,6 +305,7 @@ impl Scenario {
             _ => toml::Table::new(),
         };
         let preset = raw.vehicle.preset.clone();
+        let mut scaled_inertias = None;
         let rv = match &preset {
             None => raw.vehicle,
             Some(name) => {
@@ -301,12 +320,17 @@ impl Scenario {
                         )
                     })?
                     .map_err(|e| toml_error(Some("vehicle".into()), e))?;
-                presets::overlay(&mut base, &table("vehicle"));
-                serde_path_to_error::deserialize::<_, RawVehicle>(toml::Value::Table(base))
-                    .map_err(|e| {
-                        let path = format!("vehicle.{}", e.path());
-                        toml_error(Some(path), e.into_inner())
-                    })?
+                let own = presets::inertias_of(&base);
+                let written = table("vehicle");
+                presets::overlay(&mut base, &written);
+                let mut rv =
+                    serde_path_to_error::deserialize::<_, RawVehicle>(toml::Value::Table(base))
+                        .map_err(|e| {
+                            let path = format!("vehicle.{}", e.path());
+                            toml_error(Some(path), e.into_inner())
+                        })?;
+                scaled_inertias = presets::scale_inertias(own, &written, &mut rv);
+                rv
             }
         };
         let (contact, enveloping) = cx.tire(&raw.tire)?;
@@ -328,6 +352,7 @@ impl Scenario {
             description: raw.description,
             source: file.to_path_buf(),
             preset,
+            scaled_inertias,
             vehicle,
             suspension,
             road,

@@ -5,6 +5,8 @@
 //! `[vehicle]` table is laid over it key by key ([`overlay`]) before the result is deserialised
 //! once, so a new vehicle key needs no merge code.
 
+use super::raw::RawVehicle;
+use super::ScaledInertias;
 use crate::curve::{Curve, DAMPER_HEADER, SPRING_HEADER, STOP_HEADER};
 use crate::error::Result;
 
@@ -141,6 +143,53 @@ pub fn preset(name: &str) -> Option<Result<toml::Table, toml::de::Error>> {
     Some(table())
 }
 
+/// A preset's sprung mass (kg) and roll and pitch inertias (kg m^2), from its `[vehicle]` table
+/// ([`preset`]); `None` where the table lacks one (no preset does).
+pub fn inertias_of(table: &toml::Table) -> Option<[f64; 3]> {
+    let get = |key: &str| table.get(key).and_then(toml::Value::as_float);
+    Some([
+        get("sprung_mass")?,
+        get("roll_inertia")?,
+        get("pitch_inertia")?,
+    ])
+}
+
+/// Where the user's `[vehicle]` table `written` overrides the preset's sprung mass and not an
+/// inertia, that inertia of `rv` (the preset with `written` laid over it) becomes the preset's
+/// `own` inertia times the mass ratio, I = I_preset (m / m_preset): the radius of gyration
+/// sqrt(I / m) is kept. `None` when nothing was scaled: the mass not written, equal to the
+/// preset's, or not a positive number (which validation reports), or both inertias written.
+pub fn scale_inertias(
+    own: Option<[f64; 3]>,
+    written: &toml::Table,
+    rv: &mut RawVehicle,
+) -> Option<ScaledInertias> {
+    let [preset_mass, roll, pitch] = own?;
+    if !written.contains_key("sprung_mass") {
+        return None;
+    }
+    let m = rv.sprung_mass?;
+    if !(m.is_finite() && m > 0.0) || m == preset_mass {
+        return None;
+    }
+    let ratio = m / preset_mass;
+    let scale = |key: &str, preset: f64, value: &mut Option<f64>| {
+        if written.contains_key(key) {
+            return None;
+        }
+        *value = Some(preset * ratio);
+        Some(preset)
+    };
+    let roll = scale("roll_inertia", roll, &mut rv.roll_inertia);
+    let pitch = scale("pitch_inertia", pitch, &mut rv.pitch_inertia);
+    (roll.is_some() || pitch.is_some()).then_some(ScaledInertias {
+        preset_mass,
+        ratio,
+        roll,
+        pitch,
+    })
+}
+
 /// Lay `over` on `base` key by key: a key of `over` replaces the same key of `base`, except that
 /// two tables (`front`, `rear`) are overlaid in turn, recursively.
 pub fn overlay(base: &mut toml::Table, over: &toml::Table) {
@@ -157,7 +206,7 @@ pub fn overlay(base: &mut toml::Table, over: &toml::Table) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::raw::{ElementSpec, RawVehicle};
+    use crate::scenario::raw::ElementSpec;
 
     fn vehicle(table: toml::Table) -> RawVehicle {
         toml::Value::Table(table).try_into().unwrap()
