@@ -46,6 +46,20 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
     println!("  track          {} m", v.track);
     println!("  roll_inertia   {} kg m^2", v.roll_inertia);
     println!("  pitch_inertia  {} kg m^2", v.pitch_inertia);
+    if let Some(sc) = &s.scaled_inertias {
+        let scaled: Vec<String> = [("roll_inertia", sc.roll), ("pitch_inertia", sc.pitch)]
+            .into_iter()
+            .filter_map(|(key, preset)| preset.map(|i| format!("{key} {i}")))
+            .collect();
+        println!(
+            "  (scaled with sprung_mass, which overrides the preset's: the preset's {} kg m^2 \
+             times {} / {} = {}, radii of gyration kept; write an inertia to set it)",
+            scaled.join(" and "),
+            v.sprung_mass,
+            sc.preset_mass,
+            sc.ratio
+        );
+    }
     println!("  gravity        {} m/s^2", v.gravity);
     for (name, axle) in [("front", &v.front), ("rear", &v.rear)] {
         println!("  {name}:");
@@ -86,6 +100,16 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
             vdyn::scenario::SuspensionModel::Nonlinear => String::new(),
         }
     );
+    if !s.comfort_points.is_empty() {
+        println!("comfort points (m; from the centre of mass: x forward, y left, z up):");
+        for p in &s.comfort_points {
+            println!(
+                "  {}: x = {}, y = {}, z = {} (behind_front_axle = {}, left_of_centre = {}, \
+                 above_cg = {})",
+                p.name, p.x, p.y, p.z, p.behind_front_axle, p.y, p.z
+            );
+        }
+    }
     println!("road: {}", s.road_label());
     println!(
         "  start {} m, side {}, right_offset {} m",

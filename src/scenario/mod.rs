@@ -182,6 +182,9 @@ pub struct Scenario {
     pub source: PathBuf,
     /// The preset the vehicle started from, if any.
     pub preset: Option<String>,
+    /// When the scenario overrides the preset's `sprung_mass` and not its inertias: how the
+    /// preset's inertias were scaled to the new mass.
+    pub scaled_inertias: Option<ScaledInertias>,
     /// The vehicle, with its curves as given (before factors and linearisation).
     pub vehicle: Vehicle,
     /// Suspension settings.
@@ -192,9 +195,9 @@ pub struct Scenario {
     pub road_file: Option<PathBuf>,
     /// Run settings.
     pub run: RunSettings,
-    /// `[comfort] point`: `[x, y]` in chassis coordinates (m, x forward from the centre of
-    /// mass, y to the left) where `vdyn frf` reports the vertical acceleration: the first of
-    /// `comfort_points`, or the centre of mass.
+    /// Where `vdyn frf` reports the vertical acceleration: `[x, y]` in the centre-of-mass frame
+    /// (m, x forward from the centre of mass, y to the left) of the first of `comfort_points`
+    /// (`[comfort] point` is a one-point shorthand), or the centre of mass.
     pub comfort_point: [f64; 2],
     /// `[comfort] points`: the seat points evaluated by ISO 2631-1 (empty: none).
     pub comfort_points: Vec<SeatPoint>,
@@ -205,17 +208,37 @@ pub struct Scenario {
     pub road_generator: Option<crate::roadgen::Iso8608>,
 }
 
-/// A point of the chassis where ride comfort is evaluated (a seat).
+/// A preset's inertias scaled to the sprung mass a scenario gives it: I = I_preset m / m_preset
+/// for each inertia the scenario does not write, so that the radii of gyration sqrt(I / m) stay
+/// the preset's (a heavier body of the same shape).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScaledInertias {
+    /// The preset's sprung mass, kg.
+    pub preset_mass: f64,
+    /// The scenario's sprung mass over the preset's (> 0, not 1).
+    pub ratio: f64,
+    /// The preset's `roll_inertia`, kg m^2, if it was scaled (`None`: the scenario writes it).
+    pub roll: Option<f64>,
+    /// The preset's `pitch_inertia`, kg m^2, if it was scaled (`None`: the scenario writes it).
+    pub pitch: Option<f64>,
+}
+
+/// A point of the chassis where ride comfort is evaluated (a seat). It is written in the body
+/// (`behind_front_axle`, `left_of_centre`, `above_cg`) and held here in the centre-of-mass frame
+/// of the model (paper Eq. (2): x forward, y left, z up), `x = cg_to_front - behind_front_axle`,
+/// so that it stays at the same physical place when the payload moves the centre of mass.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SeatPoint {
     /// Name: a plain identifier (letters, digits, `_`; not starting with a digit), unique.
     pub name: String,
     /// Forward of the centre of mass, m.
     pub x: f64,
-    /// To the left of it, m.
+    /// To the left of it (and of the centre line), m.
     pub y: f64,
     /// Above it, m.
     pub z: f64,
+    /// Behind the front axle, m (rearward +), as written.
+    pub behind_front_axle: f64,
 }
 
 /// How a tyre follows the road's shape (`[tire] enveloping`).
@@ -282,6 +305,7 @@ impl Scenario {
             _ => toml::Table::new(),
         };
         let preset = raw.vehicle.preset.clone();
+        let mut scaled_inertias = None;
         let rv = match &preset {
             None => raw.vehicle,
             Some(name) => {
@@ -296,12 +320,17 @@ impl Scenario {
                         )
                     })?
                     .map_err(|e| toml_error(Some("vehicle".into()), e))?;
-                presets::overlay(&mut base, &table("vehicle"));
-                serde_path_to_error::deserialize::<_, RawVehicle>(toml::Value::Table(base))
-                    .map_err(|e| {
-                        let path = format!("vehicle.{}", e.path());
-                        toml_error(Some(path), e.into_inner())
-                    })?
+                let own = presets::inertias_of(&base);
+                let written = table("vehicle");
+                presets::overlay(&mut base, &written);
+                let mut rv =
+                    serde_path_to_error::deserialize::<_, RawVehicle>(toml::Value::Table(base))
+                        .map_err(|e| {
+                            let path = format!("vehicle.{}", e.path());
+                            toml_error(Some(path), e.into_inner())
+                        })?;
+                scaled_inertias = presets::scale_inertias(own, &written, &mut rv);
+                rv
             }
         };
         let (contact, enveloping) = cx.tire(&raw.tire)?;
@@ -311,11 +340,10 @@ impl Scenario {
             cx.road(&raw.road, &table("road"), vehicle.track)?;
         let run = cx.run(&raw.run)?;
         let name = cx.name(raw.name)?;
-        let comfort_points = cx.comfort_points(&raw.comfort)?;
-        let comfort_point = match comfort_points.first() {
-            Some(p) => [p.x, p.y],
-            None => cx.comfort(&raw.comfort)?,
-        };
+        let comfort_points = cx.comfort_points(&raw.comfort, vehicle.cg_to_front)?;
+        let comfort_point = comfort_points
+            .first()
+            .map_or(defaults::COMFORT_POINT, |p| [p.x, p.y]);
         Ok(Scenario {
             comfort_point,
             comfort_points,
@@ -324,6 +352,7 @@ impl Scenario {
             description: raw.description,
             source: file.to_path_buf(),
             preset,
+            scaled_inertias,
             vehicle,
             suspension,
             road,
