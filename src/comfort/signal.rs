@@ -126,21 +126,28 @@ impl CsvSignal {
     /// that is not a finite number, a `t` that is not increasing or not uniform, less than
     /// [`MIN_DURATION_S`] of data ([`Error::Signal`]).
     pub fn evaluate(&self) -> Result<CsvEvaluation> {
-        if let Some(rate) = self.rate_hz {
-            check_rate(rate)?;
-            check_file_rate(rate, "is past", "give a lower --rate")?;
-        }
         let path = &self.path;
         let file = std::fs::File::open(path).map_err(|error| Error::Read {
             path: path.clone(),
             error,
         })?;
+        self.evaluate_reader(std::io::BufReader::new(file))
+    }
+
+    /// [`CsvSignal::evaluate`] of text read from `input` instead of the file (`path` still
+    /// names it in messages).
+    pub fn evaluate_reader(&self, input: impl std::io::Read) -> Result<CsvEvaluation> {
+        if let Some(rate) = self.rate_hz {
+            check_rate(rate)?;
+            check_file_rate(rate, "is past", "give a lower --rate")?;
+        }
+        let path = &self.path;
         let bad = |line: Option<usize>, message: String| Error::Signal {
             path: path.clone(),
             line,
             message,
         };
-        let mut reader = crate::table::reader(std::io::BufReader::new(file));
+        let mut reader = crate::table::reader(input);
         let headers = reader
             .headers()
             .map_err(|e| bad(Some(1), format!("cannot read the header: {e}")))?
