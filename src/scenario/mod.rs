@@ -526,7 +526,9 @@ impl Scenario {
                 .map(|t| t.2.clone());
             let curve = match done {
                 Some(c) => c,
-                None => envelope_track(&self.road, right, from, to, r).map_err(invalid)?,
+                // An interruption stays one (exit 130/143), not a bad input.
+                None => envelope_track(&self.road, right, from, to, r)
+                    .map_err(|e| if e.signal().is_some() { e } else { invalid(e) })?,
             };
             tracks.push((right, r, curve));
         }

@@ -307,6 +307,10 @@ impl<'a> Envelope<'a> {
         // g at the breakpoints within the window (reused; grows to the most in one window).
         let mut break_g = Vec::new();
         for j in 0..=n {
+            if j % 65_536 == 0 {
+                // 2e7 points take seconds: a signal stops them (see crate::interrupt).
+                crate::interrupt::check()?;
+            }
             let s = self.grid.at(j as i64);
             let window = &self.samples[j..j + width];
             while first_break < self.breaks.len() && self.breaks[first_break] < s - self.radius {
