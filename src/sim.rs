@@ -78,6 +78,9 @@ impl Simulation {
                 file: scenario.source.clone(),
                 message,
             })?;
+        // A state no vehicle could rest in (a tyre on its rim, a wheel in the air, a body
+        // tipped over) is bad input, most likely a unit.
+        analysis::plausibility::check_rest(&model, &equilibrium, &scenario.source)?;
         let initial_q = match &scenario.run.initial {
             Initial::Static => equilibrium,
             Initial::Zero => [0.0; DOF],

@@ -251,9 +251,11 @@ fn an_unstable_static_equilibrium_is_refused_by_check_run_and_sweep() {
 
 // 3. Warnings.
 
+/// With 4000 N s/m dampers the body modes are damped by 0.15 to 0.23 (1000 N s/m would leave
+/// the bounce at 0.038, an implausible warning), and 0.1 s at 1 ms gives 101 history rows.
 #[test]
 fn a_run_without_anything_to_warn_about_lists_no_warnings() {
-    let dir = dir_with(&scenario("1.0e5", "1000.0", FLAT_RUN), &[]);
+    let dir = dir_with(&scenario("1.0e5", "4000.0", FLAT_RUN), &[]);
     let (err, warnings) = run_warnings(dir.path());
     assert!(warnings.is_empty(), "{warnings:?}");
     assert!(!err.contains("warning"), "{err}");
@@ -407,7 +409,7 @@ fn a_curve_evaluated_far_beyond_its_table_is_warned_about_with_the_farthest_valu
     );
     // The dampers are linear rates: nothing to extrapolate.
     assert!(
-        !warnings.iter().any(|w| w.contains("damper")),
+        !warnings.iter().any(|w| w.contains("damper was evaluated")),
         "{warnings:?}"
     );
 }
@@ -574,4 +576,298 @@ fn check_shows_the_spring_rate_at_ride_height_per_wheel() {
     let seg = table.windows(2).find(|w| w[0].0 < d && d < w[1].0).unwrap();
     let slope = (seg[1].1 - seg[0].1) / (seg[1].0 - seg[0].0);
     assert!((rate - slope).abs() < 0.06, "{rate} vs {slope} at {d}");
+}
+
+// 6. Static equilibria no vehicle rests in are refused; what looks physically wrong is warned
+//    about (kind `implausible`).
+
+/// Unsprung mass of each wheel of the test vehicle, kg; tyre stiffness, N/m.
+const MU: f64 = 40.0;
+const KT: f64 = 5.0e5;
+/// Each tyre's load at rest, N: a quarter of the body's weight and its wheel's.
+const W: f64 = (MP / 4.0 + MU) * G;
+
+/// The test vehicle with `from` replaced by `to` on the front axle only.
+fn front_only(damper: &str, from: &str, to: &str, rest: &str) -> String {
+    scenario("1.0e5", damper, rest).replacen(from, to, 1)
+}
+
+/// `vdyn run s.toml` in `dir`: the `warnings` objects of its summary.json of kind
+/// `implausible`.
+fn implausible_warnings(dir: &Path) -> Vec<serde_json::Value> {
+    let (code, _, err) = vdyn_in(dir, &["run", "-q", "s.toml", "-o", "out"]);
+    assert_eq!(code, 0, "{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/s/summary.json")).unwrap())
+            .unwrap();
+    json["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|w| w["kind"] == "implausible")
+        .cloned()
+        .collect()
+}
+
+/// The one implausible warning whose `element` is `element`.
+fn the_implausible(warnings: &[serde_json::Value], element: &str) -> serde_json::Value {
+    let found: Vec<_> = warnings
+        .iter()
+        .filter(|w| w["element"] == element)
+        .collect();
+    assert_eq!(found.len(), 1, "`{element}` in {warnings:?}");
+    found[0].clone()
+}
+
+/// The issue's example: the loaded truck's front tyres given in kN/m (200 for 2e5 N/m). Its
+/// front axle carries, by statics of the two-axle body, m_p g a2 / (a1 + a2) / 2 per wheel
+/// plus its own wheel's weight: 9700 g 1.287 / 3.9 / 2 + 30 g = 15995.2 N, which compresses a
+/// 200 N/m tyre by 79.976 m, far beyond half its 0.38 m radius.
+#[test]
+fn a_tyre_stiffness_in_kn_per_m_is_refused_naming_the_key_and_the_unit() {
+    let text = std::fs::read_to_string(shipped("hole_loaded.toml"))
+        .unwrap()
+        .replace("[vehicle]\n", "[vehicle]\nfront.tire_stiffness = 200.0\n");
+    let dir = dir_with(&text, &[]);
+    let load = 9700.0 * G * 1.287 / 3.9 / 2.0 + 30.0 * G;
+    let compressed = format!("compressed {:.3} m", load / 200.0);
+    for args in [
+        &["check", "s.toml"][..],
+        &["run", "s.toml", "-o", "out"],
+        &["modes", "s.toml"],
+        &["sweep", "s.toml", "--stiffness", "1", "-o", "out"],
+    ] {
+        refused(
+            dir.path(),
+            args,
+            &[
+                "s.toml",
+                "`vehicle.front.tire_stiffness`",
+                "is 200 N/m",
+                &compressed,
+                "more than 0.19 m",
+                "tire_radius` = 0.38 m",
+                "kN/m",
+            ],
+        );
+    }
+    assert!(!dir.path().join("out").exists());
+}
+
+/// Without a `tire_radius` a tyre may be compressed 0.15 m at rest: the front tyres of the test
+/// vehicle carry W = 10202.4 N each, so W / 0.16 N/m is refused and W / 0.14 N/m is not.
+#[test]
+fn a_tyre_compressed_beyond_the_limit_without_a_radius_is_refused() {
+    let tyre = |c: f64| {
+        front_only(
+            "4000.0",
+            "tire_stiffness = 5.0e5",
+            &format!("tire_stiffness = {}", W / c),
+            FLAT_RUN,
+        )
+    };
+    let dir = dir_with(&tyre(0.16), &[]);
+    refused(
+        dir.path(),
+        &["check", "s.toml"],
+        &[
+            "`vehicle.front.tire_stiffness`",
+            "compressed 0.160 m, more than 0.15 m",
+            "where no `tire_radius` is given",
+        ],
+    );
+    let dir = dir_with(&tyre(0.14), &[]);
+    let (code, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert_eq!(code, 0, "{err}");
+}
+
+/// Front springs of 1e4 N/m (1e5 meant) under equal axle loads F = MP g / 4 = 9810 N: the front
+/// corners sink F (1 / 1e4 - 1 / 1e5) = 0.8829 m more than the rear ones (the tyres sink alike),
+/// a pitch of 0.8829 / 3 = 0.2943 rad over the 3 m wheelbase, beyond 0.2 rad. With 2e4 N/m it
+/// is 0.1308 rad, and the scenario is accepted.
+#[test]
+fn a_static_pitch_beyond_the_limit_is_refused_naming_the_softest_spring() {
+    let pitch = |kf: f64| MP * G / 4.0 * (1.0 / kf - 1.0 / 1.0e5) / 3.0;
+    let spring = |kf: f64| {
+        front_only(
+            "4000.0",
+            "spring = 1.0e5",
+            &format!("spring = {kf:e}"),
+            FLAT_RUN,
+        )
+    };
+    let dir = dir_with(&spring(1.0e4), &[]);
+    let err = refused(
+        dir.path(),
+        &["run", "s.toml", "-o", "out"],
+        &[
+            "`vehicle.front.spring`",
+            "pitches the body by",
+            "beyond the 0.2 rad",
+            "is 10000 N/m",
+            "kN/m",
+        ],
+    );
+    let angle = format!("{:.3} rad", pitch(1.0e4));
+    assert!(err.contains(&angle), "no `{angle}` in: {err}");
+    assert!(!dir.path().join("out").exists());
+    assert!((pitch(2.0e4) - 0.1308).abs() < 1e-4);
+    let dir = dir_with(&spring(2.0e4), &[]);
+    let (code, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert_eq!(code, 0, "{err}");
+}
+
+/// The front left wheel on a block of height h at t = 0 warps the body on its four corners of
+/// stiffness k = 1 / (1 / 1e5 + 1 / 5e5) = 83333 N/m: the diagonal wheels (rear left, front
+/// right) lose k h / 4 of their load W. They carry none from h = 4 W / k = 0.4897 m: 0.50 m is
+/// refused (naming the road), 0.48 m is not.
+#[test]
+fn a_wheel_that_carries_no_load_at_rest_is_refused() {
+    let k = 1.0 / (1.0 / 1.0e5 + 1.0 / KT);
+    assert!((4.0 * W / k - 0.4897).abs() < 1e-4);
+    let block = |h: f64| {
+        let profile =
+            format!("distance_m,left_m,right_m\n0,0,0\n0.5,0,0\n1,{h},0\n1.5,{h},0\n2,0,0\n");
+        let rest = "[road]\nkind = \"profile\"\nfile = \"p.csv\"\nstart = -1.0\n\
+                    [run]\nspeed_kmh = 0.0\nduration = 0.1\n";
+        dir_with(&scenario("1.0e5", "4000.0", rest), &[("p.csv", &profile)])
+    };
+    let dir = block(0.50);
+    refused(
+        dir.path(),
+        &["check", "s.toml"],
+        &[
+            "`road.start`",
+            "wheel 2 (rear left) carries no load",
+            "lifted off the road",
+            "wheel 1 (front left) at 0.5 m",
+        ],
+    );
+    let dir = block(0.48);
+    let (code, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert_eq!(code, 0, "{err}");
+}
+
+/// Bounce and in-phase wheel hop of the test vehicle (both axles alike, centre of mass in the
+/// middle) are the two modes of the body on four corners: body MP on springs 4 ks, wheels 4 MU
+/// on tyres 4 KT. Their natural frequencies (Hz), from det(K - w^2 M) = 0.
+fn two_mass_frequencies(ks: f64, kt: f64) -> (f64, f64) {
+    let (m1, m2) = (MP, 4.0 * MU);
+    let (k1, k2) = (4.0 * ks, 4.0 * kt);
+    let a = m1 * m2;
+    let b = -(m1 * (k1 + k2) + m2 * k1);
+    let c = k1 * k2;
+    let root = (b * b - 4.0 * a * c).sqrt();
+    let hz = |w2: f64| w2.sqrt() / (2.0 * std::f64::consts::PI);
+    (hz((-b - root) / (2.0 * a)), hz((-b + root) / (2.0 * a)))
+}
+
+/// Springs of 2e3 N/m (2e6 meant) put the bounce at 0.22 Hz, below the 0.5 Hz of body modes;
+/// tyres of 5e7 N/m put the wheel hop at 178 Hz, above 60 Hz (the in-phase one exactly). The warnings give the
+/// frequencies of the two-mass model, the range, and the bound crossed as `limit`.
+#[test]
+fn mode_frequencies_out_of_their_ranges_are_implausible() {
+    let soft = scenario("2.0e3", "1000.0", FLAT_RUN);
+    let dir = dir_with(&soft, &[]);
+    let (bounce, _) = two_mass_frequencies(2.0e3, KT);
+    let w = the_implausible(&implausible_warnings(dir.path()), "bounce frequency");
+    let value = w["value"].as_f64().unwrap();
+    assert!((value / bounce - 1.0).abs() < 1e-6, "{value} vs {bounce}");
+    assert_eq!(w["limit"], 0.5);
+    let message = w["message"].as_str().unwrap();
+    assert!(
+        message.contains(&format!("{bounce:.3} Hz")) && message.contains("0.5 to 4 Hz"),
+        "{message}"
+    );
+    let (_, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert!(
+        err.contains("warning: the bounce mode's natural frequency"),
+        "{err}"
+    );
+
+    let stiff = scenario("1.0e5", "4000.0", FLAT_RUN).replace("5.0e5", "5.0e7");
+    let dir = dir_with(&stiff, &[]);
+    let (_, hop) = two_mass_frequencies(1.0e5, 5.0e7);
+    let warnings = implausible_warnings(dir.path());
+    // All four hop modes are near 178 Hz (the body barely couples them): one warning each.
+    let hops: Vec<_> = warnings
+        .iter()
+        .filter(|w| w["element"].as_str().unwrap().contains("hop"))
+        .collect();
+    assert_eq!(hops.len(), 4, "{warnings:?}");
+    for w in &hops {
+        assert_eq!(w["limit"], 60.0);
+        assert!(w["message"]
+            .as_str()
+            .unwrap()
+            .contains("3 to 60 Hz of wheel hop"));
+    }
+    let nearest = hops
+        .iter()
+        .map(|w| (w["value"].as_f64().unwrap() / hop - 1.0).abs())
+        .fold(f64::INFINITY, f64::min);
+    assert!(nearest < 1e-9, "{hop} Hz in {hops:?}");
+}
+
+/// The damping ratio of the bounce mode is that of the complex eigenvalue pair of the two-mass
+/// model's state matrix with dampers 4 c between body and wheels: -Re / |lambda|. With 1000 N s/m
+/// dampers it is below 0.05; with 2e5 N s/m far above 1.5.
+#[test]
+fn body_mode_damping_out_of_its_range_is_implausible() {
+    let zeta = |c: f64| {
+        let (m1, m2, k1, k2, c1) = (MP, 4.0 * MU, 4.0e5, 4.0 * KT, 4.0 * c);
+        #[rustfmt::skip]
+        let a = nalgebra::Matrix4::new(
+            0.0, 0.0, 1.0, 0.0,
+            0.0, 0.0, 0.0, 1.0,
+            -k1 / m1, k1 / m1, -c1 / m1, c1 / m1,
+            k1 / m2, -(k1 + k2) / m2, c1 / m2, -c1 / m2,
+        );
+        let low = a
+            .complex_eigenvalues()
+            .iter()
+            .copied()
+            .min_by(|x, y| x.norm().total_cmp(&y.norm()))
+            .unwrap();
+        -low.re / low.norm()
+    };
+    let z = zeta(1000.0);
+    assert!(z < 0.05, "{z}");
+    let dir = dir_with(&scenario("1.0e5", "1000.0", FLAT_RUN), &[]);
+    let w = the_implausible(&implausible_warnings(dir.path()), "bounce damping ratio");
+    let value = w["value"].as_f64().unwrap();
+    assert!((value / z - 1.0).abs() < 1e-6, "{value} vs {z}");
+    assert_eq!(w["limit"], 0.05);
+    assert!(w["message"]
+        .as_str()
+        .unwrap()
+        .contains(&format!("is {z:.3}, outside the 0.05 to 1.5")));
+    let dir = dir_with(&scenario("1.0e5", "2.0e5", FLAT_RUN), &[]);
+    let w = the_implausible(&implausible_warnings(dir.path()), "bounce damping ratio");
+    assert!(w["value"].as_f64().unwrap() > 1.5, "{w}");
+    assert_eq!(w["limit"], 1.5);
+}
+
+/// 0.1 s sampled every 10 ms is 11 rows (t = 0 included); 0.099 s every 1 ms is 100, 0.098 s
+/// 99. Fewer than 100 are warned about, with the count and the bound.
+#[test]
+fn a_history_of_fewer_than_100_rows_is_implausible() {
+    let rows = |duration: &str, output_step: &str| {
+        let rest = FLAT_RUN.replace("duration = 0.1", &format!("duration = {duration}"))
+            + &format!("output_step = {output_step}\n");
+        let dir = dir_with(&scenario("1.0e5", "4000.0", &rest), &[]);
+        implausible_warnings(dir.path())
+    };
+    let w = the_implausible(&rows("0.1", "0.01"), "history rows");
+    assert_eq!(
+        (w["value"].clone(), w["limit"].clone()),
+        (11.0.into(), 100.0.into())
+    );
+    assert!(w["message"]
+        .as_str()
+        .unwrap()
+        .contains("gives 11 history rows"));
+    let w = the_implausible(&rows("0.098", "0.001"), "history rows");
+    assert_eq!(w["value"], 99.0);
+    assert!(rows("0.099", "0.001").is_empty());
 }

@@ -6,6 +6,7 @@ pub mod equilibrium;
 pub mod frf;
 pub mod linear;
 pub mod modes;
+pub mod plausibility;
 pub mod spectral;
 pub mod warnings;
 

@@ -235,11 +235,13 @@ pub fn stops_engaged_at_rest(sim: &Simulation) -> Vec<Warning> {
 
 /// The warnings known before the run: stops engaged at rest, elements resting outside their
 /// tables, road features never reached or passed in too few steps, a profile that ends before
-/// the run does.
+/// the run does, and what looks physically wrong ([`super::plausibility::implausible`]: mode
+/// frequencies and damping out of the usual ranges, too few history rows).
 pub fn before_run(sim: &Simulation) -> Vec<Warning> {
     let mut out = stops_engaged_at_rest(sim);
     out.extend(outside_at_rest(sim));
     out.extend(road_reach(sim));
+    out.extend(super::plausibility::implausible(sim));
     out
 }
 
