@@ -175,6 +175,17 @@ pub struct PlotCurvesArgs {
     pub output: PathBuf,
 }
 
+/// `--set KEY=VALUE`: numeric keys of the scenario set on the command line, one value each (the
+/// single-run form of `vdyn sweep --set`).
+#[derive(Debug, Clone, Default, Args)]
+pub struct SetArgs {
+    /// Set a numeric key of the scenario, by its dotted TOML path: KEY=VALUE (e.g.
+    /// run.speed_kmh=60, vehicle.sprung_mass=9000); repeatable. The scenario is validated as a
+    /// file with the values written in (`vdyn sweep --set` takes ranges of them).
+    #[arg(long = "set", value_name = "KEY=VALUE", action = ArgAction::Append, allow_hyphen_values = true)]
+    pub set: Vec<String>,
+}
+
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Scenario TOML files.
@@ -197,6 +208,8 @@ pub struct RunArgs {
     /// or dopri5 (adaptive, error-controlled by run.rtol and run.atol).
     #[arg(long, value_name = "METHOD", value_parser = clap::value_parser!(Method))]
     pub integrator: Option<Method>,
+    #[command(flatten)]
+    pub set: SetArgs,
 }
 
 #[derive(Debug, Args)]
@@ -204,6 +217,8 @@ pub struct CheckArgs {
     /// Scenario TOML file.
     #[arg(value_name = "SCENARIO")]
     pub scenario: PathBuf,
+    #[command(flatten)]
+    pub set: SetArgs,
 }
 
 #[derive(Debug, Args)]
@@ -347,6 +362,8 @@ pub struct ModesArgs {
     /// Also write the modes as JSON to this file.
     #[arg(long, value_name = "FILE")]
     pub json: Option<PathBuf>,
+    #[command(flatten)]
+    pub set: SetArgs,
 }
 
 #[derive(Debug, Args)]
@@ -375,6 +392,8 @@ pub struct FrfArgs {
     /// Output directory; writes DIR/<name>/frf.csv.
     #[arg(short, long, value_name = "DIR", default_value = "out")]
     pub output: PathBuf,
+    #[command(flatten)]
+    pub set: SetArgs,
 }
 
 #[derive(Debug, Args)]
@@ -424,4 +443,6 @@ pub struct SpectralArgs {
     /// Also draw the response PSDs (PNG and SVG).
     #[arg(long)]
     pub plot: bool,
+    #[command(flatten)]
+    pub set: SetArgs,
 }

@@ -415,3 +415,236 @@ fn bad_command_line_is_exit_2() {
         .code(2)
         .stderr(predicate::str::contains("does-not-exist.toml"));
 }
+
+// `--set KEY=VALUE` on the single-scenario commands.
+
+/// `vdyn ARGS` in `dir`: (exit code, stdout, stderr).
+fn vdyn_in(dir: &std::path::Path, args: &[&str]) -> (i32, String, String) {
+    let out = vdyn().current_dir(dir).args(args).output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Two directories holding the shipped scenario `name`: `set/` as shipped with `edit` applied
+/// to its text, `written/` with `edit` and `written` applied (the values `--set` gives, written
+/// in). Both files keep the scenario's name.
+fn set_and_written(
+    name: &str,
+    edit: impl Fn(String) -> String,
+    written: impl Fn(String) -> String,
+) -> TempDir {
+    let tmp = TempDir::new().unwrap();
+    let text = edit(read(&shipped(&format!("{name}.toml"))));
+    for (sub, t) in [("set", text.clone()), ("written", written(text))] {
+        std::fs::create_dir(tmp.path().join(sub)).unwrap();
+        std::fs::write(tmp.path().join(sub).join(format!("{name}.toml")), t).unwrap();
+    }
+    tmp
+}
+
+/// `vdyn run --set` gives the run of the file with the values written in: the same
+/// summary.json and history, byte for byte.
+#[test]
+fn set_on_run_equals_the_values_written_in_the_file() {
+    let tmp = set_and_written(
+        "hole_loaded",
+        |t| t.replace("duration = 3.0", "duration = 0.5"),
+        |t| {
+            t.replace("speed_kmh = 40.0", "speed_kmh = 25.0")
+                .replace("[vehicle]\n", "[vehicle]\nsprung_mass = 9000.0\n")
+        },
+    );
+    let (code, _, err) = vdyn_in(
+        &tmp.path().join("set"),
+        &[
+            "run",
+            "-q",
+            "hole_loaded.toml",
+            "--set",
+            "run.speed_kmh=25",
+            "--set",
+            "vehicle.sprung_mass=9000",
+            "-o",
+            "out",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = vdyn_in(
+        &tmp.path().join("written"),
+        &["run", "-q", "hole_loaded.toml", "-o", "out"],
+    );
+    assert_eq!(code, 0, "{err}");
+    for file in ["summary.json", "history.csv"] {
+        let a = read(&tmp.path().join("set/out/hole_loaded").join(file));
+        let b = read(&tmp.path().join("written/out/hole_loaded").join(file));
+        assert!(a == b, "{file} differs");
+    }
+    // Had `--set` been ignored, the files would differ (40 km/h and 9700 kg against 25 and 9000).
+}
+
+/// `check`, `modes`, `frf` and `spectral` with `--set` print and write what the file with the
+/// values written in gives.
+#[test]
+fn set_on_check_modes_frf_and_spectral_equals_the_values_written_in_the_file() {
+    let tire = |t: String| t.replace("[vehicle]\n", "[vehicle]\nfront.tire_stiffness = 8.0e5\n");
+    let tmp = set_and_written("hole_loaded", |t| t, tire);
+    let set = ["--set", "vehicle.front.tire_stiffness=8e5"];
+    let both = |args: &[&str]| {
+        let with: Vec<&str> = args.iter().copied().chain(set).collect();
+        let (c1, a, e1) = vdyn_in(&tmp.path().join("set"), &with);
+        let (c2, b, e2) = vdyn_in(&tmp.path().join("written"), args);
+        assert_eq!((c1, c2), (0, 0), "{args:?}: {e1} {e2}");
+        (a, b)
+    };
+    let (a, b) = both(&["check", "hole_loaded.toml"]);
+    assert!(
+        a.contains("set: vehicle.front.tire_stiffness = 800000 (--set)"),
+        "{a}"
+    );
+    assert!(a.contains("tire_stiffness 800000 N/m"), "{a}");
+    let body = |s: &str| -> Vec<String> {
+        s.lines()
+            .filter(|l| !l.starts_with("set: "))
+            .map(String::from)
+            .collect()
+    };
+    assert_eq!(body(&a), body(&b));
+    let (a, b) = both(&["modes", "hole_loaded.toml", "--json", "modes.json"]);
+    assert_eq!(a, b);
+    assert_eq!(
+        read(&tmp.path().join("set/modes.json")),
+        read(&tmp.path().join("written/modes.json"))
+    );
+    both(&["frf", "hole_loaded.toml", "--points", "50", "-o", "out"]);
+    assert!(
+        read(&tmp.path().join("set/out/hole_loaded/frf.csv"))
+            == read(&tmp.path().join("written/out/hole_loaded/frf.csv"))
+    );
+
+    let speed = |t: String| t.replace("speed_kmh = 60.0", "speed_kmh = 30.0");
+    let tmp = set_and_written("iso8608_class_c_loaded", |t| t, speed);
+    let args = [
+        "spectral",
+        "iso8608_class_c_loaded.toml",
+        "--points",
+        "200",
+        "-o",
+        "out",
+    ];
+    let (c1, _, e1) = vdyn_in(
+        &tmp.path().join("set"),
+        &[&args[..], &["--set", "run.speed_kmh=30"]].concat(),
+    );
+    let (c2, _, e2) = vdyn_in(&tmp.path().join("written"), &args);
+    assert_eq!((c1, c2), (0, 0), "{e1} {e2}");
+    let json = |sub: &str| {
+        read(
+            &tmp.path()
+                .join(sub)
+                .join("out/iso8608_class_c_loaded/spectral.json"),
+        )
+    };
+    assert!(json("set") == json("written"));
+    // The shipped speed gives other values: the key was set.
+    let shipped_args = [&args[..4], &["-o", "shipped"]].concat();
+    let (c3, _, e3) = vdyn_in(&tmp.path().join("set"), &shipped_args);
+    assert_eq!(c3, 0, "{e3}");
+    assert!(
+        json("set")
+            != read(
+                &tmp.path()
+                    .join("set/shipped/iso8608_class_c_loaded/spectral.json")
+            )
+    );
+}
+
+/// A key that names a curve file (the preset's springs, dampers and stop tables) is refused by
+/// every command with what to use instead: a factor, or a number written in the scenario.
+#[test]
+fn set_on_a_curve_file_key_says_what_to_use_instead() {
+    let tmp = TempDir::new().unwrap();
+    let file = shipped("hole_loaded_realistic.toml");
+    let file = file.to_str().unwrap();
+    for command in [
+        &["run", file, "-o", "out"][..],
+        &["check", file],
+        &["modes", file],
+        &["frf", file, "-o", "out"],
+        &["sweep", file, "-o", "out"],
+    ] {
+        let args = [command, &["--set", "vehicle.front.spring=88350"]].concat();
+        let (code, _, err) = vdyn_in(tmp.path(), &args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        for part in [
+            "--set vehicle.front.spring=88350",
+            "`vehicle.front.spring`: is not a number",
+            "a curve file",
+            "--front-stiffness",
+            "suspension.stiffness_factor",
+            "for a linear rate write a number (N/m)",
+        ] {
+            assert!(err.contains(part), "{args:?}: no `{part}` in {err}");
+        }
+        let args = [command, &["--set", "vehicle.rear.damper=1e4"]].concat();
+        let (code, _, err) = vdyn_in(tmp.path(), &args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains("--rear-damping"), "{err}");
+    }
+    let iso = shipped("iso8608_class_c_loaded.toml");
+    let (code, _, err) = vdyn_in(
+        tmp.path(),
+        &[
+            "spectral",
+            iso.to_str().unwrap(),
+            "-o",
+            "out",
+            "--set",
+            "vehicle.front.bump_stop.force=1e6",
+        ],
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no factor scales a stop"), "{err}");
+    assert!(!tmp.path().join("out").exists());
+}
+
+/// The key rules and messages of `vdyn sweep --set`, one value each.
+#[test]
+fn set_takes_one_value_with_the_sweep_key_rules() {
+    let tmp = TempDir::new().unwrap();
+    let file = shipped("hole_loaded.toml");
+    let file = file.to_str().unwrap();
+    for (sets, parts) in [
+        (
+            &["run.speed_kmh=10..20:5"][..],
+            &["one value", "vdyn sweep --set"][..],
+        ),
+        (&["run.speed_kmh=10,20"], &["one value"]),
+        (&["run.speed_kmh"], &["expected KEY=VALUE"]),
+        (&["run.speed_kmh=1", "run.speed_kmh=2"], &["given twice"]),
+        (&["run.speed_kmh=fast"], &["`fast` is not a number"]),
+        (
+            &["vehicle.sprung=1"],
+            &["--set vehicle.sprung=1", "unknown field `sprung`"],
+        ),
+        (
+            &["run.speed_kmh=-5"],
+            &["--set run.speed_kmh=-5", "`run.speed_kmh`"],
+        ),
+        (&["road.kind=1"], &["`road.kind`: is not a number"]),
+    ] {
+        let mut args = vec!["run", file, "-o", "out"];
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        let (code, _, err) = vdyn_in(tmp.path(), &args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        for part in parts {
+            assert!(err.contains(part), "{args:?}: no `{part}` in {err}");
+        }
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    assert!(!tmp.path().join("out").exists());
+}

@@ -5,7 +5,7 @@ use crate::cli::CheckArgs;
 use anyhow::Result;
 use std::process::ExitCode;
 use vdyn::curve::Element;
-use vdyn::{Scenario, Simulation, DOF_NAMES};
+use vdyn::{Simulation, DOF_NAMES};
 
 fn element(e: &Element, unit: &str) -> String {
     match e {
@@ -21,11 +21,15 @@ fn element(e: &Element, unit: &str) -> String {
 }
 
 pub fn run(args: &CheckArgs) -> Result<ExitCode> {
-    let scenario = Scenario::from_file(&args.scenario)?;
+    let sets = super::set_values(&args.set.set)?;
+    let scenario = super::load_scenario(&args.scenario, &sets)?;
     let sim = Simulation::prepare(scenario)?;
     let s = &sim.scenario;
     let v = &s.vehicle;
     println!("{}: ok", args.scenario.display());
+    for (key, v) in &sets {
+        println!("set: {key} = {v} (--set)");
+    }
     println!("name: {}", s.name);
     if let Some(d) = &s.description {
         println!("description: {d}");

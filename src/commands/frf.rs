@@ -6,7 +6,7 @@ use anyhow::{Context, Result};
 use std::process::ExitCode;
 use vdyn::analysis::frf::{self, FrfInput};
 use vdyn::output::write_atomic;
-use vdyn::{Scenario, Simulation};
+use vdyn::Simulation;
 
 fn parse_input(text: &str, delay: f64) -> Result<FrfInput> {
     match text {
@@ -25,7 +25,10 @@ fn parse_input(text: &str, delay: f64) -> Result<FrfInput> {
 }
 
 pub fn run(args: &FrfArgs) -> Result<ExitCode> {
-    let sim = Simulation::prepare(Scenario::from_file(&args.scenario)?)?;
+    let sim = Simulation::prepare(super::load_scenario(
+        &args.scenario,
+        &super::set_values(&args.set.set)?,
+    )?)?;
     let bad = |m: String| -> anyhow::Error { UsageError(m).into() };
     if !(args.fmin > 0.0 && args.fmax > args.fmin && args.fmax.is_finite()) {
         return Err(bad(format!(

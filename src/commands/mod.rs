@@ -13,6 +13,7 @@ mod sweep;
 
 use crate::cli::Command;
 use std::process::ExitCode;
+use vdyn::Scenario;
 
 /// Bad command-line input found by a command (exit code 2).
 #[derive(Debug, thiserror::Error)]
@@ -71,6 +72,56 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
     } else {
         1
     }
+}
+
+/// The `--set KEY=VALUE` arguments of a command as keys and numbers, in the order given: the
+/// key rules and messages of `vdyn sweep --set`, with one value each.
+pub fn set_values(items: &[String]) -> anyhow::Result<Vec<(String, f64)>> {
+    let usage = |m: String| anyhow::Error::from(UsageError(m));
+    let mut out: Vec<(String, f64)> = Vec::new();
+    for item in items {
+        let Some((key, value)) = item.split_once('=') else {
+            return Err(usage(format!(
+                "--set {item}: expected KEY=VALUE, e.g. run.speed_kmh=60"
+            )));
+        };
+        let key = key.trim();
+        if out.iter().any(|(k, _)| k == key) {
+            return Err(usage(format!("--set {key}: given twice")));
+        }
+        let value = value.trim();
+        if value.contains("..") || value.contains(',') {
+            return Err(usage(format!(
+                "--set {item}: takes one value here; ranges and lists are for \
+                 `vdyn sweep --set`"
+            )));
+        }
+        let v = vdyn::sweep::parse_values(value, 1.0)
+            .map_err(|e| usage(format!("--set {item}: {e}")))?;
+        out.push((key.to_string(), v[0]));
+    }
+    Ok(out)
+}
+
+/// The scenario at `path` with the `--set` keys `sets` set, validated as a file with those
+/// values written in. Each key is checked alone first (its message says which `--set` it is),
+/// after the file as written (whose errors name their line and column).
+pub fn load_scenario(path: &std::path::Path, sets: &[(String, f64)]) -> anyhow::Result<Scenario> {
+    use anyhow::Context;
+    if sets.is_empty() {
+        return Ok(Scenario::from_file(path)?);
+    }
+    let text = vdyn::error::read_text(path)?;
+    let dir = path.parent().unwrap_or(std::path::Path::new("."));
+    let source = vdyn::scenario::ScenarioSource::new(text, path, dir)?;
+    source.scenario()?;
+    for (key, v) in sets {
+        source
+            .with_numbers(&[(key.as_str(), *v)])
+            .with_context(|| format!("--set {key}={v}"))?;
+    }
+    let keys: Vec<(&str, f64)> = sets.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+    Ok(source.with_numbers(&keys)?)
 }
 
 /// Wheel names in the paper's order, for terminal text.

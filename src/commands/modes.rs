@@ -4,10 +4,13 @@ use crate::cli::ModesArgs;
 use anyhow::Result;
 use std::process::ExitCode;
 use vdyn::output::write_atomic;
-use vdyn::{Scenario, Simulation, DOF_NAMES};
+use vdyn::{Simulation, DOF_NAMES};
 
 pub fn run(args: &ModesArgs) -> Result<ExitCode> {
-    let sim = Simulation::prepare(Scenario::from_file(&args.scenario)?)?;
+    let sim = Simulation::prepare(super::load_scenario(
+        &args.scenario,
+        &super::set_values(&args.set.set)?,
+    )?)?;
     let lin = vdyn::analysis::Linearisation::at_equilibrium(&sim)?;
     let report = vdyn::analysis::modes::ModesReport::new(&sim.scenario.name, &lin);
     let modes = &report.modes;

@@ -8,15 +8,16 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 use vdyn::output::{finished, OutputSet};
-use vdyn::{Scenario, Simulation, Summary, DOF_NAMES};
+use vdyn::{Simulation, Summary, DOF_NAMES};
 
 /// Load and prepare every scenario first, so that bad input anywhere stops the command before
 /// any output exists.
 pub fn run(args: &RunArgs) -> Result<ExitCode> {
     let mut sims = Vec::new();
     let mut names = HashSet::new();
+    let sets = super::set_values(&args.set.set)?;
     for path in &args.scenarios {
-        let mut scenario = Scenario::from_file(path)?;
+        let mut scenario = super::load_scenario(path, &sets)?;
         if let Some(format) = args.history_format {
             scenario.run.history_format = format;
         }

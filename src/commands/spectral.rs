@@ -13,7 +13,7 @@ use vdyn::figures::plot::{draw, Figure, Panel, Series};
 use vdyn::model::Contact;
 use vdyn::output::{finished, OutputSet};
 use vdyn::scenario::{Enveloping, SuspensionModel};
-use vdyn::{Scenario, Simulation};
+use vdyn::Simulation;
 
 /// Most grid points `--points` accepts.
 const MAX_POINTS: usize = 1_000_000;
@@ -26,7 +26,10 @@ pub fn run(args: &SpectralArgs) -> Result<ExitCode> {
         ))
         .into());
     }
-    let sim = Simulation::prepare(Scenario::from_file(&args.scenario)?)?;
+    let sim = Simulation::prepare(super::load_scenario(
+        &args.scenario,
+        &super::set_values(&args.set.set)?,
+    )?)?;
     let started = Instant::now();
     let s = spectral::spectral(&sim, args.points)?;
     let elapsed = started.elapsed();

@@ -120,7 +120,13 @@ impl ScenarioSource {
                     return Err(self.invalid(
                         key,
                         if last {
-                            format!("is not a number: the scenario gives it {what}")
+                            let instead = match (other, curve_advice(&path)) {
+                                (toml::Value::String(_), Some(advice)) => {
+                                    format!(", a curve file; {advice}")
+                                }
+                                _ => String::new(),
+                            };
+                            format!("is not a number: the scenario gives it {what}{instead}")
                         } else {
                             format!("cannot be set: the scenario gives `{at}` {what}")
                         },
@@ -167,6 +173,34 @@ impl ScenarioSource {
             key: key.to_string(),
             message: message.into(),
         }
+    }
+}
+
+/// What to use instead of a number for a key that names a curve file: setting it would replace
+/// the curve by a linear rate unseen. A factor scales a spring or damper curve (the sweep's
+/// `--front-stiffness` and the others, or `suspension.stiffness_factor` / `damping_factor` for
+/// both axles); a rate written in the scenario replaces it. `None` for other keys.
+fn curve_advice(path: &[&str]) -> Option<String> {
+    match path {
+        ["vehicle", axle @ ("front" | "rear"), what @ ("spring" | "damper")] => {
+            let (factor, unit) = if *what == "spring" {
+                ("stiffness", "N/m")
+            } else {
+                ("damping", "N s/m")
+            };
+            Some(format!(
+                "to scale the curve use `vdyn sweep --{axle}-{factor}` (or the key \
+                 `suspension.{factor}_factor`, both axles); for a linear rate write a number \
+                 ({unit}) for `vehicle.{axle}.{what}` in the scenario"
+            ))
+        }
+        ["vehicle", axle @ ("front" | "rear"), stop @ ("bump_stop" | "rebound_stop"), "force"] => {
+            Some(format!(
+                "no factor scales a stop; for a linear rate write a number (N/m) for \
+                 `vehicle.{axle}.{stop}.force` in the scenario"
+            ))
+        }
+        _ => None,
     }
 }
 
@@ -281,6 +315,26 @@ duration = 1.0
         let msg = |key: &str, v: f64| s.with_numbers(&[(key, v)]).unwrap_err().to_string();
         assert!(msg("road.kind", 1.0).contains("`road.kind`: is not a number"));
         assert!(msg("vehicle.front.spring", 1.0).contains("is not a number"));
+        // A key naming a curve file says what to use instead.
+        let spring = msg("vehicle.front.spring", 1.0);
+        assert!(
+            spring.contains("a curve file")
+                && spring.contains("--front-stiffness")
+                && spring.contains("suspension.stiffness_factor")
+                && spring.contains("a number (N/m) for `vehicle.front.spring`"),
+            "{spring}"
+        );
+        let damper = msg("vehicle.rear.damper", 1.0);
+        assert!(
+            damper.contains("--rear-damping") && damper.contains("(N s/m)"),
+            "{damper}"
+        );
+        let stop = msg("vehicle.rear.bump_stop.force", 1.0);
+        assert!(
+            stop.contains("no factor scales a stop")
+                && stop.contains("`vehicle.rear.bump_stop.force`"),
+            "{stop}"
+        );
         let stop = msg("vehicle.front.bump_stop.at", -0.2);
         assert!(
             stop.contains("`vehicle.front.bump_stop` the string \"none\""),
