@@ -73,11 +73,19 @@ impl Simulation {
     /// Assemble and check. Errors are input errors ([`Error::is_input`]).
     pub fn prepare(scenario: Scenario) -> Result<Simulation> {
         let model = scenario.model()?;
-        let equilibrium =
+        let mut equilibrium =
             analysis::static_equilibrium(&model).map_err(|message| Error::NoEquilibrium {
                 file: scenario.source.clone(),
                 message,
             })?;
+        if model.exact_kinematics() {
+            // The sin/cos kinematics are 2 pi periodic in pitch and roll, and Newton's method
+            // can land whole turns away (a roll of 1017.864 rad for -0.0118 rad): the same
+            // pose, by its angles nearest zero.
+            for angle in &mut equilibrium[5..] {
+                *angle -= std::f64::consts::TAU * (*angle / std::f64::consts::TAU).round();
+            }
+        }
         // A state no vehicle could rest in (a tyre on its rim, a wheel in the air, a body
         // tipped over) is bad input, most likely a unit.
         analysis::plausibility::check_rest(&model, &equilibrium, &scenario.source)?;

@@ -871,3 +871,35 @@ fn a_history_of_fewer_than_100_rows_is_implausible() {
     assert_eq!(w["value"], 99.0);
     assert!(rows("0.099", "0.001").is_empty());
 }
+
+/// With the exact (sin/cos) kinematics the model is 2 pi periodic in pitch and roll; Newton's
+/// method may land whole turns away from the pose (the loaded truck on a road 0.025 m lower on
+/// the left at t = 0: a roll of 1017.864 rad, 162 turns and -0.0118 rad). The equilibrium is
+/// the same pose by its angles nearest zero, which small-angle kinematics give to within the
+/// square of the angles (1e-4 rad), and it is accepted as the small roll it is.
+#[test]
+fn exact_kinematics_rest_at_the_angles_nearest_zero() {
+    let profile = "distance_m,left_m,right_m\n0,-0.02,0.005\n10,-0.02,0.005\n";
+    let toml = |kinematics: &str| {
+        format!(
+            "[vehicle]\npreset = \"light-truck-loaded\"\n[suspension]\nkinematics = \
+             \"{kinematics}\"\n[road]\nkind = \"profile\"\nfile = \"road.csv\"\nside = \"left\"\n\
+             [run]\nspeed_kmh = 30.0\nduration = 0.1\n"
+        )
+    };
+    let dir = dir_with(&toml("exact"), &[("road.csv", profile)]);
+    let prepare = |text: &str| {
+        let s = vdyn::Scenario::from_toml(text, &dir.path().join("s.toml"), dir.path()).unwrap();
+        vdyn::Simulation::prepare(s).unwrap().equilibrium
+    };
+    let (exact, small) = (prepare(&toml("exact")), prepare(&toml("small-angle")));
+    for dof in [5, 6] {
+        assert!(small[dof].abs() < 0.05, "{small:?}");
+        assert!(
+            (exact[dof] - small[dof]).abs() < 1e-4,
+            "{exact:?} vs {small:?}"
+        );
+    }
+    let (code, _, err) = vdyn_in(dir.path(), &["check", "s.toml"]);
+    assert_eq!(code, 0, "{err}");
+}
