@@ -29,12 +29,14 @@ pub enum Command {
         after_help = "Example:\n  vdyn run scenarios/hole_loaded.toml -o out\n  \
         writes out/hole_loaded/{history.csv,summary.json,summary.csv}\n  \
         vdyn run --history-format npy scenarios/hole_loaded.toml\n  \
-        writes out/hole_loaded/history.npy instead of history.csv"
+        writes out/hole_loaded/history.npy instead of history.csv\n  \
+        vdyn run scenarios/hole_loaded.toml --set run.speed_kmh=25 --set vehicle.sprung_mass=9000"
     )]
     Run(RunArgs),
     /// Validate a scenario without running it; print the resolved vehicle, equivalent linear
     /// rates, static equilibrium and the RK4 stability limit.
-    #[command(after_help = "Example:\n  vdyn check scenarios/hole_loaded.toml")]
+    #[command(after_help = "Examples:\n  vdyn check scenarios/hole_loaded.toml\n  \
+        vdyn check scenarios/hole_loaded.toml --set vehicle.front.tire_stiffness=8e5")]
     Check(CheckArgs),
     /// Run a parameter sweep, in parallel: any numeric key of the scenario (--set) and the
     /// suspension stiffness and damping factors, in their Cartesian product.
