@@ -644,6 +644,7 @@ fn a_tyre_stiffness_in_kn_per_m_is_refused_naming_the_key_and_the_unit() {
                 "s.toml",
                 "`vehicle.front.tire_stiffness`",
                 "is 200 N/m",
+                "the tyre of wheel 1 (front left) carries",
                 &compressed,
                 "more than 0.19 m",
                 "tire_radius` = 0.38 m",

@@ -67,23 +67,26 @@ fn spring_value(e: &Element) -> String {
     }
 }
 
+/// The first of `items` with the largest `key` (the lowest wheel number among equals, which
+/// the two wheels of an axle always are on a level road).
+fn first_max(items: impl Iterator<Item = usize>, key: impl Fn(usize) -> f64) -> Option<usize> {
+    items.fold(None, |best, i| match best {
+        Some(b) if key(i) <= key(b) => Some(b),
+        _ => Some(i),
+    })
+}
+
 /// The road under the wheels at t = 0 when it is not level there: the wheel with the largest
 /// elevation and that elevation.
 fn uneven_start(z: &[f64; 4]) -> Option<(usize, f64)> {
-    let (i, zi) = z
-        .iter()
-        .copied()
-        .enumerate()
-        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))?;
-    (zi != 0.0).then_some((i, zi))
+    let i = first_max(0..4, |i| z[i].abs())?;
+    (z[i] != 0.0).then_some((i, z[i]))
 }
 
 /// The likely cause of an unlevel rest when the road is level: the spring with the largest
 /// static compression, its key and a sentence on its units.
 fn softest_spring(model: &Model, deflection: &[f64; 4]) -> (String, String) {
-    let i = (0..4)
-        .max_by(|&a, &b| deflection[a].abs().total_cmp(&deflection[b].abs()))
-        .unwrap_or(0);
+    let i = first_max(0..4, |i| deflection[i].abs()).unwrap_or(0);
     let s = &model.suspensions()[i];
     let key = format!("vehicle.{}.spring", axle(i));
     let sentence = format!(
@@ -126,11 +129,8 @@ pub fn check_rest(model: &Model, q: &[f64; DOF], file: &Path) -> Result<()> {
             ),
         }
     };
-    let worst = (0..4)
-        .filter(|&i| compression[i] > limit_of(i).0)
-        .max_by(|&a, &b| {
-            (compression[a] / limit_of(a).0).total_cmp(&(compression[b] / limit_of(b).0))
-        });
+    let share = |i: usize| compression[i] / limit_of(i).0;
+    let worst = first_max((0..4).filter(|&i| share(i) > 1.0), share);
     if let Some(i) = worst {
         let (limit, why) = limit_of(i);
         let a = if axle(i) == "front" {
