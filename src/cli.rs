@@ -29,12 +29,14 @@ pub enum Command {
         after_help = "Example:\n  vdyn run scenarios/hole_loaded.toml -o out\n  \
         writes out/hole_loaded/{history.csv,summary.json,summary.csv}\n  \
         vdyn run --history-format npy scenarios/hole_loaded.toml\n  \
-        writes out/hole_loaded/history.npy instead of history.csv"
+        writes out/hole_loaded/history.npy instead of history.csv\n  \
+        vdyn run scenarios/hole_loaded.toml --set run.speed_kmh=25 --set vehicle.sprung_mass=9000"
     )]
     Run(RunArgs),
     /// Validate a scenario without running it; print the resolved vehicle, equivalent linear
     /// rates, static equilibrium and the RK4 stability limit.
-    #[command(after_help = "Example:\n  vdyn check scenarios/hole_loaded.toml")]
+    #[command(after_help = "Examples:\n  vdyn check scenarios/hole_loaded.toml\n  \
+        vdyn check scenarios/hole_loaded.toml --set vehicle.front.tire_stiffness=8e5")]
     Check(CheckArgs),
     /// Run a parameter sweep, in parallel: any numeric key of the scenario (--set) and the
     /// suspension stiffness and damping factors, in their Cartesian product.
@@ -175,6 +177,17 @@ pub struct PlotCurvesArgs {
     pub output: PathBuf,
 }
 
+/// `--set KEY=VALUE`: numeric keys of the scenario set on the command line, one value each (the
+/// single-run form of `vdyn sweep --set`).
+#[derive(Debug, Clone, Default, Args)]
+pub struct SetArgs {
+    /// Set a numeric key of the scenario, by its dotted TOML path: KEY=VALUE (e.g.
+    /// run.speed_kmh=60, vehicle.sprung_mass=9000); repeatable. The scenario is validated as a
+    /// file with the values written in (`vdyn sweep --set` takes ranges of them).
+    #[arg(long = "set", value_name = "KEY=VALUE", action = ArgAction::Append, allow_hyphen_values = true)]
+    pub set: Vec<String>,
+}
+
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Scenario TOML files.
@@ -201,6 +214,8 @@ pub struct RunArgs {
     /// or dopri5 (adaptive, error-controlled by run.rtol and run.atol).
     #[arg(long, value_name = "METHOD", value_parser = clap::value_parser!(Method))]
     pub integrator: Option<Method>,
+    #[command(flatten)]
+    pub set: SetArgs,
 }
 
 #[derive(Debug, Args)]
@@ -211,6 +226,8 @@ pub struct CheckArgs {
     /// Print nothing but errors: no description and no warnings.
     #[arg(short, long)]
     pub quiet: bool,
+    #[command(flatten)]
+    pub set: SetArgs,
 }
 
 #[derive(Debug, Args)]
@@ -366,6 +383,8 @@ pub struct ModesArgs {
     /// Also write the modes as JSON to this file.
     #[arg(long, value_name = "FILE")]
     pub json: Option<PathBuf>,
+    #[command(flatten)]
+    pub set: SetArgs,
 }
 
 #[derive(Debug, Args)]
@@ -394,6 +413,8 @@ pub struct FrfArgs {
     /// Output directory; writes DIR/<name>/frf.csv.
     #[arg(short, long, value_name = "DIR", default_value = "out")]
     pub output: PathBuf,
+    #[command(flatten)]
+    pub set: SetArgs,
 }
 
 #[derive(Debug, Args)]
@@ -443,4 +464,6 @@ pub struct SpectralArgs {
     /// Also draw the response PSDs (PNG and SVG).
     #[arg(long)]
     pub plot: bool,
+    #[command(flatten)]
+    pub set: SetArgs,
 }
