@@ -527,8 +527,13 @@ impl Scenario {
             let curve = match done {
                 Some(c) => c,
                 // An interruption stays one (exit 130/143), not a bad input.
-                None => envelope_track(&self.road, right, from, to, r)
-                    .map_err(|e| if e.signal().is_some() { e } else { invalid(e) })?,
+                None => envelope_track(&self.road, right, from, to, r).map_err(|e| {
+                    if e.signal().is_some() {
+                        e
+                    } else {
+                        invalid(e)
+                    }
+                })?,
             };
             tracks.push((right, r, curve));
         }

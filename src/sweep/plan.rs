@@ -200,6 +200,9 @@ fn tidy(x: f64) -> f64 {
     }
 }
 
+/// The largest integer every value holds exactly (values are f64): 2^53.
+pub const MAX_EXACT_INTEGER: f64 = 9_007_199_254_740_992.0;
+
 /// Parse a range: `START..END` on a grid of `default_step`, `START..END:STEP`, or a comma list
 /// `a,b,c`. Grid values are `START + i * STEP` (no accumulation), `END` included when it falls on
 /// the grid (to 1e-9 of a step). Every value must be > 0 (a factor); [`parse_values`] takes
@@ -223,11 +226,26 @@ pub fn parse_values(text: &str, default_step: f64) -> Result<Vec<f64>, RangeErro
             .trim()
             .parse()
             .map_err(|_| err(format!("`{}` is not a number", s.trim())))?;
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(err(format!("`{}` is not finite", s.trim())))
+        if !v.is_finite() {
+            return Err(err(format!("`{}` is not finite", s.trim())));
         }
+        // Values are f64: an integer written past 2^53 would silently become another one
+        // (`road.seed=9007199254740993` ran seed ...992).
+        let t = s.trim();
+        let digits = t.strip_prefix(['+', '-']).unwrap_or(t);
+        let integer = !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit());
+        // Compared as an integer: 2^53 + 1 parses to the f64 2^53 itself. (Too long for i128
+        // is past the bound too.)
+        if integer
+            && t.parse::<i128>()
+                .map_or(true, |i| i.unsigned_abs() > 1 << 53)
+        {
+            return Err(err(format!(
+                "`{t}` is an integer past 2^53 = {MAX_EXACT_INTEGER:.0}, which a value cannot \
+                 hold exactly"
+            )));
+        }
+        Ok(v)
     };
     let values = if let Some((start, rest)) = text.split_once("..") {
         let (end, step) = match rest.split_once(':') {
@@ -361,6 +379,29 @@ impl Shard {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Integers up to 2^53 are values exactly; past it one would become its f64 neighbour
+    /// (9007199254740993 ran as ...992), so it is refused, naming the bound. Floats written
+    /// with a point or an exponent are not integers and round as floats do.
+    #[test]
+    fn integers_past_two_to_the_53_are_refused_not_rounded() {
+        assert_eq!(
+            parse_values("9007199254740992", 1.0).unwrap(),
+            [9_007_199_254_740_992.0]
+        );
+        assert_eq!(parse_values("-42,7", 1.0).unwrap(), [-42.0, 7.0]);
+        for text in [
+            "9007199254740993",
+            "9223372036854775807",
+            "-9007199254740993",
+            "1,9007199254740994",
+        ] {
+            let e = parse_values(text, 1.0).unwrap_err().to_string();
+            assert!(e.contains("2^53 = 9007199254740992"), "{text}: {e}");
+        }
+        assert!(parse_values("9007199254740993.0", 1.0).is_ok());
+        assert!(parse_values("1e300", 1.0).is_ok());
+    }
 
     #[test]
     fn ranges_parse_as_documented() {
