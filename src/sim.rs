@@ -257,12 +257,13 @@ impl Simulation {
         &self,
         history: Option<(OutputGrid, &mut dyn GridObserver)>,
     ) -> Result<(Summary, State)> {
-        let mut summary = SummaryBuilder::with_reference(self.reference());
+        let window = self.scenario.metrics_window;
+        let mut summary = SummaryBuilder::with_reference(self.reference()).with_window(window);
         let points = &self.scenario.comfort_points;
         let mut comfort = None;
         let grid = self.comfort_grid();
         if !points.is_empty() {
-            comfort = Some(ComfortAccumulator::new(points, 1.0 / grid.dt)?);
+            comfort = Some(ComfortAccumulator::new(points, 1.0 / grid.dt)?.with_window(window));
         }
         let mut feeds = Vec::with_capacity(2);
         if let Some(acc) = comfort.as_mut() {
@@ -287,6 +288,7 @@ impl Simulation {
         };
         let mut s = summary.finish(&self.scenario.name, step);
         s.steps = stats.steps;
+        s.window = window;
         s.integrator = stats;
         s.comfort = comfort.map(|c| c.finish());
         s.warnings = analysis::warnings::before_run(self);

@@ -370,7 +370,9 @@ fn road_reach(sim: &Simulation) -> Vec<Warning> {
             rear_end,
         ));
     }
-    if let Feature::Profile { .. } = &s.road.feature {
+    // With `run.duration = "road"` the front wheels pass the profile's end by design: the run
+    // goes on until the rear wheels have left it.
+    if let (Feature::Profile { .. }, None) = (&s.road.feature, run.settle) {
         let passed: Vec<&(&str, f64, f64)> = tracks
             .iter()
             .filter(|t| v > 0.0 && front_end > t.2)

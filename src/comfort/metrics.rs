@@ -291,6 +291,13 @@ impl AxisEvaluator {
         aw
     }
 
+    /// Add one unweighted acceleration sample to the weighting filter only, not to the
+    /// metrics (a sample outside the window they are taken over); returns the weighted value.
+    #[inline]
+    pub fn filter_only(&mut self, a: f64) -> f64 {
+        self.filter.push(a)
+    }
+
     /// The metrics of the weighted signal so far (the evaluator can go on).
     pub fn metrics(&self) -> AxisMetrics {
         self.acc.metrics()

@@ -5,6 +5,7 @@ use crate::cli::CheckArgs;
 use anyhow::Result;
 use std::process::ExitCode;
 use vdyn::curve::Element;
+use vdyn::output::columns::number_cell;
 use vdyn::{Scenario, Simulation, DOF_NAMES};
 
 fn element(e: &Element, unit: &str) -> String {
@@ -111,6 +112,18 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
             s.run.history_format.file_name()
         ),
     }
+    if let Some(settle) = s.run.settle {
+        println!(
+            "  duration \"road\": until the rear wheels have left the road, then {settle} s to \
+             settle (rounded up to whole output and RK4 steps)"
+        );
+    }
+    println!(
+        "metrics window: {} s to {} s (r.m.s. values, comfort metrics, dynamic load \
+         coefficients)",
+        number_cell(s.metrics_window.from),
+        number_cell(s.metrics_window.to)
+    );
     println!("static equilibrium (m, rad):");
     for (name, q) in DOF_NAMES.iter().zip(&sim.equilibrium) {
         println!("  {name:<7} {q:>12.6}");

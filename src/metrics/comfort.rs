@@ -101,6 +101,8 @@ impl Comfort {
 /// Evaluates every seat point on a uniform grid of the run.
 pub struct ComfortAccumulator {
     points: Vec<(SeatPoint, [AxisEvaluator; 5])>,
+    /// The samples the metrics take (the weighting filters run over every sample).
+    window: crate::scenario::MetricsWindow,
 }
 
 impl ComfortAccumulator {
@@ -118,7 +120,21 @@ impl ComfortAccumulator {
                 Ok((p.clone(), five))
             })
             .collect::<Result<Vec<_>>>()?;
-        Ok(ComfortAccumulator { points })
+        Ok(ComfortAccumulator {
+            points,
+            window: crate::scenario::MetricsWindow {
+                from: f64::NEG_INFINITY,
+                to: f64::INFINITY,
+            },
+        })
+    }
+
+    /// The metrics taken over the samples within `window` only; the weighting filters still
+    /// run from the start of the run, so that the window begins with filters in their steady
+    /// state.
+    pub fn with_window(mut self, window: crate::scenario::MetricsWindow) -> ComfortAccumulator {
+        self.window = window;
+        self
     }
 
     /// The evaluation of the run so far.
@@ -150,11 +166,16 @@ impl GridObserver for ComfortAccumulator {
     #[inline]
     fn sample(&mut self, s: &Sample) -> Result<()> {
         let platform = [s.dy[DOF + 4], s.dy[DOF + 5], s.dy[DOF + 6]];
+        let inside = self.window.holds(s.t);
         for (p, ev) in &mut self.points {
             let [ax, ay, az] = point_accelerations(p.x, p.y, p.z, platform);
             // Axis::ALL order: x, y, z, roll (theta2''), pitch (theta1'').
             for (e, a) in ev.iter_mut().zip([ax, ay, az, platform[2], platform[1]]) {
-                e.push(a);
+                if inside {
+                    e.push(a);
+                } else {
+                    e.filter_only(a);
+                }
             }
         }
         Ok(())

@@ -126,6 +126,10 @@ pub struct Summary {
     pub step: f64,
     /// Simulated time, s.
     pub duration: f64,
+    /// The interval over which the r.m.s. values, the comfort metrics and the dynamic load
+    /// coefficients are taken (`[metrics] window`); extremes, amplitudes, peaks, counts and
+    /// times cover the whole run.
+    pub window: crate::scenario::MetricsWindow,
     /// Per-DOF statistics.
     pub dofs: Dofs,
     /// Largest |bounce acceleration| of the platform, m/s^2.
@@ -158,6 +162,8 @@ pub struct SummaryBuilder {
     /// the first step.
     initial_pending: bool,
     last_t: f64,
+    /// The window of the r.m.s. values, s: samples outside it weigh 0 there.
+    window: crate::scenario::MetricsWindow,
     initial: [f64; DOF],
     min: [f64; DOF],
     max: [f64; DOF],
@@ -195,6 +201,10 @@ impl SummaryBuilder {
             weight: 0.0,
             initial_pending: false,
             last_t: 0.0,
+            window: crate::scenario::MetricsWindow {
+                from: f64::NEG_INFINITY,
+                to: f64::INFINITY,
+            },
             initial: [0.0; DOF],
             min: [f64::INFINITY; DOF],
             max: [f64::NEG_INFINITY; DOF],
@@ -209,6 +219,12 @@ impl SummaryBuilder {
             damper_out: [0; 4],
             corners: CornerAccumulator::new(reference),
         }
+    }
+
+    /// The r.m.s. values (DOFs, suspension travel, tyre load) taken over `window` only.
+    pub fn with_window(mut self, window: crate::scenario::MetricsWindow) -> SummaryBuilder {
+        self.window = window;
+        self
     }
 
     /// The finished summary.
@@ -244,6 +260,10 @@ impl SummaryBuilder {
             steps: self.count.saturating_sub(1),
             step,
             duration: self.last_t,
+            window: crate::scenario::MetricsWindow {
+                from: self.window.from.max(0.0),
+                to: self.window.to.min(self.last_t),
+            },
             dofs: Dofs(dofs),
             peak_platform_acceleration: self.acc,
             wheels: ByWheel(wheels),
@@ -285,17 +305,19 @@ impl Observer for SummaryBuilder {
     #[inline(always)]
     fn observe(&mut self, sample: &Sample, step: Option<&Interval>) -> Result<()> {
         let Sample { t, y, dy, rec } = *sample;
+        let inside = self.window.holds(t);
         let w = match step {
             None => {
                 self.initial.copy_from_slice(&y[..DOF]);
-                self.initial_pending = true;
+                self.initial_pending = inside;
                 0.0
             }
             Some(s) => {
                 if self.unit_step == 0.0 {
                     self.unit_step = s.h;
                 }
-                let w = s.h / self.unit_step;
+                // Outside the window a sample weighs nothing in the r.m.s. values.
+                let w = if inside { s.h / self.unit_step } else { 0.0 };
                 if self.initial_pending {
                     // The initial sample deviates by zero; it only adds its weight.
                     self.initial_pending = false;

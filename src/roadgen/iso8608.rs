@@ -230,9 +230,14 @@ impl Iso8608 {
         (phi, psi)
     }
 
+    /// Length of the fade at each end, m: [`FADE_LENGTH`], or a tenth of a shorter road.
+    pub fn fade_length(&self) -> f64 {
+        FADE_LENGTH.min(self.length / 10.0)
+    }
+
     /// The raised-cosine fade at distance `s` of `[0, length]`.
     pub fn fade(&self, s: f64) -> f64 {
-        let t = FADE_LENGTH.min(self.length / 10.0);
+        let t = self.fade_length();
         let edge = s.min(self.length - s);
         if edge >= t {
             1.0

@@ -83,6 +83,8 @@ pub fn right_offset(feature: &Feature) -> f64 {
 
 /// `run.step`: fixed RK4 step, s.
 pub const RUN_STEP: f64 = 1.0e-4;
+/// `run.settle`: time after the rear wheels leave the road with `run.duration = "road"`, s.
+pub const RUN_SETTLE: f64 = 2.0;
 /// `run.output_step`: history sampling interval, s.
 pub const RUN_OUTPUT_STEP: f64 = 1.0e-3;
 /// `run.integrator`.

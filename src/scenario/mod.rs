@@ -112,8 +112,13 @@ pub enum Initial {
 pub struct RunSettings {
     /// Forward speed, km/h (>= 0).
     pub speed_kmh: f64,
-    /// Simulated time, s (> 0; with RK4 a whole multiple of `step`).
+    /// Simulated time, s (> 0; with RK4 a whole multiple of `step`). With
+    /// `duration = "road"` the time computed from the road (see [`RunSettings::settle`]).
     pub duration: f64,
+    /// With `duration = "road"`, the time after the rear wheels leave the last road feature,
+    /// s (>= 0; default 2): the duration is that time rounded up to a whole number of output
+    /// steps and then of RK4 steps. `None` for a duration given in seconds.
+    pub settle: Option<f64>,
     /// RK4 step, s (> 0).
     pub step: f64,
     /// History sampling interval, s (> 0).
@@ -200,9 +205,32 @@ pub struct Scenario {
     pub comfort_points: Vec<SeatPoint>,
     /// `[tire] enveloping`.
     pub enveloping: Enveloping,
+    /// `[metrics] window`, resolved to times of this run.
+    pub metrics_window: MetricsWindow,
     /// For a generated road (`kind = "iso8608"`), its parameters; `road.feature` holds the
     /// generated profile (see [`crate::roadgen`]).
     pub road_generator: Option<crate::roadgen::Iso8608>,
+}
+
+/// `[metrics] window`: the interval of the run over which the summary's r.m.s. values,
+/// comfort metrics and dynamic load coefficients are taken, s (`0 <= from < to <= duration`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct MetricsWindow {
+    /// Start, s.
+    #[serde(rename = "from_s")]
+    pub from: f64,
+    /// End, s.
+    #[serde(rename = "to_s")]
+    pub to: f64,
+}
+
+impl MetricsWindow {
+    /// Whether time `t` (s) lies in the window (to 1e-9 s, so that a bound on a step's time
+    /// holds that step).
+    #[inline(always)]
+    pub fn holds(&self, t: f64) -> bool {
+        t >= self.from - 1e-9 && t <= self.to + 1e-9
+    }
 }
 
 /// A point of the chassis where ride comfort is evaluated (a seat).
@@ -309,7 +337,14 @@ impl Scenario {
         let suspension = cx.suspension(&raw.suspension)?;
         let (road, road_file, road_generator) =
             cx.road(&raw.road, &table("road"), vehicle.track)?;
-        let run = cx.run(&raw.run)?;
+        let run = cx.run(&raw.run, &road, vehicle.wheelbase())?;
+        let metrics_window = cx.window(
+            &raw.metrics,
+            &road,
+            road_generator.as_ref(),
+            vehicle.wheelbase(),
+            &run,
+        )?;
         let name = cx.name(raw.name)?;
         let comfort_points = cx.comfort_points(&raw.comfort)?;
         let comfort_point = match comfort_points.first() {
@@ -317,6 +352,7 @@ impl Scenario {
             None => cx.comfort(&raw.comfort)?,
         };
         Ok(Scenario {
+            metrics_window,
             comfort_point,
             comfort_points,
             enveloping,

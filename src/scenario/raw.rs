@@ -23,6 +23,98 @@ pub struct RawScenario {
     pub comfort: RawComfort,
     #[serde(default)]
     pub tire: RawTire,
+    #[serde(default)]
+    pub metrics: RawMetrics,
+}
+
+/// `[metrics]`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawMetrics {
+    pub window: Option<WindowSpec>,
+}
+
+/// `metrics.window = "run" | "road" | { from = T0, to = T1 }` (s).
+#[derive(Debug, Clone, PartialEq)]
+pub enum WindowSpec {
+    /// The whole run.
+    Run,
+    /// While all four wheels are on the road section.
+    Road,
+    /// An interval of the run, s.
+    Interval { from: f64, to: f64 },
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawInterval {
+    from: f64,
+    to: f64,
+}
+
+impl<'de> Deserialize<'de> for WindowSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = WindowSpec;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("\"run\", \"road\" or an interval `{ from = T0_S, to = T1_S }`")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<WindowSpec, E> {
+                match v {
+                    "run" => Ok(WindowSpec::Run),
+                    "road" => Ok(WindowSpec::Road),
+                    other => Err(E::invalid_value(de::Unexpected::Str(other), &self)),
+                }
+            }
+            fn visit_map<A: de::MapAccess<'de>>(self, map: A) -> Result<WindowSpec, A::Error> {
+                let r = RawInterval::deserialize(de::value::MapAccessDeserializer::new(map))?;
+                Ok(WindowSpec::Interval {
+                    from: r.from,
+                    to: r.to,
+                })
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// `run.duration`: a time in s, or `"road"` (until the rear wheels have left the road, plus
+/// `run.settle`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DurationSpec {
+    /// Seconds.
+    Seconds(f64),
+    /// Fitted to the road.
+    Road,
+}
+
+impl<'de> Deserialize<'de> for DurationSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = DurationSpec;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a simulated time in s or \"road\"")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<DurationSpec, E> {
+                match v {
+                    "road" => Ok(DurationSpec::Road),
+                    other => Err(E::invalid_value(de::Unexpected::Str(other), &self)),
+                }
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<DurationSpec, E> {
+                Ok(DurationSpec::Seconds(v))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<DurationSpec, E> {
+                Ok(DurationSpec::Seconds(v as f64))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<DurationSpec, E> {
+                Ok(DurationSpec::Seconds(v as f64))
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -363,7 +455,8 @@ pub enum InitialName {
 #[serde(deny_unknown_fields)]
 pub struct RawRun {
     pub speed_kmh: Option<f64>,
-    pub duration: Option<f64>,
+    pub duration: Option<DurationSpec>,
+    pub settle: Option<f64>,
     pub step: Option<f64>,
     pub output_step: Option<f64>,
     pub initial: Option<InitialSpec>,

@@ -7,11 +7,12 @@ use super::raw::{
     RawRoad, RawRun, RawSuspension, RawVehicle, RoadKind, SideName, SuspensionModelName,
 };
 use super::raw::{CoherenceName, ContactName, EnvelopingName, RawTire, StopSpec};
+use super::raw::{DurationSpec, RawMetrics, WindowSpec};
 use super::raw::{LinearFitName, StiffnessScalingName};
 use super::StiffnessScaling;
 use super::{
-    defaults, presets, Enveloping, Factors, Initial, LinearFit, RunSettings, SeatPoint, Suspension,
-    SuspensionModel,
+    defaults, presets, Enveloping, Factors, Initial, LinearFit, MetricsWindow, RunSettings,
+    SeatPoint, Suspension, SuspensionModel,
 };
 use crate::curve::{Curve, Element, DAMPER_HEADER, SPRING_HEADER, STOP_HEADER};
 use crate::error::{Error, Result};
@@ -594,16 +595,12 @@ impl<'a> Ctx<'a> {
     }
 
     /// `[run]`.
-    pub fn run(&self, rr: &RawRun) -> Result<RunSettings> {
+    /// `[run]`; `road` and `wheelbase` (m) give the time of `duration = "road"`.
+    pub fn run(&self, rr: &RawRun, road: &Road, wheelbase: f64) -> Result<RunSettings> {
         let speed_kmh = self.non_negative(
             "run.speed_kmh",
             self.required("run.speed_kmh", rr.speed_kmh, "a speed in km/h")?,
             "km/h",
-        )?;
-        let duration = self.positive(
-            "run.duration",
-            self.required("run.duration", rr.duration, "a simulated time in s")?,
-            "s",
         )?;
         let step = self.positive("run.step", rr.step.unwrap_or(defaults::RUN_STEP), "s")?;
         let output_step = self.positive(
@@ -611,6 +608,33 @@ impl<'a> Ctx<'a> {
             rr.output_step.unwrap_or(defaults::RUN_OUTPUT_STEP),
             "s",
         )?;
+        let spec = rr.duration.ok_or_else(|| {
+            self.invalid(
+                "run.duration",
+                "missing: expected a simulated time in s or \"road\"",
+            )
+        })?;
+        let (duration, settle) = match spec {
+            DurationSpec::Seconds(d) => {
+                if rr.settle.is_some() {
+                    return Err(self.invalid(
+                        "run.settle",
+                        "applies only with run.duration = \"road\"; remove it, or give \
+                         run.duration = \"road\"",
+                    ));
+                }
+                (self.positive("run.duration", d, "s")?, None)
+            }
+            DurationSpec::Road => {
+                let settle = self.non_negative(
+                    "run.settle",
+                    rr.settle.unwrap_or(defaults::RUN_SETTLE),
+                    "s",
+                )?;
+                let end = self.road_end(road, wheelbase, speed_kmh / 3.6)?;
+                (road_duration(end + settle, step, output_step), Some(settle))
+            }
+        };
         let integrator = rr.integrator.unwrap_or(defaults::RUN_INTEGRATOR);
         // RK4 steps exactly to the end; the adaptive method ends where it is told, and both
         // sample their outputs on any grid.
@@ -681,6 +705,7 @@ impl<'a> Ctx<'a> {
         Ok(RunSettings {
             speed_kmh,
             duration,
+            settle,
             step,
             output_step,
             integrator,
@@ -688,6 +713,105 @@ impl<'a> Ctx<'a> {
             initial,
             history_format: rr.history_format.unwrap_or(defaults::HISTORY_FORMAT),
         })
+    }
+
+    /// The time (s) at which the rear wheels leave the last road feature, for
+    /// `run.duration = "road"` at `speed` (m/s).
+    fn road_end(&self, road: &Road, wheelbase: f64, speed: f64) -> Result<f64> {
+        let road_key = "run.duration";
+        let end = road.feature_end().ok_or_else(|| {
+            self.invalid(
+                road_key,
+                "is \"road\", but the road is flat (road.kind = \"flat\"): there is no road to \
+                 cover; give a simulated time in s",
+            )
+        })?;
+        if !end.is_finite() {
+            return Err(self.invalid(
+                road_key,
+                "is \"road\", but the road never ends (road.length or road.cycles is not set, so \
+                 infinite): give the road a length, or a simulated time in s",
+            ));
+        }
+        if speed <= 0.0 {
+            return Err(self.invalid(
+                road_key,
+                "is \"road\", but run.speed_kmh is 0: a vehicle at rest never leaves the road; \
+                 give a speed > 0 or a simulated time in s",
+            ));
+        }
+        // The rear axle is a wheelbase behind the front one (paper Fig. 4).
+        Ok((end + wheelbase).max(0.0) / speed)
+    }
+
+    /// `[metrics] window` of a run of `run` on `road` (`generator`: the road's generator, whose
+    /// fades the road window leaves out), the vehicle's `wheelbase` in m.
+    pub fn window(
+        &self,
+        raw: &RawMetrics,
+        road: &Road,
+        generator: Option<&Iso8608>,
+        wheelbase: f64,
+        run: &RunSettings,
+    ) -> Result<MetricsWindow> {
+        let key = "metrics.window";
+        let end = run.duration;
+        let spec = match &raw.window {
+            Some(w) => w.clone(),
+            None => match road.feature {
+                Feature::Profile { .. } => WindowSpec::Road,
+                _ => WindowSpec::Run,
+            },
+        };
+        let written = raw.window.is_some();
+        let (from, to) = match spec {
+            WindowSpec::Run => (0.0, end),
+            WindowSpec::Interval { from, to } => {
+                let from = self.finite("metrics.window.from", from, "s")?;
+                let to = self.finite("metrics.window.to", to, "s")?;
+                if from < 0.0 || to > end * (1.0 + 1e-12) || from >= to {
+                    return Err(self.invalid(
+                        key,
+                        format!(
+                            "is {{ from = {from}, to = {to} }} s, expected 0 <= from < to <= \
+                             {end} s (run.duration)"
+                        ),
+                    ));
+                }
+                (from, to)
+            }
+            WindowSpec::Road => {
+                let trim = generator.map_or(0.0, |g| g.fade_length());
+                match road_window(road, trim, wheelbase, run) {
+                    // The default takes the stretch of the road the run drives...
+                    Ok((t0, t1)) if !written && t0 < end => (t0, t1.min(end)),
+                    // ...or, where all four wheels are never on the road within the run (a
+                    // profile shorter than the wheelbase, a run that ends before the rear
+                    // wheels reach it, a vehicle at rest), the whole run.
+                    Ok(_) | Err(_) if !written => (0.0, end),
+                    Ok((t0, t1)) if t1 <= end * (1.0 + 1e-12) => (t0, t1),
+                    Ok((t0, t1)) => {
+                        return Err(self.invalid(
+                            key,
+                            format!(
+                                "is \"road\": all four wheels are on the road from {} s to {} s, \
+                                 but run.duration is {end} s; give run.duration = \"road\" (or a \
+                                 longer time), or metrics.window = \"run\"",
+                                number_cell(t0),
+                                number_cell(t1)
+                            ),
+                        ))
+                    }
+                    Err(why) => {
+                        return Err(self.invalid(
+                            key,
+                            format!("is \"road\", but {why}; give \"run\" or an interval"),
+                        ))
+                    }
+                }
+            }
+        };
+        Ok(MetricsWindow { from, to })
     }
 
     /// `[comfort] points` (or the one-point shorthand `point = [x, y]`, named `point`, at z = 0).
@@ -843,6 +967,64 @@ pub(super) fn run_size_problem(
         ));
     }
     None
+}
+
+/// The times `(t0, t1)` (s, `0 <= t0 < t1`) during which all four wheels of a vehicle of
+/// `wheelbase` (m) driving at `run`'s speed are on the road section of `road`, `trim` metres
+/// cut off each end of it (a generated road's fades): from the rear wheels' arrival on the
+/// section to the front wheels' departure. Else why there are none.
+fn road_window(
+    road: &Road,
+    trim: f64,
+    wheelbase: f64,
+    run: &RunSettings,
+) -> std::result::Result<(f64, f64), String> {
+    let Some((a, b)) = road.common_section(trim) else {
+        return Err("the road is flat".into());
+    };
+    if !b.is_finite() {
+        return Err("the road never ends (road.length or road.cycles is not set)".into());
+    }
+    let speed = run.speed();
+    if speed <= 0.0 {
+        return Err("run.speed_kmh is 0: the wheels never drive the road".into());
+    }
+    // The rear axle is a wheelbase behind the front one (paper Fig. 4).
+    let (t0, t1) = ((a + wheelbase) / speed, b / speed);
+    if t0 >= t1 || t1 <= 0.0 {
+        return Err(format!(
+            "the road section [{}, {}] m is shorter than the wheelbase ({wheelbase} m): all four \
+             wheels are never on it",
+            number_cell(a),
+            number_cell(b)
+        ));
+    }
+    Ok((t0.max(0.0), t1))
+}
+
+/// `run.duration = "road"`: the time `t` (s) rounded up to a whole number of output steps and
+/// then of RK4 steps, so that the history's last row is the end of the run and RK4 steps
+/// exactly to it, whichever integrator runs it; at least one output step.
+pub(super) fn road_duration(t: f64, step: f64, output_step: f64) -> f64 {
+    // 1e-9 of a step absorbs the rounding of a time that is already on the grid.
+    let rows = (t / output_step - 1e-9).ceil().max(1.0);
+    let d = times(rows, output_step);
+    if multiple_of(d, step) {
+        d
+    } else {
+        times((d / step - 1e-9).ceil(), step)
+    }
+}
+
+/// `k * step` for a whole `k`, as `k / (1 / step)` when `1 / step` is a whole number (a step of
+/// 1e-3 s gives 14.354 s for k = 14354, not 14.354000000000001).
+fn times(k: f64, step: f64) -> f64 {
+    let per_second = (1.0 / step).round();
+    if per_second >= 1.0 && (per_second * step - 1.0).abs() <= 1e-12 {
+        k / per_second
+    } else {
+        k * step
+    }
 }
 
 pub(super) fn multiple_of(value: f64, step: f64) -> bool {

@@ -153,6 +153,19 @@ impl Feature {
         }
     }
 
+    /// The local distances `[lo, hi]` the feature covers: its [`Feature::support`], and for a
+    /// profile (which holds its end values beyond its samples) its first and last sample of
+    /// track `right`. Empty (`lo > hi`) for a flat road; `hi` may be infinite.
+    pub fn extent(&self, right: bool) -> (f64, f64) {
+        match self {
+            Feature::Profile { left, right: r } => {
+                let x = if right { r.x() } else { left.x() };
+                (x[0], x[x.len() - 1])
+            }
+            _ => self.support(),
+        }
+    }
+
     /// Local distances (from the feature's start, up to `up_to`) where the elevation of the
     /// left (`right == false`) or right track has a kink, a step, or starts or ends: both ends of
     /// a bump, hole or sine span, every groove edge of a cobblestone road, every sample of a
@@ -261,6 +274,52 @@ impl Road {
             side: Side::Both,
             right_offset: 0.0,
         }
+    }
+
+    /// The tracks that carry the feature (`false` left, `true` right), as `road.side` says.
+    fn active_tracks(&self) -> &'static [bool] {
+        match self.side {
+            Side::Both => &[false, true],
+            Side::Left => &[false],
+            Side::Right => &[true],
+        }
+    }
+
+    /// Road distances `[from, to]` (of the front axle's travel, m) over which track `right`
+    /// carries the feature ([`Feature::extent`] placed at `start`, the right track shifted by
+    /// `right_offset`).
+    fn track_extent(&self, right: bool) -> (f64, f64) {
+        let (lo, hi) = self.feature.extent(right);
+        let shift = self.start + if right { self.right_offset } else { 0.0 };
+        (lo + shift, hi + shift)
+    }
+
+    /// Road distance (m) where the last road feature ends on any track that carries it: a
+    /// wheel past it is on flat road for good. `None` for a flat road; infinite for a feature
+    /// that never ends.
+    pub fn feature_end(&self) -> Option<f64> {
+        let (lo, hi) = self.feature.extent(false);
+        if lo > hi {
+            return None;
+        }
+        let ends = self.active_tracks().iter().map(|&r| self.track_extent(r).1);
+        Some(ends.fold(f64::NEG_INFINITY, f64::max))
+    }
+
+    /// Road distances `[from, to]` (m) on which every track that carries the feature is on
+    /// it, `trim` metres (>= 0) cut off at each end of each track's extent. `None` for a flat
+    /// road; `from >= to` when nothing is left; `to` may be infinite.
+    pub fn common_section(&self, trim: f64) -> Option<(f64, f64)> {
+        let (lo, hi) = self.feature.extent(false);
+        if lo > hi {
+            return None;
+        }
+        let mut section = (f64::NEG_INFINITY, f64::INFINITY);
+        for &r in self.active_tracks() {
+            let (a, b) = self.track_extent(r);
+            section = (section.0.max(a + trim), section.1.min(b - trim));
+        }
+        Some(section)
     }
 
     /// Elevation and slope of one track at road distance `s`.
