@@ -206,7 +206,9 @@ fn the_same_seed_writes_the_same_bytes_and_another_seed_another_road() {
 fn a_profile_of_the_generated_road_runs_the_same() {
     let tmp = TempDir::new().unwrap();
     let head = "[vehicle]\npreset = \"light-truck-loaded\"\n[tire]\ncontact = \"unilateral\"\n";
-    let run = "[run]\nspeed_kmh = 60.0\nduration = 3.0\n";
+    // The same window for both: by default the generated road's leaves out its fades, which
+    // the profile does not know of.
+    let run = "[run]\nspeed_kmh = 60.0\nduration = 3.0\n[metrics]\nwindow = \"run\"\n";
     let generated =
         format!("{head}[road]\nkind = \"iso8608\"\nclass = \"D\"\nlength = 40.0\nn_max = 5.0\nright_offset = 0.3\n{run}");
     std::fs::write(tmp.path().join("gen.toml"), &generated).unwrap();
@@ -426,4 +428,304 @@ fn docs_state_the_iso8608_defaults() {
     assert_eq!(g.length, defaults::ISO8608_LENGTH);
     assert_eq!(g.spacing, 1.0 / (10.0 * defaults::ISO8608_N_MAX));
     assert_eq!(g.seed, 1);
+}
+
+// --- runs that cover the road, metrics over the road -------------------------------------------
+
+/// The loaded truck's wheelbase, m (preset light-truck-loaded: cg_to_front + cg_to_rear).
+const WHEELBASE: f64 = 2.613 + 1.287;
+
+/// `duration = "road"` ends `settle` after the rear wheels leave the last feature: at
+/// (start + end + wheelbase) / v + settle, rounded up to whole output steps, then to whole RK4
+/// steps; the right track's offset moves the end of the road.
+#[test]
+fn a_road_duration_ends_when_the_rear_wheels_have_left_the_road() {
+    // A hole from 2 m to 3 m at 36 km/h (10 m/s): the rear wheels leave it at 6.9 m / 10 m/s.
+    let run = |extra: &str| {
+        scenario(&format!(
+            "{VEHICLE}[road]\nkind = \"hole\"\nlength = 1.0\ndepth = 0.05\n{extra}\n[run]\n\
+             speed_kmh = 36.0\nduration = \"road\"\n"
+        ))
+        .run
+    };
+    let r = run("");
+    assert_eq!(r.settle, Some(2.0));
+    assert!(
+        (r.duration - (6.9 / 10.0 + 2.0)).abs() < 1e-12,
+        "{}",
+        r.duration
+    );
+    // The right track 0.7 m later: the road ends there.
+    let r = run("right_offset = 0.7");
+    assert!(
+        (r.duration - (7.6 / 10.0 + 2.0)).abs() < 1e-12,
+        "{}",
+        r.duration
+    );
+    // Left only: the right offset is of no track that carries the hole.
+    let r = run("right_offset = 0.7\nside = \"left\"");
+    assert!(
+        (r.duration - (6.9 / 10.0 + 2.0)).abs() < 1e-12,
+        "{}",
+        r.duration
+    );
+    // 0.69 s + 0.5 s = 1.19 s: 297.5 output steps of 4 ms -> 298 (1.192 s), which is 397.3 RK4
+    // steps of 3 ms -> 398 (1.194 s).
+    let s = scenario(&format!(
+        "{VEHICLE}[road]\nkind = \"hole\"\nlength = 1.0\ndepth = 0.05\n[run]\nspeed_kmh = 36.0\n\
+         duration = \"road\"\nsettle = 0.5\nstep = 0.003\noutput_step = 0.004\n"
+    ));
+    assert!((s.run.duration - 1.194).abs() < 1e-12, "{}", s.run.duration);
+    assert_eq!(s.run.steps(), 398);
+    // A generated road ends at start + length.
+    let s = scenario(&format!(
+        "{VEHICLE}[road]\nkind = \"iso8608\"\nclass = \"C\"\nlength = 30.0\n[run]\n\
+         speed_kmh = 36.0\nduration = \"road\"\nsettle = 0.0\n"
+    ));
+    assert!(
+        (s.run.duration - 35.9 / 10.0).abs() < 1e-12,
+        "{}",
+        s.run.duration
+    );
+}
+
+/// A sweep over the speed drives the same road at every speed: each case's duration is
+/// computed for its own speed.
+#[test]
+fn a_speed_sweep_of_a_road_duration_drives_the_whole_road_at_every_speed() {
+    let text = format!(
+        "{VEHICLE}[road]\nkind = \"iso8608\"\nclass = \"C\"\nlength = 100.0\n[run]\n\
+         speed_kmh = 60.0\nduration = \"road\"\n"
+    );
+    let dir = root().join("scenarios");
+    let source = vdyn::scenario::ScenarioSource::new(text, &dir.join("t.toml"), &dir).unwrap();
+    for kmh in [18.0, 36.0, 72.0, 108.0] {
+        let s = source.with_numbers(&[("run.speed_kmh", kmh)]).unwrap();
+        let v = kmh / 3.6;
+        // Rear wheels off the road's end (2 m + 100 m + wheelbase), then 2 s, on the 1 ms grid.
+        let expected = ((102.0 + WHEELBASE) / v + 2.0) * 1000.0;
+        assert!(
+            (s.run.duration * 1000.0 - expected.ceil()).abs() < 1e-6,
+            "{kmh} km/h: {} s",
+            s.run.duration
+        );
+        let w = s.metrics_window;
+        // Fade-ins of 5 m: all four wheels on [7, 97] m from (7 + wheelbase) / v to 97 / v.
+        assert!((w.from - (7.0 + WHEELBASE) / v).abs() < 1e-12, "{w:?}");
+        assert!((w.to - 97.0 / v).abs() < 1e-12, "{w:?}");
+    }
+}
+
+/// The r.m.s. values and the comfort metrics are taken over the window, the extremes over the
+/// whole run: both recomputed here from every step of the run.
+#[test]
+fn rms_and_comfort_are_taken_over_the_window_and_extremes_over_the_run() {
+    // 30 m of road at 36 km/h: fades of 3 m, all four wheels on [5, 29] m from 0.89 s to 2.9 s.
+    let text = |window: &str| {
+        format!(
+            "{VEHICLE}[road]\nkind = \"iso8608\"\nclass = \"D\"\nlength = 30.0\nseed = 3\n\
+             [run]\nspeed_kmh = 36.0\nduration = \"road\"\nsettle = 0.5\n{window}\n\
+             [comfort]\npoints = [{{ name = \"seat\", x = 1.5, y = 0.4, z = 0.7 }}]\n"
+        )
+    };
+    let sim = vdyn::Simulation::prepare(scenario(&text(""))).unwrap();
+    let (t0, t1) = ((5.0 + WHEELBASE) / 10.0, 2.9);
+    let w = sim.scenario.metrics_window;
+    assert!(
+        (w.from - t0).abs() < 1e-12 && (w.to - t1).abs() < 1e-12,
+        "{w:?}"
+    );
+    let (summary, _) = sim.run_summary().unwrap();
+    assert_eq!((summary.window.from, summary.window.to), (w.from, w.to));
+    // Every RK4 step: xp about its initial value, and the seat's vertical acceleration through
+    // the ISO 2631-1 Wk weighting from the start, squared within the window only.
+    let eq = sim.equilibrium;
+    let mut wk = vdyn::comfort::AxisEvaluator::for_axis(vdyn::comfort::Axis::Z, 1.0e4).unwrap();
+    let (mut sum, mut sum_w, mut n, mut largest) = (0.0, 0.0, 0usize, 0.0_f64);
+    sim.run_with(&mut common::Each(|s: &vdyn::integrate::Sample| {
+        let d = s.y[4] - eq[4];
+        largest = largest.max(d.abs());
+        // Small angle (docs/model.md): a_z = xp'' - x theta1'' + y theta2''.
+        let az = s.dy[11] - 1.5 * s.dy[12] + 0.4 * s.dy[13];
+        let aw = wk.push(az);
+        if s.t >= t0 - 1e-9 && s.t <= t1 + 1e-9 {
+            sum += d * d;
+            sum_w += aw * aw;
+            n += 1;
+        }
+    }))
+    .unwrap();
+    let rms = (sum / n as f64).sqrt();
+    let xp = summary.dofs.0[4];
+    assert!((xp.rms - rms).abs() < 1e-12 * rms, "{} vs {rms}", xp.rms);
+    assert!(
+        (xp.amplitude - largest).abs() < 1e-15,
+        "{} vs {largest}",
+        xp.amplitude
+    );
+    let comfort = summary.comfort.as_ref().unwrap();
+    let z = comfort.0[0].axes.get(vdyn::comfort::Axis::Z).unwrap();
+    let aw = (sum_w / n as f64).sqrt();
+    assert!((z.aw - aw).abs() < 1e-9 * aw, "{} vs {aw}", z.aw);
+    assert!(
+        (z.duration_s - n as f64 * 1e-4).abs() < 1e-9,
+        "{}",
+        z.duration_s
+    );
+    // "run" takes the whole run: a different r.m.s., the same extremes.
+    let whole = vdyn::Simulation::prepare(scenario(&text("[metrics]\nwindow = \"run\"")))
+        .unwrap()
+        .run_summary()
+        .unwrap()
+        .0;
+    assert_eq!(whole.window.from, 0.0);
+    assert_eq!(whole.window.to, sim.scenario.run.duration);
+    assert_eq!(whole.dofs.0[4].amplitude, xp.amplitude);
+    assert_eq!(whole.dofs.0[4].max, xp.max);
+    assert!(
+        whole.dofs.0[4].rms < 0.9 * xp.rms,
+        "{} {}",
+        whole.dofs.0[4].rms,
+        xp.rms
+    );
+    // An interval written in the file is taken as it is.
+    let part = scenario(&text("[metrics]\nwindow = { from = 1.0, to = 2.5 }"));
+    assert_eq!(
+        (part.metrics_window.from, part.metrics_window.to),
+        (1.0, 2.5)
+    );
+}
+
+/// Runs that cannot cover the road and windows that are empty or outside the run are bad input
+/// naming the key.
+#[test]
+fn impossible_road_durations_and_windows_are_bad_input() {
+    let hole = "[road]\nkind = \"hole\"\nlength = 1.0\ndepth = 0.05\n";
+    let iso = "[road]\nkind = \"iso8608\"\nclass = \"C\"\nlength = 100.0\n";
+    let case = |road: &str, run: &str, extra: &str| format!("{VEHICLE}{road}[run]\n{run}\n{extra}");
+    let cases: &[(String, &[&str])] = &[
+        (
+            case("", "speed_kmh = 40.0\nduration = \"road\"", ""),
+            &["run.duration", "flat"],
+        ),
+        (
+            case(hole, "speed_kmh = 0.0\nduration = \"road\"", ""),
+            &["run.duration", "speed_kmh is 0"],
+        ),
+        (
+            case(
+                "[road]\nkind = \"cobblestone\"\n",
+                "speed_kmh = 30.0\nduration = \"road\"",
+                "",
+            ),
+            &["run.duration", "never ends"],
+        ),
+        (
+            case(hole, "speed_kmh = 40.0\nduration = 2.0\nsettle = 1.0", ""),
+            &["run.settle", "duration = \"road\""],
+        ),
+        (
+            case(
+                hole,
+                "speed_kmh = 40.0\nduration = \"road\"\nsettle = -1.0",
+                "",
+            ),
+            &["run.settle", ">= 0"],
+        ),
+        (
+            case(hole, "speed_kmh = 40.0\nduration = \"later\"", ""),
+            &["run.duration", "\"road\""],
+        ),
+        (
+            case(
+                hole,
+                "speed_kmh = 40.0\nduration = 2.0",
+                "[metrics]\nwindow = { from = 1.0, to = 3.0 }",
+            ),
+            &["metrics.window", "to <= 2 s"],
+        ),
+        (
+            case(
+                hole,
+                "speed_kmh = 40.0\nduration = 2.0",
+                "[metrics]\nwindow = { from = 1.0, to = 1.0 }",
+            ),
+            &["metrics.window", "from < to"],
+        ),
+        (
+            case(
+                hole,
+                "speed_kmh = 40.0\nduration = 2.0",
+                "[metrics]\nwindow = { from = 1.0 }",
+            ),
+            &["metrics.window", "to"],
+        ),
+        (
+            case(
+                hole,
+                "speed_kmh = 40.0\nduration = 2.0",
+                "[metrics]\nwindow = \"road\"",
+            ),
+            &["metrics.window", "shorter than the wheelbase"],
+        ),
+        (
+            case(
+                iso,
+                "speed_kmh = 40.0\nduration = 3.0",
+                "[metrics]\nwindow = \"road\"",
+            ),
+            &[
+                "metrics.window",
+                "run.duration is 3 s",
+                "duration = \"road\"",
+            ],
+        ),
+        (
+            case(
+                iso,
+                "speed_kmh = 40.0\nduration = 3.0",
+                "[metrics]\nwindow = \"all\"",
+            ),
+            &["metrics.window", "\"run\", \"road\""],
+        ),
+    ];
+    for (toml, needles) in cases {
+        rejects(toml, &[], needles);
+    }
+}
+
+/// The shipped random-road scenarios drive their whole road and take their metrics over it.
+#[test]
+fn the_shipped_random_road_runs_cover_the_road() {
+    let tmp = TempDir::new().unwrap();
+    vdyn()
+        .args(["run", "-q", "-o"])
+        .arg(tmp.path())
+        .arg(shipped("iso8608_class_c_loaded.toml"))
+        .assert()
+        .success();
+    let summary: serde_json::Value = serde_json::from_str(&read(
+        &tmp.path().join("iso8608_class_c_loaded/summary.json"),
+    ))
+    .unwrap();
+    // 60 km/h: rear wheels off 2 m + 200 m + wheelbase after 12.354 s, then 2 s; all four
+    // wheels on [7, 197] m (5 m fades) from 10.9 m / v to 197 m / v.
+    let v = 60.0 / 3.6;
+    assert!(
+        (summary["duration"].as_f64().unwrap() - 14.354).abs() < 1e-9,
+        "{summary}"
+    );
+    let w = &summary["window"];
+    assert!(
+        (w["from_s"].as_f64().unwrap() - (7.0 + WHEELBASE) / v).abs() < 1e-9,
+        "{w}"
+    );
+    assert!(
+        (w["to_s"].as_f64().unwrap() - 197.0 / v).abs() < 1e-9,
+        "{w}"
+    );
+    for name in ["iso8608_class_c_loaded", "iso8608_class_c_unloaded"] {
+        let text = read(&shipped(&format!("{name}.toml")));
+        assert!(text.contains("duration = \"road\""), "{name}");
+    }
 }

@@ -206,6 +206,52 @@ fn spectral_method_agrees_with_a_long_time_domain_run_of_the_linear_model() {
     eprintln!("largest deviation: {:.2} % ({})", worst.0 * 100.0, worst.1);
 }
 
+/// The summary of a run that covers the road (`duration = "road"`, metrics over the `"road"`
+/// window, the default of a generated road) agrees with the spectral method at every speed of
+/// a sweep, and rises with the speed as the spectral values do. With a fixed duration the
+/// slow runs would cover part of the road and the fast ones dilute their r.m.s. with flat road.
+#[test]
+fn a_road_covering_run_agrees_with_the_spectral_method_at_every_speed() {
+    // 1 km of class C road, 0.01 .. 3 cycles/m, isotropic tracks.
+    let road = "n_min = 0.01\nn_max = 3.0\nlength = 1000.0\nseed = 11\ncoherence = \"isotropic\"";
+    let run = format!("duration = \"road\"\nstep = {STEP:e}\noutput_step = 0.01");
+    let mut previous = (0.0, 0.0);
+    for speed in [30.0, 60.0, 90.0] {
+        let sim = sim(&linear_truck(road, speed, &run));
+        let spec = spectral::spectral(&sim, DEFAULT_POINTS).expect("spectral");
+        let (summary, _) = sim.run_summary().expect("run");
+        let comfort = summary.comfort.as_ref().expect("seat points");
+        let av_time = comfort.0[0].combined.av;
+        let av_spec = spec.comfort[0].metrics.av;
+        let bounce_time = summary.dofs.0[4].rms;
+        let bounce_spec = value(&spec, "xp");
+        let w = summary.window;
+        eprintln!(
+            "{speed} km/h: {} s, window {:.3} .. {:.3} s: driver av time {av_time:.4} spectral \
+             {av_spec:.4} ({:+.2} %), xp rms time {bounce_time:.5e} spectral {bounce_spec:.5e} \
+             ({:+.2} %)",
+            summary.duration,
+            w.from,
+            w.to,
+            100.0 * (av_time / av_spec - 1.0),
+            100.0 * (bounce_time / bounce_spec - 1.0)
+        );
+        assert!(
+            (av_time / av_spec - 1.0).abs() < 0.08,
+            "{speed} km/h: av {av_time} vs {av_spec}"
+        );
+        assert!(
+            (bounce_time / bounce_spec - 1.0).abs() < 0.08,
+            "{speed} km/h: xp rms {bounce_time} vs {bounce_spec}"
+        );
+        assert!(
+            av_time > previous.0 && bounce_time > previous.1,
+            "{speed} km/h: av {av_time} and xp rms {bounce_time} do not rise from {previous:?}"
+        );
+        previous = (av_time, bounce_time);
+    }
+}
+
 // --- closed forms ----------------------------------------------------------------------------
 
 #[test]
