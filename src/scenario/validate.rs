@@ -594,7 +594,6 @@ impl<'a> Ctx<'a> {
         })
     }
 
-    /// `[run]`.
     /// `[run]`; `road` and `wheelbase` (m) give the time of `duration = "road"`.
     pub fn run(&self, rr: &RawRun, road: &Road, wheelbase: f64) -> Result<RunSettings> {
         let speed_kmh = self.non_negative(
@@ -718,24 +717,24 @@ impl<'a> Ctx<'a> {
     /// The time (s) at which the rear wheels leave the last road feature, for
     /// `run.duration = "road"` at `speed` (m/s).
     fn road_end(&self, road: &Road, wheelbase: f64, speed: f64) -> Result<f64> {
-        let road_key = "run.duration";
+        let key = "run.duration";
         let end = road.feature_end().ok_or_else(|| {
             self.invalid(
-                road_key,
+                key,
                 "is \"road\", but the road is flat (road.kind = \"flat\"): there is no road to \
                  cover; give a simulated time in s",
             )
         })?;
         if !end.is_finite() {
             return Err(self.invalid(
-                road_key,
+                key,
                 "is \"road\", but the road never ends (road.length or road.cycles is not set, so \
                  infinite): give the road a length, or a simulated time in s",
             ));
         }
         if speed <= 0.0 {
             return Err(self.invalid(
-                road_key,
+                key,
                 "is \"road\", but run.speed_kmh is 0: a vehicle at rest never leaves the road; \
                  give a speed > 0 or a simulated time in s",
             ));
