@@ -7,9 +7,11 @@ use common::{read, rejects, vdyn};
 use std::path::Path;
 use tempfile::TempDir;
 
-/// A short run on a class D road with a seat point, every step written.
+/// A short run on a class D road with a seat point, every step written; the metrics over the
+/// whole run, as `vdyn comfort` takes them over the whole history.
 fn seat_scenario(dir: &Path) -> std::path::PathBuf {
     let toml = "[vehicle]\npreset = \"light-truck-loaded\"\n\
+        [metrics]\nwindow = \"run\"\n\
         [road]\nkind = \"iso8608\"\nclass = \"D\"\nlength = 40.0\nstart = 0.5\n\
         [run]\nspeed_kmh = 50.0\nduration = 3.0\nstep = 1e-4\noutput_step = 1e-4\n\
         [comfort]\npoints = [{ name = \"driver\", x = 2.0, y = 0.45, z = 0.8 }]\n";
