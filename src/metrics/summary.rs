@@ -530,6 +530,20 @@ mod tests {
         );
     }
 
+    /// Within a window [0.4, 1.1] s only the samples at 0.5 s and 1 s count for the r.m.s.
+    /// (deviations 2 and -1: rms = sqrt(5 / 2)); the extremes still cover the whole run.
+    #[test]
+    fn rms_is_taken_over_the_window_and_extremes_over_the_run() {
+        let window = crate::scenario::MetricsWindow { from: 0.4, to: 1.1 };
+        let mut b = SummaryBuilder::new().with_window(window);
+        feed(&mut b, &[(0.0, 1.0), (0.5, 3.0), (1.0, 0.0), (1.5, 2.0)]);
+        let s = b.finish("t", 0.5);
+        let xp = s.dofs.0[4];
+        assert!((xp.rms - 2.5_f64.sqrt()).abs() < 1e-15, "{}", xp.rms);
+        assert_eq!((xp.min, xp.max, xp.amplitude), (0.0, 3.0, 2.0));
+        assert_eq!((s.window.from, s.window.to), (0.4, 1.1));
+    }
+
     #[test]
     fn summary_csv_has_the_metric_columns() {
         let mut b = SummaryBuilder::new();
