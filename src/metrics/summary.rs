@@ -126,6 +126,10 @@ pub struct Summary {
     pub step: f64,
     /// Simulated time, s.
     pub duration: f64,
+    /// The interval over which the r.m.s. values, the comfort metrics and the dynamic load
+    /// coefficients are taken (`[metrics] window`); extremes, amplitudes, peaks, counts and
+    /// times cover the whole run.
+    pub window: crate::scenario::MetricsWindow,
     /// Per-DOF statistics.
     pub dofs: Dofs,
     /// Largest |bounce acceleration| of the platform, m/s^2.
@@ -158,6 +162,8 @@ pub struct SummaryBuilder {
     /// the first step.
     initial_pending: bool,
     last_t: f64,
+    /// The window of the r.m.s. values, s: samples outside it weigh 0 there.
+    window: crate::scenario::MetricsWindow,
     initial: [f64; DOF],
     min: [f64; DOF],
     max: [f64; DOF],
@@ -195,6 +201,10 @@ impl SummaryBuilder {
             weight: 0.0,
             initial_pending: false,
             last_t: 0.0,
+            window: crate::scenario::MetricsWindow {
+                from: f64::NEG_INFINITY,
+                to: f64::INFINITY,
+            },
             initial: [0.0; DOF],
             min: [f64::INFINITY; DOF],
             max: [f64::NEG_INFINITY; DOF],
@@ -209,6 +219,12 @@ impl SummaryBuilder {
             damper_out: [0; 4],
             corners: CornerAccumulator::new(reference),
         }
+    }
+
+    /// The r.m.s. values (DOFs, suspension travel, tyre load) taken over `window` only.
+    pub fn with_window(mut self, window: crate::scenario::MetricsWindow) -> SummaryBuilder {
+        self.window = window;
+        self
     }
 
     /// The finished summary.
@@ -244,6 +260,10 @@ impl SummaryBuilder {
             steps: self.count.saturating_sub(1),
             step,
             duration: self.last_t,
+            window: crate::scenario::MetricsWindow {
+                from: self.window.from.max(0.0),
+                to: self.window.to.min(self.last_t),
+            },
             dofs: Dofs(dofs),
             peak_platform_acceleration: self.acc,
             wheels: ByWheel(wheels),
@@ -285,17 +305,19 @@ impl Observer for SummaryBuilder {
     #[inline(always)]
     fn observe(&mut self, sample: &Sample, step: Option<&Interval>) -> Result<()> {
         let Sample { t, y, dy, rec } = *sample;
+        let inside = self.window.holds(t);
         let w = match step {
             None => {
                 self.initial.copy_from_slice(&y[..DOF]);
-                self.initial_pending = true;
+                self.initial_pending = inside;
                 0.0
             }
             Some(s) => {
                 if self.unit_step == 0.0 {
                     self.unit_step = s.h;
                 }
-                let w = s.h / self.unit_step;
+                // Outside the window a sample weighs nothing in the r.m.s. values.
+                let w = if inside { s.h / self.unit_step } else { 0.0 };
                 if self.initial_pending {
                     // The initial sample deviates by zero; it only adds its weight.
                     self.initial_pending = false;
@@ -506,6 +528,20 @@ mod tests {
             "{}",
             xp.rms
         );
+    }
+
+    /// Within a window [0.4, 1.1] s only the samples at 0.5 s and 1 s count for the r.m.s.
+    /// (deviations 2 and -1: rms = sqrt(5 / 2)); the extremes still cover the whole run.
+    #[test]
+    fn rms_is_taken_over_the_window_and_extremes_over_the_run() {
+        let window = crate::scenario::MetricsWindow { from: 0.4, to: 1.1 };
+        let mut b = SummaryBuilder::new().with_window(window);
+        feed(&mut b, &[(0.0, 1.0), (0.5, 3.0), (1.0, 0.0), (1.5, 2.0)]);
+        let s = b.finish("t", 0.5);
+        let xp = s.dofs.0[4];
+        assert!((xp.rms - 2.5_f64.sqrt()).abs() < 1e-15, "{}", xp.rms);
+        assert_eq!((xp.min, xp.max, xp.amplitude), (0.0, 3.0, 2.0));
+        assert_eq!((s.window.from, s.window.to), (0.4, 1.1));
     }
 
     #[test]
