@@ -314,20 +314,57 @@ fn history_on_a_grid_no_step_divides() {
     }
 }
 
-/// A largest step below what the method can take is a run-time failure (exit 1) naming the
-/// time, not a hang.
+/// An adaptive run that cannot finish within the method's 1e7 steps even at `max_step`, or
+/// whose `max_step` is below 1e-12 s, is bad input found before the run, naming `run.max_step`
+/// (a 1 s run at 1e-8 s failed after 20 s at t = 0.0999 s naming neither key; `max_step =
+/// 1e-13` failed at t = 0): `check` and `run` refuse it, and so does `--integrator dopri5` on a
+/// file written for RK4. 3 s / 1e-8 s is 3e8 steps, 2e5 s / 0.01 s (the default) 2e7.
 #[test]
-fn a_step_below_the_minimum_is_a_run_time_error() {
+fn adaptive_runs_past_the_step_limit_are_refused_before_they_start() {
     let tmp = TempDir::new().unwrap();
-    let text = read(&shipped("hole_loaded.toml"))
-        .replace("[run]", "[run]\nintegrator = \"dopri5\"\nmax_step = 1e-13");
-    std::fs::write(tmp.path().join("tiny.toml"), text).unwrap();
-    let out = vdyn()
+    let base = read(&shipped("hole_loaded.toml"));
+    let dopri5 =
+        |extra: &str| base.replace("[run]", &format!("[run]\nintegrator = \"dopri5\"\n{extra}"));
+    std::fs::write(tmp.path().join("tiny.toml"), dopri5("max_step = 1e-13")).unwrap();
+    std::fs::write(tmp.path().join("fine.toml"), dopri5("max_step = 1e-8")).unwrap();
+    let long = base
+        .replace("duration = 3.0", "duration = 2e5")
+        .replace("output_step = 1.0e-3", "output_step = 10.0");
+    assert_ne!(long, base, "the shipped duration changed");
+    std::fs::write(tmp.path().join("long.toml"), &long).unwrap();
+    for (args, needles) in [
+        (
+            vec!["check", "tiny.toml"],
+            vec!["run.max_step", "1e-13", "at least 1e-12"],
+        ),
+        (
+            vec!["run", "tiny.toml", "-o", "out"],
+            vec!["run.max_step", "1e-13"],
+        ),
+        (
+            vec!["check", "fine.toml"],
+            vec!["run.max_step", "3e8", "1e7"],
+        ),
+        (
+            vec!["run", "fine.toml", "-o", "out"],
+            vec!["run.max_step", "3e8"],
+        ),
+        (
+            vec!["run", "long.toml", "--integrator", "dopri5", "-o", "out"],
+            vec!["run.max_step", "2e7", "--integrator dopri5"],
+        ),
+    ] {
+        let out = vdyn().current_dir(tmp.path()).args(&args).assert().code(2);
+        let err = String::from_utf8_lossy(&out.get_output().stderr).to_string();
+        for n in needles {
+            assert!(err.contains(n), "{args:?}: no `{n}` in {err}");
+        }
+    }
+    assert!(!tmp.path().join("out").exists());
+    // With RK4 the long file is accepted (2e9 steps): max_step is not its concern.
+    vdyn()
         .current_dir(tmp.path())
-        .args(["run", "tiny.toml", "-o", "out"])
+        .args(["check", "long.toml"])
         .assert()
-        .code(1);
-    let err = String::from_utf8_lossy(&out.get_output().stderr).to_string();
-    assert!(err.contains("at t = 0"), "{err}");
-    assert!(!tmp.path().join("out/hole_loaded/history.csv").exists());
+        .success();
 }
