@@ -83,9 +83,16 @@ impl Curve {
         &self.y
     }
 
-    /// The curve with every force multiplied by `factor` (paper Fig. 8).
-    pub fn scaled(&self, factor: f64) -> Curve {
-        Curve::from_validated(self.x.clone(), self.y.iter().map(|v| v * factor).collect())
+    /// The curve with every force multiplied by `factor` (paper Fig. 8), checked as a new table
+    /// is: a large factor on a table near the limits of double precision can overflow a force or
+    /// a segment's slope, which is an error ([`Error::Table`](crate::Error::Table)) rather than
+    /// a curve that evaluates to infinity.
+    pub fn scaled(&self, factor: f64) -> Result<Curve> {
+        Curve::new(
+            &format!("the table scaled by {factor}"),
+            self.x.clone(),
+            self.y.iter().map(|v| v * factor).collect(),
+        )
     }
 
     /// Least-squares slope through the origin over the tabulated points,
@@ -216,11 +223,17 @@ pub enum Element {
 }
 
 impl Element {
-    /// The element with its force multiplied by `factor`.
-    pub fn scaled(&self, factor: f64) -> Element {
+    /// The element with its force multiplied by `factor`; an error where a scaled table
+    /// overflows ([`Curve::scaled`]) or a rate is not finite.
+    pub fn scaled(&self, factor: f64) -> Result<Element> {
         match self {
-            Element::Linear(k) => Element::Linear(k * factor),
-            Element::Table(c) => Element::Table(c.scaled(factor)),
+            Element::Linear(k) if (k * factor).is_finite() => Ok(Element::Linear(k * factor)),
+            Element::Linear(k) => Err(crate::Error::Table {
+                source_name: format!("the rate {k} scaled by {factor}"),
+                row: None,
+                message: "is not a finite number".into(),
+            }),
+            Element::Table(c) => Ok(Element::Table(c.scaled(factor)?)),
         }
     }
 
@@ -367,8 +380,8 @@ mod tests {
 
     #[test]
     fn scaling_scales_forces_and_rate() {
-        let c = tri().scaled(1.3);
+        let c = tri().scaled(1.3).unwrap();
         assert!((c.eval(1.0) - 1.3).abs() < 1e-12);
-        assert!((Element::Linear(2.0).scaled(1.5).equivalent_rate() - 3.0).abs() < 1e-15);
+        assert!((Element::Linear(2.0).scaled(1.5).unwrap().equivalent_rate() - 3.0).abs() < 1e-15);
     }
 }

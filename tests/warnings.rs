@@ -138,6 +138,50 @@ fn a_decreasing_damper_table_is_refused_with_its_rows_and_the_sign_convention() 
 /// road profile with such a segment. A decreasing table's values are printed in their shortest
 /// form, not as 300 digits.
 #[test]
+/// A table valid as written whose factor makes it overflow (its last segment rises 1e306 N in
+/// 1 cm, a slope of 1e308 N/m: times 10 past double precision) is refused naming the factor
+/// key, in the scenario and in a sweep's case; `Curve::scaled` rebuilt the segments unchecked
+/// and the run met infinite forces.
+#[test]
+fn a_factor_that_makes_a_table_overflow_is_refused_naming_the_factor() {
+    let table = "deflection_m,force_n\n-0.3,-30000\n0,0\n0.3,30000\n0.31,1e306\n";
+    let rest = format!("[suspension]\nstiffness_factor = 10.0\n{FLAT_RUN}");
+    let dir = dir_with(
+        &scenario("\"spring.csv\"", "1000.0", &rest),
+        &[("spring.csv", table)],
+    );
+    for args in [&["check", "s.toml"][..], &["run", "s.toml", "-o", "out"]] {
+        refused(
+            dir.path(),
+            args,
+            &[
+                "suspension.stiffness_factor",
+                "front spring by 10",
+                "slope overflows",
+            ],
+        );
+    }
+    assert!(!dir.path().join("out").exists());
+    // Valid at factor 1; a sweep case at 10 fails naming the factor, the case at 1 runs.
+    let dir = dir_with(
+        &scenario("\"spring.csv\"", "1000.0", FLAT_RUN),
+        &[("spring.csv", table)],
+    );
+    let (code, _, err) = vdyn_in(
+        dir.path(),
+        &["sweep", "s.toml", "--stiffness", "1,10", "-q", "-o", "out"],
+    );
+    assert_eq!(code, 1, "{err}");
+    let csv = std::fs::read_to_string(dir.path().join("out/sweep.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert!(rows[0].contains(",ok,"), "{csv}");
+    assert!(
+        rows[1].contains(",failed,") && rows[1].contains("suspension.stiffness_factor"),
+        "{csv}"
+    );
+}
+
+#[test]
 fn a_table_too_steep_for_double_precision_is_refused_with_its_lines() {
     let steep = "deflection_m,force_n\n-0.3,-30000\n0,0\n1e-300,1e300\n0.3,1e300\n";
     let toml = scenario("\"spring.csv\"", "1000.0", FLAT_RUN);

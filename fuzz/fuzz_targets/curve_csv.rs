@@ -67,8 +67,14 @@ fn check(c: &Curve) {
     let e = Element::Table(c.clone());
     let _ = e.equivalent_rate();
     let _ = e.linearised();
-    let s = e.scaled(1.3);
-    let _ = s.force(0.0) + s.tangent(0.0);
+    // A scaled table is checked as a new one: accepted, it evaluates to finite forces at its
+    // points.
+    for factor in [1.3, 1e-300, 1e300] {
+        if let Ok(s) = e.scaled(factor) {
+            let _ = s.force(0.0) + s.tangent(0.0);
+            assert!(c.x().iter().all(|&x| s.force(x).is_finite()), "scaled by {factor}");
+        }
+    }
 }
 
 fuzz_target!(|data: &[u8]| {

@@ -404,19 +404,42 @@ impl Scenario {
     /// `linear_fit = "table"`: factors applied, curves linearised for `model = "linear"`.
     /// ([`Scenario::model`] also handles both `"ride-height"` settings, which need the static
     /// equilibrium.)
-    pub fn effective_vehicle(&self) -> Vehicle {
+    pub fn effective_vehicle(&self) -> Result<Vehicle> {
         let f = self.suspension.factors;
         let linear = self.suspension.model == SuspensionModel::Linear;
-        let adapt = |e: &Element, factor: f64| {
+        let adapt = |e: &Element, factor: f64, what: &str| {
             let e = if linear { e.linearised() } else { e.clone() };
             e.scaled(factor)
+                .map_err(|e| self.factor_error(what, factor, e))
         };
         let mut v = self.vehicle.clone();
-        v.front.spring = adapt(&self.vehicle.front.spring, f.front_stiffness);
-        v.rear.spring = adapt(&self.vehicle.rear.spring, f.rear_stiffness);
-        v.front.damper = adapt(&self.vehicle.front.damper, f.front_damping);
-        v.rear.damper = adapt(&self.vehicle.rear.damper, f.rear_damping);
-        v
+        v.front.spring = adapt(
+            &self.vehicle.front.spring,
+            f.front_stiffness,
+            "front spring",
+        )?;
+        v.rear.spring = adapt(&self.vehicle.rear.spring, f.rear_stiffness, "rear spring")?;
+        v.front.damper = adapt(&self.vehicle.front.damper, f.front_damping, "front damper")?;
+        v.rear.damper = adapt(&self.vehicle.rear.damper, f.rear_damping, "rear damper")?;
+        Ok(v)
+    }
+
+    /// The input error of a factor whose scaled curve (`what`: `front spring`, ...) cannot be
+    /// evaluated in double precision (`e`, from [`Element::scaled`]).
+    fn factor_error(&self, what: &str, factor: f64, e: Error) -> Error {
+        let key = if what.ends_with("spring") {
+            "suspension.stiffness_factor"
+        } else {
+            "suspension.damping_factor"
+        };
+        Error::Invalid {
+            file: self.source.clone(),
+            key: key.into(),
+            message: format!(
+                "scales the {what} by {factor} in all (with a sweep's factor, if any), and the \
+                 scaled curve cannot be held in double precision: {e}"
+            ),
+        }
     }
 
     /// The vehicle with its curves linearised for `model = "linear"`, the springs scaled by
@@ -448,16 +471,26 @@ impl Scenario {
         };
         let spring = |e: &Element, factor: f64, k: usize| -> Result<Element> {
             let e = base(e, fit_at.map(|a| a[k]))?;
+            let what = if k == 0 {
+                "front spring"
+            } else {
+                "rear spring"
+            };
             match pivots {
-                None => Ok(e.scaled(factor)),
+                None => e.scaled(factor),
                 Some(p) => scaled_about(&e, factor, p[k]),
             }
+            .map_err(|e| self.factor_error(what, factor, e))
         };
         let mut v = self.vehicle.clone();
         v.front.spring = spring(&self.vehicle.front.spring, stiffness[0], 0)?;
         v.rear.spring = spring(&self.vehicle.rear.spring, stiffness[1], 1)?;
-        v.front.damper = damper(&self.vehicle.front.damper).scaled(f.front_damping);
-        v.rear.damper = damper(&self.vehicle.rear.damper).scaled(f.rear_damping);
+        v.front.damper = damper(&self.vehicle.front.damper)
+            .scaled(f.front_damping)
+            .map_err(|e| self.factor_error("front damper", f.front_damping, e))?;
+        v.rear.damper = damper(&self.vehicle.rear.damper)
+            .scaled(f.rear_damping)
+            .map_err(|e| self.factor_error("rear damper", f.rear_damping, e))?;
         Ok(v)
     }
 
