@@ -137,7 +137,6 @@ fn a_decreasing_damper_table_is_refused_with_its_rows_and_the_sign_convention() 
 /// refused by check, run and sweep with its file, lines and values, nothing written; so is a
 /// road profile with such a segment. A decreasing table's values are printed in their shortest
 /// form, not as 300 digits.
-#[test]
 /// A table valid as written whose factor makes it overflow (its last segment rises 1e306 N in
 /// 1 cm, a slope of 1e308 N/m: times 10 past double precision) is refused naming the factor
 /// key, in the scenario and in a sweep's case; `Curve::scaled` rebuilt the segments unchecked
