@@ -824,3 +824,116 @@ fn a_sprung_mass_sweep_scales_the_presets_inertias_in_every_case() {
         );
     }
 }
+
+/// The unloaded truck over a speed bump for 0.5 s: a case that takes a moment.
+const SHORT: &str = "name = \"short\"\n[vehicle]\npreset = \"light-truck-unloaded\"\n\
+    [suspension]\nmodel = \"nonlinear\"\n[road]\nkind = \"speed_bump\"\nlength = 0.5\n\
+    height = 0.1\nstart = 0.5\n[run]\nspeed_kmh = 20.0\nduration = 0.5\n";
+
+/// Two `--set` axes of a million values each are 1e12 cases: refused by their count, with the
+/// message of the same product of factor axes, before any value is validated (every speed
+/// here is negative: validated first, the first one would be named instead).
+#[test]
+fn a_product_of_key_axes_past_the_limit_is_refused_before_its_values_are_validated() {
+    let tmp = TempDir::new().unwrap();
+    std::fs::write(tmp.path().join("short.toml"), SHORT).unwrap();
+    let expected = "the axes give 1000000000000 cases, more than the 1000000 allowed";
+    for axes in [
+        [
+            "--set",
+            "run.speed_kmh=-1000000..-1:1",
+            "--set",
+            "vehicle.sprung_mass=1..1000000:1",
+        ],
+        ["--stiffness", "1..1000000:1", "--damping", "1..1000000:1"],
+    ] {
+        let out = sweep(
+            tmp.path(),
+            &[&["short.toml"][..], &axes, &["-o", "out"]].concat(),
+        )
+        .code(2);
+        let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+        assert!(stderr.contains(expected), "{axes:?}:\n{stderr}");
+        assert!(!stderr.contains("speed_kmh=-"), "{axes:?}:\n{stderr}");
+        assert!(!tmp.path().join("out").exists(), "{axes:?}: output written");
+    }
+}
+
+/// `--shard 0/1` (a one-task array job) writes `shard-0-of-1.json` like any other shard
+/// count, and `vdyn merge` of its directory gives the unsharded sweep's files.
+#[test]
+fn a_single_shard_writes_its_shard_file_and_merges_into_the_whole_sweep() {
+    let tmp = TempDir::new().unwrap();
+    let d = tmp.path();
+    std::fs::write(d.join("short.toml"), SHORT).unwrap();
+    let args = ["short.toml", "--stiffness", "0.8,1.2", "-q"];
+    sweep(d, &[&args[..], &["-o", "whole"]].concat()).success();
+    sweep(d, &[&args[..], &["--shard", "0/1", "-o", "one"]].concat()).success();
+    let mut names: Vec<String> = std::fs::read_dir(d.join("one"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["shard-0-of-1.json"]);
+    vdyn()
+        .current_dir(d)
+        .args(["merge", "one", "-o", "merged"])
+        .assert()
+        .success();
+    for name in ["sweep.csv", "sweep.json"] {
+        assert_eq!(
+            read(&d.join("whole").join(name)),
+            read(&d.join("merged").join(name)),
+            "{name}"
+        );
+    }
+    // An unsharded sweep into that directory replaces the shard file, as for any split.
+    sweep(d, &[&args[..], &["-o", "one"]].concat()).success();
+    assert!(!d.join("one/shard-0-of-1.json").exists());
+    assert_eq!(
+        read(&d.join("one/sweep.csv")),
+        read(&d.join("whole/sweep.csv"))
+    );
+}
+
+/// `--resume` from a sweep file whose case is past the plan (case 99 of a 10-case sweep) is
+/// refused before any case runs (no history kept), naming the file and the case; the
+/// directory stays as it was.
+#[test]
+fn resume_refuses_a_case_past_the_plan_before_any_case_runs() {
+    let tmp = TempDir::new().unwrap();
+    let d = tmp.path();
+    std::fs::write(d.join("short.toml"), SHORT).unwrap();
+    let args = [
+        "short.toml",
+        "--stiffness",
+        "0.5..1.4:0.1",
+        "--keep-histories",
+        "-q",
+        "-o",
+        "s",
+    ];
+    sweep(d, &args).success();
+    let path = d.join("s/sweep.json");
+    let written = read(&path);
+    let lines: Vec<&str> = written.lines().collect();
+    assert_eq!(lines.len(), 12, "a head, 10 cases and the end, a line each");
+    assert!(lines[10].starts_with("{\"case\":9,"), "{}", lines[10]);
+    let missing = "],\"complete\":false,\"missing\":[0,1,2,3,4,5,6,7,8,9]}";
+    let stray = lines[10].replacen("{\"case\":9,", "{\"case\":99,", 1);
+    // One case per line, as vdyn writes it (the file is streamed and the line named)...
+    let streamed = format!("{}\n{stray}\n{missing}\n", lines[0]);
+    // ...and the same file in one line (read whole).
+    let whole = streamed.replace('\n', "");
+    for (text, line) in [(streamed, ", line 2"), (whole, "")] {
+        std::fs::write(&path, &text).unwrap();
+        std::fs::remove_dir_all(d.join("s/cases")).ok();
+        let out = sweep(d, &[&args[..], &["--resume"]].concat()).code(2);
+        let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+        assert!(!d.join("s/cases").exists(), "cases ran:\n{stderr}");
+        let named = format!("s/sweep.json{line}: case 99: the sweep has 10 cases");
+        assert!(stderr.contains(&named), "lacks `{named}`:\n{stderr}");
+        assert_eq!(read(&path), text, "the previous file changed");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+}

@@ -84,21 +84,30 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
             axes.len()
         )));
     }
-    // Every value of every key, before any case runs (and before any output is written).
+    // The product is counted first: a sweep of too many cases is refused at once, not after
+    // validating a million values of each key axis.
+    let total = sweep::case_count(&axes).map_err(usage)?;
+    // Every value of every key, before any case runs (and before any output is written). A
+    // million values take a while: SIGINT and SIGTERM stop it, with nothing written.
     for axis in &axes {
         if let Some(key) = axis.param.key() {
-            for v in &axis.values {
+            for (i, v) in axis.values.iter().enumerate() {
+                if i % 1024 == 0 {
+                    vdyn::interrupt::check()?;
+                }
                 source
                     .with_numbers(&[(key, *v)])
                     .with_context(|| format!("--set {key}={v}"))?;
             }
         }
     }
-    let total = sweep::case_count(&axes).map_err(usage)?;
     let shard = match &args.shard {
         Some(s) => Shard::parse(s).map_err(usage)?,
         None => Shard::ALL,
     };
+    // Any `--shard K/N` writes its shard file, `0/1` (a one-task array job) included; only a
+    // sweep without the flag writes `sweep.csv` and `sweep.json`.
+    let sharded = args.shard.is_some();
     shard
         .check_fits(total)
         .map_err(|e| usage(format!("--shard: {e}")))?;
@@ -163,15 +172,15 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
             .map(|(path, text)| InputFile::new(path, text))
             .collect(),
     };
-    let written = SweepWriter::paths(&header, &args.output);
+    let written = SweepWriter::paths(&header, sharded, &args.output);
     let mut previous = if args.resume {
-        previous_run(&header, &written)?
+        previous_run(&header, &sw, &written)?
     } else {
         None
     };
-    let mut writer = SweepWriter::create(&header, &args.output)?;
+    let mut writer = SweepWriter::create(&header, sharded, &args.output)?;
     // Only small sweeps are printed as a table; results are not otherwise kept in memory.
-    let keep = !args.quiet && n_run <= 50 && shard.count == 1;
+    let keep = !args.quiet && n_run <= 50 && !sharded;
     let mut shown = Vec::new();
     let mut failures = Vec::new();
     let mut warnings = sweep::WarningTally::default();
@@ -207,7 +216,7 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
             set.remove(f.target().to_path_buf());
         }
     }
-    stale_sweep_files(&mut set, &args.output, shard)?;
+    stale_sweep_files(&mut set, &args.output, shard, sharded)?;
     set.commit()?;
     unkept.extend_from_slice(&outcome.missing);
     unkept.sort_unstable();
@@ -240,7 +249,7 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
                 .join(", ")
         );
     }
-    if args.plot && shard.count == 1 {
+    if args.plot && !sharded {
         super::plot::sweep_dir(&args.output, &args.output)?;
     }
     if !args.quiet {
@@ -267,8 +276,9 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
 
 /// The results of an earlier run of this sweep in its output directory, for `--resume`: its
 /// sweep or shard file, which must be this sweep's (same scenario, files, axes, shard). None
-/// when there is no such file (every case runs).
-fn previous_run(header: &SweepHeader, written: &[PathBuf]) -> Result<Option<Previous>> {
+/// when there is no such file (every case runs). Its cases are checked before any case runs
+/// ([`Previous::checked`]).
+fn previous_run(header: &SweepHeader, sw: &Sweep, written: &[PathBuf]) -> Result<Option<Previous>> {
     let json = written
         .last()
         .expect("a sweep writes its JSON file last in SweepWriter::paths");
@@ -290,14 +300,16 @@ fn previous_run(header: &SweepHeader, written: &[PathBuf]) -> Result<Option<Prev
             differ.join(", ")
         )));
     }
-    Ok(Some(Previous::new(reader)?))
+    drop(reader);
+    Ok(Some(Previous::checked(json, sw)?))
 }
 
 /// The sweep-owned files in `dir` that this run does not write, removed when its files are
 /// committed: a whole sweep's or a shard's file of another kind or split (they would mix two
 /// sweeps), and the figures of an earlier `--plot` (drawn anew from this run's files if asked).
-/// Shard files of the same split are this sweep's siblings and stay.
-fn stale_sweep_files(set: &mut OutputSet, dir: &Path, shard: Shard) -> Result<()> {
+/// Shard files of the same split are this sweep's siblings and stay. `sharded`: this run is
+/// `--shard K/N` (it writes its shard file, even for `0/1`).
+fn stale_sweep_files(set: &mut OutputSet, dir: &Path, shard: Shard, sharded: bool) -> Result<()> {
     let entries = std::fs::read_dir(dir).map_err(|error| vdyn::Error::Read {
         path: dir.to_path_buf(),
         error,
@@ -306,8 +318,8 @@ fn stale_sweep_files(set: &mut OutputSet, dir: &Path, shard: Shard) -> Result<()
         let name = e.file_name();
         let Some(name) = name.to_str() else { continue };
         let stale = match sweep::shard_of_file_name(name) {
-            Some(other) => shard.count == 1 || other.count != shard.count,
-            None => shard.count > 1 && (name == sweep::CSV_NAME || name == sweep::JSON_NAME),
+            Some(other) => !sharded || other.count != shard.count,
+            None => sharded && (name == sweep::CSV_NAME || name == sweep::JSON_NAME),
         };
         if stale {
             set.remove(dir.join(name));

@@ -352,18 +352,21 @@ fn json_err(path: &Path, error: serde_json::Error) -> Error {
 }
 
 impl SweepWriter {
-    /// The file names this header writes under `dir`.
-    pub fn paths(header: &SweepHeader, dir: &Path) -> Vec<PathBuf> {
-        if header.shard.count > 1 {
+    /// The file names this header writes under `dir`: the shard file when `shard_file` (a run
+    /// with `--shard K/N`, `--shard 0/1` included: a one-task array job writes the shard file
+    /// that `vdyn merge` reads like any other) or the header is a shard of several, else
+    /// `sweep.csv` and `sweep.json`.
+    pub fn paths(header: &SweepHeader, shard_file: bool, dir: &Path) -> Vec<PathBuf> {
+        if shard_file || header.shard.count > 1 {
             vec![dir.join(shard_file_name(header.shard))]
         } else {
             vec![dir.join(CSV_NAME), dir.join(JSON_NAME)]
         }
     }
 
-    /// Start writing into `dir`.
-    pub fn create(header: &SweepHeader, dir: &Path) -> Result<SweepWriter> {
-        let paths = Self::paths(header, dir);
+    /// Start writing into `dir` the files of [`SweepWriter::paths`].
+    pub fn create(header: &SweepHeader, shard_file: bool, dir: &Path) -> Result<SweepWriter> {
+        let paths = Self::paths(header, shard_file, dir);
         let (csv, json_path) = match paths.as_slice() {
             [csv_path, json_path] => {
                 let mut w = csv::Writer::from_writer(AtomicFile::create(csv_path)?);
@@ -628,7 +631,7 @@ pub(crate) fn write_interrupted_file(dir: &Path) -> Vec<CaseResult> {
             corners: None,
         })
         .collect();
-    let mut w = SweepWriter::create(&header, dir).unwrap();
+    let mut w = SweepWriter::create(&header, false, dir).unwrap();
     for c in &cases {
         w.push(c).unwrap();
     }

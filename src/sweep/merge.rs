@@ -107,7 +107,7 @@ pub fn merge(paths: &[PathBuf], dir: &Path) -> Result<Merged> {
         corner_columns: first.corner_columns.clone(),
         files: first.files.clone(),
     };
-    let mut out = SweepWriter::create(&header, dir)?;
+    let mut out = SweepWriter::create(&header, false, dir)?;
     let mut failed = 0;
     let mut warnings = WarningTally::default();
     for i in 0..first.total_cases {
@@ -159,7 +159,7 @@ pub fn merge(paths: &[PathBuf], dir: &Path) -> Result<Merged> {
         cases: first.total_cases,
         failed,
         warnings,
-        paths: SweepWriter::paths(&header, dir),
+        paths: SweepWriter::paths(&header, false, dir),
         axes: header.axes,
     })
 }

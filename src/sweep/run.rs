@@ -335,6 +335,47 @@ impl Previous {
         Ok(Previous { reader, next })
     }
 
+    /// Read the cases of the sweep or shard file at `path` (whose header is `sweep`'s), after
+    /// reading the whole file once to check that every case in it is one of `sweep`'s shard,
+    /// with its axis values, in increasing order: a file with a case past the plan (case 99
+    /// of 10) is refused before any case runs, not after all have. The error names the file,
+    /// the line and the case. Memory does not grow with the file: it is read twice, one case
+    /// at a time.
+    pub fn checked(path: &Path, sweep: &Sweep) -> Result<Previous> {
+        let total = case_count(&sweep.axes).map_err(|e| sweep.invalid("sweep axes", e.0))?;
+        let mut reader = CaseReader::open(path)?;
+        let mut last: Option<usize> = None;
+        while let Some((c, line)) = reader.next_case()? {
+            let problem = if c.case >= total {
+                Some(format!("the sweep has {total} cases (0 to {})", total - 1))
+            } else if !sweep.shard.contains(c.case) {
+                Some(format!(
+                    "it is not a case of shard {}/{}",
+                    sweep.shard.index, sweep.shard.count
+                ))
+            } else if last.is_some_and(|l| c.case <= l) {
+                Some("the cases are out of order".into())
+            } else if c.values != case(&sweep.axes, c.case).values {
+                Some("its axis values are not this sweep's".into())
+            } else {
+                None
+            };
+            if let Some(problem) = problem {
+                return Err(Error::Table {
+                    source_name: path.display().to_string(),
+                    row: (line > 0).then_some(line),
+                    message: format!(
+                        "case {}: {problem}; not a file to resume: remove it, or write to \
+                         another directory",
+                        c.case
+                    ),
+                });
+            }
+            last = Some(c.case);
+        }
+        Previous::new(CaseReader::open(path)?)
+    }
+
     /// The result of case `index` (whose axis values are `values`), if the file has it. Cases
     /// must come in the order the sweep runs them, which is the order the file lists them in.
     fn take(&mut self, index: usize, values: &[f64]) -> Result<Option<CaseResult>> {
