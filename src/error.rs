@@ -181,6 +181,21 @@ pub enum Error {
     )]
     SpectralStandstill { file: PathBuf },
 
+    /// Another process holds the lock of these outputs ([`crate::output::OutputLock`]): it is
+    /// writing them now.
+    #[error(
+        "{}: another vdyn is writing {} there (it holds the lock {}); let it finish, or write to \
+         another directory",
+        dir.display(),
+        if what.is_empty() { "its outputs" } else { what },
+        lock.display()
+    )]
+    Locked {
+        dir: PathBuf,
+        lock: PathBuf,
+        what: String,
+    },
+
     /// SIGINT or SIGTERM arrived ([`crate::interrupt`]); the work stopped and what it had
     /// half-written was removed.
     #[error("interrupted by {} (signal {signal})", signal_name(*signal))]
@@ -242,6 +257,7 @@ impl Error {
             | Error::Csv { .. }
             | Error::Json { .. }
             | Error::Figure { .. }
+            | Error::Locked { .. }
             | Error::Interrupted { .. } => false,
         }
     }

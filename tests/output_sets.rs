@@ -318,3 +318,188 @@ fn a_figure_pair_that_cannot_be_written_leaves_the_previous_pair() {
         "{listed:?}"
     );
 }
+
+/// The scenario `name` at 20 km/h over the bump for `duration` s, sampled every 10 ms (a long
+/// run with a small history).
+fn timed(name: &str, duration: f64) -> String {
+    scenario(name, 20.0).replace(
+        "duration = 0.5\n",
+        &format!("duration = {duration}\noutput_step = 0.01\n"),
+    )
+}
+
+/// `vdyn ARGS` started in `dir`, not waited for.
+fn spawn(dir: &Path, args: &[&str]) -> std::process::Child {
+    std::process::Command::new(env!("CARGO_BIN_EXE_vdyn"))
+        .current_dir(dir)
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("vdyn starts")
+}
+
+/// Wait for `child` (a hang is killed after 10 minutes); its exit code and stderr.
+fn finish(mut child: std::process::Child) -> (Option<i32>, String) {
+    let started = std::time::Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().expect("wait") {
+            let mut err = String::new();
+            use std::io::Read;
+            child
+                .stderr
+                .take()
+                .unwrap()
+                .read_to_string(&mut err)
+                .unwrap();
+            return (status.code(), err);
+        }
+        if started.elapsed() > std::time::Duration::from_secs(600) {
+            let _ = child.kill();
+            panic!("vdyn did not end");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+}
+
+/// Poll until `path` exists (the writer it belongs to is under way).
+fn wait_for(path: &Path) {
+    let started = std::time::Instant::now();
+    while !path.exists() {
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(600),
+            "{} never appeared",
+            path.display()
+        );
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+}
+
+/// Files whose names say they are half-written, left aside or locks.
+fn leftovers(dir: &Path) -> Vec<String> {
+    let mut all = names(dir);
+    for e in std::fs::read_dir(dir).unwrap().flatten() {
+        all.push(e.file_name().to_string_lossy().into_owned());
+    }
+    all.into_iter()
+        .filter(|n| n.ends_with(".partial") || n.ends_with(".previous") || n.contains(".lock"))
+        .collect()
+}
+
+/// Two runs of same-named scenarios into one directory at once: the second is refused (exit
+/// 1, naming the directory) while the first writes, and the directory ends with the first
+/// run's complete set (its summary and its whole history), no lock file left.
+#[test]
+fn a_second_run_into_a_directory_being_written_is_refused() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    let d = tmp.path();
+    std::fs::write(d.join("long.toml"), timed("same", 100.0)).unwrap();
+    std::fs::write(d.join("short.toml"), timed("same", 1.0)).unwrap();
+    let long = spawn(d, &["run", "long.toml", "-q", "-o", "out"]);
+    wait_for(&d.join("out/same/history.csv.partial"));
+    let (code, err) = finish(spawn(d, &["run", "short.toml", "-q", "-o", "out"]));
+    assert_eq!(code, Some(1), "the second run was not refused:\n{err}");
+    assert!(err.contains("out/same: another vdyn is writing"), "{err}");
+    let (code, err) = finish(long);
+    assert_eq!(code, Some(0), "{err}");
+    let out = d.join("out/same");
+    assert_eq!(names(&out), ["history.csv", "summary.csv", "summary.json"]);
+    assert!(leftovers(&out).is_empty(), "{:?}", leftovers(&out));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["duration"], 100.0);
+    // A header, then t = 0, 0.01, ..., 100: 10001 rows.
+    let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    assert_eq!(history.lines().count(), 1 + 10001);
+    let last = history.lines().last().unwrap();
+    assert_eq!(
+        last.split(',').next().unwrap().parse::<f64>(),
+        Ok(100.0),
+        "{last}"
+    );
+}
+
+/// Shards of one sweep write into one directory at once (as an array job does), but while one
+/// of them writes, a whole sweep there, the same shard again and a shard of another split are
+/// refused (exit 1); the shards then merge, and no lock file is left. (Shard 0/2 runs cases 0
+/// and 2, the sibling case 1.)
+#[test]
+fn sibling_shards_share_a_directory_and_other_writers_are_refused() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    let d = tmp.path();
+    std::fs::write(d.join("long.toml"), timed("long", 60.0)).unwrap();
+    let args = |extra: &[&'static str]| -> Vec<&'static str> {
+        let mut a = vec![
+            "sweep",
+            "long.toml",
+            "--set",
+            "run.speed_kmh=20,30,40",
+            "-j",
+            "1",
+            "-q",
+            "-o",
+            "s",
+        ];
+        a.extend_from_slice(extra);
+        a
+    };
+    let first = spawn(d, &args(&["--shard", "0/2"]));
+    wait_for(&d.join("s/shard-0-of-2.json.partial"));
+    for (extra, needle) in [
+        (&[][..], "s: another vdyn is writing its outputs there"),
+        (&["--shard", "0/2"][..], "another vdyn is writing shard 0/2"),
+        (&["--shard", "1/3"][..], "split in 2"),
+    ] {
+        let (code, err) = finish(spawn(d, &args(extra)));
+        assert_eq!(code, Some(1), "{extra:?} was not refused:\n{err}");
+        assert!(err.contains(needle), "{extra:?}: lacks `{needle}`:\n{err}");
+    }
+    let (code, err) = finish(spawn(d, &args(&["--shard", "1/2"])));
+    assert_eq!(code, Some(0), "the sibling shard:\n{err}");
+    let (code, err) = finish(first);
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(
+        names(&d.join("s")),
+        ["shard-0-of-2.json", "shard-1-of-2.json"]
+    );
+    assert!(leftovers(&d.join("s")).is_empty());
+    ok(d, &["merge", "s", "-o", "merged", "-q"]);
+    assert!(leftovers(&d.join("merged")).is_empty());
+}
+
+/// `road`, `spectral`, `merge` and `run` are refused (exit 1, nothing written) while another
+/// process holds the lock of their output directory.
+#[test]
+fn every_writing_command_is_refused_while_its_directory_is_locked() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    let d = tmp.path();
+    std::fs::write(d.join("a.toml"), scenario("a", 20.0)).unwrap();
+    ok(
+        d,
+        &["sweep", "a.toml", "--stiffness", "1,2", "-q", "-o", "s"],
+    );
+    let iso = common::shipped("iso8608_class_c_unloaded.toml");
+    let iso = iso.to_str().unwrap();
+    let name = "iso8608_class_c_unloaded";
+    for (args, dir) in [
+        (vec!["road", iso, "-o", "o1"], format!("o1/{name}")),
+        (
+            vec!["spectral", iso, "--points", "20", "-o", "o"],
+            format!("o/{name}"),
+        ),
+        (vec!["run", "a.toml", "-q", "-o", "o"], "o/a".to_string()),
+        (vec!["merge", "s/sweep.json", "-o", "m"], "m".to_string()),
+    ] {
+        std::fs::create_dir_all(d.join(&dir)).unwrap();
+        let lock = vdyn::output::OutputLock::exclusive(&d.join(&dir)).unwrap();
+        let err = fails(d, &args, 1);
+        assert!(
+            err.contains(&format!("{dir}: another vdyn is writing")),
+            "{args:?}:\n{err}"
+        );
+        assert_eq!(names(&d.join(&dir)), [".vdyn.lock"], "{args:?}");
+        drop(lock);
+        ok(d, &args);
+        assert!(leftovers(&d.join(&dir)).is_empty(), "{args:?}");
+    }
+}

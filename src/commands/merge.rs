@@ -46,7 +46,10 @@ pub fn run(args: &MergeArgs) -> Result<ExitCode> {
     let created = !args.output.exists();
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("creating {}", args.output.display()))?;
-    let merged = match sweep::merge(&files, &args.output) {
+    let lock = vdyn::output::OutputLock::exclusive(&args.output)?;
+    let merged = sweep::merge(&files, &args.output);
+    drop(lock);
+    let merged = match merged {
         Ok(m) => m,
         Err(e) => {
             if created {

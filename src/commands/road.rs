@@ -25,6 +25,8 @@ pub fn run(args: &RoadArgs) -> Result<ExitCode> {
     let (report, psds) = roadgen::analyse(&scenario.name, &tracks);
     let dir = args.output.join(&scenario.name);
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    // Held until the end (figures included): another vdyn writing there is refused.
+    let _lock = vdyn::output::OutputLock::exclusive(&dir)?;
     let json = serde_json::to_string_pretty(&report)? + "\n";
     // Both replace the previous pair together.
     let mut set = OutputSet::new();

@@ -39,12 +39,8 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     for (i, sim) in sims.iter().enumerate() {
         let dir = args.output.join(&sim.scenario.name);
         let started = Instant::now();
-        let summary =
-            run_one(sim, &dir).with_context(|| format!("scenario `{}`", sim.scenario.name))?;
-        if args.plot {
-            let history = dir.join(sim.scenario.run.history_format.file_name());
-            vdyn::figures::run_figures(&sim.scenario.name, &history, &dir, &sim.equilibrium)?;
-        }
+        let summary = run_one(sim, &dir, args.plot)
+            .with_context(|| format!("scenario `{}`", sim.scenario.name))?;
         warnings.add(i, &[], &summary.warnings);
         if !args.quiet {
             for w in &summary.warnings {
@@ -59,12 +55,21 @@ pub fn run(args: &RunArgs) -> Result<ExitCode> {
     }
 }
 
-/// Run one simulation into `dir`. Its outputs replace the previous run's there together
-/// ([`vdyn::output::OutputSet`]): on failure the directory is as it was.
-fn run_one(sim: &Simulation, dir: &Path) -> Result<Summary> {
+/// Run one simulation into `dir` (and draw its figures with `plot`). Its outputs replace the
+/// previous run's there together ([`vdyn::output::OutputSet`]): on failure the directory is as
+/// it was. The directory's lock is held throughout: another vdyn writing there is refused.
+fn run_one(sim: &Simulation, dir: &Path, plot: bool) -> Result<Summary> {
     let created = !dir.exists();
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let result = write_outputs(sim, dir);
+    let lock = vdyn::output::OutputLock::exclusive(dir)?;
+    let result = write_outputs(sim, dir).and_then(|summary| {
+        if plot {
+            let history = dir.join(sim.scenario.run.history_format.file_name());
+            vdyn::figures::run_figures(&sim.scenario.name, &history, dir, &sim.equilibrium)?;
+        }
+        Ok(summary)
+    });
+    drop(lock);
     if result.is_err() && created {
         // Only removes the directory if nothing else is in it.
         let _ = std::fs::remove_dir(dir);

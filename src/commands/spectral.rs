@@ -33,6 +33,8 @@ pub fn run(args: &SpectralArgs) -> Result<ExitCode> {
     let scenario = &sim.scenario;
     let dir = args.output.join(&scenario.name);
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    // Held until the end (figures included): another vdyn writing there is refused.
+    let _lock = vdyn::output::OutputLock::exclusive(&dir)?;
     let json = dir.join("spectral.json");
     let csv = dir.join("spectral_psd.csv");
     // Both replace the previous pair together.

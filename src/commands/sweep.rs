@@ -8,7 +8,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
-use vdyn::output::OutputSet;
+use vdyn::output::{OutputLock, OutputSet};
 use vdyn::scenario::ScenarioSource;
 use vdyn::sweep::{
     self, Axis, AxisKind, CaseReader, CaseResult, CaseStatus, InputFile, Previous, Shard, Sweep,
@@ -127,6 +127,8 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     let jobs = jobs.min(n_run.max(1));
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("creating {}", args.output.display()))?;
+    // Held until the end: no other vdyn writes these files (or reads them to resume) meanwhile.
+    let _locks = lock_outputs(&args.output, shard, sharded)?;
     let source = std::sync::Arc::new(source);
     let sw = Sweep {
         base,
@@ -272,6 +274,53 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// Lock the outputs of this sweep in `dir` ([`vdyn::output::OutputLock`]): the whole directory
+/// for a whole sweep; for a shard (`sharded`), the directory shared with its sibling shards,
+/// its own shard file set exclusively, and its split N shared, refused while shards of another
+/// split M write there (they would remove each other's files and write the same histories).
+fn lock_outputs(dir: &Path, shard: Shard, sharded: bool) -> Result<Vec<OutputLock>> {
+    if !sharded {
+        return Ok(vec![OutputLock::exclusive(dir)?]);
+    }
+    let (k, n) = (shard.index, shard.count);
+    let split_lock = |m: usize| format!(".vdyn-split-{m}.lock");
+    let locks = vec![
+        OutputLock::shared(dir)?,
+        OutputLock::exclusive_named(
+            dir,
+            &format!(".vdyn-shard-{k}-of-{n}.lock"),
+            &format!("shard {k}/{n} of this sweep"),
+        )?,
+        OutputLock::shared_named(dir, &split_lock(n), "the shards of another split")?,
+    ];
+    let entries = std::fs::read_dir(dir).map_err(|error| vdyn::Error::Read {
+        path: dir.to_path_buf(),
+        error,
+    })?;
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(m) = name
+            .to_str()
+            .and_then(|n| n.strip_prefix(".vdyn-split-")?.strip_suffix(".lock"))
+            .and_then(|m| m.parse::<usize>().ok())
+        else {
+            continue;
+        };
+        if m != n
+            && split_lock(m) == name.to_string_lossy()
+            && OutputLock::held(dir, &split_lock(m))
+        {
+            return Err(vdyn::Error::Locked {
+                dir: dir.to_path_buf(),
+                lock: dir.join(split_lock(m)),
+                what: format!("the shards of a split in {m} (this is shard {k}/{n})"),
+            }
+            .into());
+        }
+    }
+    Ok(locks)
 }
 
 /// The results of an earlier run of this sweep in its output directory, for `--resume`: its

@@ -5,9 +5,11 @@
 pub mod columns;
 pub mod files;
 pub mod history;
+pub mod lock;
 pub mod npy;
 
 pub use columns::{Layout, HISTORY_COLUMNS, NCOLS};
 pub use files::{finished, recover, write_atomic, AtomicFile, Finished, OutputSet};
 pub use history::{find_history, HistoryFormat, HistoryWriter, PendingHistory};
+pub use lock::{OutputLock, LOCK_NAME};
 pub use npy::{parse_npy, NpyHistory};
