@@ -90,7 +90,7 @@ impl OutputLock {
                     path: path.clone(),
                     error,
                 })?;
-            if !try_flock(&file, op) {
+            if !flock_soon(&file, op) {
                 return Err(Error::Locked {
                     dir: dir.to_path_buf(),
                     lock: path,
@@ -122,6 +122,19 @@ impl Drop for OutputLock {
             }
         }
     }
+}
+
+/// [`try_flock`], tried again for a moment: a holder that is ending takes the lock exclusively
+/// for an instant to remove its file ([`OutputLock`]'s drop), which must not refuse a shard
+/// starting beside it. A writer that is under way holds it far longer and is refused.
+fn flock_soon(file: &File, op: libc::c_int) -> bool {
+    for _ in 0..10 {
+        if try_flock(file, op) {
+            return true;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    false
 }
 
 /// `flock(file, op | LOCK_NB)`: true when the lock was taken.
