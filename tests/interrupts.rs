@@ -353,3 +353,33 @@ fn an_interrupted_road_command_leaves_no_partial_file() {
         assert_eq!(leftovers(&d.join("out")), Vec::<String>::new());
     }
 }
+
+/// SIGTERM while a sweep validates the values of a long `--set` axis (a million speeds, the
+/// most cases allowed) stops it there: exit 143 and nothing written, instead of validating on
+/// and then starting the sweep.
+#[test]
+fn a_signal_while_the_set_values_are_validated_stops_the_sweep_before_anything_is_written() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    let d = tmp.path();
+    std::fs::write(d.join("base.toml"), scenario(0.5)).unwrap();
+    let child = spawn(
+        d,
+        &[
+            "sweep",
+            "base.toml",
+            "--set",
+            "run.speed_kmh=1..1000000:1",
+            "-q",
+            "-o",
+            "out",
+        ],
+    );
+    // Time to install the handlers (a delay, not a measurement: earlier or later, the signal
+    // arrives before the validation of a million values ends).
+    std::thread::sleep(Duration::from_millis(500));
+    send(&child, libc::SIGTERM);
+    let (code, err) = finish(child);
+    assert_eq!(code, Some(143), "{err}");
+    assert!(err.contains("interrupted by SIGTERM"), "{err}");
+    assert!(!d.join("out").exists(), "output written:\n{err}");
+}

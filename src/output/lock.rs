@@ -5,9 +5,9 @@
 //! holds an [`OutputLock`] while it writes and commits them: `.vdyn.lock` in the output
 //! directory, exclusive for a run, `spectral`, `road`, a whole sweep and `merge`; a shard of a
 //! sweep holds it shared (its siblings write into the same directory by design) plus its own
-//! exclusive `.vdyn-shard-K-of-N.lock`, and a shared `.vdyn-split-N.lock` that shards of another
-//! split N cannot take at the same time. The locks are never waited for: a second writer is
-//! refused at once ([`Error::Locked`]).
+//! exclusive `.vdyn-shard-K-of-N.lock`, and `.vdyn-split-N.lock` shared: a shard of another
+//! split M that finds it held is refused (the command checks, [`OutputLock::held`]). The locks
+//! are not waited for: a second writer is refused within 0.1 s ([`Error::Locked`]).
 //!
 //! The kernel releases a lock when its process ends, however it ends, so a lock is never
 //! stale. The lock file is removed by the last holder on release; one left by a killed process
