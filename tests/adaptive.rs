@@ -351,7 +351,7 @@ fn adaptive_runs_past_the_step_limit_are_refused_before_they_start() {
         ),
         (
             vec!["run", "long.toml", "--integrator", "dopri5", "-o", "out"],
-            vec!["run.max_step", "2e7", "--integrator dopri5"],
+            vec!["run.max_step", "2e7"],
         ),
     ] {
         let out = vdyn().current_dir(tmp.path()).args(&args).assert().code(2);

@@ -163,9 +163,7 @@ impl Scenario {
             });
         }
         if let Some((key, message)) =
-            validate::run_size_problem(run.duration, run.step, run.output_step, method).or_else(
-                || validate::adaptive_size_problem(run.duration, run.adaptive.max_step, method),
-            )
+            validate::run_size_problem(run.duration, run.step, run.output_step, method)
         {
             return Err(Error::Invalid {
                 file: self.source.clone(),

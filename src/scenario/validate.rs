@@ -723,10 +723,6 @@ impl<'a> Ctx<'a> {
                 "s",
             )?,
         };
-        if let Some((key, message)) = adaptive_size_problem(duration, adaptive.max_step, integrator)
-        {
-            return Err(self.invalid(key, message + &unset(key)));
-        }
         if adaptive.rtol < 1e-13 {
             return Err(self.invalid(
                 "run.rtol",
@@ -1039,44 +1035,6 @@ pub(super) fn run_size_problem(
             format!(
                 "is {output_step} s: run.duration = {duration} s gives a history of {rows:e} \
                  rows, more than the {MAX_OUTPUT_ROWS:e} allowed"
-            ),
-        ));
-    }
-    None
-}
-
-/// The smallest `run.max_step` (s): below it the steps of the adaptive method would be
-/// rounding error beside the time they advance (a run of 1e4 s has ulp 2e-12 s).
-pub const MIN_MAX_STEP: f64 = 1e-12;
-
-/// The key and message of an adaptive run that cannot finish within the method's step limit
-/// ([`crate::integrate::dopri5::MAX_STEPS`]) even at its largest step: `duration / max_step`
-/// steps at least. Found before the run instead of after it (a 1 s run at `max_step = 1e-8`
-/// failed after 20 s at t = 0.0999 s naming neither key). `None` with `rk4`, which does not use
-/// `max_step`.
-pub(super) fn adaptive_size_problem(
-    duration: f64,
-    max_step: f64,
-    integrator: crate::integrate::Method,
-) -> Option<(&'static str, String)> {
-    if integrator != crate::integrate::Method::Dopri5 {
-        return None;
-    }
-    if max_step < MIN_MAX_STEP {
-        return Some((
-            "run.max_step",
-            format!("is {max_step:e} s, expected at least {MIN_MAX_STEP:e} s"),
-        ));
-    }
-    let limit = crate::integrate::dopri5::MAX_STEPS as f64;
-    let least = (duration / max_step).ceil();
-    if least > limit {
-        return Some((
-            "run.max_step",
-            format!(
-                "is {max_step:e} s: run.duration = {duration} s needs at least {least:e} adaptive \
-                 steps of at most that, more than the {limit:e} the method may take; give a \
-                 larger run.max_step or a shorter run.duration"
             ),
         ));
     }
