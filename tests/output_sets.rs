@@ -116,6 +116,42 @@ fn a_rerun_removes_the_files_of_the_previous_run_it_does_not_rewrite() {
     );
 }
 
+/// `spectral` and `road` without `--plot` remove the figures an earlier `--plot` drew there
+/// (they left them beside results they do not show); other files stay.
+#[test]
+fn spectral_and_road_without_plot_remove_an_earlier_plots_figures() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    let d = tmp.path();
+    let iso = "name = \"r\"\n[vehicle]\npreset = \"light-truck-loaded\"\n[road]\n\
+               kind = \"iso8608\"\nclass = \"C\"\nlength = 60.0\nn_max = 2.0\n[run]\n\
+               speed_kmh = 50.0\nduration = 2.0\n";
+    std::fs::write(d.join("r.toml"), iso).unwrap();
+    let dir = d.join("out/r");
+    ok(d, &["spectral", "r.toml", "--plot", "-o", "out"]);
+    ok(d, &["road", "r.toml", "--plot", "-o", "out"]);
+    for f in [
+        "spectral_psd.png",
+        "spectral_psd.svg",
+        "road_profile.png",
+        "road_psd.svg",
+    ] {
+        assert!(dir.join(f).is_file(), "{f}: {:?}", names(&dir));
+    }
+    std::fs::write(dir.join("notes.txt"), "mine").unwrap();
+    ok(d, &["spectral", "r.toml", "-o", "out"]);
+    ok(d, &["road", "r.toml", "-o", "out"]);
+    assert_eq!(
+        names(&dir),
+        [
+            "notes.txt",
+            "road.csv",
+            "road.json",
+            "spectral.json",
+            "spectral_psd.csv"
+        ]
+    );
+}
+
 fn sweep<'a>(values: &'a str, out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
     let mut a = vec![
         "sweep",
