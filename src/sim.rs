@@ -311,7 +311,6 @@ impl Simulation {
         };
         let mut s = summary.finish(&self.scenario.name, step);
         s.steps = stats.steps;
-        s.window = window;
         s.integrator = stats;
         s.comfort = comfort.map(|c| c.finish());
         s.warnings = analysis::warnings::before_run(self);

@@ -634,6 +634,11 @@ fn set_takes_one_value_with_the_sweep_key_rules() {
             &["--set run.speed_kmh=-5", "`run.speed_kmh`"],
         ),
         (&["road.kind=1"], &["`road.kind`: is not a number"]),
+        // Invalid with the file's 1e-4 s step, and the other key does not mend it: named.
+        (
+            &["run.duration=2.00005", "run.step=1e-4"],
+            &["--set run.duration=2.00005:", "whole multiple of run.step"],
+        ),
     ] {
         let mut args = vec!["run", file, "-o", "out"];
         for s in sets {
@@ -647,4 +652,19 @@ fn set_takes_one_value_with_the_sweep_key_rules() {
         assert!(!err.contains("panicked"), "{err}");
     }
     assert!(!tmp.path().join("out").exists());
+    // Values valid only together are taken together: 2.00025 s is no multiple of the file's
+    // 1e-4 s step (each key was checked alone first, and this was refused), but is 8001 steps
+    // of 2.5e-4 s.
+    let (code, _, err) = vdyn_in(
+        tmp.path(),
+        &[
+            "check",
+            file,
+            "--set",
+            "run.duration=2.00025",
+            "--set",
+            "run.step=2.5e-4",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
 }

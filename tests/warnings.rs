@@ -809,7 +809,9 @@ fn merged_shards_and_resumed_sweeps_keep_the_warnings() {
     std::fs::write(p.join("old/sweep.json"), old).unwrap();
     let (code, _, err) = vdyn_in(p, &["merge", "old/sweep.json", "-o", "remerged"]);
     assert_eq!(code, 0, "{err}");
-    for row in csv_rows(&p.join("remerged")) {
+    let rows = csv_rows(&p.join("remerged"));
+    assert_eq!(rows.len(), 3, "the three cases of the old file");
+    for row in rows {
         assert_eq!(
             (row["warnings"].as_str(), row["warning_kinds"].as_str()),
             ("0", "")

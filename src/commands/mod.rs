@@ -121,24 +121,31 @@ pub fn set_values(items: &[String]) -> anyhow::Result<Vec<(String, f64)>> {
 }
 
 /// The scenario at `path` with the `--set` keys `sets` set, validated as a file with those
-/// values written in. Each key is checked alone first (its message says which `--set` it is),
-/// after the file as written (whose errors name their line and column).
+/// values written in: together, so that values valid only together (`road.n_min` and
+/// `road.n_max`) and a file that the values mend are accepted. When the whole fails, a key
+/// that fails alone on a file valid as written is named as the `--set` at fault; else the
+/// message names every `--set`.
 pub fn load_scenario(path: &std::path::Path, sets: &[(String, f64)]) -> anyhow::Result<Scenario> {
-    use anyhow::Context;
     if sets.is_empty() {
         return Ok(Scenario::from_file(path)?);
     }
     let text = vdyn::error::read_text(path)?;
     let dir = path.parent().unwrap_or(std::path::Path::new("."));
     let source = vdyn::scenario::ScenarioSource::new(text, path, dir)?;
-    source.scenario()?;
-    for (key, v) in sets {
-        source
-            .with_numbers(&[(key.as_str(), *v)])
-            .with_context(|| format!("--set {key}={v}"))?;
-    }
     let keys: Vec<(&str, f64)> = sets.iter().map(|(k, v)| (k.as_str(), *v)).collect();
-    Ok(source.with_numbers(&keys)?)
+    let whole = match source.with_numbers(&keys) {
+        Ok(scenario) => return Ok(scenario),
+        Err(e) => e,
+    };
+    if source.scenario().is_ok() {
+        for (key, v) in sets {
+            if let Err(e) = source.with_numbers(&[(key.as_str(), *v)]) {
+                return Err(anyhow::Error::from(e).context(format!("--set {key}={v}")));
+            }
+        }
+    }
+    let all: Vec<String> = sets.iter().map(|(k, v)| format!("--set {k}={v}")).collect();
+    Err(anyhow::Error::from(whole).context(all.join(" ")))
 }
 
 /// Wheel names in the paper's order, for terminal text.

@@ -109,6 +109,12 @@ impl Sweep {
     /// is an input error naming the key and the value. Values that are valid alone but not
     /// together (a case's `run.duration` not a multiple of its `run.step`) fail their case.
     pub fn check(&self) -> Result<()> {
+        self.check_keys(true)
+    }
+
+    /// The keys of the key axes (each swept once, each a number in the scenario), and with
+    /// `values` every value as [`Sweep::check`] says.
+    fn check_keys(&self, values: bool) -> Result<()> {
         for axis in &self.axes {
             let Some(key) = axis.param.key() else {
                 continue;
@@ -124,7 +130,14 @@ impl Sweep {
             }
             let source = self.source()?;
             source.check_numeric(key)?;
-            for v in &axis.values {
+            if !values {
+                continue;
+            }
+            for (i, v) in axis.values.iter().enumerate() {
+                if i % 1024 == 0 {
+                    // A million values take a while: a signal stops them.
+                    crate::interrupt::check()?;
+                }
                 source.with_numbers(&[(key, *v)])?;
             }
         }
@@ -187,6 +200,11 @@ impl Sweep {
     /// Results do not depend on `jobs`. A case whose result is in `previous` (the file of an
     /// interrupted run of this sweep, [`Previous`]) is taken from it instead of being run.
     ///
+    /// Call [`Sweep::check`] first (the CLI validates the same values before it writes
+    /// anything): `run` checks the keys but not every value again (a million of them take a
+    /// while, after the outputs are opened), and a value [`Sweep::check`] would refuse fails
+    /// its case instead.
+    ///
     /// On SIGINT or SIGTERM ([`crate::interrupt`]) the cases not finished are skipped: the
     /// outcome lists them as missing, with the signal. A pool that cannot start is an
     /// [`Error::ThreadPool`]; an error of a case that stops the sweep ([`Sweep::run_case`]) is
@@ -199,7 +217,7 @@ impl Sweep {
         sink: &mut dyn FnMut(&CaseResult) -> Result<()>,
     ) -> Result<Outcome> {
         let total = case_count(&self.axes).map_err(|e| self.invalid("sweep axes", e.0))?;
-        self.check()?;
+        self.check_keys(false)?;
         let indices: Vec<usize> = self.shard.indices(total).collect();
         let threads = jobs.clamp(1, indices.len().clamp(1, MAX_JOBS));
         let pool = rayon::ThreadPoolBuilder::new()
