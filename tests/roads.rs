@@ -704,6 +704,10 @@ fn impossible_road_durations_and_windows_are_bad_input() {
             &["run.duration", "speed_kmh is 0"],
         ),
         (
+            case(hole, "speed_kmh = 1e-320\nduration = \"road\"", ""),
+            &["run.duration", "after inf s", "a larger speed"],
+        ),
+        (
             case(
                 "[road]\nkind = \"cobblestone\"\n",
                 "speed_kmh = 30.0\nduration = \"road\"",

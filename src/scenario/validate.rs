@@ -791,7 +791,18 @@ impl<'a> Ctx<'a> {
             ));
         }
         // The rear axle is a wheelbase behind the front one (paper Fig. 4).
-        Ok((end + wheelbase).max(0.0) / speed)
+        let t = (end + wheelbase).max(0.0) / speed;
+        if !t.is_finite() {
+            return Err(self.invalid(
+                key,
+                format!(
+                    "is \"road\", but at run.speed_kmh = {} km/h the rear wheels would leave the \
+                     road after {t} s: give a larger speed or a simulated time in s",
+                    speed * 3.6
+                ),
+            ));
+        }
+        Ok(t)
     }
 
     /// `[metrics] window` of a run of `run` on `road` (`generator`: the road's generator, whose
