@@ -15,6 +15,24 @@ pub const DAMPER_HEADER: [&str; 2] = ["velocity_m_s", "force_n"];
 /// Column names of a travel stop table.
 pub const STOP_HEADER: [&str; 2] = ["penetration_m", "force_n"];
 
+/// Segments [`Curve::eval_from`] walks from its hint before it searches the table by bisection
+/// instead: a few steps cover every query of a simulation that moves smoothly along the table.
+pub const HINT_WALK: usize = 8;
+
+#[cfg(test)]
+thread_local! {
+    /// Segments examined by [`Curve::eval_from`] on this thread (tests only): the cost of the
+    /// look-ups as a count.
+    pub(crate) static VISITS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
+
+/// Add `n` to [`VISITS`] (tests only; nothing otherwise).
+#[inline(always)]
+fn count_visits(_n: u64) {
+    #[cfg(test)]
+    VISITS.with(|v| v.set(v.get() + _n));
+}
+
 /// A validated piecewise-linear curve: at least two points, x strictly increasing, all finite.
 /// Segment slopes and intercepts are precomputed so that an evaluation is one multiply-add.
 #[derive(Debug, Clone, PartialEq)]
@@ -139,7 +157,9 @@ impl Curve {
 
     /// Evaluate at `q`, starting the segment search at `*segment` and leaving there the segment
     /// used. Successive queries of a smooth simulation move at most a segment or two, so this is
-    /// a couple of comparisons instead of a binary search. `*segment` must be a valid segment
+    /// a couple of comparisons; a query farther than [`HINT_WALK`] segments from the hint (a
+    /// hint left at the start of a long table, a jump back in time) is a binary search, so that
+    /// no query costs more than O(log n) whatever the hint. `*segment` must be a valid segment
     /// index (`< number of points - 1`); 0 always is.
     #[inline(always)]
     pub fn eval_from(&self, q: f64, segment: &mut usize) -> f64 {
@@ -149,11 +169,19 @@ impl Curve {
         // `q`; +inf passes `q >= hi` even on the last segment (whose `hi` is +inf), so the
         // upward walk also stops there: every `q` has a segment, +-inf the end ones. A NaN
         // `q` compares false and leaves the segment as it was.
-        while q < segs[i].lo {
+        let mut walked = 0;
+        while q < segs[i].lo && walked < HINT_WALK {
             i -= 1;
+            walked += 1;
         }
-        while q >= segs[i].hi && i + 1 < segs.len() {
+        while q >= segs[i].hi && i + 1 < segs.len() && walked < HINT_WALK {
             i += 1;
+            walked += 1;
+        }
+        count_visits(walked as u64 + 1);
+        if walked == HINT_WALK && !(q >= segs[i].lo && (q < segs[i].hi || i + 1 == segs.len())) {
+            i = self.segment_of(q);
+            count_visits(u64::from(usize::BITS - segs.len().leading_zeros()));
         }
         *segment = i;
         let s = &segs[i];
@@ -293,6 +321,35 @@ impl Element {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A look-up far from its hint costs O(log n) segments, not a walk from the hint (found as
+    /// an adaptive run over a 200 m enveloped road that spent 94 % of its time walking the
+    /// envelope from its start): the value and segment are those of the binary search.
+    #[test]
+    fn far_lookups_cost_a_bisection_not_a_walk() {
+        let n = 100_000;
+        let x: Vec<f64> = (0..n).map(|k| k as f64 * 0.01).collect();
+        let y: Vec<f64> = x.iter().map(|v| (v * 3.0).sin()).collect();
+        let c = Curve::new("t", x, y).unwrap();
+        let visits = || VISITS.with(|v| v.get());
+        for q in [999.123, 0.5, 500.0, 998.0, -1.0, f64::INFINITY, 3.0] {
+            let mut seg = 0;
+            if q < 400.0 {
+                seg = n - 2;
+            }
+            let before = visits();
+            let v = c.eval_from(q, &mut seg);
+            let cost = visits() - before;
+            // 17 = ceil(log2(1e5)) halvings after the walk.
+            assert!(cost <= (HINT_WALK + 1 + 17) as u64, "{q}: {cost} segments");
+            assert_eq!(seg, c.segment_of(q), "{q}");
+            assert_eq!(v, c.eval(q), "{q}");
+        }
+        // A NaN leaves the hint where it was.
+        let mut seg = 7;
+        c.eval_from(f64::NAN, &mut seg);
+        assert_eq!(seg, 7);
+    }
 
     fn tri() -> Curve {
         Curve::new("t", vec![-1.0, 0.0, 2.0], vec![-3.0, 0.0, 2.0]).unwrap()

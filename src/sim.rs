@@ -349,4 +349,34 @@ mod tests {
         // RK4 lists no breakpoints: the scenario is prepared as before.
         assert!(Simulation::prepare(scenario("rk4")).is_ok());
     }
+
+    /// An adaptive run over a 1 km enveloped random road costs a few times RK4's look-ups per
+    /// evaluation, not a walk from the envelope's start per look-up (the 200 m class C scenario
+    /// took 162 s with dopri5 against 0.6 s with RK4, 94 % of it walking the envelope). The
+    /// cost is the count of segments the look-ups examine, per evaluation of the model. The
+    /// envelope (a 1 mm grid over the road) is computed once for both runs.
+    #[test]
+    fn adaptive_lookups_on_an_enveloped_road_cost_what_rk4_s_do() {
+        let toml = "[vehicle]\npreset = \"light-truck-loaded\"\n[tire]\n\
+                    enveloping = \"rolling-circle\"\n[road]\nkind = \"iso8608\"\n\
+                    class = \"C\"\nn_max = 1.0\nlength = 1000.0\n[run]\nspeed_kmh = 100.0\n\
+                    duration = 36.5\nstep = 1e-3\noutput_step = 1e-2\n";
+        let scenario = Scenario::from_toml(toml, Path::new("iso.toml"), Path::new(".")).unwrap();
+        let rk4 = Simulation::prepare(scenario).unwrap();
+        let mut dopri5 = rk4.clone();
+        dopri5.scenario.run.integrator = Method::Dopri5;
+        dopri5.stability = None;
+        let cost = |sim: &Simulation| {
+            let before = crate::curve::VISITS.with(|v| v.get());
+            let (summary, _) = sim.run_summary().unwrap();
+            let visits = crate::curve::VISITS.with(|v| v.get()) - before;
+            let i = &summary.integrator;
+            visits as f64 / (i.evaluations + i.output_evaluations) as f64
+        };
+        let (rk4, dopri5) = (cost(&rk4), cost(&dopri5));
+        assert!(
+            dopri5 <= 4.0 * rk4,
+            "per evaluation: dopri5 {dopri5}, rk4 {rk4}"
+        );
+    }
 }

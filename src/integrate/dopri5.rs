@@ -257,6 +257,7 @@ impl<'m, const EXACT: bool, const STOPS: bool> Run<'m, EXACT, STOPS> {
             rec_end: CornerRecord::default(),
             unused: CornerRecord::default(),
             tyre_end: (f64::NAN, [0.0; 4]),
+            extreme_segments: [0; 4],
             y1: [0.0; NSTATE],
             dense: Dense::default(),
             sides: Vec::with_capacity(switch_count),
@@ -294,6 +295,9 @@ struct Run<'m, const EXACT: bool, const STOPS: bool> {
     /// step's end; they are reused only when the next step starts at exactly that time, so that
     /// the forces are bit for bit those computed afresh). NaN before the first step.
     tyre_end: (f64, [f64; 4]),
+    /// Road look-up hints of [`Run::extremes`], kept from step to step (a hint restarted at
+    /// the start of a sampled road would cost a search per look-up).
+    extreme_segments: [usize; 4],
     y1: State,
     dense: Dense,
     /// Piece of every switch at the current time.
@@ -824,7 +828,7 @@ impl<const EXACT: bool, const STOPS: bool> Run<'_, EXACT, STOPS> {
         // Tyre forces: an interior quarter point above (below) both neighbours is refined to
         // the vertex of the parabola through the three. The forces at the start are those the
         // step before computed at its end, when it ended at this very time.
-        let mut segments = [0; 4];
+        let mut segments = self.extreme_segments;
         let mut f = [[0.0; 4]; 5];
         let first = if self.tyre_end.0 == t {
             f[0] = self.tyre_end.1;
@@ -841,6 +845,7 @@ impl<const EXACT: bool, const STOPS: bool> Run<'_, EXACT, STOPS> {
             }
         }
         self.tyre_end = (t + h, f[4]);
+        self.extreme_segments = segments;
         #[allow(clippy::needless_range_loop)] // `i` indexes the wheels of every row of `f`
         for i in 0..4 {
             for k in 1..4 {
