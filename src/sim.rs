@@ -69,6 +69,24 @@ impl Stability {
     }
 }
 
+/// What the kinks of the scenario's road are, and how to have fewer, for the message of a road
+/// with more kinks than the adaptive method's steps: a cobblestone road's groove edges, an
+/// ISO 8608 road's or a profile file's samples.
+fn kinks_named(scenario: &Scenario) -> (&'static str, &'static str) {
+    match (&scenario.road.feature, &scenario.road_generator) {
+        (crate::model::Feature::Cobblestone { .. }, _) => ("kinks (groove edges)", "wider stones"),
+        (crate::model::Feature::Profile { .. }, Some(_)) => (
+            "kinks (samples of the generated road, summed over the four wheels)",
+            "a larger road.spacing (and n_max), a shorter road.length",
+        ),
+        (crate::model::Feature::Profile { .. }, None) => (
+            "kinks (samples of the profile, summed over the four wheels)",
+            "a profile with fewer samples",
+        ),
+        _ => ("kinks", "a simpler road"),
+    }
+}
+
 impl Simulation {
     /// Assemble and check. Errors are input errors ([`Error::is_input`]).
     pub fn prepare(scenario: Scenario) -> Result<Simulation> {
@@ -102,10 +120,12 @@ impl Simulation {
                     file: scenario.source.clone(),
                     key: "road".into(),
                     message: format!(
-                        "has about {count:e} kinks (groove edges) within the run, more than the \
-                         {} steps the adaptive method may take: give wider stones, a shorter \
-                         run or integrator = \"rk4\"",
-                        dopri5::MAX_STEPS
+                        "has about {count:e} {} within the run, more than the {} steps the \
+                         adaptive method may take: give {}, a shorter run or integrator = \
+                         \"rk4\"",
+                        kinks_named(&scenario).0,
+                        dopri5::MAX_STEPS,
+                        kinks_named(&scenario).1,
                     ),
                 });
             }
@@ -348,6 +368,67 @@ mod tests {
         assert!(e.to_string().contains("kinks"), "{e}");
         // RK4 lists no breakpoints: the scenario is prepared as before.
         assert!(Simulation::prepare(scenario("rk4")).is_ok());
+    }
+
+    /// The message of an ISO 8608 road with more samples than the adaptive method's steps
+    /// speaks of its samples and spacing, not of a cobblestone road's grooves and stones.
+    #[test]
+    fn adaptive_run_on_countless_samples_is_worded_by_road_kind() {
+        let toml = "[vehicle]\npreset = \"light-truck-loaded\"\n[road]\nkind = \"iso8608\"\n\
+                    class = \"C\"\nn_max = 10.0\nlength = 30000.0\n[run]\nspeed_kmh = 100.0\n\
+                    duration = 1100.0\nintegrator = \"dopri5\"\n";
+        let scenario = Scenario::from_toml(toml, Path::new("iso.toml"), Path::new(".")).unwrap();
+        let e = Simulation::prepare(scenario).unwrap_err();
+        let text = e.to_string();
+        assert!(e.is_input(), "{text}");
+        assert!(text.contains("road.spacing"), "{text}");
+        assert!(
+            !text.contains("groove") && !text.contains("stones"),
+            "{text}"
+        );
+    }
+
+    /// An implausibly large initial displacement is bad input naming `run.initial` (it was
+    /// reported as a divergence at t = 0, a run failure); a plausible one still runs.
+    #[test]
+    fn implausible_initial_displacements_are_bad_input() {
+        let toml = |initial: &str| {
+            format!(
+                "[vehicle]\npreset = \"light-truck-loaded\"\n[run]\nspeed_kmh = 30.0\n\
+                 duration = 0.01\n\
+                 initial = {initial}\n"
+            )
+        };
+        let e = Scenario::from_toml(
+            &toml("[1e6, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]"),
+            Path::new("i.toml"),
+            Path::new("."),
+        )
+        .unwrap_err();
+        let text = e.to_string();
+        assert!(e.is_input(), "{text}");
+        assert!(
+            text.contains("run.initial") && text.contains("x1"),
+            "{text}"
+        );
+        let tilted = "[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0]";
+        let e = Scenario::from_toml(&toml(tilted), Path::new("i.toml"), Path::new("."));
+        assert!(e.unwrap_err().to_string().contains("theta2"));
+        let fine = "[0.01, 0.0, 0.0, 0.0, -0.02, 0.001, 0.0]";
+        let s = Scenario::from_toml(&toml(fine), Path::new("i.toml"), Path::new(".")).unwrap();
+        assert!(Simulation::prepare(s).unwrap().run_summary().is_ok());
+    }
+
+    /// A sample count past the bound is written in exponent form, not as 300 digits.
+    #[test]
+    fn huge_sample_counts_are_written_short() {
+        let toml = "[vehicle]\npreset = \"light-truck-loaded\"\n[road]\nkind = \"iso8608\"\n\
+                    class = \"C\"\nlength = 1e300\n[run]\nspeed_kmh = 30.0\n";
+        let e = Scenario::from_toml(toml, Path::new("l.toml"), Path::new(".")).unwrap_err();
+        let text = e.to_string();
+        assert!(e.is_input(), "{text}");
+        assert!(text.contains("samples") && text.contains("1e302"), "{text}");
+        assert!(text.len() < 300, "{text}");
     }
 
     /// An adaptive run over a 1 km enveloped random road costs a few times RK4's look-ups per

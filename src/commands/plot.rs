@@ -33,9 +33,9 @@ fn tradeoff(a: &PlotTradeoffArgs, out: &Path) -> Result<()> {
         Some(c) => Measure::Column(c.clone()),
         None => table.default_x().ok_or_else(|| {
             UsageError(format!(
-                "{}: no comfort columns (`comfort.<point>.av`: the sweep's scenario has no \
-                 [comfort] points); choose the x axis with --x COLUMN, one of: {}",
+                "{}: {}; choose the x axis with --x COLUMN, one of: {}",
                 table.path().display(),
+                table.no_default_x_reason(),
                 table.numeric_columns().join(", ")
             ))
         })?,

@@ -7,10 +7,19 @@ use vdyn::output::{finished, OutputSet};
 use vdyn::roadgen::{self, TrackReport};
 use vdyn::Scenario;
 
-fn line(name: &str, t: &TrackReport) -> String {
-    let class = match (t.gd_n0_m3, &t.class) {
-        (Some(g), Some(c)) => format!("Gd(n0) {g:.3e} m^3 (ISO 8608 class {c})"),
-        _ => "Gd(n0) not estimated (no PSD bin in 0.011-2.83 cycles/m)".to_string(),
+fn line(name: &str, t: &TrackReport, band: Option<(f64, f64)>) -> String {
+    let class = match (t.gd_n0_m3, &t.class, band) {
+        (Some(g), Some(c), Some((lo, hi))) => {
+            format!("Gd(n0) {g:.3e} m^3 (ISO 8608 class {c}, fitted over {lo}-{hi} cycles/m)")
+        }
+        (_, _, Some((lo, hi))) => {
+            format!("Gd(n0) not estimated (no PSD bin in {lo}-{hi} cycles/m)")
+        }
+        (_, _, None) => format!(
+            "Gd(n0) not estimated (the road's n_min-n_max band overlaps 0.011-2.83 cycles/m by \
+             less than a factor {}: too narrow to classify)",
+            roadgen::psd::MIN_FIT_BAND_RATIO
+        ),
     };
     let iri = match t.iri_m_per_km {
         Some(v) => format!("IRI {v:.3} m/km"),
@@ -22,7 +31,7 @@ fn line(name: &str, t: &TrackReport) -> String {
 pub fn run(args: &RoadArgs) -> Result<ExitCode> {
     let scenario = Scenario::from_file(&args.scenario)?;
     let tracks = roadgen::driven_tracks(&scenario)?;
-    let (report, psds) = roadgen::analyse(&scenario.name, &tracks);
+    let (report, psds) = roadgen::analyse(&scenario.name, &tracks, roadgen::fit_band_of(&scenario));
     let dir = args.output.join(&scenario.name);
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let json = serde_json::to_string_pretty(&report)? + "\n";
@@ -51,8 +60,8 @@ pub fn run(args: &RoadArgs) -> Result<ExitCode> {
         report.length_m,
         dir.display()
     );
-    println!("{}", line("left", &report.left));
-    println!("{}", line("right", &report.right));
+    println!("{}", line("left", &report.left, report.fit_band));
+    println!("{}", line("right", &report.right, report.fit_band));
     if args.plot {
         roadgen::plot::road_figures(&scenario.name, &tracks, &psds, &dir)?;
     }

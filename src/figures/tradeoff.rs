@@ -258,6 +258,29 @@ impl SweepTable {
             .collect()
     }
 
+    /// Why there is no default x axis (when [`SweepTable::default_x`] is `None`), for a message:
+    /// the table has no comfort column (the scenario has no `[comfort] points`), or its comfort
+    /// columns lack a finite number (empty, `inf`, `NaN`) in some successful case.
+    pub fn no_default_x_reason(&self) -> String {
+        let comfort: Vec<&str> = self
+            .names
+            .iter()
+            .map(String::as_str)
+            .filter(|c| is_comfort_total(c))
+            .collect();
+        if comfort.is_empty() {
+            "no comfort columns (`comfort.<point>.av`: the sweep's scenario has no [comfort] \
+             points)"
+                .to_string()
+        } else {
+            format!(
+                "the comfort columns ({}) are empty or not finite (inf, NaN) in some \
+                 successful case, so none can be the x axis",
+                comfort.join(", ")
+            )
+        }
+    }
+
     /// The default x axis: the first seat point's total vibration value, if the sweep has one.
     pub fn default_x(&self) -> Option<Measure> {
         self.comfort_columns()
@@ -399,6 +422,35 @@ pub fn tradeoff_figure(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A table with comfort columns that are not all finite is not said to lack `[comfort]`
+    /// points; one without comfort columns is.
+    #[test]
+    fn missing_default_x_is_explained_by_what_the_table_has() {
+        let table = |names: &[&str], cells: &[Option<f64>]| SweepTable {
+            path: PathBuf::from("sw/sweep.csv"),
+            scenario: "s".into(),
+            names: names.iter().map(|n| n.to_string()).collect(),
+            rows: (0..2)
+                .map(|line| Row {
+                    line,
+                    label: String::new(),
+                    values: cells.to_vec(),
+                })
+                .collect(),
+            failed: 0,
+        };
+        let inf = table(&["status", "comfort.driver.av"], &[None, None]);
+        assert!(inf.default_x().is_none());
+        let why = inf.no_default_x_reason();
+        assert!(
+            why.contains("comfort.driver.av") && why.contains("not finite"),
+            "{why}"
+        );
+        assert!(!why.contains("no [comfort] points"), "{why}");
+        let none = table(&["status", "ldc_max"], &[None, Some(1.0)]);
+        assert!(none.no_default_x_reason().contains("no [comfort] points"));
+    }
 
     #[test]
     fn units_come_from_the_metric_tables() {

@@ -159,8 +159,9 @@ fn spaced(a: f64, b: f64) -> Vec<f64> {
 pub struct TrackReport {
     /// Root mean square of the elevation over the samples, m.
     pub rms_m: f64,
-    /// `Gd(n0)` fitted at w = 2 over 0.011-2.83 cycles/m ([`psd::fit_gd_n0`]), m^3; `None` when
-    /// the road is too short to have a Welch bin in that band.
+    /// `Gd(n0)` fitted at w = 2 over [`RoadReport::fit_band`] ([`psd::fit_gd_n0`]), m^3; `None`
+    /// when the road is too short to have a Welch bin in that band, or when a generated road's
+    /// band is too narrow to classify (`fit_band` null).
     pub gd_n0_m3: Option<f64>,
     /// The ISO 8608 class of `gd_n0_m3`.
     pub class: Option<String>,
@@ -179,6 +180,10 @@ pub struct RoadReport {
     pub length_m: f64,
     /// Samples per Welch segment.
     pub welch_segment: usize,
+    /// The band of the class fit, cycles/m: 0.011-2.83 ([`psd::FIT_BAND`]), or its overlap
+    /// with a generated road's `[n_min, n_max]` ([`psd::fit_band`]); `None` when that overlap
+    /// is too narrow to classify.
+    pub fit_band: Option<(f64, f64)>,
     /// Left track.
     pub left: TrackReport,
     /// Right track.
@@ -193,14 +198,27 @@ pub fn rms(y: &[f64]) -> f64 {
     (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt()
 }
 
+/// The band of the class fit for `scenario`'s road (see [`psd::fit_band`]): the overlap of
+/// 0.011-2.83 cycles/m with a generated road's `[n_min, n_max]`, all of it otherwise.
+pub fn fit_band_of(scenario: &Scenario) -> Option<(f64, f64)> {
+    match &scenario.road_generator {
+        Some(g) => psd::fit_band(g.n_min, g.n_max),
+        None => Some(psd::FIT_BAND),
+    }
+}
+
 /// The report of `tracks` and the Welch PSDs of its left and right tracks (segments of
-/// [`psd::segment_for`] samples).
-pub fn analyse(scenario: &str, tracks: &Tracks) -> (RoadReport, [psd::Psd; 2]) {
+/// [`psd::segment_for`] samples); the class is fitted over `fit_band` (none when `None`).
+pub fn analyse(
+    scenario: &str,
+    tracks: &Tracks,
+    fit_band: Option<(f64, f64)>,
+) -> (RoadReport, [psd::Psd; 2]) {
     let dx = tracks.spacing();
     let seg = psd::segment_for(tracks.distance.len());
     let one = |y: &[f64]| {
         let p = psd::welch(y, dx, seg);
-        let gd = psd::fit_gd_n0(&p, 2.0);
+        let gd = fit_band.and_then(|band| psd::fit_gd_n0(&p, 2.0, band));
         let report = TrackReport {
             rms_m: rms(y),
             gd_n0_m3: gd,
@@ -223,9 +241,38 @@ pub fn analyse(scenario: &str, tracks: &Tracks) -> (RoadReport, [psd::Psd; 2]) {
             spacing_m: dx,
             length_m: length,
             welch_segment: seg,
+            fit_band,
             left,
             right,
         },
         [pl, pr],
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    /// A class C road generated up to n_max = 1 cycle/m is class C, not class A: the bins
+    /// between 1 and 2.83 cycles/m, which hold no power, are not fitted. A band too narrow to
+    /// fit (n_min = 0.5, n_max = 1) is not classified.
+    #[test]
+    fn a_band_limited_road_is_classified_on_its_band() {
+        let report = |n_min: f64, n_max: f64| {
+            let toml = format!(
+                "[vehicle]\npreset = \"light-truck-loaded\"\n[road]\nkind = \"iso8608\"\n\
+                 class = \"C\"\nn_min = {n_min}\nn_max = {n_max}\nlength = 1000.0\n[run]\n\
+                 speed_kmh = 60.0\nduration = 60.0\n"
+            );
+            let s = Scenario::from_toml(&toml, Path::new("c.toml"), Path::new(".")).unwrap();
+            analyse(&s.name, &driven_tracks(&s).unwrap(), fit_band_of(&s)).0
+        };
+        let r = report(0.01, 1.0);
+        assert_eq!(r.fit_band, Some((0.011, 1.0)));
+        assert_eq!(r.left.class.as_deref(), Some("C"), "{r:?}");
+        assert_eq!(r.right.class.as_deref(), Some("C"), "{r:?}");
+        let narrow = report(0.5, 1.0);
+        assert_eq!((narrow.fit_band, narrow.left.class), (None, None));
+    }
 }

@@ -12,6 +12,19 @@ use realfft::RealFftPlanner;
 /// The band of ISO 8608's class fit, cycles/m (ISO 8608 Table 3's 0.011-2.83 cycles/m).
 pub const FIT_BAND: (f64, f64) = (0.011, 2.83);
 
+/// A generated road whose frequency band overlaps [`FIT_BAND`] by less than this ratio of its
+/// ends (two octaves) is not classified: too few bins carry its power to fit a level to.
+pub const MIN_FIT_BAND_RATIO: f64 = 4.0;
+
+/// The band the class fit uses for a road whose power lies in `[n_min, n_max]` cycles/m (a
+/// generated road's band; `(0, inf)` for a measured one): its overlap with [`FIT_BAND`], so
+/// that the bins beyond `n_max`, which hold no power, do not pull the fit down a class or two.
+/// `None` when the overlap is narrower than [`MIN_FIT_BAND_RATIO`].
+pub fn fit_band(n_min: f64, n_max: f64) -> Option<(f64, f64)> {
+    let (lo, hi) = (FIT_BAND.0.max(n_min), FIT_BAND.1.min(n_max));
+    (hi >= MIN_FIT_BAND_RATIO * lo).then_some((lo, hi))
+}
+
 /// A one-sided PSD.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Psd {
@@ -80,12 +93,12 @@ pub fn segment_for(samples: usize) -> usize {
 }
 
 /// The least-squares `Gd(n0)` (m^3) of `Gd(n) = Gd(n0) (n / n0)^-w` fitted to the PSD's bins in
-/// [`FIT_BAND`], in logarithms with each bin weighted by `1/n` (equal weight per unit of
+/// `band` (cycles/m; [`FIT_BAND`], or the part of it a generated road covers), in logarithms with each bin weighted by `1/n` (equal weight per unit of
 /// `ln n`, as a fit on a logarithmic frequency axis): `ln Gd(n0) = sum_i (ln G_i + w ln(n_i /
 /// n0)) / n_i / sum_i 1 / n_i`. Bins with `G <= 0` are left out; `Some(0)` when no bin of the
 /// band has power (a flat road), `None` when the PSD has no bin in the band.
-pub fn fit_gd_n0(psd: &Psd, waviness: f64) -> Option<f64> {
-    let (lo, hi) = FIT_BAND;
+pub fn fit_gd_n0(psd: &Psd, waviness: f64, band: (f64, f64)) -> Option<f64> {
+    let (lo, hi) = band;
     let mut in_band = 0usize;
     let (mut num, mut den) = (0.0, 0.0);
     for (&n, &g) in psd.n.iter().zip(&psd.g) {
@@ -165,14 +178,14 @@ mod tests {
     fn fit_recovers_a_power_law() {
         let n: Vec<f64> = (0..2000).map(|k| k as f64 * 0.005).collect();
         let g: Vec<f64> = n.iter().map(|&n| 256e-6 * (n / N0).powi(-2)).collect();
-        let gd = fit_gd_n0(&Psd { n, g }, 2.0).unwrap();
+        let gd = fit_gd_n0(&Psd { n, g }, 2.0, FIT_BAND).unwrap();
         assert!((gd / 256e-6 - 1.0).abs() < 1e-12);
         assert_eq!(class_of(gd).name(), "C");
         let flat = Psd {
             n: vec![0.0, 0.1, 0.2],
             g: vec![0.0; 3],
         };
-        assert_eq!(fit_gd_n0(&flat, 2.0), Some(0.0));
+        assert_eq!(fit_gd_n0(&flat, 2.0, FIT_BAND), Some(0.0));
         assert_eq!(segment_for(20001), 8192);
         assert_eq!(segment_for(3), 2);
     }

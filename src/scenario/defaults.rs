@@ -93,6 +93,12 @@ pub const RUN_RTOL: f64 = 1.0e-6;
 pub const RUN_ATOL: f64 = 1.0e-9;
 /// `run.max_step`: largest step of `dopri5`, s.
 pub const RUN_MAX_STEP: f64 = 0.01;
+/// Largest displacement (m) `run.initial` may give a wheel or the platform: far beyond any road
+/// vehicle's suspension travel and tyre deflection, from which a run can only diverge.
+pub const MAX_INITIAL_DISPLACEMENT: f64 = 5.0;
+/// Largest pitch or roll angle (rad) `run.initial` may give: 1 rad (57 degrees) is past
+/// overturning, where the ride model means nothing.
+pub const MAX_INITIAL_ANGLE: f64 = 1.0;
 /// `run.initial`.
 pub const RUN_INITIAL: Initial = Initial::Static;
 /// `run.history_format`.

@@ -586,10 +586,10 @@ impl<'a> Ctx<'a> {
             return Err(self.invalid(
                 "road.spacing",
                 format!(
-                    "gives {:.0} samples over road.length = {length} m, more than the {:.0} \
-                     allowed",
-                    (length / spacing).ceil(),
-                    defaults::ISO8608_MAX_SAMPLES
+                    "gives {} samples over road.length = {} m, more than the {} allowed",
+                    number_cell((length / spacing).ceil()),
+                    number_cell(length),
+                    number_cell(defaults::ISO8608_MAX_SAMPLES)
                 ),
             ));
         }
@@ -725,6 +725,28 @@ impl<'a> Ctx<'a> {
                 })?;
                 for x in arr {
                     self.finite("run.initial", x, "m or rad")?;
+                }
+                let names = ["x1", "x2", "x3", "x4", "xp", "theta1", "theta2"];
+                for (k, x) in arr.iter().enumerate() {
+                    let (bound, unit) = if k < 5 {
+                        (defaults::MAX_INITIAL_DISPLACEMENT, "m")
+                    } else {
+                        (defaults::MAX_INITIAL_ANGLE, "rad")
+                    };
+                    if x.abs() > bound {
+                        return Err(self.invalid(
+                            "run.initial",
+                            format!(
+                                "{} = {} {unit} is not a plausible starting displacement: \
+                                 expected displacements within +-{bound} m and angles within \
+                                 +-{} rad (the static equilibrium is a few centimetres from \
+                                 zero; initial = \"static\" starts there)",
+                                names[k],
+                                number_cell(*x),
+                                defaults::MAX_INITIAL_ANGLE
+                            ),
+                        ));
+                    }
                 }
                 Initial::Displacements(arr)
             }
