@@ -50,12 +50,24 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Road(args) => road::run(&args),
         Command::Spectral(args) => spectral::run(&args),
     };
-    // A signal after the work's last check (during a commit or a figure) still ends the
-    // command as interrupted; what was committed stays.
-    match (result, vdyn::interrupt::received()) {
-        (Ok(_), Some(signal)) => Err(vdyn::Error::Interrupted { signal }.into()),
-        // A failure while a signal was pending (a write stopped by it, say) ends as
-        // interrupted too: exit 128 + the signal, the failure kept in the message.
+    settle(result, vdyn::interrupt::received())
+}
+
+/// The outcome of a command given the signal received during it, if any. A command that
+/// finished (`Ok`) has put all its outputs in place: a signal that came after its last check
+/// (during the last commit, a figure, the closing lines) stopped nothing, so the command
+/// succeeded and keeps its exit code; a note says the signal came too late to stop it. A
+/// failure while a signal was pending (a write stopped by it, say) ends as interrupted: exit
+/// 128 + the signal, the failure kept in the message.
+fn settle(result: anyhow::Result<ExitCode>, signal: Option<i32>) -> anyhow::Result<ExitCode> {
+    match (result, signal) {
+        (Ok(code), Some(signal)) => {
+            eprintln!(
+                "note: signal {signal} arrived after the work was complete; its outputs are in \
+                 place"
+            );
+            Ok(code)
+        }
         (Err(e), Some(signal)) if !e.chain().any(is_interruption) => {
             Err(e.context(vdyn::Error::Interrupted { signal }))
         }
@@ -72,9 +84,16 @@ fn is_interruption(e: &(dyn std::error::Error + 'static)) -> bool {
 /// 128 + the signal when a signal stopped the work (130 SIGINT, 143 SIGTERM); else 2 when the
 /// error is bad input anywhere in its chain, else 1.
 pub fn exit_code(e: &anyhow::Error) -> u8 {
-    if let Some(signal) = e.chain().find_map(|c| {
-        c.downcast_ref::<vdyn::Error>()
-            .and_then(vdyn::Error::signal)
+    // `downcast_ref` on the error itself also finds a context added with `context` (as
+    // `settle` adds the interruption), which the chain's items do not show as its type.
+    let outer = e
+        .downcast_ref::<vdyn::Error>()
+        .and_then(vdyn::Error::signal);
+    if let Some(signal) = outer.or_else(|| {
+        e.chain().find_map(|c| {
+            c.downcast_ref::<vdyn::Error>()
+                .and_then(vdyn::Error::signal)
+        })
     }) {
         return u8::try_from(128 + signal).unwrap_or(1);
     }
@@ -142,4 +161,31 @@ pub fn denied(tally: &vdyn::sweep::WarningTally, what: &str) -> Option<anyhow::E
         tally.cases,
         if tally.cases == 1 { "" } else { "s" },
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A signal that arrives once the work is complete (its outputs committed) leaves the
+    /// command's success and exit code; one during a failure makes it an interruption; the
+    /// interruption itself stays 130 / 143.
+    #[test]
+    fn a_signal_after_the_commit_does_not_undo_success() {
+        let term = Some(15);
+        let ok = settle(Ok(ExitCode::SUCCESS), term).unwrap();
+        assert_eq!(ok, ExitCode::SUCCESS);
+        assert_eq!(
+            settle(Ok(ExitCode::from(1)), term).unwrap(),
+            ExitCode::from(1)
+        );
+        let failed = settle(Err(anyhow::anyhow!("write failed")), term).unwrap_err();
+        assert_eq!(exit_code(&failed), 143);
+        let stopped: anyhow::Error = vdyn::Error::Interrupted { signal: 2 }.into();
+        assert_eq!(exit_code(&settle(Err(stopped), Some(2)).unwrap_err()), 130);
+        assert_eq!(
+            exit_code(&settle(Err(anyhow::anyhow!("x")), None).unwrap_err()),
+            1
+        );
+    }
 }
