@@ -388,6 +388,46 @@ mod tests {
         );
     }
 
+    /// A stiff stop that is open at rest but engages during the run is checked for RK4's
+    /// stability as engaged. The limit is checked against the wheel-hop estimate of the stop
+    /// alone: an undamped oscillator of the wheel's mass on the stop's, spring's and tyre's
+    /// rates in parallel, for which RK4 is stable up to `2 sqrt(2) / omega`.
+    #[test]
+    fn a_stiff_stop_is_checked_as_engaged() {
+        let toml = |rate: &str, step: &str| {
+            format!(
+                "[vehicle]\npreset = \"light-truck-loaded\"\n\
+                 front.bump_stop = {{ at = -0.20, force = {rate} }}\n\
+                 [road]\nkind = \"speed_bump\"\nlength = 0.5\nheight = 0.05\n[run]\nspeed_kmh = 30.0\nduration = 0.01\n\
+                 step = {step}\n"
+            )
+        };
+        let warnings = |rate: &str, step: &str| {
+            let s = Scenario::from_toml(&toml(rate, step), Path::new("s.toml"), Path::new("."))
+                .unwrap();
+            let sim = Simulation::prepare(s).unwrap();
+            let mut w = crate::analysis::warnings::before_run(&sim);
+            w.retain(|w| w.element.as_deref().is_some_and(|e| e.contains("stop")));
+            w
+        };
+        // 2e-4 s is past the engaged limit (about 1.55e-4 s) on both front wheels.
+        let w = warnings("1e10", "2e-4");
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert_eq!((w[0].wheel, w[1].wheel), (Some(1), Some(3)));
+        let omega = ((1e10_f64 + 1e6 + 88350.0) / 30.0).sqrt();
+        let limit = w[0].limit.unwrap();
+        assert!(
+            (limit * omega / (2.0 * 2f64.sqrt()) - 1.0).abs() < 0.02,
+            "{limit}"
+        );
+        assert_eq!(w[0].element.as_deref(), Some("front bump stop"));
+        assert_eq!(w[0].value, Some(2e-4));
+        // Within the limit, and with the preset's elastomer stops (3.2e6 N/m at their stiffest),
+        // nothing is said.
+        assert!(warnings("1e10", "1e-4").is_empty());
+        assert!(warnings("1e6", "2e-4").is_empty());
+    }
+
     /// An implausibly large initial displacement is bad input naming `run.initial` (it was
     /// reported as a divergence at t = 0, a run failure); a plausible one still runs.
     #[test]

@@ -205,6 +205,37 @@ pub fn one_sided_eigenvalues(model: &Model, y: &State) -> Result<Vec<Complex<f64
     Ok(all)
 }
 
+/// [`one_sided_eigenvalues`] of `model` at rest at `y` with a stiffness `k` (N/m) added on the
+/// suspension deflection of `corner` (0-based): the tangent rate of a travel stop engaged
+/// there, whose force acts on the same deflection `d = u - x` as the spring. The tangent
+/// stiffness grows by `k g g^T`, `g = dd/dq` the corner's small-angle Jacobian row (paper
+/// Eq. (2)) minus the wheel's unit column, so row `r` of the state matrix's acceleration block
+/// loses `k g_r g / m_r`. The stop's tangent rate is added even where the state leaves it
+/// open: this is the model as it would be with the stop engaged.
+pub fn one_sided_eigenvalues_stiffened(
+    model: &Model,
+    y: &State,
+    corner: usize,
+    k: f64,
+) -> Result<Vec<Complex<f64>>, String> {
+    let m = model.mass_diagonal();
+    let [a4, a5, a6] = model.corners()[corner].jacobian_row();
+    let mut g = [0.0; DOF];
+    (g[4], g[5], g[6]) = (a4, a5, a6);
+    g[corner] -= 1.0;
+    let mut all = Vec::with_capacity(2 * NSTATE);
+    for d in [Difference::Forward, Difference::Backward] {
+        let mut a = jacobian(model, 0.0, y, d);
+        for r in 0..DOF {
+            for c in 0..DOF {
+                a[(DOF + r, c)] -= k * g[r] * g[c] / m[r];
+            }
+        }
+        all.extend(eigenvalues_of(&a)?);
+    }
+    Ok(all)
+}
+
 /// The growth rate (1/s) below which a positive real part of an eigenvalue is taken as the
 /// finite-difference noise of a marginal mode (an undamped or free motion, whose exact real part
 /// is 0), relative to the largest eigenvalue modulus: 1e-6 |lambda|_max, and at least 1e-6 1/s.

@@ -35,6 +35,9 @@ pub enum WarningKind {
     StopEngagedAtRest,
     /// An element resting outside its table at static equilibrium.
     RestOutsideTable,
+    /// RK4's fixed step is stable at rest but not with a travel stop engaged: the stiffest
+    /// configuration the run can reach.
+    UnstableWhenEngaged,
     /// An input that runs but looks physically wrong (a mode frequency or damping out of the
     /// usual range, too few history rows).
     Implausible,
@@ -42,13 +45,14 @@ pub enum WarningKind {
 
 impl WarningKind {
     /// Every kind, in the order of the docs.
-    pub const ALL: [WarningKind; 7] = [
+    pub const ALL: [WarningKind; 8] = [
         WarningKind::FeatureNotReached,
         WarningKind::PastProfileEnd,
         WarningKind::Extrapolation,
         WarningKind::CoarseStep,
         WarningKind::StopEngagedAtRest,
         WarningKind::RestOutsideTable,
+        WarningKind::UnstableWhenEngaged,
         WarningKind::Implausible,
     ];
 
@@ -61,6 +65,7 @@ impl WarningKind {
             WarningKind::CoarseStep => "coarse_step",
             WarningKind::StopEngagedAtRest => "stop_engaged_at_rest",
             WarningKind::RestOutsideTable => "rest_outside_table",
+            WarningKind::UnstableWhenEngaged => "unstable_when_engaged",
             WarningKind::Implausible => "implausible",
         }
     }
@@ -233,12 +238,81 @@ pub fn stops_engaged_at_rest(sim: &Simulation) -> Vec<Warning> {
     out
 }
 
+/// The stiffest tangent rate (N/m) of a stop's force curve: a linear rate, or the steepest
+/// segment of a table (whose last segment also extends beyond it).
+pub fn stiffest_rate(force: &Element) -> f64 {
+    match force {
+        Element::Linear(k) => *k,
+        Element::Table(c) => c
+            .x()
+            .windows(2)
+            .zip(c.y().windows(2))
+            .map(|(x, y)| (y[1] - y[0]) / (x[1] - x[0]))
+            .fold(0.0, f64::max),
+    }
+}
+
+/// With RK4, one warning per stop with which the fixed step would be unstable: the model
+/// linearised at rest with the stop's stiffest rate added on its corner's deflection
+/// ([`crate::analysis::linear::one_sided_eigenvalues_stiffened`]) has a mode past RK4's
+/// stability region at `run.step`. The check at rest ([`crate::sim::Stability::check`]) sees
+/// the stops open; a stop that engages during the run makes the model stiffer, and RK4 then
+/// runs at a step it is not stable for, with no other sign of it. The tyres are in contact at
+/// rest, their stiffest state, so the rest check already covers them. The value is the step
+/// (s), the limit the largest stable one with the stop engaged.
+pub fn unstable_when_engaged(sim: &Simulation) -> Vec<Warning> {
+    let run = &sim.scenario.run;
+    if run.integrator != Method::Rk4 {
+        return Vec::new();
+    }
+    let rest = crate::analysis::rest_state(&sim.equilibrium);
+    let mut out = Vec::new();
+    for (i, s) in sim.model.suspensions().iter().enumerate() {
+        for (which, stop) in [("bump", &s.bump_stop), ("rebound", &s.rebound_stop)] {
+            let Some(stop) = stop else { continue };
+            let k = stiffest_rate(&stop.force);
+            if k.is_nan() || k <= 0.0 {
+                continue;
+            }
+            let Ok(eigenvalues) =
+                crate::analysis::linear::one_sided_eigenvalues_stiffened(&sim.model, &rest, i, k)
+            else {
+                continue;
+            };
+            if crate::integrate::rk4::is_stable(run.step, &eigenvalues) {
+                continue;
+            }
+            let limit = crate::integrate::rk4::largest_stable_step(&eigenvalues);
+            out.push(
+                Warning::new(
+                    WarningKind::UnstableWhenEngaged,
+                    format!(
+                        "run.step = {} s is past RK4's stability limit with the {which} stop of \
+                         {} engaged ({:e} N/m at its stiffest): stable up to {limit:.3e} s; the \
+                         check at rest sees the stop open, so results while it is engaged may \
+                         be wrong without other sign (a run.step of at most {limit:.3e} s, or \
+                         integrator = \"dopri5\")",
+                        run.step,
+                        wheel(i),
+                        k
+                    ),
+                )
+                .at_corner(i)
+                .element(format!("{} {which} stop", axle(i)))
+                .value(run.step, limit),
+            );
+        }
+    }
+    out
+}
+
 /// The warnings known before the run: stops engaged at rest, elements resting outside their
 /// tables, road features never reached or passed in too few steps, a profile that ends before
 /// the run does.
 pub fn before_run(sim: &Simulation) -> Vec<Warning> {
     let mut out = stops_engaged_at_rest(sim);
     out.extend(outside_at_rest(sim));
+    out.extend(unstable_when_engaged(sim));
     out.extend(road_reach(sim));
     out
 }
