@@ -69,6 +69,24 @@ impl Stability {
     }
 }
 
+/// What the kinks of the scenario's road are, and how to have fewer, for the message of a road
+/// with more kinks than the adaptive method's steps: a cobblestone road's groove edges, an
+/// ISO 8608 road's or a profile file's samples.
+fn kinks_named(scenario: &Scenario) -> (&'static str, &'static str) {
+    match (&scenario.road.feature, &scenario.road_generator) {
+        (crate::model::Feature::Cobblestone { .. }, _) => ("kinks (groove edges)", "wider stones"),
+        (crate::model::Feature::Profile { .. }, Some(_)) => (
+            "kinks (samples of the generated road, summed over the four wheels)",
+            "a larger road.spacing (and n_max), a shorter road.length",
+        ),
+        (crate::model::Feature::Profile { .. }, None) => (
+            "kinks (samples of the profile, summed over the four wheels)",
+            "a profile with fewer samples",
+        ),
+        _ => ("kinks", "a simpler road"),
+    }
+}
+
 impl Simulation {
     /// Assemble and check. Errors are input errors ([`Error::is_input`]).
     pub fn prepare(scenario: Scenario) -> Result<Simulation> {
@@ -113,10 +131,12 @@ impl Simulation {
                     file: scenario.source.clone(),
                     key: "road".into(),
                     message: format!(
-                        "has about {count:e} kinks (groove edges) within the run, more than the \
-                         {} steps the adaptive method may take: give wider stones, a shorter \
-                         run or integrator = \"rk4\"",
-                        dopri5::MAX_STEPS
+                        "has about {count:e} {} within the run, more than the {} steps the \
+                         adaptive method may take: give {}, a shorter run or integrator = \
+                         \"rk4\"",
+                        kinks_named(&scenario).0,
+                        dopri5::MAX_STEPS,
+                        kinks_named(&scenario).1,
                     ),
                 });
             }
@@ -410,5 +430,136 @@ mod tests {
         assert!(e.to_string().contains("kinks"), "{e}");
         // RK4 lists no breakpoints: the scenario is prepared as before.
         assert!(Simulation::prepare(scenario("rk4")).is_ok());
+    }
+
+    /// The message of an ISO 8608 road with more samples than the adaptive method's steps
+    /// speaks of its samples and spacing, not of a cobblestone road's grooves and stones.
+    #[test]
+    fn adaptive_run_on_countless_samples_is_worded_by_road_kind() {
+        let toml = "[vehicle]\npreset = \"light-truck-loaded\"\n[road]\nkind = \"iso8608\"\n\
+                    class = \"C\"\nn_max = 10.0\nlength = 30000.0\n[run]\nspeed_kmh = 100.0\n\
+                    duration = 1100.0\nintegrator = \"dopri5\"\n";
+        let scenario = Scenario::from_toml(toml, Path::new("iso.toml"), Path::new(".")).unwrap();
+        let e = Simulation::prepare(scenario).unwrap_err();
+        let text = e.to_string();
+        assert!(e.is_input(), "{text}");
+        assert!(text.contains("road.spacing"), "{text}");
+        assert!(
+            !text.contains("groove") && !text.contains("stones"),
+            "{text}"
+        );
+    }
+
+    /// A stiff stop that is open at rest but engages during the run is checked for RK4's
+    /// stability as engaged. The limit is checked against the wheel-hop estimate of the stop
+    /// alone: an undamped oscillator of the wheel's mass on the stop's, spring's and tyre's
+    /// rates in parallel, for which RK4 is stable up to `2 sqrt(2) / omega`.
+    #[test]
+    fn a_stiff_stop_is_checked_as_engaged() {
+        let toml = |rate: &str, step: &str| {
+            format!(
+                "[vehicle]\npreset = \"light-truck-loaded\"\n\
+                 front.bump_stop = {{ at = -0.20, force = {rate} }}\n\
+                 [road]\nkind = \"speed_bump\"\nlength = 0.5\nheight = 0.05\n[run]\nspeed_kmh = 30.0\nduration = 0.01\n\
+                 step = {step}\n"
+            )
+        };
+        let warnings = |rate: &str, step: &str| {
+            let s = Scenario::from_toml(&toml(rate, step), Path::new("s.toml"), Path::new("."))
+                .unwrap();
+            let sim = Simulation::prepare(s).unwrap();
+            let mut w = crate::analysis::warnings::before_run(&sim);
+            w.retain(|w| w.element.as_deref().is_some_and(|e| e.contains("stop")));
+            w
+        };
+        // 2e-4 s is past the engaged limit (about 1.55e-4 s) on both front wheels.
+        let w = warnings("1e10", "2e-4");
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert_eq!((w[0].wheel, w[1].wheel), (Some(1), Some(3)));
+        let omega = ((1e10_f64 + 1e6 + 88350.0) / 30.0).sqrt();
+        let limit = w[0].limit.unwrap();
+        assert!(
+            (limit * omega / (2.0 * 2f64.sqrt()) - 1.0).abs() < 0.02,
+            "{limit}"
+        );
+        assert_eq!(w[0].element.as_deref(), Some("front bump stop"));
+        assert_eq!(w[0].value, Some(2e-4));
+        // Within the limit, and with the preset's elastomer stops (3.2e6 N/m at their stiffest),
+        // nothing is said.
+        assert!(warnings("1e10", "1e-4").is_empty());
+        assert!(warnings("1e6", "2e-4").is_empty());
+    }
+
+    /// An implausibly large initial displacement is bad input naming `run.initial` (it was
+    /// reported as a divergence at t = 0, a run failure); a plausible one still runs.
+    #[test]
+    fn implausible_initial_displacements_are_bad_input() {
+        let toml = |initial: &str| {
+            format!(
+                "[vehicle]\npreset = \"light-truck-loaded\"\n[run]\nspeed_kmh = 30.0\n\
+                 duration = 0.01\n\
+                 initial = {initial}\n"
+            )
+        };
+        let e = Scenario::from_toml(
+            &toml("[1e6, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]"),
+            Path::new("i.toml"),
+            Path::new("."),
+        )
+        .unwrap_err();
+        let text = e.to_string();
+        assert!(e.is_input(), "{text}");
+        assert!(
+            text.contains("run.initial") && text.contains("x1"),
+            "{text}"
+        );
+        let tilted = "[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0]";
+        let e = Scenario::from_toml(&toml(tilted), Path::new("i.toml"), Path::new("."));
+        assert!(e.unwrap_err().to_string().contains("theta2"));
+        let fine = "[0.01, 0.0, 0.0, 0.0, -0.02, 0.001, 0.0]";
+        let s = Scenario::from_toml(&toml(fine), Path::new("i.toml"), Path::new(".")).unwrap();
+        assert!(Simulation::prepare(s).unwrap().run_summary().is_ok());
+    }
+
+    /// A sample count past the bound is written in exponent form, not as 300 digits.
+    #[test]
+    fn huge_sample_counts_are_written_short() {
+        let toml = "[vehicle]\npreset = \"light-truck-loaded\"\n[road]\nkind = \"iso8608\"\n\
+                    class = \"C\"\nlength = 1e300\n[run]\nspeed_kmh = 30.0\n";
+        let e = Scenario::from_toml(toml, Path::new("l.toml"), Path::new(".")).unwrap_err();
+        let text = e.to_string();
+        assert!(e.is_input(), "{text}");
+        assert!(text.contains("samples") && text.contains("1e302"), "{text}");
+        assert!(text.len() < 300, "{text}");
+    }
+
+    /// An adaptive run over a 1 km enveloped random road costs a few times RK4's look-ups per
+    /// evaluation, not a walk from the envelope's start per look-up (the 200 m class C scenario
+    /// took 162 s with dopri5 against 0.6 s with RK4, 94 % of it walking the envelope). The
+    /// cost is the count of segments the look-ups examine, per evaluation of the model. The
+    /// envelope (a 1 mm grid over the road) is computed once for both runs.
+    #[test]
+    fn adaptive_lookups_on_an_enveloped_road_cost_what_rk4_s_do() {
+        let toml = "[vehicle]\npreset = \"light-truck-loaded\"\n[tire]\n\
+                    enveloping = \"rolling-circle\"\n[road]\nkind = \"iso8608\"\n\
+                    class = \"C\"\nn_max = 1.0\nlength = 1000.0\n[run]\nspeed_kmh = 100.0\n\
+                    duration = 36.5\nstep = 1e-3\noutput_step = 1e-2\n";
+        let scenario = Scenario::from_toml(toml, Path::new("iso.toml"), Path::new(".")).unwrap();
+        let rk4 = Simulation::prepare(scenario).unwrap();
+        let mut dopri5 = rk4.clone();
+        dopri5.scenario.run.integrator = Method::Dopri5;
+        dopri5.stability = None;
+        let cost = |sim: &Simulation| {
+            let before = crate::curve::VISITS.with(|v| v.get());
+            let (summary, _) = sim.run_summary().unwrap();
+            let visits = crate::curve::VISITS.with(|v| v.get()) - before;
+            let i = &summary.integrator;
+            visits as f64 / (i.evaluations + i.output_evaluations) as f64
+        };
+        let (rk4, dopri5) = (cost(&rk4), cost(&dopri5));
+        assert!(
+            dopri5 <= 4.0 * rk4,
+            "per evaluation: dopri5 {dopri5}, rk4 {rk4}"
+        );
     }
 }
