@@ -418,29 +418,43 @@ mod tests {
         assert_eq!(isotropic_coherence(100.0, b, 2.0), 0.0);
     }
 
-    #[test]
-    fn the_fft_synthesis_matches_the_direct_sum_of_cosines() {
-        let s = spec();
-        let t = s.generate(1.7);
+    /// Every sample `j` of `road`'s tracks for a track width `track` against the direct sum of
+    /// cosines (the module's formula term by term, with the fade), to 1e-10 of the r.m.s.
+    fn assert_direct_sum(s: &Iso8608, track: f64, samples: &[usize]) {
+        let t = s.generate(track);
         let n = s.frequencies();
         let (phi, psi) = s.phases();
         let dn = 1.0 / s.length;
         let rms = s.target_rms();
-        for j in [0, 1, 63, 64, 65, 200, 517, 999, 1000] {
+        for &j in samples {
             let x = t.distance[j];
             let (mut l, mut r) = (0.0, 0.0);
             for k in 0..n.len() {
                 let a = (2.0 * s.gd(n[k]) * dn).sqrt();
-                let rho = s.coherence_at(n[k], 1.7);
+                let rho = s.coherence_at(n[k], track);
                 let th = 2.0 * PI * n[k] * x;
                 l += a * (th + phi[k]).cos();
                 r += a
                     * (rho * (th + phi[k]).cos() + (1.0 - rho * rho).sqrt() * (th + psi[k]).cos());
             }
             let f = s.fade(x);
-            assert!((t.left[j] - f * l).abs() < 1e-10 * rms, "left {j}");
-            assert!((t.right[j] - f * r).abs() < 1e-10 * rms, "right {j}");
+            let length = s.length;
+            assert!(
+                (t.left[j] - f * l).abs() < 1e-10 * rms,
+                "{length} m left {j}"
+            );
+            assert!(
+                (t.right[j] - f * r).abs() < 1e-10 * rms,
+                "{length} m right {j}"
+            );
         }
+    }
+
+    #[test]
+    fn the_fft_synthesis_matches_the_direct_sum_of_cosines() {
+        let s = spec();
+        assert_direct_sum(&s, 1.7, &[0, 1, 63, 64, 65, 200, 517, 999, 1000]);
+        let t = s.generate(1.7);
         assert_eq!(t.left[0], 0.0);
         assert_eq!(*t.left.last().unwrap(), 0.0);
         assert_eq!(t.distance.len(), 1001);
@@ -448,9 +462,9 @@ mod tests {
     }
 
     /// A road of 5 km (100 000 samples, not a power of two; 9 750 cosines) and one whose
-    /// sample count is prime (1009) both match the direct sum:
-    /// the FFT path holds for any length, and the long road is made in a moment (the direct
-    /// sum over every sample took over a minute).
+    /// sample count is prime (1009) both match the direct sum: the FFT path holds for any
+    /// length, and the long road is made in a moment (the direct sum over every sample took
+    /// over a minute).
     #[test]
     fn long_roads_and_prime_sample_counts_match_the_direct_sum() {
         for (length, spacing) in [(5000.0, 0.05), (50.0, 50.0 / 1009.0)] {
@@ -459,35 +473,9 @@ mod tests {
                 spacing,
                 ..spec()
             };
-            let t = s.generate(1.5);
-            assert_eq!(t.distance.len(), s.intervals() + 1);
-            let n = s.frequencies();
-            let (phi, psi) = s.phases();
-            let dn = 1.0 / s.length;
-            let rms = s.target_rms();
             let m = s.intervals();
-            for j in [1, 7, m / 3, m / 2 + 1, m - 1] {
-                let x = t.distance[j];
-                let (mut l, mut r) = (0.0, 0.0);
-                for k in 0..n.len() {
-                    let a = (2.0 * s.gd(n[k]) * dn).sqrt();
-                    let rho = s.coherence_at(n[k], 1.5);
-                    let th = 2.0 * PI * n[k] * x;
-                    l += a * (th + phi[k]).cos();
-                    r += a
-                        * (rho * (th + phi[k]).cos()
-                            + (1.0 - rho * rho).sqrt() * (th + psi[k]).cos());
-                }
-                let f = s.fade(x);
-                assert!(
-                    (t.left[j] - f * l).abs() < 1e-10 * rms,
-                    "{length} m left {j}"
-                );
-                assert!(
-                    (t.right[j] - f * r).abs() < 1e-10 * rms,
-                    "{length} m right {j}"
-                );
-            }
+            assert_eq!(s.generate(1.5).distance.len(), m + 1);
+            assert_direct_sum(&s, 1.5, &[1, 7, m / 3, m / 2 + 1, m - 1]);
         }
     }
 
