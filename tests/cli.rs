@@ -667,4 +667,15 @@ fn set_takes_one_value_with_the_sweep_key_rules() {
         ],
     );
     assert_eq!(code, 0, "{err}");
+    // A run that covers the road has no number to set: the message says what sets it.
+    let iso = shipped("iso8608_class_c_loaded.toml");
+    let (code, _, err) = vdyn_in(
+        tmp.path(),
+        &["check", iso.to_str().unwrap(), "--set", "run.duration=5"],
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("run.settle") && err.contains("\"road\""),
+        "{err}"
+    );
 }

@@ -434,8 +434,13 @@ impl Scenario {
             file: self.source.clone(),
             key: key.into(),
             message: format!(
-                "scales the {what} by {factor} in all (with a sweep's factor, if any), and the \
-                 scaled curve cannot be held in double precision: {e}"
+                "scales the {what} by {factor} in all (this factor times a sweep's {} \
+                 factors, if any), and the scaled curve cannot be held in double precision: {e}",
+                if what.ends_with("spring") {
+                    "--stiffness, --front-stiffness or --rear-stiffness"
+                } else {
+                    "--damping, --front-damping or --rear-damping"
+                }
             ),
         }
     }

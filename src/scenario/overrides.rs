@@ -124,6 +124,11 @@ impl ScenarioSource {
                                 (toml::Value::String(_), Some(advice)) => {
                                     format!(", a curve file; {advice}")
                                 }
+                                (toml::Value::String(_), None) if path == ["run", "duration"] => {
+                                    "; a run that covers the road is set by run.speed_kmh and \
+                                     run.settle, or write a time in s in the scenario"
+                                        .to_string()
+                                }
                                 _ => String::new(),
                             };
                             format!("is not a number: the scenario gives it {what}{instead}")
