@@ -484,9 +484,27 @@ mod tests {
         );
         assert_eq!(w[0].element.as_deref(), Some("front bump stop"));
         assert_eq!(w[0].value, Some(2e-4));
-        // Within the limit, and with the preset's elastomer stops (3.2e6 N/m at their stiffest),
-        // nothing is said.
-        assert!(warnings("1e10", "1e-4").is_empty());
+        assert!(w
+            .iter()
+            .all(|w| w.kind == crate::analysis::warnings::WarningKind::UnstableWhenEngaged));
+        // Within the limit the stop's mode (omega above, undamped) has 2 pi / (omega h) steps
+        // per period: 3.44 at 1e-4 s, too few (coarse_when_engaged); 10 at 3.44e-5 s.
+        let w = warnings("1e10", "1e-4");
+        assert_eq!(w.len(), 2, "{w:?}");
+        let per_period = 2.0 * std::f64::consts::PI / (omega * 1e-4);
+        assert!(
+            (w[0].value.unwrap() / per_period - 1.0).abs() < 0.02,
+            "{w:?} vs {per_period}"
+        );
+        assert_eq!(
+            (w[0].kind, w[0].limit),
+            (
+                crate::analysis::warnings::WarningKind::CoarseWhenEngaged,
+                Some(10.0)
+            )
+        );
+        assert!(warnings("1e10", "2.5e-5").is_empty());
+        // With the preset's elastomer stops (3.2e6 N/m at their stiffest) nothing is said.
         assert!(warnings("1e6", "2e-4").is_empty());
     }
 

@@ -38,6 +38,8 @@ pub enum WarningKind {
     /// RK4's fixed step is stable at rest but not with a travel stop engaged: the stiffest
     /// configuration the run can reach.
     UnstableWhenEngaged,
+    /// With RK4, a stop that when engaged makes a mode with too few steps per period.
+    CoarseWhenEngaged,
     /// An input that runs but looks physically wrong (a mode frequency or damping out of the
     /// usual range, too few history rows).
     Implausible,
@@ -45,7 +47,7 @@ pub enum WarningKind {
 
 impl WarningKind {
     /// Every kind, in the order of the docs.
-    pub const ALL: [WarningKind; 8] = [
+    pub const ALL: [WarningKind; 9] = [
         WarningKind::FeatureNotReached,
         WarningKind::PastProfileEnd,
         WarningKind::Extrapolation,
@@ -53,6 +55,7 @@ impl WarningKind {
         WarningKind::StopEngagedAtRest,
         WarningKind::RestOutsideTable,
         WarningKind::UnstableWhenEngaged,
+        WarningKind::CoarseWhenEngaged,
         WarningKind::Implausible,
     ];
 
@@ -66,6 +69,7 @@ impl WarningKind {
             WarningKind::StopEngagedAtRest => "stop_engaged_at_rest",
             WarningKind::RestOutsideTable => "rest_outside_table",
             WarningKind::UnstableWhenEngaged => "unstable_when_engaged",
+            WarningKind::CoarseWhenEngaged => "coarse_when_engaged",
             WarningKind::Implausible => "implausible",
         }
     }
@@ -146,6 +150,12 @@ pub const WHEELS: [&str; 4] = ["front left", "rear left", "front right", "rear r
 /// (last minus first abscissa) is warned about: the linear extension of the end segment is a
 /// guess that far out.
 pub const FAR_EXTRAPOLATION: f64 = 0.10;
+
+/// A mode made by an engaged stop with fewer RK4 steps per period than this is warned about
+/// (kind `coarse_when_engaged`): RK4 is stable there, but its phase and amplitude errors on the
+/// stop are no longer small (at 3.4 steps per period a 1e10 N/m stop's contact time and peak
+/// force differed from dopri5's by 10 to 30 %).
+pub const MIN_STEPS_PER_PERIOD: f64 = 10.0;
 
 /// A road feature passed in fewer RK4 steps than this is warned about: the wheel input is
 /// resolved by too few samples for the step's accuracy.
@@ -280,6 +290,32 @@ pub fn unstable_when_engaged(sim: &Simulation) -> Vec<Warning> {
                 continue;
             };
             if crate::integrate::rk4::is_stable(run.step, &eigenvalues) {
+                // Stable, but is the stop's mode resolved? Only where the stop makes the model
+                // faster than it is at rest (whose modes the step was chosen for).
+                let fastest = eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max);
+                let at_rest = sim.stability.map_or(0.0, |st| st.lambda_max);
+                let per_period = 2.0 * std::f64::consts::PI / (fastest * run.step);
+                if fastest > at_rest && per_period < MIN_STEPS_PER_PERIOD {
+                    let resolving = 2.0 * std::f64::consts::PI / (fastest * MIN_STEPS_PER_PERIOD);
+                    out.push(
+                        Warning::new(
+                            WarningKind::CoarseWhenEngaged,
+                            format!(
+                                "with the {which} stop of {} engaged ({k:e} N/m at its \
+                                 stiffest) the fastest mode has {per_period:.1} RK4 steps of {} \
+                                 s per period, fewer than {MIN_STEPS_PER_PERIOD}: stable, but \
+                                 the motion on the stop is resolved coarsely (a run.step of at \
+                                 most {resolving:.3e} s gives {MIN_STEPS_PER_PERIOD}, or \
+                                 integrator = \"dopri5\")",
+                                wheel(i),
+                                run.step
+                            ),
+                        )
+                        .at_corner(i)
+                        .element(format!("{} {which} stop", axle(i)))
+                        .value(per_period, MIN_STEPS_PER_PERIOD),
+                    );
+                }
                 continue;
             }
             let limit = crate::integrate::rk4::largest_stable_step(&eigenvalues);
