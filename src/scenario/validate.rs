@@ -594,17 +594,29 @@ impl<'a> Ctx<'a> {
                 ),
             ));
         }
-        let spec_rms = Iso8608 {
+        let seed = match raw.seed {
+            None => defaults::ISO8608_SEED,
+            Some(s) => u64::try_from(s).map_err(|_| {
+                self.invalid("road.seed", format!("is {s}, expected an integer >= 0"))
+            })?,
+        };
+        let coherence = match raw.coherence {
+            None => defaults::ISO8608_COHERENCE,
+            Some(CoherenceName::Isotropic) => Coherence::Isotropic,
+            Some(CoherenceName::Identical) => Coherence::Identical,
+            Some(CoherenceName::Independent) => Coherence::Independent,
+        };
+        let spec = Iso8608 {
             level,
             waviness,
             n_min,
             n_max,
             length,
             spacing,
-            seed: 0,
-            coherence: Coherence::Identical,
-        }
-        .target_rms();
+            seed,
+            coherence,
+        };
+        let spec_rms = spec.target_rms();
         let max_rms = crate::roadgen::iso8608::MAX_RMS;
         if spec_rms.is_nan() || spec_rms > max_rms {
             let level_key = match level {
@@ -621,28 +633,7 @@ impl<'a> Ctx<'a> {
                 ),
             ));
         }
-        let seed = match raw.seed {
-            None => defaults::ISO8608_SEED,
-            Some(s) => u64::try_from(s).map_err(|_| {
-                self.invalid("road.seed", format!("is {s}, expected an integer >= 0"))
-            })?,
-        };
-        let coherence = match raw.coherence {
-            None => defaults::ISO8608_COHERENCE,
-            Some(CoherenceName::Isotropic) => Coherence::Isotropic,
-            Some(CoherenceName::Identical) => Coherence::Identical,
-            Some(CoherenceName::Independent) => Coherence::Independent,
-        };
-        Ok(Iso8608 {
-            level,
-            waviness,
-            n_min,
-            n_max,
-            length,
-            spacing,
-            seed,
-            coherence,
-        })
+        Ok(spec)
     }
 
     /// `[run]`; `road` and `wheelbase` (m) give the time of `duration = "road"`.
