@@ -383,3 +383,41 @@ fn a_signal_while_the_set_values_are_validated_stops_the_sweep_before_anything_i
     assert!(err.contains("interrupted by SIGTERM"), "{err}");
     assert!(!d.join("out").exists(), "output written:\n{err}");
 }
+
+/// A signal while `run --plot` draws its figures (the run's outputs are committed first) stops
+/// the drawing: exit 143 instead of drawing on for seconds and exiting 0, the run's outputs in
+/// place and nothing half-written. `vdyn plot` stops likewise while it reads a long history
+/// (it took the default action: killed, with no clean-up).
+#[test]
+fn a_signal_while_the_figures_are_drawn_stops_the_drawing() {
+    let tmp = tempfile::TempDir::new().unwrap();
+    let d = tmp.path();
+    // 300 s of output every millisecond: a history of about 230 MB, read for the figures.
+    std::fs::write(d.join("long.toml"), scenario(300.0)).unwrap();
+    let child = spawn(d, &["run", "long.toml", "-q", "-o", "out", "--plot"]);
+    let summary = d.join("out/signal/summary.json");
+    wait_until("the run's outputs", || summary.exists());
+    send(&child, libc::SIGTERM);
+    let (code, err) = finish(child);
+    assert_eq!(code, Some(143), "{err}");
+    assert!(err.contains("figures are not all drawn"), "{err}");
+    let out = names(&tree(&d.join("out")));
+    for f in ["history.csv", "summary.json", "summary.csv"] {
+        assert!(out.contains(&format!("signal/{f}")), "{out:?}");
+    }
+    assert_eq!(leftovers(&d.join("out")), Vec::<String>::new());
+
+    let child = spawn(
+        d,
+        &["plot", "compare", "out/signal", "out/signal", "-o", "figs"],
+    );
+    // Time to install the handlers (a delay, not a measurement: reading the history alone
+    // takes longer).
+    std::thread::sleep(Duration::from_millis(300));
+    send(&child, libc::SIGINT);
+    let (code, err) = finish(child);
+    assert_eq!(code, Some(130), "{err}");
+    assert!(err.contains("interrupted by SIGINT"), "{err}");
+    let figs = d.join("figs");
+    assert!(!figs.exists() || tree(&figs).is_empty(), "{err}");
+}

@@ -29,9 +29,11 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
             | Command::Merge(_)
             | Command::Spectral(_)
             | Command::Road(_)
+            | Command::Plot(_)
     ) {
         // Their work polls for SIGINT and SIGTERM (the integrators, a sweep's cases, the
-        // spectral method's frequencies, and each before it puts its outputs in place), stops
+        // spectral method's frequencies, the reading of a history and the drawing of each
+        // figure's series, and each before it puts its outputs in place), stops
         // at the next check and unwinds normally, so that nothing half-written survives (the
         // release build aborts on panic: no Drop would run then). The other commands are short
         // or write one file atomically, and keep the default action.

@@ -66,7 +66,13 @@ fn run_one(sim: &Simulation, dir: &Path, plot: bool) -> Result<Summary> {
     let result = write_outputs(sim, dir).and_then(|summary| {
         if plot {
             let history = dir.join(sim.scenario.run.history_format.file_name());
-            vdyn::figures::run_figures(&sim.scenario.name, &history, dir, &sim.equilibrium)?;
+            vdyn::figures::run_figures(&sim.scenario.name, &history, dir, &sim.equilibrium)
+                .with_context(|| {
+                    format!(
+                        "the run's outputs are in place in {}; its figures are not all drawn",
+                        dir.display()
+                    )
+                })?;
         }
         Ok(summary)
     });

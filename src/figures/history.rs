@@ -78,6 +78,7 @@ fn scan_npy(
                 ),
             ));
         }
+        poll(k)?;
         visitor.row(k, total, r)?;
     }
     Ok(total)
@@ -121,10 +122,19 @@ fn scan_csv(
                 }
             }
         }
+        poll(k)?;
         visitor.row(k, total, &row)?;
         rows += 1;
     }
     Ok(rows)
+}
+
+/// Stop reading at a signal: a history of millions of rows takes seconds to read.
+fn poll(k: usize) -> Result<()> {
+    if k.is_multiple_of(1 << 14) {
+        crate::interrupt::check()?;
+    }
+    Ok(())
 }
 
 /// Whether row `k` of `total` is kept so that at most [`MAX_POINTS`] remain (every n-th row,

@@ -303,6 +303,14 @@ fn fraction(v: f64, lo: f64, hi: f64, log: bool) -> f64 {
     }
 }
 
+/// Abandon a drawing once a signal has arrived; [`write_figure`] reports the interruption.
+fn stop() -> std::result::Result<(), String> {
+    match crate::interrupt::received() {
+        None => Ok(()),
+        Some(_) => Err("interrupted".into()),
+    }
+}
+
 /// Draw a figure to `<stem>.png` and `<stem>.svg`; returns both paths.
 pub fn draw(fig: &Figure, stem: &Path) -> Result<Vec<PathBuf>> {
     write_figure(stem, fig.panels.len(), &|r| render(fig, r), &|r| {
@@ -333,17 +341,24 @@ fn write_figure(
         path: path.to_path_buf(),
         message,
     };
+    // A signal stops the drawing between two series (see `stop`) and again here, as the
+    // interruption, not as a failed figure.
+    crate::interrupt::check()?;
     let mut rgb = vec![0u8; WIDTH as usize * height as usize * 3];
     {
         let root = BitMapBackend::with_buffer(&mut rgb, (WIDTH, height)).into_drawing_area();
-        png(&root).map_err(|e| fail(&png_path, e))?;
+        let drawn = png(&root);
+        crate::interrupt::check()?;
+        drawn.map_err(|e| fail(&png_path, e))?;
         root.present().map_err(|e| fail(&png_path, e.to_string()))?;
     }
     let png_bytes = encode_png(&rgb, WIDTH, height).map_err(|e| fail(&png_path, e.to_string()))?;
     let mut svg_text = String::new();
     {
         let root = SVGBackend::with_string(&mut svg_text, (WIDTH, height)).into_drawing_area();
-        svg(&root).map_err(|e| fail(&svg_path, e))?;
+        let drawn = svg(&root);
+        crate::interrupt::check()?;
+        drawn.map_err(|e| fail(&svg_path, e))?;
         root.present().map_err(|e| fail(&svg_path, e.to_string()))?;
     }
     // The pair replaces the previous pair together.
@@ -435,6 +450,7 @@ fn render<DB: DrawingBackend>(
                     .draw()
                     .map_err(e)?;
                 for (k, s) in panel.series.iter().enumerate() {
+                    stop()?;
                     let colour = COLOURS[k % COLOURS.len()];
                     let pts = s
                         .points
@@ -636,6 +652,7 @@ fn render_heat<DB: DrawingBackend>(
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
     let areas = titled_panels(root, &fig.title, fig.panels.len())?;
     for (area, panel) in areas.iter().zip(&fig.panels) {
+        stop()?;
         let (map_area, bar_area) = area.split_horizontally(WIDTH - 190);
         let (xs, xe) = cell_edges(&panel.x);
         let (ys, ye) = cell_edges(&panel.y);
