@@ -185,6 +185,7 @@ fn psd_figure(title: &str, s: &Spectral, dir: &Path) -> Result<Vec<PathBuf>> {
                 .filter(|l| peak(l) > 1e-12 * top)
                 .collect(),
             log_y: true,
+            include_zero: false,
         }
     };
     let plain = |names: &[&str]| {

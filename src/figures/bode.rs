@@ -88,6 +88,7 @@ pub fn bode_chart(
                 y_label: format!("magnitude ({unit})"),
                 series,
                 log_y: true,
+                include_zero: false,
             });
         }
     }

@@ -33,6 +33,7 @@ fn panel(y_label: &str, series: Vec<Series>) -> Panel {
         y_label: y_label.to_string(),
         series,
         log_y: false,
+        include_zero: false,
     }
 }
 

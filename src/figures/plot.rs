@@ -86,6 +86,9 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Logarithmic y axis.
     pub log_y: bool,
+    /// The y axis reaches 0 (linear axes only): a change of a few per cent of a value far
+    /// from zero then shows as the small change it is, not as a full-height swing.
+    pub include_zero: bool,
 }
 
 /// A figure: panels stacked vertically over a shared x axis.
@@ -192,6 +195,11 @@ pub fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     }
     let pad = 0.05 * span;
     (lo - pad, hi + pad)
+}
+
+/// The padded span `lo..hi` of [`range`] widened to reach 0 (unchanged when it does).
+pub fn zero_included(lo: f64, hi: f64) -> (f64, f64) {
+    (lo.min(0.0), hi.max(0.0))
 }
 
 /// A readable tick label of an axis spanning `span`: plain decimals for ordinary magnitudes,
@@ -420,6 +428,11 @@ fn render<DB: DrawingBackend>(
                 .flat_map(|s| s.points.iter().map(|q| q.1)),
             panel.log_y,
         );
+        let (y0, y1) = if panel.include_zero && !panel.log_y {
+            zero_included(y0, y1)
+        } else {
+            (y0, y1)
+        };
         // The legend's size as a fraction of the plotting area (about 1080 x 280 px): its
         // longest entry in 8 px characters plus the sample line, 22 px per entry.
         let longest = panel.series.iter().map(|s| s.name.chars().count()).max();
@@ -539,19 +552,22 @@ fn render<DB: DrawingBackend>(
                         }
                     }
                 }
-                chart
-                    .configure_series_labels()
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(BLACK)
-                    .label_font(("sans-serif", 16))
-                    .position(match legend {
-                        Corner::UpperRight => SeriesLabelPosition::UpperRight,
-                        Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
-                        Corner::LowerRight => SeriesLabelPosition::LowerRight,
-                        Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
-                    })
-                    .draw()
-                    .map_err(e)?;
+                // A single series needs no legend: the axis title names it.
+                if panel.series.len() > 1 {
+                    chart
+                        .configure_series_labels()
+                        .background_style(WHITE.mix(0.85))
+                        .border_style(BLACK)
+                        .label_font(("sans-serif", 16))
+                        .position(match legend {
+                            Corner::UpperRight => SeriesLabelPosition::UpperRight,
+                            Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
+                            Corner::LowerRight => SeriesLabelPosition::LowerRight,
+                            Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+                        })
+                        .draw()
+                        .map_err(e)?;
+                }
             }};
         }
         match (fig.log_x, panel.log_y) {

@@ -414,6 +414,7 @@ pub fn tradeoff_figure(
                 Series::markers("Pareto-optimal cases", front_points, front_labels),
             ],
             log_y: false,
+            include_zero: false,
         }],
     };
     draw(&fig, &dir.join("tradeoff"))

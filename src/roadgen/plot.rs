@@ -35,6 +35,7 @@ pub fn road_figures(
             y_label: "elevation (m)".into(),
             series: vec![track("left", &tracks.left), track("right", &tracks.right)],
             log_y: false,
+            include_zero: false,
         }],
     };
     let mut written = draw(&profile, &dir.join("road_profile"))?;
@@ -91,6 +92,7 @@ pub fn road_figures(
             y_label: "Gd (m^3)".into(),
             series,
             log_y: true,
+            include_zero: false,
         }],
     };
     written.extend(draw(&psd, &dir.join("road_psd"))?);
