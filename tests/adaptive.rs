@@ -3,7 +3,7 @@
 //! contact events, outputs on any grid, and its cost. References are RK4 runs (at the shipped
 //! 1e-4 s and, for sampled peaks, at 1e-5 s), free fall, and the method's own tighter runs.
 
-mod common;
+use crate::common;
 
 use common::{read, scenario, shipped, shipped_names, sim, vdyn, Each};
 use std::collections::HashMap;

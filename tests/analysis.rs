@@ -1,6 +1,6 @@
 //! Modal analysis and frequency response against analytic solutions and time integration.
 
-mod common;
+use crate::common;
 
 use assert_cmd::Command;
 use common::{sim, trajectory};

@@ -1,6 +1,6 @@
 //! End-to-end tests of the `vdyn` binary on the shipped scenarios and on bad input.
 
-mod common;
+use crate::common;
 
 use common::{read, rejects, root, shipped, shipped_names, vdyn};
 use predicates::prelude::*;

@@ -2,7 +2,7 @@
 //! the digital filters' sine gains, the metrics against closed forms, and `vdyn comfort` on
 //! written CSV files and on bad input.
 
-mod common;
+use crate::common;
 
 use common::vdyn;
 use std::f64::consts::{PI, SQRT_2};

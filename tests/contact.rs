@@ -2,7 +2,7 @@
 //! road-holding and travel figures that go with them. Expected values come from free fall, hand
 //! force balances and conservation of energy.
 
-mod common;
+use crate::common;
 
 use common::{read, rejects, scenario, shipped, sim, trajectory, vdyn, Each};
 use tempfile::TempDir;

@@ -1,7 +1,7 @@
 //! Figures: every plotting command writes PNGs that decode to the documented size and are not
 //! blank, and SVGs that carry their axis labels; bad arguments are exit code 2.
 
-mod common;
+use crate::common;
 
 use common::{shipped, vdyn};
 use std::path::Path;

@@ -1,7 +1,7 @@
 //! Absurd inputs end in an error (exit code 2 for bad input naming the culprit, 1 for a run that
 //! fails), never in a panic, a hang or a half-written file.
 
-mod common;
+use crate::common;
 
 use common::{rejects, vdyn};
 use std::path::Path;

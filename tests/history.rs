@@ -2,7 +2,7 @@
 //! that follows the NumPy format specification (read here by a reader written from the
 //! specification, independent of vdyn's own).
 
-mod common;
+use crate::common;
 
 use common::{read, shipped, vdyn};
 use predicates::prelude::*;

@@ -2,7 +2,7 @@
 //! previous set as it was, a new run removes the files of the old one it does not rewrite, a
 //! sweep that cannot write stops, and the command line is checked before any case runs.
 
-mod common;
+use crate::common;
 
 use common::vdyn;
 use std::path::{Path, PathBuf};

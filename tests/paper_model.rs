@@ -3,7 +3,7 @@
 //! they were validated (see tests/golden/README.md). New columns and fields may appear beside
 //! them.
 
-mod common;
+use crate::common;
 
 use common::{read, root, shipped, vdyn};
 use sha2::{Digest, Sha256};

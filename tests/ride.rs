@@ -1,7 +1,7 @@
 //! Ride comfort at seat points during a run: the point kinematics in the history, the summary's
 //! ISO 2631-1 values against the standalone evaluator, sweep columns, and bad point input.
 
-mod common;
+use crate::common;
 
 use common::{read, rejects, vdyn};
 use std::path::Path;

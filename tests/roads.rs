@@ -1,7 +1,7 @@
 //! ISO 8608 random roads, their PSD and coherence, the IRI, and `vdyn road`, against the
 //! formulas they implement and independent references.
 
-mod common;
+use crate::common;
 
 use common::{read, rejects, root, scenario, shipped, vdyn};
 use realfft::RealFftPlanner;

@@ -2,7 +2,7 @@
 //! files' names, messages that say where a value came from, and figures that show the data
 //! (zero signals, many series, two-axis sweeps, Bode phase, wheels about static equilibrium).
 
-mod common;
+use crate::common;
 
 use common::{read, rejects, shipped, vdyn};
 use std::path::Path;

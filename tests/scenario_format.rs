@@ -1,7 +1,7 @@
 //! The scenario format as documented: the defaults in docs/scenarios.md are the code's, `vdyn
 //! check` speaks in the format's own words, presets merge key by key.
 
-mod common;
+use crate::common;
 
 use common::{root, shipped, vdyn};
 use std::path::Path;

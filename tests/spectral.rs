@@ -4,7 +4,7 @@
 //! ISO 2631-1 Table 3), against the in-phase frequency response for identical tracks, and the
 //! command's input errors and files.
 
-mod common;
+use crate::common;
 
 use common::{read, shipped, sim, vdyn, Each};
 use std::f64::consts::PI;

@@ -1,7 +1,7 @@
 //! `vdyn sweep` and `vdyn merge`: determinism across thread counts, shards, agreement with
 //! `vdyn run`, the paper's stiffness trends, failed cases and bad ranges.
 
-mod common;
+use crate::common;
 
 use common::{read, shipped, vdyn};
 use predicates::prelude::*;

@@ -3,7 +3,7 @@
 //! equilibrium as a fixed point, the corrected linearisation of paper Eq. (4), and
 //! eigenfrequencies against simulated free responses.
 
-mod common;
+use crate::common;
 
 use common::{scenario, shipped, sim, trajectory, Each};
 use vdyn::analysis::{self, Difference};

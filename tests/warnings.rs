@@ -1,7 +1,7 @@
 //! Inputs that run but cannot mean anything are refused (exit 2); inputs whose results may not
 //! mean what they seem are warned about, on stderr and in `summary.json` `warnings`.
 
-mod common;
+use crate::common;
 
 use common::{root, shipped, vdyn};
 use std::path::Path;

@@ -1,5 +1,5 @@
 //! Helpers shared by the integration tests.
-#![allow(dead_code)] // each test crate uses its own subset
+#![allow(dead_code)] // not every helper is used
 
 use std::path::{Path, PathBuf};
 use vdyn::integrate::{Interval, Observer, Sample};
