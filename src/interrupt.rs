@@ -24,7 +24,9 @@ fn flag() -> &'static Arc<AtomicUsize> {
 /// SIGINT (Ctrl-C pressed again) takes the default action, ending the process at once, for a
 /// user who does not want to wait for the clean stop; repeated SIGTERMs do not, since job
 /// runners send several before their SIGKILL (GNU parallel's default `--termseq`). Only for
-/// work that polls [`check`]: elsewhere the default action is the right one.
+/// work that polls [`check`]: elsewhere the default action is the right one. Part of the
+/// `cli` feature (it needs signal-hook).
+#[cfg(feature = "cli")]
 pub fn install() -> std::io::Result<()> {
     #[cfg(unix)]
     {

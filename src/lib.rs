@@ -41,6 +41,7 @@ pub mod analysis;
 pub mod comfort;
 pub mod curve;
 pub mod error;
+#[cfg(feature = "figures")]
 pub mod figures;
 pub mod integrate;
 pub mod interrupt;

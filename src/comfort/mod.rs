@@ -34,6 +34,7 @@ pub use signal::{
     CsvEvaluation, CsvSignal, Resampling, MIN_DURATION_S, STEP_TOLERANCE, TIME_COLUMN,
 };
 // The seat figures resample a history the way `vdyn comfort` resamples a file.
+#[cfg(feature = "figures")] // the seat figures resample as the metrics do
 pub(crate) use signal::Resampler;
 pub use weighting::{
     analog_magnitude, check_rate, Params, Weighting, WeightingFilter, MIN_RATE_HZ,

@@ -10,6 +10,7 @@
 
 pub mod iri;
 pub mod iso8608;
+#[cfg(feature = "figures")]
 pub mod plot;
 pub mod psd;
 
