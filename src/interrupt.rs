@@ -43,6 +43,19 @@ pub fn install() -> std::io::Result<()> {
     Ok(())
 }
 
+/// Stop the work under way as a signal would (an embedder's cancel button, a Python
+/// `KeyboardInterrupt`): the next [`check`] fails with [`Error::Interrupted`] naming `signal`
+/// (`libc::SIGINT`, say). Process-wide, like the signals: every run and sweep of the process
+/// stops. [`reset`] clears it for the next call.
+pub fn request(signal: i32) {
+    flag().store(signal.max(1) as usize, Ordering::Relaxed);
+}
+
+/// Clear a signal received or a [`request`]: work started after this runs to its end again.
+pub fn reset() {
+    flag().store(0, Ordering::Relaxed);
+}
+
 /// The signal received, if any.
 pub fn received() -> Option<i32> {
     match flag().load(Ordering::Relaxed) {

@@ -38,6 +38,7 @@
 //! ```
 
 pub mod analysis;
+pub mod api;
 pub mod comfort;
 pub mod curve;
 pub mod error;
@@ -54,6 +55,10 @@ pub mod sim;
 pub mod sweep;
 pub(crate) mod table;
 
+pub use api::{
+    run, sweep, sweep_with_progress, HistoryColumns, RunOptions, RunOutput, SweepOptions,
+    SweepOutput,
+};
 pub use curve::{Curve, Element};
 pub use error::{Error, Result};
 pub use metrics::{Summary, SummaryBuilder};

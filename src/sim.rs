@@ -296,7 +296,7 @@ impl Simulation {
 
     /// Run with the summary (and the comfort of the seat points, if any) and `history` on its
     /// grid; return the summary and the final state.
-    fn run_observed(
+    pub(crate) fn run_observed(
         &self,
         history: Option<(OutputGrid, &mut dyn GridObserver)>,
     ) -> Result<(Summary, State)> {

@@ -6,6 +6,7 @@ mod common;
 
 mod adaptive;
 mod analysis;
+mod api;
 mod cli;
 mod comfort;
 mod contact;

@@ -337,6 +337,21 @@ impl<W: Write + Send + 'static> GridObserver for HistoryWriter<W> {
     #[inline]
     fn sample(&mut self, sample: &Sample) -> Result<()> {
         self.layout.fill(sample, &mut self.values);
+        self.append_values()
+    }
+}
+
+impl<W: Write + Send + 'static> HistoryWriter<W> {
+    /// Append one row of values already laid out in the writer's columns (a history kept in
+    /// memory, [`crate::HistoryColumns`], written out later); `values` has one per column.
+    pub fn push_row(&mut self, values: &[f64]) -> Result<()> {
+        debug_assert_eq!(values.len(), self.values.len());
+        self.values.copy_from_slice(values);
+        self.append_values()
+    }
+
+    #[inline]
+    fn append_values(&mut self) -> Result<()> {
         for v in &self.values {
             self.block.extend_from_slice(&v.to_le_bytes());
         }

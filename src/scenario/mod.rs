@@ -288,6 +288,12 @@ impl Scenario {
         Scenario::from_toml(&text, path, dir)
     }
 
+    /// Validate scenario `text` given in memory; relative paths (curve and profile files)
+    /// resolve against `base_dir`, and messages name it `<string>`.
+    pub fn from_toml_str(text: &str, base_dir: &Path) -> Result<Scenario> {
+        Scenario::from_toml(text, Path::new("<string>"), base_dir)
+    }
+
     /// Validate scenario `text`; `file` names it in messages (and gives the default name),
     /// relative paths resolve against `dir`.
     pub fn from_toml(text: &str, file: &Path, dir: &Path) -> Result<Scenario> {

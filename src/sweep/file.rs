@@ -76,6 +76,47 @@ pub fn csv_header(axes: &[Axis], corner_columns: &[String]) -> Vec<String> {
     h
 }
 
+/// The per-wheel and per-seat columns of a sweep of `base` (`sweep.csv`'s last columns, the
+/// header's `corner_columns`): road holding and travel of each wheel, then each seat's
+/// comfort.
+pub fn corner_columns(base: &crate::Scenario) -> Vec<String> {
+    let mut c = crate::metrics::flat_names(base.vehicle.tire_contact);
+    c.extend(crate::metrics::Comfort::flat_names(&base.comfort_points));
+    c
+}
+
+/// A `sweep.csv` table built in memory: [`csv_header`], then a row per [`CsvTable::push`].
+pub struct CsvTable {
+    w: csv::Writer<Vec<u8>>,
+    corner_columns: Vec<String>,
+    fmt: zmij::Buffer,
+}
+
+impl CsvTable {
+    /// The table of a sweep over `axes` with these corner columns, header written.
+    pub fn new(axes: &[Axis], corner_columns: &[String]) -> CsvTable {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        // Writing into memory cannot fail.
+        let _ = w.write_record(csv_header(axes, corner_columns));
+        CsvTable {
+            w,
+            corner_columns: corner_columns.to_vec(),
+            fmt: zmij::Buffer::new(),
+        }
+    }
+
+    /// Append one case's row.
+    pub fn push(&mut self, r: &CaseResult) {
+        let _ = write_csv_row(&mut self.w, r, &self.corner_columns, &mut self.fmt);
+    }
+
+    /// The table's text.
+    pub fn finish(self) -> String {
+        let bytes = self.w.into_inner().unwrap_or_default();
+        String::from_utf8(bytes).unwrap_or_default()
+    }
+}
+
 /// Write one `sweep.csv` row, in the columns of [`csv_header`].
 fn write_csv_row<W: Write>(
     w: &mut csv::Writer<W>,

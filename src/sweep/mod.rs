@@ -22,9 +22,9 @@ mod run;
 mod tally;
 
 pub use file::{
-    csv_header, shard_file_name, shard_file_pattern, shard_of_file_name, CaseReader, Completion,
-    InputFile, SweepFile, SweepHeader, SweepWriter, CSV_NAME, JSON_NAME, VERSION, WARNINGS_COLUMN,
-    WARNING_KINDS_COLUMN,
+    corner_columns, csv_header, shard_file_name, shard_file_pattern, shard_of_file_name,
+    CaseReader, Completion, CsvTable, InputFile, SweepFile, SweepHeader, SweepWriter, CSV_NAME,
+    JSON_NAME, VERSION, WARNINGS_COLUMN, WARNING_KINDS_COLUMN,
 };
 pub use merge::{merge, Merged};
 pub use plan::{

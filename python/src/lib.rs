@@ -1,0 +1,349 @@
+//! `vdyn._native`: the Rust side of the Python module. The Python package (`vdyn/__init__.py`)
+//! wraps it: it turns paths, TOML strings and dicts into the text this module takes, and the
+//! columns and tables it returns into NumPy arrays and pandas DataFrames.
+//!
+//! The work runs on a thread of its own while the calling thread, without the GIL, waits for
+//! it and looks for Python signals every 50 ms: Ctrl-C stops the run or sweep at its next check
+//! ([`vdyn::interrupt::request`]) and raises `KeyboardInterrupt`.
+
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyBytes;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::mpsc;
+use std::time::Duration;
+use vdyn::output::HistoryFormat;
+use vdyn::scenario::ScenarioSource;
+use vdyn::sweep::{parse_values, Axis, AxisKind, Param, Shard, Sweep};
+use vdyn::{RunOptions, RunOutput, SweepOptions};
+
+create_exception!(
+    _native,
+    ScenarioError,
+    PyValueError,
+    "Bad input: the scenario, a key set on it or an argument (the command line exits 2)."
+);
+create_exception!(
+    _native,
+    SimulationError,
+    PyRuntimeError,
+    "A valid input whose run failed: it diverged, or a file could not be written (the command \
+     line exits 1)."
+);
+
+/// The Python exception of a vdyn error, with the message the command line prints.
+fn py_err(e: vdyn::Error) -> PyErr {
+    let message = e.to_string();
+    if e.is_input() {
+        ScenarioError::new_err(message)
+    } else {
+        SimulationError::new_err(message)
+    }
+}
+
+/// A JSON value (as Python's `json.dumps` wrote it) as a TOML value; `null` has none.
+fn toml_value(key: &str, v: &serde_json::Value) -> Result<toml::Value, String> {
+    use serde_json::Value as J;
+    Ok(match v {
+        J::Null => return Err(format!("{key}: None is not a TOML value")),
+        J::Bool(b) => toml::Value::Boolean(*b),
+        J::Number(n) => match n.as_i64() {
+            Some(i) => toml::Value::Integer(i),
+            None => toml::Value::Float(n.as_f64().unwrap_or(f64::NAN)),
+        },
+        J::String(s) => toml::Value::String(s.clone()),
+        J::Array(a) => toml::Value::Array(
+            a.iter()
+                .enumerate()
+                .map(|(i, v)| toml_value(&format!("{key}[{i}]"), v))
+                .collect::<Result<_, _>>()?,
+        ),
+        J::Object(o) => {
+            let mut t = toml::Table::new();
+            for (k, v) in o {
+                let sub = if key.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{key}.{k}")
+                };
+                t.insert(k.clone(), toml_value(&sub, v)?);
+            }
+            toml::Value::Table(t)
+        }
+    })
+}
+
+/// A scenario given as a dict (its JSON) as TOML text.
+#[pyfunction]
+fn toml_of_json(json: &str) -> PyResult<String> {
+    let v: serde_json::Value =
+        serde_json::from_str(json).map_err(|e| ScenarioError::new_err(e.to_string()))?;
+    match toml_value("", &v).map_err(ScenarioError::new_err)? {
+        toml::Value::Table(t) => {
+            toml::to_string(&t).map_err(|e| ScenarioError::new_err(e.to_string()))
+        }
+        _ => Err(ScenarioError::new_err(
+            "a scenario dict must map section names to tables",
+        )),
+    }
+}
+
+/// The scenario `text` (named `file` in messages, relative paths against `dir`) with the keys
+/// of `set` (a JSON object of key to value) set on it.
+fn source(text: &str, file: &str, dir: &str, set: Option<&str>) -> PyResult<ScenarioSource> {
+    let mut source =
+        ScenarioSource::new(text.to_string(), Path::new(file), Path::new(dir)).map_err(py_err)?;
+    if let Some(set) = set {
+        let keys: serde_json::Map<String, serde_json::Value> =
+            serde_json::from_str(set).map_err(|e| ScenarioError::new_err(e.to_string()))?;
+        for (key, v) in &keys {
+            let value = toml_value(key, v).map_err(ScenarioError::new_err)?;
+            source.set(key, value).map_err(py_err)?;
+        }
+    }
+    Ok(source)
+}
+
+/// Run `work` on a thread of its own, the GIL released, checking for Python signals meanwhile;
+/// `tick` is called on the waiting thread, with the GIL, at each check (a progress line).
+fn cancellable<T: Send>(
+    py: Python<'_>,
+    work: impl FnOnce() -> vdyn::Result<T> + Send,
+    tick: &dyn Fn(Python<'_>),
+) -> PyResult<T> {
+    vdyn::interrupt::reset();
+    std::thread::scope(|scope| {
+        let (tx, rx) = mpsc::channel();
+        scope.spawn(move || {
+            let _ = tx.send(work());
+        });
+        // Only this thread receives; the mutex makes the receiver shareable with `detach`.
+        let rx = std::sync::Mutex::new(rx);
+        let recv = |timeout: Option<Duration>| {
+            let rx = rx.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+            match timeout {
+                Some(t) => rx.recv_timeout(t),
+                None => rx.recv().map_err(|_| mpsc::RecvTimeoutError::Disconnected),
+            }
+        };
+        loop {
+            let got = py.detach(|| recv(Some(Duration::from_millis(50))));
+            match got {
+                Ok(result) => return result.map_err(py_err),
+                Err(mpsc::RecvTimeoutError::Disconnected) => {
+                    return Err(SimulationError::new_err(
+                        "the run's thread ended without a result",
+                    ))
+                }
+                Err(mpsc::RecvTimeoutError::Timeout) => {}
+            }
+            tick(py);
+            if let Err(e) = py.check_signals() {
+                // Stop the work at its next check and wait for it: nothing runs on after the
+                // exception is raised.
+                vdyn::interrupt::request(2);
+                let _ = py.detach(|| recv(None));
+                vdyn::interrupt::reset();
+                return Err(e);
+            }
+        }
+    })
+}
+
+/// A run's results, kept in Rust until asked for.
+#[pyclass(module = "vdyn._native", frozen)]
+struct NativeRun {
+    out: RunOutput,
+    format: HistoryFormat,
+}
+
+#[pymethods]
+impl NativeRun {
+    /// The summary as `summary.json` holds it.
+    fn summary_json(&self) -> PyResult<String> {
+        serde_json::to_string(&self.out.summary)
+            .map_err(|e| SimulationError::new_err(e.to_string()))
+    }
+
+    /// The warnings as `summary.json`'s `warnings` holds them.
+    fn warnings_json(&self) -> PyResult<String> {
+        serde_json::to_string(&self.out.warnings)
+            .map_err(|e| SimulationError::new_err(e.to_string()))
+    }
+
+    /// The history's column names, `[]` when the run kept none.
+    fn history_names(&self) -> Vec<String> {
+        self.out
+            .history
+            .as_ref()
+            .map_or_else(Vec::new, |h| h.names().to_vec())
+    }
+
+    /// Column `j` of the history as little-endian f64 bytes (NumPy reads them without a copy
+    /// per value).
+    fn history_column<'py>(&self, py: Python<'py>, j: usize) -> PyResult<Bound<'py, PyBytes>> {
+        let h = self
+            .out
+            .history
+            .as_ref()
+            .ok_or_else(|| SimulationError::new_err("this run kept no history"))?;
+        let c = h
+            .columns()
+            .get(j)
+            .ok_or_else(|| PyValueError::new_err(format!("no history column {j}")))?;
+        let mut bytes = Vec::with_capacity(8 * c.len());
+        for v in c {
+            bytes.extend_from_slice(&v.to_le_bytes());
+        }
+        Ok(PyBytes::new(py, &bytes))
+    }
+
+    /// Write the files `vdyn run` writes into `dir`, with the history in `history_format`
+    /// (`csv` or `npy`; the scenario's by default).
+    #[pyo3(signature = (dir, history_format=None))]
+    fn to_dir(&self, py: Python<'_>, dir: PathBuf, history_format: Option<&str>) -> PyResult<()> {
+        let format = match history_format {
+            None => self.format,
+            Some(f) => f.parse().map_err(ScenarioError::new_err)?,
+        };
+        cancellable(py, || self.out.write_dir(&dir, format), &|_| {})
+    }
+}
+
+/// Run scenario `text` in memory (see the Python `vdyn.run`).
+#[pyfunction]
+#[pyo3(signature = (text, file, dir, set=None, history=true))]
+fn run(
+    py: Python<'_>,
+    text: &str,
+    file: &str,
+    dir: &str,
+    set: Option<&str>,
+    history: bool,
+) -> PyResult<NativeRun> {
+    let scenario = source(text, file, dir, set)?.scenario().map_err(py_err)?;
+    let format = scenario.run.history_format;
+    let out = cancellable(
+        py,
+        || vdyn::run(&scenario, &RunOptions { history }),
+        &|_| {},
+    )?;
+    Ok(NativeRun { out, format })
+}
+
+/// The `sweep.csv` text of a sweep of scenario `text` over `axes`, a JSON list of `[name,
+/// values]` pairs: a scenario key or a factor (`stiffness`, `damping`, `front_stiffness`, ...)
+/// and a list of numbers or a range text (`"0.7..1.3"`, step `step`).
+#[pyfunction]
+#[pyo3(signature = (text, file, dir, axes, set=None, jobs=None, step=0.1, progress=None))]
+#[allow(clippy::too_many_arguments)]
+fn sweep(
+    py: Python<'_>,
+    text: &str,
+    file: &str,
+    dir: &str,
+    axes: &str,
+    set: Option<&str>,
+    jobs: Option<usize>,
+    step: f64,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<String> {
+    let source = source(text, file, dir, set)?;
+    let base = source.scenario().map_err(py_err)?;
+    let given: Vec<(String, serde_json::Value)> =
+        serde_json::from_str(axes).map_err(|e| ScenarioError::new_err(e.to_string()))?;
+    let mut keys = Vec::new();
+    let mut factors = Vec::new();
+    for (name, values) in given {
+        let values = match &values {
+            serde_json::Value::String(range) => parse_values(range, step)
+                .map_err(|e| ScenarioError::new_err(format!("{name}: {e}")))?,
+            serde_json::Value::Array(a) => a
+                .iter()
+                .map(|v| {
+                    v.as_f64().filter(|x| x.is_finite()).ok_or_else(|| {
+                        ScenarioError::new_err(format!("{name}: {v} is not a finite number"))
+                    })
+                })
+                .collect::<PyResult<Vec<f64>>>()?,
+            serde_json::Value::Number(n) => vec![n.as_f64().unwrap_or(f64::NAN)],
+            other => {
+                return Err(ScenarioError::new_err(format!(
+                    "{name}: expected a number, a list of numbers or a range text such as \
+                     \"0.7..1.3\", got {other}"
+                )))
+            }
+        };
+        match AxisKind::ALL.into_iter().find(|k| k.name() == name) {
+            Some(kind) => factors.push(Axis::factor(kind, values)),
+            None if name.contains('.') => keys.push(Axis::key(name, values)),
+            None => {
+                let names: Vec<&str> = AxisKind::ALL.iter().map(|k| k.name()).collect();
+                return Err(ScenarioError::new_err(format!(
+                    "{name}: not a sweep axis: expected a scenario key (`run.speed_kmh`) or one \
+                     of {}",
+                    names.join(", ")
+                )));
+            }
+        }
+    }
+    // Key axes first, then the factors in their fixed order, as `vdyn sweep` orders them.
+    factors.sort_by_key(|a| match a.param {
+        Param::Factor(kind) => AxisKind::ALL.iter().position(|k| *k == kind),
+        Param::Key(_) => None,
+    });
+    keys.extend(factors);
+    if keys.is_empty() {
+        return Err(ScenarioError::new_err(
+            "no sweep axis given: set a key to a list of values, or give stiffness, damping, ...",
+        ));
+    }
+    let total = vdyn::sweep::case_count(&keys).map_err(|e| ScenarioError::new_err(e.0))?;
+    let plan = Sweep {
+        base,
+        source: Some(std::sync::Arc::new(source)),
+        axes: keys,
+        shard: Shard::ALL,
+        histories: None,
+    };
+    let options = SweepOptions {
+        jobs: match jobs {
+            Some(0) => return Err(ScenarioError::new_err("jobs must be at least 1")),
+            Some(n) => n.min(vdyn::sweep::MAX_JOBS),
+            None => SweepOptions::default().jobs,
+        },
+    };
+    let done = AtomicUsize::new(0);
+    let out = cancellable(
+        py,
+        || {
+            vdyn::sweep_with_progress(&plan, &options, &|| {
+                done.fetch_add(1, Ordering::Relaxed);
+            })
+        },
+        &|py| {
+            if let Some(p) = &progress {
+                let _ = p.call1(py, (done.load(Ordering::Relaxed), total));
+            }
+        },
+    )?;
+    if let Some(p) = &progress {
+        p.call1(py, (out.outcome.done, total))?;
+    }
+    Ok(out.csv)
+}
+
+/// The Rust side of `vdyn`.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
+    m.add("SimulationError", m.py().get_type::<SimulationError>())?;
+    m.add("__version__", vdyn::sweep::VERSION)?;
+    m.add_class::<NativeRun>()?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(toml_of_json, m)?)?;
+    Ok(())
+}
