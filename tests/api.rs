@@ -7,6 +7,17 @@ use vdyn::output::HistoryFormat;
 use vdyn::sweep::{Axis, AxisKind, Shard, Sweep};
 use vdyn::{RunOptions, Scenario, SweepOptions};
 
+/// The names of the files in `dir` (not the hidden lock file), sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.starts_with('.'))
+        .collect();
+    names.sort();
+    names
+}
+
 /// Every shipped scenario run in memory and written out gives the files of `vdyn run`, byte
 /// for byte; the history kept in memory holds the values `history.csv` holds.
 #[test]
@@ -24,19 +35,8 @@ fn a_run_in_memory_writes_the_files_of_vdyn_run() {
         let dir = tmp.path().join("api").join(&name);
         out.write_dir(&dir, HistoryFormat::Csv).unwrap();
         let cli = tmp.path().join("cli").join(&name);
-        let mut files: Vec<String> = std::fs::read_dir(&cli)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .filter(|n| !n.starts_with('.'))
-            .collect();
-        files.sort();
-        let mut written: Vec<String> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .filter(|n| !n.starts_with('.'))
-            .collect();
-        written.sort();
-        assert_eq!(written, files, "{name}");
+        let files = listing(&cli);
+        assert_eq!(listing(&dir), files, "{name}");
         for f in &files {
             assert!(
                 std::fs::read(cli.join(f)).unwrap() == std::fs::read(dir.join(f)).unwrap(),

@@ -33,17 +33,6 @@ __all__ = ["run", "sweep", "Run", "ScenarioError", "SimulationError", "__version
 
 Scenario = Union[str, "os.PathLike[str]", Mapping[str, Any]]
 
-#: The factor axes of a sweep: each multiplies the springs' or dampers' forces.
-FACTORS = (
-    "stiffness",
-    "damping",
-    "front_stiffness",
-    "rear_stiffness",
-    "front_damping",
-    "rear_damping",
-)
-
-
 def _source(scenario: Scenario) -> "tuple[str, str, str]":
     """The TOML text of ``scenario``, the name messages give it, and the folder its relative
     paths (curve files) resolve against."""
