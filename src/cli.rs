@@ -145,6 +145,12 @@ pub struct PlotSweepArgs {
     /// Output directory (default: the sweep directory).
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,
+    /// A sweep.csv column to draw against the first axis in sweep_metrics, one panel each;
+    /// `*` stands for the wheel or corner index (wheels.*.dynamic_load_coefficient: one line
+    /// per wheel); repeatable. Default: each seat's comfort.<point>.av, the largest dynamic
+    /// load coefficient and the largest suspension travel, those the sweep has.
+    #[arg(long = "metric", value_name = "NAME", action = ArgAction::Append)]
+    pub metrics: Vec<String>,
 }
 
 #[derive(Debug, Args)]
@@ -276,9 +282,13 @@ pub struct SweepArgs {
     #[arg(long)]
     pub deny_warnings: bool,
     /// Also draw amplitude vs the first axis (whole sweeps with 1 or 2 axes; with 2, heat maps
-    /// too).
+    /// too) and the sweep's metrics (sweep_metrics; see `vdyn plot sweep --metric`).
     #[arg(long)]
     pub plot: bool,
+    /// With --plot: a sweep.csv column for sweep_metrics (as `vdyn plot sweep --metric`);
+    /// repeatable.
+    #[arg(long = "metric", value_name = "NAME", action = ArgAction::Append, requires = "plot")]
+    pub metrics: Vec<String>,
     /// Finish an interrupted sweep: with the same arguments, run only the cases missing from
     /// the sweep (or shard) file in DIR; the files end as an uninterrupted run's. Without such a
     /// file, every case runs.

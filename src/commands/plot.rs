@@ -11,18 +11,32 @@ use vdyn::{sweep, Scenario};
 /// The stems of the figures drawn from a sweep's files into its directory (`vdyn plot sweep`
 /// and `sweep --plot`, `vdyn plot tradeoff`): they describe that sweep, and a new sweep there
 /// removes them (these names only).
-pub const SWEEP_FIGURES: [&str; 3] = ["sweep_amplitudes", "sweep_heatmap", "tradeoff"];
+pub const SWEEP_FIGURES: [&str; 4] = [
+    "sweep_amplitudes",
+    "sweep_heatmap",
+    figures::sweep::METRICS_STEM,
+    "tradeoff",
+];
 
 /// Whether `stem` is one of [`SWEEP_FIGURES`].
 pub fn is_sweep_figure(stem: &str) -> bool {
     SWEEP_FIGURES.contains(&stem)
 }
 
-/// Draw the amplitude figure of the sweep in `dir` into `out`.
-pub fn sweep_dir(dir: &Path, out: &Path) -> Result<()> {
+/// Draw the figures of the sweep in `dir` into `out`: its amplitudes (and heat maps), and the
+/// `metrics` (`--metric` names; none: the default ones) of its `sweep.csv`. A sweep file
+/// without its `sweep.csv` (a hand-made one) draws the amplitudes only, unless metrics were
+/// asked for.
+pub fn sweep_dir(dir: &Path, out: &Path, metrics: &[String]) -> Result<()> {
     let sweep = SweepResults::read(&dir.join("sweep.json"))?;
+    let csv = dir.join(figures::tradeoff::SWEEP_CSV);
+    let table = if csv.exists() || !metrics.is_empty() {
+        Some(SweepTable::read_any(dir)?)
+    } else {
+        None
+    };
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    figures::sweep_figure(&sweep, out)?;
+    figures::sweep_figure(&sweep, table.as_ref(), metrics, out)?;
     Ok(())
 }
 
@@ -75,7 +89,7 @@ pub fn run(cmd: &PlotCommand) -> Result<ExitCode> {
         }
         PlotCommand::Sweep(a) => {
             let out = a.output.clone().unwrap_or_else(|| a.dir.clone());
-            sweep_dir(&a.dir, &out)?;
+            sweep_dir(&a.dir, &out, &a.metrics)?;
             out
         }
         PlotCommand::Tradeoff(a) => {

@@ -252,7 +252,7 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
         );
     }
     if args.plot && !sharded {
-        super::plot::sweep_dir(&args.output, &args.output)?;
+        super::plot::sweep_dir(&args.output, &args.output, &args.metrics)?;
     }
     if !args.quiet {
         super::print_warning_kinds(&sw.axes, &warnings);

@@ -4,6 +4,7 @@
 
 use super::panel;
 use super::plot::{draw, draw_heat, Figure, HeatFigure, HeatPanel, Series};
+use super::tradeoff::{is_comfort_total, unit_of, Measure, SweepTable};
 use crate::error::{Error, Result};
 use crate::model::DOF_NAMES;
 use crate::sweep::{Axis, CaseReader, CaseResult, Param, Shard, SweepFile};
@@ -135,23 +136,368 @@ impl SweepResults {
     }
 }
 
+/// The stem of the figure of the sweep's metrics ([`metrics_figure`]).
+pub const METRICS_STEM: &str = "sweep_metrics";
+
 /// Draw [`amplitude_figure`] into `dir/sweep_amplitudes.png` and `.svg`; with two axes also
-/// [`heat_figure`] into `dir/sweep_heatmap.png` and `.svg`.
-pub fn sweep_figure(sweep: &SweepResults, dir: &Path) -> Result<Vec<PathBuf>> {
+/// [`heat_figure`] into `dir/sweep_heatmap.png` and `.svg`; and, when `table` (the sweep's
+/// `sweep.csv`) has what [`metrics_figure`] draws, that figure into `dir/sweep_metrics.png`
+/// and `.svg`. `metrics` are the `--metric` names (none: the default panels).
+pub fn sweep_figure(
+    sweep: &SweepResults,
+    table: Option<&SweepTable>,
+    metrics: &[String],
+    dir: &Path,
+) -> Result<Vec<PathBuf>> {
+    // A bad `--metric` is refused before any figure is written.
+    let metrics_fig = match table {
+        Some(t) => metrics_figure(sweep, t, metrics)?,
+        None => None,
+    };
     let mut out = draw(&amplitude_figure(sweep), &dir.join("sweep_amplitudes"))?;
     if let Some(heat) = heat_figure(sweep) {
         out.extend(draw_heat(&heat, &dir.join("sweep_heatmap"))?);
     }
+    if let Some(fig) = metrics_fig {
+        out.extend(draw(&fig, &dir.join(METRICS_STEM))?);
+    }
     Ok(out)
 }
 
+/// The units of the numeric scenario keys a sweep's `--set` takes, as docs/scenarios.md gives
+/// them. The keys of `[vehicle.front]` are listed once for both axles (`vehicle.<axle>.`).
+/// A key whose name spells its unit (`run.speed_kmh`) is not listed: its name says it.
+const KEY_UNITS: [(&str, &str); 37] = [
+    ("vehicle.sprung_mass", "kg"),
+    ("vehicle.cg_to_front", "m"),
+    ("vehicle.cg_to_rear", "m"),
+    ("vehicle.track", "m"),
+    ("vehicle.height", "m"),
+    ("vehicle.roll_inertia", "kg m^2"),
+    ("vehicle.pitch_inertia", "kg m^2"),
+    ("vehicle.gravity", "m/s^2"),
+    ("vehicle.<axle>.unsprung_mass", "kg"),
+    ("vehicle.<axle>.tire_stiffness", "N/m"),
+    ("vehicle.<axle>.tire_damping", "N s/m"),
+    ("vehicle.<axle>.spring", "N/m"),
+    ("vehicle.<axle>.damper", "N s/m"),
+    ("vehicle.<axle>.bump_stop.at", "m"),
+    ("vehicle.<axle>.rebound_stop.at", "m"),
+    ("vehicle.<axle>.tire_radius", "m"),
+    ("model.stiffness_factor", "-"),
+    ("model.damping_factor", "-"),
+    ("road.start", "m"),
+    ("road.right_offset", "m"),
+    ("road.length", "m"),
+    ("road.height", "m"),
+    ("road.depth", "m"),
+    ("road.stone_width", "m"),
+    ("road.gap", "m"),
+    ("road.amplitude", "m"),
+    ("road.wavelength", "m"),
+    ("road.cycles", "-"),
+    ("road.gd_n0", "m^3"),
+    ("road.waviness", "-"),
+    ("road.n_min", "cycles/m"),
+    ("road.n_max", "cycles/m"),
+    ("road.spacing", "m"),
+    ("run.duration", "s"),
+    ("run.settle", "s"),
+    ("run.step", "s"),
+    ("run.output_step", "s"),
+];
+
+/// The unit of a numeric scenario key (see [`KEY_UNITS`]), if it has one listed.
+pub fn key_unit(key: &str) -> Option<&'static str> {
+    let generic = ["vehicle.front.", "vehicle.rear."]
+        .iter()
+        .find_map(|p| key.strip_prefix(p))
+        .map(|rest| format!("vehicle.<axle>.{rest}"));
+    let key = generic.as_deref().unwrap_or(key);
+    KEY_UNITS.iter().find(|(k, _)| *k == key).map(|(_, u)| *u)
+}
+
 /// The label of an axis of the figures: a factor is dimensionless; a key is labelled by
-/// itself (its unit is in its name or in docs/scenarios.md).
-fn axis_label(axis: &Axis) -> String {
+/// itself with its unit where [`key_unit`] knows it (`vehicle.sprung_mass (kg)`).
+pub fn axis_label(axis: &Axis) -> String {
     match &axis.param {
         Param::Factor(kind) => format!("{} factor (-)", kind.name()),
-        Param::Key(key) => key.clone(),
+        Param::Key(key) => match key_unit(key) {
+            Some(unit) => format!("{key} ({unit})"),
+            None => key.clone(),
+        },
     }
+}
+
+/// What one panel of the metrics figure draws: one or more `sweep.csv` columns, each a line
+/// (`largest` false), or the largest of them in each case, one line (`largest` true).
+#[derive(Debug, Clone)]
+struct MetricPanel {
+    y_label: String,
+    /// (legend entry, columns): a line per entry, the largest of its columns in each case.
+    lines: Vec<(String, Vec<String>)>,
+}
+
+/// The columns of `names` that `pattern` names: itself, or with `*` standing for one
+/// dotted part (the wheel or corner index of `wheels.*.dynamic_load_coefficient`), each
+/// with what `*` stood for.
+fn matching_columns<'a>(names: &'a [String], pattern: &str) -> Vec<(&'a str, String)> {
+    let parts: Vec<&str> = pattern.split('.').collect();
+    names
+        .iter()
+        .filter_map(|n| {
+            let cols: Vec<&str> = n.split('.').collect();
+            if cols.len() != parts.len() {
+                return None;
+            }
+            let mut star = Vec::new();
+            for (p, c) in parts.iter().zip(&cols) {
+                if *p == "*" {
+                    if c.is_empty() {
+                        return None;
+                    }
+                    star.push(*c);
+                } else if p != c {
+                    return None;
+                }
+            }
+            Some((n.as_str(), star.join(".")))
+        })
+        .collect()
+}
+
+/// The legend entry of a wheel or corner index (`wheel 3 (front right)`), or the index itself.
+fn index_label(index: &str) -> String {
+    let wheel = index
+        .parse::<usize>()
+        .ok()
+        .and_then(|i| crate::metrics::WHEEL_NAMES.get(i.checked_sub(1)?));
+    match wheel {
+        Some(name) => format!("wheel {index} ({})", name.replace('_', " ")),
+        None => index.to_string(),
+    }
+}
+
+/// The columns with a number in some successful case that are like `metric`, for a message
+/// about an unknown metric: those sharing its first or its last dotted part (or every numeric
+/// column when none does), with `*` written where `metric` has it (`wheels.*.min_load_n`
+/// once for the four wheels).
+fn similar_columns(table: &SweepTable, metric: &str) -> Vec<String> {
+    let parts: Vec<&str> = metric.split('.').collect();
+    let starred = |c: &str| -> String {
+        let cols: Vec<&str> = c.split('.').collect();
+        if cols.len() != parts.len() {
+            return c.to_string();
+        }
+        cols.iter()
+            .zip(&parts)
+            .map(|(c, p)| if *p == "*" { "*" } else { c })
+            .collect::<Vec<_>>()
+            .join(".")
+    };
+    let numeric: Vec<&str> = table
+        .names()
+        .iter()
+        .map(String::as_str)
+        .filter(|c| has_number(table, c))
+        .collect();
+    let first = parts.first().copied().unwrap_or_default();
+    let last = parts.last().copied().unwrap_or_default();
+    let close: Vec<&str> = numeric
+        .iter()
+        .copied()
+        .filter(|c| {
+            (first != "*" && c.split('.').next() == Some(first))
+                || (last != "*" && c.rsplit('.').next() == Some(last))
+        })
+        .collect();
+    let mut out: Vec<String> = Vec::new();
+    for c in if close.is_empty() { numeric } else { close } {
+        let s = starred(c);
+        if !out.contains(&s) {
+            out.push(s);
+        }
+    }
+    out
+}
+
+/// Whether `column` has a number in some successful case.
+fn has_number(table: &SweepTable, column: &str) -> bool {
+    table
+        .cells(column)
+        .is_some_and(|c| c.iter().any(Option::is_some))
+}
+
+/// The panels of the metrics figure: one per `--metric` (a pattern with `*` gives one line
+/// per matching column), or by default, those present of: each seat point's total vibration
+/// value `comfort.<point>.av`, the largest `dynamic_load_coefficient` of the wheels, and the
+/// largest suspension travel from static (compression or extension) of the corners. An
+/// unknown metric, or one with no number in any successful case, is [`Error::Invalid`] naming
+/// `sweep.csv` and the metric, with the columns like it.
+fn metric_panels(table: &SweepTable, metrics: &[String]) -> Result<Vec<MetricPanel>> {
+    let names = table.names();
+    if metrics.is_empty() {
+        let mut panels: Vec<MetricPanel> = names
+            .iter()
+            .filter(|c| is_comfort_total(c) && has_number(table, c))
+            .map(|c| MetricPanel {
+                y_label: Measure::Column(c.clone()).label(),
+                lines: vec![(c.clone(), vec![c.clone()])],
+            })
+            .collect();
+        let largest = |patterns: &[&str], label: &str| {
+            let cols: Vec<String> = patterns
+                .iter()
+                .flat_map(|p| matching_columns(names, p))
+                .map(|(c, _)| c.to_string())
+                .filter(|c| has_number(table, c))
+                .collect();
+            (!cols.is_empty()).then(|| MetricPanel {
+                y_label: label.to_string(),
+                lines: vec![(label.to_string(), cols)],
+            })
+        };
+        panels.extend(largest(
+            &["wheels.*.dynamic_load_coefficient"],
+            "largest dynamic load coefficient (-)",
+        ));
+        panels.extend(largest(
+            &["travel.*.max_compression_m", "travel.*.max_extension_m"],
+            "largest suspension travel from static (m)",
+        ));
+        return Ok(panels);
+    }
+    metrics
+        .iter()
+        .map(|m| {
+            let found: Vec<(&str, String)> = matching_columns(names, m)
+                .into_iter()
+                .filter(|(c, _)| has_number(table, c))
+                .collect();
+            if found.is_empty() {
+                let what = if matching_columns(names, m).is_empty() {
+                    "no sweep.csv column matches it"
+                } else {
+                    "its columns have no number in any successful case"
+                };
+                return Err(Error::Invalid {
+                    file: table.path().to_path_buf(),
+                    key: m.clone(),
+                    message: format!(
+                        "--metric: {what}; columns with numbers like it: {}",
+                        similar_columns(table, m).join(", ")
+                    ),
+                });
+            }
+            let unit =
+                unit_of(found[0].0).filter(|u| found.iter().all(|(c, _)| unit_of(c) == Some(*u)));
+            Ok(MetricPanel {
+                y_label: match unit {
+                    Some(u) => format!("{m} ({u})"),
+                    None => m.clone(),
+                },
+                lines: found
+                    .into_iter()
+                    .map(|(c, star)| {
+                        let name = if m.contains('*') {
+                            index_label(&star)
+                        } else {
+                            c.to_string()
+                        };
+                        (name, vec![c.to_string()])
+                    })
+                    .collect(),
+            })
+        })
+        .collect()
+}
+
+/// The study's measures against the first axis of the sweep, from its `sweep.csv` (`table`):
+/// one panel per `--metric` in `metrics`, or by default (see [`metric_panels`]) each seat
+/// point's comfort, the largest dynamic load coefficient and the largest suspension travel,
+/// those the table has. With two axes, one line per value of the second. Every panel's y axis
+/// reaches zero, so that a change of a few per cent shows as such. `None` when there is
+/// nothing to draw (no default column present and no `--metric`); a bad `--metric` is an
+/// error (see [`metric_panels`]).
+pub fn metrics_figure(
+    sweep: &SweepResults,
+    table: &SweepTable,
+    metrics: &[String],
+) -> Result<Option<Figure>> {
+    let panels = metric_panels(table, metrics)?;
+    if panels.is_empty() {
+        return Ok(None);
+    }
+    let first = &sweep.first;
+    let xs = table.cells(first.param.name()).unwrap_or_default();
+    let groups: Vec<(Option<String>, Option<f64>)> = match &sweep.second {
+        Some(b) => b
+            .values
+            .iter()
+            .map(|v| (Some(format!("{} = {v}", b.param.name())), Some(*v)))
+            .collect(),
+        None => vec![(None, None)],
+    };
+    let seconds = sweep
+        .second
+        .as_ref()
+        .and_then(|b| table.cells(b.param.name()))
+        .unwrap_or_default();
+    let columns: std::collections::HashMap<&str, Vec<Option<f64>>> = panels
+        .iter()
+        .flat_map(|p| p.lines.iter().flat_map(|(_, cs)| cs.iter()))
+        .filter_map(|c| Some((c.as_str(), table.cells(c)?)))
+        .collect();
+    let panels = panels
+        .iter()
+        .map(|p| {
+            let series = p
+                .lines
+                .iter()
+                .flat_map(|(name, cols)| {
+                    groups
+                        .iter()
+                        .map(|(glabel, gv)| {
+                            let label = match (glabel, p.lines.len()) {
+                                (Some(g), 1) => g.clone(),
+                                (Some(g), _) => format!("{name}, {g}"),
+                                (None, _) => name.clone(),
+                            };
+                            let points = (0..xs.len())
+                                .filter(|&r| {
+                                    gv.is_none_or(|v| seconds.get(r).copied().flatten() == Some(v))
+                                })
+                                .filter_map(|r| {
+                                    let x = xs[r]?;
+                                    let y = cols
+                                        .iter()
+                                        .filter_map(|c| {
+                                            columns.get(c.as_str())?.get(r).copied().flatten()
+                                        })
+                                        .reduce(f64::max)?;
+                                    Some((x, y))
+                                })
+                                .collect();
+                            Series::line(label, points)
+                        })
+                        .collect::<Vec<_>>()
+                })
+                .collect();
+            let mut panel = panel(&p.y_label, series);
+            panel.include_zero = true;
+            panel
+        })
+        .collect();
+    let what = match &first.param {
+        Param::Factor(kind) => format!("{} factor", kind.name()),
+        Param::Key(key) => key.clone(),
+    };
+    Ok(Some(Figure {
+        title: format!("{}: sweep metrics vs {what}", sweep.scenario),
+        x_label: axis_label(first),
+        log_x: false,
+        panels,
+    }))
 }
 
 /// With two axes, one heat map per DOF: its amplitude over the grid of the first axis (x) and
@@ -230,18 +576,17 @@ pub fn amplitude_figure(sweep: &SweepResults) -> Figure {
                     )
                 })
                 .collect();
-            panel(&format!("{dof} amplitude ({unit})"), series)
+            let mut panel = panel(&format!("{dof} amplitude ({unit})"), series);
+            // A change of a few per cent is not drawn as a full-height swing.
+            panel.include_zero = true;
+            panel
         })
         .collect();
-    // A factor is dimensionless; a key is labelled by itself (its unit is in its name or in
-    // docs/scenarios.md).
-    let (what, x_label) = match &first.param {
-        Param::Factor(kind) => (
-            format!("{} factor", kind.name()),
-            format!("{} factor (-)", kind.name()),
-        ),
-        Param::Key(key) => (key.clone(), key.clone()),
+    let what = match &first.param {
+        Param::Factor(kind) => format!("{} factor", kind.name()),
+        Param::Key(key) => key.clone(),
     };
+    let x_label = axis_label(first);
     Figure {
         title: format!(
             "{}: amplitude vs {what} (representative curves)",

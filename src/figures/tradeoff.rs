@@ -44,7 +44,7 @@ impl Measure {
 }
 
 /// The unit of a `sweep.csv` column, from the metric tables that name it.
-fn unit_of(column: &str) -> Option<&'static str> {
+pub fn unit_of(column: &str) -> Option<&'static str> {
     let parts: Vec<&str> = column.split('.').collect();
     match parts.as_slice() {
         ["wheels", _, name] => WHEEL_METRICS
@@ -71,7 +71,7 @@ fn unit_of(column: &str) -> Option<&'static str> {
 }
 
 /// Whether `column` is a seat point's total vibration value `comfort.<point>.av`.
-fn is_comfort_total(column: &str) -> bool {
+pub fn is_comfort_total(column: &str) -> bool {
     column
         .strip_prefix("comfort.")
         .and_then(|r| r.strip_suffix(".av"))
@@ -115,6 +115,24 @@ impl SweepTable {
     /// successful cases (too few for a trade-off) are input errors naming the file; failed
     /// cases are left out (and counted).
     pub fn read(dir: &Path) -> Result<SweepTable> {
+        let table = Self::read_any(dir)?;
+        if table.rows.len() < 2 {
+            return Err(Error::Invalid {
+                file: table.path,
+                key: STATUS.into(),
+                message: format!(
+                    "{} successful case(s) ({} failed); a trade-off needs at least 2",
+                    table.rows.len(),
+                    table.failed
+                ),
+            });
+        }
+        Ok(table)
+    }
+
+    /// [`SweepTable::read`] without its check on the number of successful cases: any
+    /// number, none included (the metrics figure of a sweep draws what there is).
+    pub fn read_any(dir: &Path) -> Result<SweepTable> {
         let json = dir.join(SWEEP_JSON);
         let mut header = CaseReader::open(&json)?;
         let end = header.read_to_end()?;
@@ -192,16 +210,6 @@ impl SweepTable {
                 line,
                 label,
                 values,
-            });
-        }
-        if rows.len() < 2 {
-            return Err(Error::Invalid {
-                file: path,
-                key: STATUS.into(),
-                message: format!(
-                    "{} successful case(s) ({failed} failed); a trade-off needs at least 2",
-                    rows.len()
-                ),
             });
         }
         Ok(SweepTable {
@@ -315,6 +323,23 @@ impl SweepTable {
                 })
             })
             .collect()
+    }
+
+    /// Every column name of the table, in file order.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// The value of `column` in every successful case, `None` where the cell is not a finite
+    /// number; `None` for a column the table lacks.
+    pub fn cells(&self, column: &str) -> Option<Vec<Option<f64>>> {
+        let j = self.names.iter().position(|n| n == column)?;
+        Some(
+            self.rows
+                .iter()
+                .map(|r| r.values.get(j).copied().flatten())
+                .collect(),
+        )
     }
 
     /// The values of `m` in every successful case.
