@@ -318,3 +318,262 @@ fn a_metric_needs_the_sweep_table() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("sweep.csv"), "{err}");
 }
+
+/// One text of an SVG: its content, position, font size (px), anchor and vertical offset.
+struct SvgText {
+    text: String,
+    x: f64,
+    y: f64,
+    size: f64,
+    anchor: String,
+    dy: String,
+}
+
+fn svg_texts(svg: &str) -> Vec<SvgText> {
+    svg.split("<text")
+        .skip(1)
+        .map(|t| {
+            let end = t.find('>').unwrap();
+            let attrs = &t[..end];
+            let attr = |name: &str| -> String {
+                let key = format!(" {name}=\"");
+                let start = attrs.find(&key).unwrap() + key.len();
+                attrs[start..].split('"').next().unwrap().to_string()
+            };
+            let body = &t[end + 1..];
+            SvgText {
+                text: body[..body.find("</text>").unwrap()].trim().to_string(),
+                x: attr("x").parse().unwrap(),
+                y: attr("y").parse().unwrap(),
+                size: attr("font-size").parse().unwrap(),
+                anchor: attr("text-anchor"),
+                dy: attr("dy"),
+            }
+        })
+        .collect()
+}
+
+/// Left, top, right, bottom, px.
+type TextBox = (f64, f64, f64, f64);
+
+/// The box of a text drawn in DejaVu Sans (the embedded font), from its advance widths (in
+/// em: digits 1303/2048, `#` 1716/2048, others at most 1) and its ascent and descent
+/// (1901/2048 and 483/2048 em): left, top, right, bottom in px.
+fn text_box(t: &SvgText) -> TextBox {
+    let em: f64 = t
+        .text
+        .chars()
+        .map(|c| match c {
+            '0'..='9' => 1303.0 / 2048.0,
+            '#' => 1716.0 / 2048.0,
+            _ => 1.0,
+        })
+        .sum();
+    let w = em * t.size;
+    let left = match t.anchor.as_str() {
+        "start" => t.x,
+        "middle" => t.x - w / 2.0,
+        "end" => t.x - w,
+        a => panic!("anchor {a}"),
+    };
+    // `dy="0.76em"` puts the baseline 0.76 em below y.
+    assert_eq!(t.dy, "0.76em", "`{}`", t.text);
+    let baseline = t.y + 0.76 * t.size;
+    (
+        left,
+        baseline - 1901.0 / 2048.0 * t.size,
+        left + w,
+        baseline + 483.0 / 2048.0 * t.size,
+    )
+}
+
+/// The cases no other case dominates (at least as small in both and smaller in one): the
+/// Pareto set by its definition.
+fn pareto_by_definition(p: &[(f64, f64)]) -> Vec<usize> {
+    (0..p.len())
+        .filter(|&i| {
+            !(0..p.len()).any(|j| {
+                p[j].0 <= p[i].0 && p[j].1 <= p[i].1 && (p[j].0 < p[i].0 || p[j].1 < p[i].1)
+            })
+        })
+        .collect()
+}
+
+/// A 25-case sweep whose comfort vs travel trade-off has a long Pareto front: only the
+/// Pareto-optimal cases are labelled, by their case number, no two labels overlap, the table
+/// beside the chart lists their factors, and tradeoff.csv holds every case with its values and
+/// Pareto flag.
+#[test]
+fn tradeoff_numbers_the_pareto_cases_with_no_two_labels_overlapping() {
+    let tmp = TempDir::new().unwrap();
+    let t = tmp.path();
+    let range = "0.8,0.9,1,1.1,1.2";
+    sweep(
+        t,
+        "iso8608_class_c_loaded.toml",
+        &["--stiffness", range, "--damping", range, "-o", "sw"],
+    );
+    let (xc, yc) = ("comfort.driver.av", "travel.2.rms_m");
+    vdyn()
+        .current_dir(t)
+        .args(["plot", "tradeoff", "sw", "--x", xc, "--y", yc])
+        .assert()
+        .success();
+    let cases = rows(&t.join("sw/sweep.csv"));
+    assert_eq!(cases.len(), 25);
+    let p: Vec<(f64, f64)> = cases.iter().map(|c| (num(c, xc), num(c, yc))).collect();
+    let optimal = pareto_by_definition(&p);
+    assert!(optimal.len() >= 8, "a long front: {optimal:?}");
+    let mut want: Vec<String> = optimal
+        .iter()
+        .map(|&i| format!("#{}", cases[i]["case"]))
+        .collect();
+    want.sort();
+
+    let svg = common::read(&t.join("sw/tradeoff.svg"));
+    let all = svg_texts(&svg);
+    // The table is right of the chart: its heading's x splits the two.
+    let table_x = all
+        .iter()
+        .find(|s| s.text.contains("swept values"))
+        .expect("a table")
+        .x;
+    let numbered = |s: &&SvgText| {
+        s.text.len() > 1
+            && s.text.starts_with('#')
+            && s.text[1..].bytes().all(|b| b.is_ascii_digit())
+    };
+    let labels: Vec<&SvgText> = all
+        .iter()
+        .filter(numbered)
+        .filter(|s| s.x < table_x)
+        .collect();
+    let mut got: Vec<String> = labels.iter().map(|s| s.text.clone()).collect();
+    got.sort();
+    assert_eq!(got, want, "the labels are the Pareto-optimal case numbers");
+    // No two label boxes overlap (nor do the table's numbers).
+    let boxes: Vec<(&str, TextBox)> = all
+        .iter()
+        .filter(numbered)
+        .map(|s| (s.text.as_str(), text_box(s)))
+        .collect();
+    for (i, (a, ba)) in boxes.iter().enumerate() {
+        for (b, bb) in &boxes[i + 1..] {
+            let apart = ba.2 <= bb.0 || bb.2 <= ba.0 || ba.3 <= bb.1 || bb.3 <= ba.1;
+            assert!(apart, "`{a}` {ba:?} overlaps `{b}` {bb:?}");
+        }
+    }
+    // The table: the factors of the Pareto-optimal cases, as many as fit, then how many more.
+    let table: Vec<&str> = all
+        .iter()
+        .filter(|s| s.x >= table_x)
+        .map(|s| s.text.as_str())
+        .collect();
+    let listed = optimal
+        .iter()
+        .filter(|&&i| {
+            let f = format!("s={} d={}", cases[i]["stiffness"], cases[i]["damping"]);
+            table.contains(&f.as_str())
+        })
+        .count();
+    assert!(listed >= 8, "{table:?}");
+    if listed < optimal.len() {
+        let more = format!(
+            "{} more, and every case: tradeoff.csv",
+            optimal.len() - listed
+        );
+        assert!(table.contains(&more.as_str()), "{table:?}");
+    }
+    // No non-optimal case is in the table (more cases than the table lists in full).
+    for (i, c) in cases.iter().enumerate() {
+        if !optimal.contains(&i) {
+            let f = format!("s={} d={}", c["stiffness"], c["damping"]);
+            assert!(!table.contains(&f.as_str()), "{f}");
+        }
+    }
+
+    // tradeoff.csv: every case, its factors, both measures and the flag.
+    let out = rows(&t.join("sw/tradeoff.csv"));
+    let header = common::read(&t.join("sw/tradeoff.csv"));
+    assert_eq!(
+        header.lines().next().unwrap(),
+        format!("case,stiffness,damping,{xc},{yc},pareto")
+    );
+    assert_eq!(out.len(), 25);
+    for (k, (o, c)) in out.iter().zip(&cases).enumerate() {
+        assert_eq!(o["case"], c["case"]);
+        for col in ["stiffness", "damping", xc, yc] {
+            assert_eq!(num(o, col), num(c, col), "{col} of case {}", c["case"]);
+        }
+        assert_eq!(o["pareto"], optimal.contains(&k).to_string());
+    }
+}
+
+/// The default y axis in tradeoff.csv is named for what it is, and a few cases are all listed
+/// in the table, the Pareto-optimal ones starred, while only those are numbered on the chart.
+#[test]
+fn a_small_tradeoff_lists_every_case_and_numbers_the_optimal() {
+    let tmp = TempDir::new().unwrap();
+    let t = tmp.path();
+    sweep(
+        t,
+        "iso8608_class_c_loaded.toml",
+        &["--stiffness", "0.8,1.2", "--damping", "0.8,1.2", "-o", "sw"],
+    );
+    vdyn()
+        .current_dir(t)
+        .args(["plot", "tradeoff", "sw", "-o", "fig"])
+        .assert()
+        .success();
+    let cases = rows(&t.join("sw/sweep.csv"));
+    let xc = "comfort.driver.av";
+    let largest = |c: &HashMap<String, String>| {
+        (1..=4)
+            .map(|i| num(c, &format!("wheels.{i}.dynamic_load_coefficient")))
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let p: Vec<(f64, f64)> = cases.iter().map(|c| (num(c, xc), largest(c))).collect();
+    let optimal = pareto_by_definition(&p);
+    let out = rows(&t.join("fig/tradeoff.csv"));
+    assert_eq!(out.len(), 4);
+    for (k, (o, c)) in out.iter().zip(&cases).enumerate() {
+        assert_eq!(num(o, "largest_dynamic_load_coefficient"), largest(c));
+        assert_eq!(o["pareto"], optimal.contains(&k).to_string());
+    }
+    let all = svg_texts(&common::read(&t.join("fig/tradeoff.svg")));
+    let table_x = all
+        .iter()
+        .find(|s| s.text.contains("swept values"))
+        .unwrap()
+        .x;
+    for (k, c) in cases.iter().enumerate() {
+        let n = format!("#{}", c["case"]);
+        let on_chart = all.iter().any(|s| s.x < table_x && s.text == n);
+        assert_eq!(on_chart, optimal.contains(&k), "{n}");
+        let in_table = if optimal.contains(&k) {
+            format!("{n}*")
+        } else {
+            n.clone()
+        };
+        assert!(
+            all.iter().any(|s| s.x >= table_x && s.text == in_table),
+            "{in_table}"
+        );
+    }
+
+    // A new sweep in the directory removes the trade-off drawn from the old one, table too.
+    vdyn()
+        .current_dir(t)
+        .args(["plot", "tradeoff", "sw"])
+        .assert()
+        .success();
+    assert!(t.join("sw/tradeoff.csv").is_file());
+    sweep(
+        t,
+        "iso8608_class_c_loaded.toml",
+        &["--stiffness", "0.9,1.1", "-o", "sw"],
+    );
+    for f in ["tradeoff.csv", "tradeoff.svg", "tradeoff.png"] {
+        assert!(!t.join("sw").join(f).exists(), "{f}");
+    }
+}

@@ -15,7 +15,7 @@ pub const SWEEP_FIGURES: [&str; 4] = [
     "sweep_amplitudes",
     "sweep_heatmap",
     figures::sweep::METRICS_STEM,
-    "tradeoff",
+    figures::tradeoff::TRADEOFF_STEM,
 ];
 
 /// Whether `stem` is one of [`SWEEP_FIGURES`].

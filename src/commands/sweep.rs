@@ -377,6 +377,13 @@ fn stale_sweep_files(set: &mut OutputSet, dir: &Path, shard: Shard, sharded: boo
     for f in vdyn::figures::owned_figures(dir, &super::plot::is_sweep_figure) {
         set.remove(f);
     }
+    // The trade-off's table goes with its figure.
+    let table = dir
+        .join(vdyn::figures::tradeoff::TRADEOFF_STEM)
+        .with_extension("csv");
+    if table.is_file() {
+        set.remove(table);
+    }
     Ok(())
 }
 

@@ -327,15 +327,15 @@ pub fn draw(fig: &Figure, stem: &Path) -> Result<Vec<PathBuf>> {
 }
 
 /// A drawing function for the PNG backend, and one for the SVG backend (over any buffer).
-type PngRenderer<'f> =
+pub(crate) type PngRenderer<'f> =
     &'f dyn for<'b> Fn(&DrawingArea<BitMapBackend<'b>, Shift>) -> std::result::Result<(), String>;
-type SvgRenderer<'f> =
+pub(crate) type SvgRenderer<'f> =
     &'f dyn for<'b> Fn(&DrawingArea<SVGBackend<'b>, Shift>) -> std::result::Result<(), String>;
 
 /// Draw `panels` panels with `png` and `svg` (the same drawing for each backend) to
 /// `<stem>.png` and `<stem>.svg`. Each file is drawn in memory and written atomically: a
 /// failure leaves no truncated figure.
-fn write_figure(
+pub(crate) fn write_figure(
     stem: &Path,
     panels: usize,
     png: PngRenderer<'_>,
@@ -395,7 +395,7 @@ fn encode_png(
 }
 
 /// Fill `root` white, title it and split what is left into `n` panels, one above the other.
-fn titled_panels<DB: DrawingBackend>(
+pub(crate) fn titled_panels<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     n: usize,
