@@ -577,3 +577,40 @@ fn a_small_tradeoff_lists_every_case_and_numbers_the_optimal() {
         assert!(!t.join("sw").join(f).exists(), "{f}");
     }
 }
+
+/// `vdyn sweep --plot --metric`: the sweep draws the named columns; `--metric` without
+/// `--plot` is a usage error.
+#[test]
+fn sweep_plot_takes_metrics_too() {
+    let tmp = TempDir::new().unwrap();
+    let t = tmp.path();
+    sweep(
+        t,
+        "hole_loaded.toml",
+        &[
+            "--stiffness",
+            "0.8,1.2",
+            "--plot",
+            "--metric",
+            "travel.*.rms_m",
+            "-o",
+            "sw",
+        ],
+    );
+    let tx = texts(&common::read(&t.join("sw/sweep_metrics.svg")));
+    assert!(tx.iter().any(|t| t == "travel.*.rms_m (m)"), "{tx:?}");
+    for w in ["front left", "rear left", "front right", "rear right"] {
+        assert!(
+            tx.iter().any(|t| t.ends_with(&format!("({w})"))),
+            "{w}: {tx:?}"
+        );
+    }
+    vdyn()
+        .current_dir(t)
+        .arg("sweep")
+        .arg(shipped("hole_loaded.toml"))
+        .args(["-q", "--stiffness", "1", "--metric", "xp_max", "-o", "sw2"])
+        .assert()
+        .code(2);
+    assert!(!t.join("sw2/sweep.csv").exists());
+}
