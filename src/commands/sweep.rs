@@ -252,7 +252,7 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
         );
     }
     if args.plot && !sharded {
-        super::plot::sweep_dir(&args.output, &args.output)?;
+        super::plot::sweep_dir(&args.output, &args.output, &args.metrics)?;
     }
     if !args.quiet {
         super::print_warning_kinds(&sw.axes, &warnings);
@@ -376,6 +376,13 @@ fn stale_sweep_files(set: &mut OutputSet, dir: &Path, shard: Shard, sharded: boo
     }
     for f in vdyn::figures::owned_figures(dir, &super::plot::is_sweep_figure) {
         set.remove(f);
+    }
+    // The trade-off's table goes with its figure.
+    let table = dir
+        .join(vdyn::figures::tradeoff::TRADEOFF_STEM)
+        .with_extension("csv");
+    if table.is_file() {
+        set.remove(table);
     }
     Ok(())
 }
