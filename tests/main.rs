@@ -22,5 +22,6 @@ mod rough_edges;
 mod scenario_format;
 mod spectral;
 mod sweep;
+mod sweep_figures;
 mod validation;
 mod warnings;

@@ -3,7 +3,7 @@
 //! amplitudes, axes that reach zero, key axes with their units; and the trade-off chart, whose
 //! Pareto-optimal cases are numbered without overlapping labels and listed in `tradeoff.csv`.
 
-mod common;
+use crate::common;
 
 use common::{shipped, vdyn};
 use std::collections::HashMap;
