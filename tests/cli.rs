@@ -109,7 +109,7 @@ fn check_prints_equilibrium_rates_and_stability() {
         .assert()
         .success()
         .stdout(predicate::str::contains("static equilibrium"))
-        .stdout(predicate::str::contains("equivalent rate 88350.0 N/m"))
+        .stdout(predicate::str::contains("equivalent rate 88350 N/m"))
         .stdout(predicate::str::contains("RK4 step limit"));
 }
 

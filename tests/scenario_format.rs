@@ -593,13 +593,14 @@ fn check_says_when_the_presets_inertias_follow_the_sprung_mass() {
             .parse()
             .unwrap()
     };
+    // Printed with six significant digits: within half a unit of the sixth.
     let ratio = 8000.0 / 9700.0;
     assert!(
-        (number("  roll_inertia") / (6240.0 * ratio) - 1.0).abs() < 1e-12,
+        (number("  roll_inertia") / (6240.0 * ratio) - 1.0).abs() < 5e-6,
         "{out}"
     );
     assert!(
-        (number("  pitch_inertia") / (20432.0 * ratio) - 1.0).abs() < 1e-12,
+        (number("  pitch_inertia") / (20432.0 * ratio) - 1.0).abs() < 5e-6,
         "{out}"
     );
     let note = line_starting(&out, "  (scaled with sprung_mass");

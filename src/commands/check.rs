@@ -5,18 +5,18 @@ use crate::cli::CheckArgs;
 use anyhow::Result;
 use std::process::ExitCode;
 use vdyn::curve::Element;
-use vdyn::output::columns::number_cell;
+use vdyn::output::text::num;
 use vdyn::{Simulation, DOF_NAMES};
 
 fn element(e: &Element, unit: &str) -> String {
     match e {
-        Element::Linear(k) => format!("linear {k} {unit}"),
+        Element::Linear(k) => format!("linear {} {unit}", num(*k)),
         Element::Table(c) => format!(
-            "table of {} points over [{}, {}], equivalent rate {:.1} {unit}",
+            "table of {} points over [{}, {}], equivalent rate {} {unit}",
             c.x().len(),
-            c.x()[0],
-            c.x()[c.x().len() - 1],
-            c.equivalent_rate()
+            num(c.x()[0]),
+            num(c.x()[c.x().len() - 1]),
+            num(c.equivalent_rate())
         ),
     }
 }
@@ -32,7 +32,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
     let v = &s.vehicle;
     println!("{}: ok", args.scenario.display());
     for (key, v) in &sets {
-        println!("set: {key} = {v} (--set)");
+        println!("set: {key} = {} (--set)", num(*v));
     }
     println!("name: {}", s.name);
     if let Some(d) = &s.description {
@@ -45,32 +45,32 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
             .map(|p| format!(" (preset {p})"))
             .unwrap_or_default()
     );
-    println!("  sprung_mass    {} kg", v.sprung_mass);
-    println!("  cg_to_front    {} m", v.cg_to_front);
-    println!("  cg_to_rear     {} m", v.cg_to_rear);
-    println!("  track          {} m", v.track);
-    println!("  roll_inertia   {} kg m^2", v.roll_inertia);
-    println!("  pitch_inertia  {} kg m^2", v.pitch_inertia);
+    println!("  sprung_mass    {} kg", num(v.sprung_mass));
+    println!("  cg_to_front    {} m", num(v.cg_to_front));
+    println!("  cg_to_rear     {} m", num(v.cg_to_rear));
+    println!("  track          {} m", num(v.track));
+    println!("  roll_inertia   {} kg m^2", num(v.roll_inertia));
+    println!("  pitch_inertia  {} kg m^2", num(v.pitch_inertia));
     if let Some(sc) = &s.scaled_inertias {
         let scaled: Vec<String> = [("roll_inertia", sc.roll), ("pitch_inertia", sc.pitch)]
             .into_iter()
-            .filter_map(|(key, preset)| preset.map(|i| format!("{key} {i}")))
+            .filter_map(|(key, preset)| preset.map(|i| format!("{key} {}", num(i))))
             .collect();
         println!(
             "  (scaled with sprung_mass, which overrides the preset's: the preset's {} kg m^2 \
              times {} / {} = {}, radii of gyration kept; write an inertia to set it)",
             scaled.join(" and "),
-            v.sprung_mass,
-            sc.preset_mass,
-            sc.ratio
+            num(v.sprung_mass),
+            num(sc.preset_mass),
+            num(sc.ratio)
         );
     }
-    println!("  gravity        {} m/s^2", v.gravity);
+    println!("  gravity        {} m/s^2", num(v.gravity));
     for (name, axle) in [("front", &v.front), ("rear", &v.rear)] {
         println!("  {name}:");
-        println!("    unsprung_mass  {} kg", axle.unsprung_mass);
-        println!("    tire_stiffness {} N/m", axle.tire_stiffness);
-        println!("    tire_damping   {} N s/m", axle.tire_damping);
+        println!("    unsprung_mass  {} kg", num(axle.unsprung_mass));
+        println!("    tire_stiffness {} N/m", num(axle.tire_stiffness));
+        println!("    tire_damping   {} N s/m", num(axle.tire_damping));
         println!("    spring         {}", element(&axle.spring, "N/m"));
         println!("    damper         {}", element(&axle.damper, "N s/m"));
         for (key, stop) in [
@@ -80,14 +80,14 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
             match stop {
                 Some(st) => println!(
                     "    {key:<14} at {} m, force {}",
-                    st.at,
+                    num(st.at),
                     element(&st.force, "N/m")
                 ),
                 None => println!("    {key:<14} none"),
             }
         }
         if let Some(r) = axle.tire_radius {
-            println!("    tire_radius    {r} m");
+            println!("    tire_radius    {} m", num(r));
         }
     }
     println!(
@@ -97,8 +97,8 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
     let f = s.suspension.factors;
     println!(
         "suspension: {}, {} kinematics, stiffness factors front {} rear {}, damping factors front {} rear {}, stiffness scaling {}{}",
-        s.suspension.model, s.suspension.kinematics, f.front_stiffness, f.rear_stiffness,
-        f.front_damping, f.rear_damping, s.suspension.stiffness_scaling,
+        s.suspension.model, s.suspension.kinematics, num(f.front_stiffness), num(f.rear_stiffness),
+        num(f.front_damping), num(f.rear_damping), s.suspension.stiffness_scaling,
         match s.suspension.model {
             vdyn::scenario::SuspensionModel::Linear =>
                 format!(", linear fit {}", s.suspension.linear_fit),
@@ -111,49 +111,58 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
             println!(
                 "  {}: x = {}, y = {}, z = {} (behind_front_axle = {}, left_of_centre = {}, \
                  above_cg = {})",
-                p.name, p.x, p.y, p.z, p.behind_front_axle, p.y, p.z
+                p.name,
+                num(p.x),
+                num(p.y),
+                num(p.z),
+                num(p.behind_front_axle),
+                num(p.y),
+                num(p.z)
             );
         }
     }
     println!("road: {}", s.road_label());
     println!(
         "  start {} m, side {}, right_offset {} m",
-        s.road.start, s.road.side, s.road.right_offset
+        num(s.road.start),
+        s.road.side,
+        num(s.road.right_offset)
     );
     match s.run.integrator {
         vdyn::integrate::Method::Rk4 => println!(
             "run: {} km/h for {} s, rk4 step {} s ({} steps), output every {} s to {}",
-            s.run.speed_kmh,
-            s.run.duration,
-            s.run.step,
+            num(s.run.speed_kmh),
+            num(s.run.duration),
+            num(s.run.step),
             s.run.steps(),
-            s.run.output_step,
+            num(s.run.output_step),
             s.run.history_format.file_name()
         ),
         vdyn::integrate::Method::Dopri5 => println!(
             "run: {} km/h for {} s, dopri5 (rtol {:e}, atol {:e}, max_step {} s, {} road \
              breakpoints), output every {} s to {}",
-            s.run.speed_kmh,
-            s.run.duration,
+            num(s.run.speed_kmh),
+            num(s.run.duration),
             s.run.adaptive.rtol,
             s.run.adaptive.atol,
-            s.run.adaptive.max_step,
+            num(s.run.adaptive.max_step),
             sim.model.input_breakpoints(s.run.duration).len(),
-            s.run.output_step,
+            num(s.run.output_step),
             s.run.history_format.file_name()
         ),
     }
     if let Some(settle) = s.run.settle {
         println!(
-            "  duration \"road\": until the rear wheels have left the road, then {settle} s to \
-             settle (rounded up to whole output and RK4 steps)"
+            "  duration \"road\": until the rear wheels have left the road, then {} s to \
+             settle (rounded up to whole output and RK4 steps)",
+            num(settle)
         );
     }
     println!(
         "metrics window: {} s to {} s (r.m.s. values, comfort metrics, dynamic load \
          coefficients)",
-        number_cell(s.metrics_window.from),
-        number_cell(s.metrics_window.to)
+        num(s.metrics_window.from),
+        num(s.metrics_window.to)
     );
     println!("static equilibrium (m, rad):");
     for (name, q) in DOF_NAMES.iter().zip(&sim.equilibrium) {
@@ -175,13 +184,13 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
             .spring
             .mean_tangent(reference.static_deflection[i]);
         println!(
-            "  {:<12} {:>14.1} {:>16.4} {:>16} {:>18} {:>18.1}",
+            "  {:<12} {:>14} {:>16.4} {:>16} {:>18} {:>18}",
             wheel,
-            reference.static_load[i],
+            num(reference.static_load[i]),
             reference.static_deflection[i],
             gap(to_bump),
             gap(to_rebound),
-            rate
+            num(rate)
         );
     }
     for w in vdyn::analysis::warnings::before_run(&sim) {

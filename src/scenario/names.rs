@@ -88,10 +88,18 @@ fn profile(f: &mut fmt::Formatter, left: &Curve, right: &Curve) -> fmt::Result {
     let (x0, x1) = range(x);
     let (l0, l1) = range(left.y());
     let (r0, r1) = range(right.y());
+    // Terminal text: six significant digits (a generated elevation has 17).
+    let n = crate::output::text::num;
     write!(
         f,
-        "{} points, distance [{x0}, {x1}] m, elevation left [{l0}, {l1}] m, right [{r0}, {r1}] m",
-        x.len()
+        "{} points, distance [{}, {}] m, elevation left [{}, {}] m, right [{}, {}] m",
+        x.len(),
+        n(x0),
+        n(x1),
+        n(l0),
+        n(l1),
+        n(r0),
+        n(r1)
     )
 }
 
