@@ -2,8 +2,161 @@
 
 mod common;
 
-use common::{shipped, vdyn};
+use common::{read, shipped, vdyn};
+use std::path::Path;
 use tempfile::TempDir;
+
+/// The modes JSON of `vdyn modes SCENARIO`.
+fn modes_json(scenario: &Path) -> serde_json::Value {
+    let tmp = TempDir::new().unwrap();
+    let json = tmp.path().join("m.json");
+    vdyn()
+        .arg("modes")
+        .arg(scenario)
+        .arg("--json")
+        .arg(&json)
+        .assert()
+        .success();
+    serde_json::from_str(&read(&json)).unwrap()
+}
+
+fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+/// Whether `name` says what `shape` (x1 front left, x2 rear left, x3 front right, x4 rear
+/// right, xp, theta1, theta2) and its kinetic energy `share` show: a body mode is named by the
+/// body DOF with the largest share (the body holding most of the energy); a wheel mode by its
+/// wheel components as fractions of the largest: one axle's two wheels at 0.5 or more and the
+/// other axle's at 0.25 or less (hop: the same sign, tramp: opposite signs); all four at 0.5
+/// or more with the sign pattern of the name; else a mix.
+fn name_fits_shape(name: &str, shape: &[f64], share: &[f64]) -> bool {
+    let body: f64 = share[4..7].iter().sum();
+    let body_dof = |k: usize| body > 0.5 && (4..7).all(|j| share[k] >= share[j]);
+    let big = shape[..4].iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let u: Vec<f64> = shape[..4].iter().map(|x| x / big).collect();
+    let large = |i: usize| u[i].abs() >= 0.5;
+    let small = |i: usize| u[i].abs() <= 0.25;
+    let signs = |p: [f64; 4]| (0..4).all(large) && (0..4).all(|i| u[i] * p[i] * u[0] > 0.0);
+    let axle = |on: [usize; 2], off: [usize; 2]| {
+        body <= 0.5 && large(on[0]) && large(on[1]) && small(off[0]) && small(off[1])
+    };
+    let four = |p: [f64; 4]| body <= 0.5 && signs(p);
+    let patterns: [[f64; 4]; 4] = [
+        [1.0, 1.0, 1.0, 1.0],
+        [1.0, -1.0, 1.0, -1.0],
+        [1.0, 1.0, -1.0, -1.0],
+        [1.0, -1.0, -1.0, 1.0],
+    ];
+    match name {
+        "bounce" => body_dof(4),
+        "pitch" => body_dof(5),
+        "roll" => body_dof(6),
+        "front axle hop (in phase)" => axle([0, 2], [1, 3]) && u[0] * u[2] > 0.0,
+        "front axle tramp (anti-phase)" => axle([0, 2], [1, 3]) && u[0] * u[2] < 0.0,
+        "rear axle hop (in phase)" => axle([1, 3], [0, 2]) && u[1] * u[3] > 0.0,
+        "rear axle tramp (anti-phase)" => axle([1, 3], [0, 2]) && u[1] * u[3] < 0.0,
+        "axle hop (both axles in phase)" => four(patterns[0]),
+        "axle hop (front against rear)" => four(patterns[1]),
+        "axle tramp (both axles in phase)" => four(patterns[2]),
+        "warp (diagonal)" => four(patterns[3]),
+        mix if mix.starts_with("wheel mix (") => {
+            body <= 0.5
+                && !axle([0, 2], [1, 3])
+                && !axle([1, 3], [0, 2])
+                && !patterns.iter().any(|p| signs(*p))
+        }
+        _ => false,
+    }
+}
+
+/// Every mode's name checked against its shape; the names, sorted.
+fn checked_names(json: &serde_json::Value) -> Vec<String> {
+    let mut names = Vec::new();
+    for m in json["modes"].as_array().unwrap() {
+        let name = m["name"].as_str().unwrap();
+        let (shape, share) = (floats(&m["shape"]), floats(&m["energy_share"]));
+        assert!(
+            name_fits_shape(name, &shape, &share),
+            "`{name}` does not fit the shape {shape:?} (energy {share:?})"
+        );
+        names.push(name.to_string());
+    }
+    names.sort();
+    names
+}
+
+/// The paper's truck, loaded and unloaded: each axle's wheels hop together or tramp against
+/// each other with the other axle nearly still (its wheels at 0.02 of the largest or less).
+#[test]
+fn truck_modes_are_named_by_their_shapes() {
+    for scenario in ["hole_loaded.toml", "speed_bump_unloaded.toml"] {
+        let names = checked_names(&modes_json(&shipped(scenario)));
+        let mut want = vec![
+            "bounce",
+            "front axle hop (in phase)",
+            "front axle tramp (anti-phase)",
+            "pitch",
+            "rear axle hop (in phase)",
+            "rear axle tramp (anti-phase)",
+            "roll",
+        ];
+        want.sort();
+        assert_eq!(names, want, "{scenario}");
+    }
+}
+
+/// Four identical corners with the centre of mass midway: the wheels move all four together,
+/// front against rear, left against right, or diagonally (warp), never one axle alone. The warp
+/// `[1, -1, -1, 1]` moves neither the body's centre nor its pitch or roll, so its frequency is
+/// that of an unsprung mass between the spring and the tyre, sqrt((ks + kt) / mu) / (2 pi).
+#[test]
+fn identical_corners_give_four_wheel_patterns() {
+    let (mu, ks, kt): (f64, f64, f64) = (45.0, 30_000.0, 200_000.0);
+    let corner = format!(
+        "{{ unsprung_mass = {mu}, tire_stiffness = {kt}, tire_damping = 0.0, spring = {ks}, \
+         damper = 1500.0 }}"
+    );
+    let toml = format!(
+        "[vehicle]\nsprung_mass = 1600.0\ncg_to_front = 1.5\ncg_to_rear = 1.5\ntrack = 1.6\n\
+         roll_inertia = 900.0\npitch_inertia = 2500.0\nfront = {corner}\nrear = {corner}\n\
+         [suspension]\nmodel = \"linear\"\n[run]\nspeed_kmh = 0.0\nduration = 1.0\n"
+    );
+    let tmp = TempDir::new().unwrap();
+    let path = tmp.path().join("corners.toml");
+    std::fs::write(&path, toml).unwrap();
+    let json = modes_json(&path);
+    let names = checked_names(&json);
+    let mut want = vec![
+        "axle hop (both axles in phase)",
+        "axle hop (front against rear)",
+        "axle tramp (both axles in phase)",
+        "bounce",
+        "pitch",
+        "roll",
+        "warp (diagonal)",
+    ];
+    want.sort();
+    assert_eq!(names, want);
+    let warp = json["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["name"] == "warp (diagonal)")
+        .unwrap();
+    let shape = floats(&warp["shape"]);
+    let sign = shape[0].signum();
+    for (i, want) in [1.0, -1.0, -1.0, 1.0, 0.0, 0.0, 0.0].iter().enumerate() {
+        assert!((shape[i] - sign * want).abs() < 1e-6, "{shape:?}");
+    }
+    let f = warp["natural_frequency_hz"].as_f64().unwrap();
+    let analytic = ((ks + kt) / mu).sqrt() / (2.0 * std::f64::consts::PI);
+    assert!((f / analytic - 1.0).abs() < 1e-9, "{f} vs {analytic}");
+}
 
 /// Significant digits of a number written in decimals or exponent form (`255.25` 5,
 /// `-0.0349446` 6, `1.5e6` 2).

@@ -1,7 +1,6 @@
 //! Modal analysis of the model linearised at its static equilibrium: undamped natural
 //! frequencies and mode shapes (symmetric eigenproblem), and damped frequencies and damping
-//! ratios from the eigenvalues of the 14 x 14 state matrix, each mode named by its dominant
-//! motion.
+//! ratios from the eigenvalues of the 14 x 14 state matrix, each mode named from its shape.
 
 use super::linear::Linearisation;
 use crate::model::{DOF, DOF_NAMES};
@@ -22,7 +21,8 @@ pub struct Mode {
     pub damping_source: &'static str,
     /// Share of the mode's kinetic energy in each DOF (sums to 1).
     pub energy_share: [f64; DOF],
-    /// Dominant motion, e.g. `bounce`, `pitch`, `roll`, `front axle hop (in phase)`.
+    /// The motion of the shape, e.g. `bounce`, `pitch`, `roll`, `front axle hop
+    /// (in phase)`, `rear axle tramp (anti-phase)`, `warp (diagonal)`.
     pub name: String,
     /// Undamped natural frequency, Hz.
     pub natural_frequency_hz: f64,
@@ -58,31 +58,86 @@ impl ModesReport {
     }
 }
 
-/// Name a mode by the DOF group that holds most of its kinetic energy.
+/// A wheel component at most this fraction of the largest is small: the axle it belongs to
+/// takes no part in a one-axle wheel mode.
+pub const WHEEL_SMALL: f64 = 0.25;
+
+/// A wheel component at least this fraction of the largest takes full part in a wheel mode.
+pub const WHEEL_LARGE: f64 = 0.5;
+
+/// Name a mode from its shape.
+///
+/// A body mode (the body DOFs xp, theta1, theta2 hold more than half the kinetic energy,
+/// `share`) is named by the body DOF with the most: `bounce`, `pitch` or `roll`. A wheel mode
+/// is named by the signs and sizes of its four wheel components (x1 front left, x2 rear left,
+/// x3 front right, x4 rear right), each taken as a fraction of the largest:
+///
+/// - one axle at least [`WHEEL_LARGE`] on both wheels, the other at most [`WHEEL_SMALL`] on
+///   both: `front axle hop (in phase)` (the two wheels of the axle move together) or `front
+///   axle tramp (anti-phase)` (they move opposite), and the same of the `rear axle`;
+/// - all four at least [`WHEEL_LARGE`], by their signs: `axle hop (both axles in phase)`
+///   `[1, 1, 1, 1]`, `axle hop (front against rear)` `[1, -1, 1, -1]`, `axle tramp (both axles
+///   in phase)` `[1, 1, -1, -1]`, `warp (diagonal)` `[1, -1, -1, 1]`;
+/// - anything else is a mix: `wheel mix (A + B)`, A and B the two one-axle motions (front or
+///   rear axle hop or tramp) that hold most of the wheel components' sum of squares, e.g.
+///   `wheel mix (front axle hop + rear axle hop)` for `[1, 0.4, 1, 0.4]`.
 pub(crate) fn name_of(shape: &[f64; DOF], share: &[f64; DOF]) -> String {
-    let groups = [
-        ("front axle", share[0] + share[2]),
-        ("rear axle", share[1] + share[3]),
-        ("bounce", share[4]),
-        ("pitch", share[5]),
-        ("roll", share[6]),
-    ];
-    let (name, _) = groups
-        .iter()
-        .copied()
-        .fold(("", -1.0), |a, b| if b.1 > a.1 { b } else { a });
-    let phase = |a: f64, b: f64| {
-        if a * b >= 0.0 {
-            "in phase"
+    let body = share[4] + share[5] + share[6];
+    if body > 0.5 {
+        let names = ["bounce", "pitch", "roll"];
+        let k = (4..7)
+            .max_by(|&a, &b| share[a].total_cmp(&share[b]))
+            .unwrap_or(4);
+        return names[k - 4].to_string();
+    }
+    let w = [shape[0], shape[1], shape[2], shape[3]];
+    let big = w.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+    if big.is_nan() || big <= 0.0 {
+        return "wheel mix".to_string();
+    }
+    let u = w.map(|x| x / big);
+    let large = |i: usize| u[i].abs() >= WHEEL_LARGE;
+    let small = |i: usize| u[i].abs() <= WHEEL_SMALL;
+    let same = |i: usize, j: usize| u[i] * u[j] > 0.0;
+    let phase = |i: usize, j: usize| {
+        if same(i, j) {
+            "hop (in phase)"
         } else {
-            "anti-phase"
+            "tramp (anti-phase)"
         }
     };
-    match name {
-        "front axle" => format!("front axle hop ({})", phase(shape[0], shape[2])),
-        "rear axle" => format!("rear axle hop ({})", phase(shape[1], shape[3])),
-        other => other.to_string(),
+    // Front: x1, x3; rear: x2, x4.
+    if large(0) && large(2) && small(1) && small(3) {
+        return format!("front axle {}", phase(0, 2));
     }
+    if large(1) && large(3) && small(0) && small(2) {
+        return format!("rear axle {}", phase(1, 3));
+    }
+    if (0..4).all(large) {
+        let (front, left) = (same(0, 2), same(0, 1));
+        let (rear, right) = (same(1, 3), same(2, 3));
+        match (front, rear, left, right) {
+            (true, true, true, true) => return "axle hop (both axles in phase)".to_string(),
+            (true, true, false, false) => return "axle hop (front against rear)".to_string(),
+            (false, false, true, true) => return "axle tramp (both axles in phase)".to_string(),
+            (false, false, false, false) => return "warp (diagonal)".to_string(),
+            _ => {}
+        }
+    }
+    // Share of the wheel components' sum of squares along each one-axle motion.
+    let total: f64 = u.iter().map(|x| x * x).sum();
+    let along = |p: [f64; 4]| {
+        let dot: f64 = (0..4).map(|i| p[i] * u[i]).sum();
+        dot * dot / 2.0 / total
+    };
+    let mut parts = [
+        ("front axle hop", along([1.0, 0.0, 1.0, 0.0])),
+        ("front axle tramp", along([1.0, 0.0, -1.0, 0.0])),
+        ("rear axle hop", along([0.0, 1.0, 0.0, 1.0])),
+        ("rear axle tramp", along([0.0, 1.0, 0.0, -1.0])),
+    ];
+    parts.sort_by(|a, b| b.1.total_cmp(&a.1));
+    format!("wheel mix ({} + {})", parts[0].0, parts[1].0)
 }
 
 /// Modes of a linearisation (normally at the static equilibrium), sorted by natural frequency.

@@ -18,8 +18,15 @@ pub fn run(args: &ModesArgs) -> Result<ExitCode> {
         "{}: modes of the model linearised at static equilibrium ({} suspension)",
         sim.scenario.name, sim.scenario.suspension.model
     );
+    // The name column fits the longest name (a wheel mix names two motions).
+    let width = modes
+        .iter()
+        .map(|m| m.name.len())
+        .max()
+        .unwrap_or(0)
+        .max(28);
     let mut head = format!(
-        "  {:<28} {:>9} {:>9} {:>8}",
+        "  {:<width$} {:>9} {:>9} {:>8}",
         "mode", "fn (Hz)", "fd (Hz)", "zeta"
     );
     for d in DOF_NAMES {
@@ -36,7 +43,7 @@ pub fn run(args: &ModesArgs) -> Result<ExitCode> {
             "*"
         };
         let mut line = format!(
-            "  {:<28} {:>9.4} {:>9.4} {:>7.4}{star}",
+            "  {:<width$} {:>9.4} {:>9.4} {:>7.4}{star}",
             m.name, m.natural_frequency_hz, m.damped_frequency_hz, m.damping_ratio
         );
         for s in m.shape {
