@@ -222,3 +222,47 @@ fn check_writes_numbers_with_at_most_six_significant_digits() {
         "{stdout}"
     );
 }
+
+/// On a random road every axis of the driver's seat trips the MTVV/aw > 1.5 check of ISO
+/// 2631-1 6.3 or not; `vdyn run` says so in one line for the run, naming each seat axis whose
+/// ratio (from summary.json's mtvv and aw) is past the limit and no other.
+#[test]
+fn comfort_notes_take_one_line_per_run() {
+    let tmp = TempDir::new().unwrap();
+    let out = vdyn()
+        .arg("run")
+        .arg(shipped("iso8608_class_c_loaded.toml"))
+        .arg("-o")
+        .arg(tmp.path())
+        .assert()
+        .success();
+    let stdout = String::from_utf8_lossy(&out.get_output().stdout).into_owned();
+    let notes: Vec<&str> = stdout
+        .lines()
+        .filter(|l| l.contains("ISO 2631-1 6.3"))
+        .collect();
+    assert_eq!(notes.len(), 1, "{stdout}");
+    let summary: serde_json::Value = serde_json::from_str(&read(
+        &tmp.path().join("iso8608_class_c_loaded/summary.json"),
+    ))
+    .unwrap();
+    let driver = &summary["comfort"]["driver"];
+    let mut tripped = 0;
+    for axis in ["x", "y", "z", "roll", "pitch"] {
+        let m = &driver[axis];
+        let ratio = m["mtvv"].as_f64().unwrap() / m["aw"].as_f64().unwrap();
+        let named = notes[0].contains(&format!("driver {axis} ("));
+        assert_eq!(
+            named,
+            ratio > 1.5,
+            "{axis}: MTVV/aw {ratio} in {}",
+            notes[0]
+        );
+        tripped += usize::from(ratio > 1.5);
+    }
+    assert!(
+        tripped > 0,
+        "the shipped random road trips no 6.3 check any more"
+    );
+    assert_eq!(notes[0].matches("MTVV/aw").count(), 1, "{}", notes[0]);
+}

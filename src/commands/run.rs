@@ -211,7 +211,10 @@ fn peak_line(summary: &Summary) -> String {
 }
 
 /// One line per seat point: the total value, its reading on the comfort scale and the
-/// weighted r.m.s. per translation; then the 6.3 notes.
+/// weighted r.m.s. per translation; then at most one line of 6.3 notes for the run, each
+/// indicator that trips once with the seat axes it trips at, e.g. `note: the basic r.m.s.
+/// method may underestimate the shocks (ISO 2631-1 6.3): MTVV/aw > 1.5 at driver x (1.82),
+/// driver y (1.74); see mtvv and vdv in summary.json`.
 fn comfort_lines(summary: &Summary) -> Vec<String> {
     let Some(c) = &summary.comfort else {
         return Vec::new();
@@ -229,9 +232,30 @@ fn comfort_lines(summary: &Summary) -> Vec<String> {
             aw(vdyn::comfort::Axis::Y),
             p.combined.av_health
         ));
+    }
+    // Indicator, limit and where it trips, in the order the indicators first trip.
+    let mut tripped: Vec<(vdyn::comfort::BasicMethodIndicator, f64, Vec<String>)> = Vec::new();
+    for p in &c.0 {
         for (axis, note) in &p.notes {
-            lines.push(format!("seat {} {}: note: {note}", p.name, axis.name()));
+            let at = format!("{} {} ({:.2})", p.name, axis.name(), note.value);
+            match tripped.iter_mut().find(|t| t.0 == note.indicator) {
+                Some(t) => t.2.push(at),
+                None => tripped.push((note.indicator, note.limit, vec![at])),
+            }
         }
+    }
+    if !tripped.is_empty() {
+        let parts: Vec<String> = tripped
+            .iter()
+            .map(|(indicator, limit, at)| {
+                format!("{} > {limit} at {}", indicator.label(), at.join(", "))
+            })
+            .collect();
+        lines.push(format!(
+            "note: the basic r.m.s. method may underestimate the shocks (ISO 2631-1 6.3): {}; \
+             see mtvv and vdv in summary.json",
+            parts.join("; ")
+        ));
     }
     lines
 }
