@@ -438,7 +438,12 @@ fn road_command_reports_an_analytic_road() {
     // The hole is under the right wheels: the left track is flat.
     assert_eq!(json["left"]["rms_m"].as_f64(), Some(0.0));
     assert_eq!(json["left"]["iri_m_per_km"].as_f64(), Some(0.0));
-    assert_eq!(json["left"]["class"].as_str(), Some("A"));
+    // A single obstacle (and the flat track beside it) has no spectrum: no class.
+    assert!(json["left"]["class"].is_null(), "{json}");
+    assert!(
+        json["not_random"].as_str().unwrap().contains("hole"),
+        "{json}"
+    );
     // 40 km/h for 3 s: 33.33 m at 1 cm, from -start.
     let csv = read(&dir.join("road.csv"));
     assert_eq!(csv.lines().count(), 1 + 3334);

@@ -266,3 +266,69 @@ fn comfort_notes_take_one_line_per_run() {
     );
     assert_eq!(notes[0].matches("MTVV/aw").count(), 1, "{}", notes[0]);
 }
+
+/// `road.json` and the stdout of `vdyn road` of `toml`, written as `r.toml` in `tmp`.
+fn road_json(tmp: &Path, toml: &str) -> (serde_json::Value, String) {
+    std::fs::write(tmp.join("r.toml"), toml).unwrap();
+    let out = vdyn()
+        .current_dir(tmp)
+        .args(["road", "r.toml", "-o", "out"])
+        .assert()
+        .success();
+    let stdout = String::from_utf8_lossy(&out.get_output().stdout).into_owned();
+    let json = serde_json::from_str(&read(&tmp.join("out/r/road.json"))).unwrap();
+    (json, stdout)
+}
+
+const TRUCK: &str = "[vehicle]\npreset = \"light-truck-loaded\"\n";
+
+/// A flat road, a hole and a profile of 100 m (shorter than three wavelengths of the 0.011
+/// cycles/m the ISO 8608 fit starts at, 273 m) have no spectrum: no class, and the text says
+/// the road is not a random road. A generated road of either length is classified, and so is
+/// its profile of 400 m, with the class of the generated road (the same samples, fitted over
+/// the same band: 0.011-2.83 cycles/m, inside n_min = 0.01 and n_max = 3).
+#[test]
+fn roads_without_a_spectrum_are_not_classified() {
+    let run = "[run]\nspeed_kmh = 60.0\nduration = 3.0\n";
+    for (road, why) in [
+        ("kind = \"flat\"", "flat"),
+        ("kind = \"hole\"\nlength = 1.0\ndepth = 0.15", "hole"),
+    ] {
+        let tmp = TempDir::new().unwrap();
+        let (json, stdout) = road_json(tmp.path(), &format!("{TRUCK}[road]\n{road}\n{run}"));
+        for side in ["left", "right"] {
+            assert!(json[side]["class"].is_null(), "{road}: {json}");
+            assert!(json[side]["gd_n0_m3"].is_null(), "{road}: {json}");
+        }
+        assert!(json["not_random"].as_str().unwrap().contains(why), "{json}");
+        assert!(stdout.contains("not a random road"), "{stdout}");
+        for class in 'A'..='H' {
+            assert!(!stdout.contains(&format!("class {class}")), "{stdout}");
+        }
+    }
+    for (length, classified) in [(100.0, false), (400.0, true)] {
+        let tmp = TempDir::new().unwrap();
+        let generated = format!(
+            "{TRUCK}[road]\nkind = \"iso8608\"\nclass = \"C\"\nn_min = 0.01\nn_max = 3.0\n\
+             length = {length}\nseed = 2\n{run}"
+        );
+        let (json, _) = road_json(tmp.path(), &generated);
+        assert!(json["not_random"].is_null(), "{json}");
+        let class = json["left"]["class"].as_str().map(str::to_string);
+        assert!(class.is_some(), "{json}");
+        std::fs::copy(tmp.path().join("out/r/road.csv"), tmp.path().join("p.csv")).unwrap();
+        let profile = format!("{TRUCK}[road]\nkind = \"profile\"\nfile = \"p.csv\"\n{run}");
+        let (json, stdout) = road_json(tmp.path(), &profile);
+        if classified {
+            assert!(json["not_random"].is_null(), "{json}");
+            assert_eq!(json["left"]["class"].as_str(), class.as_deref(), "{json}");
+        } else {
+            assert!(json["left"]["class"].is_null(), "{json}");
+            assert!(
+                json["not_random"].as_str().unwrap().contains("273 m"),
+                "{json}"
+            );
+            assert!(stdout.contains("not a random road"), "{stdout}");
+        }
+    }
+}

@@ -4,11 +4,16 @@ use crate::cli::RoadArgs;
 use anyhow::{Context, Result};
 use std::process::ExitCode;
 use vdyn::output::{finished, OutputSet};
-use vdyn::roadgen::{self, TrackReport};
+use vdyn::roadgen::{self, RoadReport, TrackReport};
 use vdyn::Scenario;
 
-fn line(name: &str, t: &TrackReport, band: Option<(f64, f64)>) -> String {
+fn line(name: &str, t: &TrackReport, report: &RoadReport) -> String {
+    let band = report.fit_band;
     let class = match (t.gd_n0_m3, &t.class, band) {
+        _ if report.not_random.is_some() => format!(
+            "not a random road ({}): no ISO 8608 class",
+            report.not_random.as_deref().unwrap_or_default()
+        ),
         (Some(g), Some(c), Some((lo, hi))) => {
             format!("Gd(n0) {g:.3e} m^3 (ISO 8608 class {c}, fitted over {lo}-{hi} cycles/m)")
         }
@@ -31,7 +36,18 @@ fn line(name: &str, t: &TrackReport, band: Option<(f64, f64)>) -> String {
 pub fn run(args: &RoadArgs) -> Result<ExitCode> {
     let scenario = Scenario::from_file(&args.scenario)?;
     let tracks = roadgen::driven_tracks(&scenario)?;
-    let (report, psds) = roadgen::analyse(&scenario.name, &tracks, roadgen::fit_band_of(&scenario));
+    let (mut report, psds) =
+        roadgen::analyse(&scenario.name, &tracks, roadgen::fit_band_of(&scenario));
+    // A road with no spectrum is not classified (a flat track would read class A, a hole
+    // class D).
+    if let Some(reason) = roadgen::not_random(&scenario, report.length_m) {
+        report.fit_band = None;
+        for t in [&mut report.left, &mut report.right] {
+            t.gd_n0_m3 = None;
+            t.class = None;
+        }
+        report.not_random = Some(reason);
+    }
     let dir = args.output.join(&scenario.name);
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     // Held until the end (figures included): another vdyn writing there is refused.
@@ -62,8 +78,8 @@ pub fn run(args: &RoadArgs) -> Result<ExitCode> {
         report.length_m,
         dir.display()
     );
-    println!("{}", line("left", &report.left, report.fit_band));
-    println!("{}", line("right", &report.right, report.fit_band));
+    println!("{}", line("left", &report.left, &report));
+    println!("{}", line("right", &report.right, &report));
     if args.plot {
         roadgen::plot::road_figures(&scenario.name, &tracks, &psds, &dir)?;
     }

@@ -184,6 +184,11 @@ pub struct RoadReport {
     /// with a generated road's `[n_min, n_max]` ([`psd::fit_band`]); `None` when that overlap
     /// is too narrow to classify.
     pub fit_band: Option<(f64, f64)>,
+    /// Why the road is not classified by ISO 8608 ([`not_random`]): it has no spectrum to
+    /// classify (a flat road, a single obstacle, a deterministic pattern, a profile too short);
+    /// `None` for a random road. When set, `fit_band` and each track's `gd_n0_m3` and `class`
+    /// are `None`.
+    pub not_random: Option<String>,
     /// Left track.
     pub left: TrackReport,
     /// Right track.
@@ -204,6 +209,41 @@ pub fn fit_band_of(scenario: &Scenario) -> Option<(f64, f64)> {
     match &scenario.road_generator {
         Some(g) => psd::fit_band(g.n_min, g.n_max),
         None => Some(psd::FIT_BAND),
+    }
+}
+
+/// Wavelengths of the lowest frequency of the class fit ([`psd::FIT_BAND`], 0.011 cycles/m)
+/// that a sampled profile must span to be classified as a random road: 3, 273 m.
+pub const MIN_PROFILE_WAVELENGTHS: f64 = 3.0;
+
+/// Why the road of `scenario`, sampled over `length_m`, is no random road that ISO 8608 can
+/// classify, or `None` when it is one: a generated road (`kind = "iso8608"`) always is, a
+/// sampled profile when it spans [`MIN_PROFILE_WAVELENGTHS`] wavelengths of the fit band's
+/// lowest frequency; a flat road, a single obstacle (speed bump, hole) and the deterministic
+/// patterns (cobblestone, sine) have no spectrum to classify.
+pub fn not_random(scenario: &Scenario, length_m: f64) -> Option<String> {
+    if scenario.road_generator.is_some() {
+        return None;
+    }
+    let n = crate::output::text::num;
+    match &scenario.road.feature {
+        Feature::Flat => Some("a flat road".into()),
+        Feature::SpeedBump { .. } => Some("a single obstacle, a speed bump".into()),
+        Feature::Hole { .. } => Some("a single obstacle, a hole".into()),
+        Feature::Cobblestone { .. } => Some("a deterministic pattern of cobblestones".into()),
+        Feature::Sine { .. } => Some("a deterministic sine wave".into()),
+        Feature::Profile { .. } => {
+            let least = MIN_PROFILE_WAVELENGTHS / psd::FIT_BAND.0;
+            (length_m < least).then(|| {
+                format!(
+                    "a sampled profile of {} m, shorter than {} wavelengths ({least:.0} m) of \
+                     the {} cycles/m the class fit starts at",
+                    n(length_m),
+                    n(MIN_PROFILE_WAVELENGTHS),
+                    psd::FIT_BAND.0
+                )
+            })
+        }
     }
 }
 
@@ -242,6 +282,7 @@ pub fn analyse(
             length_m: length,
             welch_segment: seg,
             fit_band,
+            not_random: None,
             left,
             right,
         },
