@@ -419,15 +419,21 @@ pub struct FrfArgs {
 
 #[derive(Debug, Args)]
 pub struct ComfortArgs {
-    /// CSV file with a header line, a `t` column (s, uniform steps) and the acceleration column.
+    /// CSV file with a header line, a time column (s, uniform steps; `t` unless --time-column
+    /// names another) and the acceleration column.
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
     /// The acceleration column: m/s^2, or rad/s^2 for roll and pitch.
     #[arg(long, value_name = "NAME")]
     pub column: String,
-    /// Axis, which picks the weighting: z (Wk), x or y (Wd), roll or pitch (We).
-    #[arg(long, default_value = "z", value_parser = clap::value_parser!(Axis))]
-    pub axis: Axis,
+    /// The time column, s.
+    #[arg(long, value_name = "NAME", default_value = vdyn::comfort::TIME_COLUMN)]
+    pub time_column: String,
+    /// Axis, which picks the weighting: z (Wk), x or y (Wd), roll or pitch (We). Without it,
+    /// the axis a column name ending in _x, _y, _z, _roll or _pitch says (a note tells which);
+    /// any other column needs it.
+    #[arg(long, value_parser = clap::value_parser!(Axis))]
+    pub axis: Option<Axis>,
     /// Resample (linear interpolation) to this rate before filtering, Hz (at least 1000);
     /// default: the file's own rate, raised to 1000 Hz when it is lower.
     #[arg(long, value_name = "HZ")]

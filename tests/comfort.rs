@@ -353,7 +353,7 @@ fn cli_evaluates_a_history_column() {
     let json = dir.path().join("comfort.json");
     write_csv(&csv, 1000.0, 10.0, 4.0, keep);
     let out = vdyn()
-        .args(["comfort", "--column", "a_xp", "--json"])
+        .args(["comfort", "--axis", "z", "--column", "a_xp", "--json"])
         .arg(&json)
         .arg(&csv)
         .assert()
@@ -393,7 +393,7 @@ fn cli_raises_a_low_rate_to_one_kilohertz() {
     let json = dir.path().join("slow.json");
     write_csv(&csv, 400.0, 10.0, 4.0, keep);
     vdyn()
-        .args(["comfort", "--column", "a_xp", "--json"])
+        .args(["comfort", "--axis", "z", "--column", "a_xp", "--json"])
         .arg(&json)
         .arg(&csv)
         .assert()
@@ -433,7 +433,7 @@ fn cli_rejects(args: &[&str], write: impl Fn(&Path), needles: &[&str]) {
 #[test]
 fn cli_rejects_a_missing_column_and_lists_the_others() {
     cli_rejects(
-        &["--column", "a_zz"],
+        &["--axis", "z", "--column", "a_zz"],
         |p| write_csv(p, 1000.0, 2.0, 4.0, keep),
         &["bad.csv", "`a_zz`", "t, xp, a_xp, a_theta1"],
     );
@@ -443,7 +443,7 @@ fn cli_rejects_a_missing_column_and_lists_the_others() {
 fn cli_rejects_a_non_uniform_time_column() {
     // Row 500 (line 502, after the header) lies half a step late.
     cli_rejects(
-        &["--column", "a_xp"],
+        &["--axis", "z", "--column", "a_xp"],
         |p| {
             write_csv(p, 1000.0, 2.0, 4.0, |k, t, a| {
                 if k == 500 {
@@ -460,7 +460,7 @@ fn cli_rejects_a_non_uniform_time_column() {
 #[test]
 fn cli_rejects_less_than_a_second() {
     cli_rejects(
-        &["--column", "a_xp"],
+        &["--axis", "z", "--column", "a_xp"],
         |p| write_csv(p, 1000.0, 0.5, 4.0, keep),
         &["bad.csv", "0.5 s", "at least 1 s"],
     );
@@ -469,7 +469,7 @@ fn cli_rejects_less_than_a_second() {
 #[test]
 fn cli_rejects_a_cell_that_is_not_a_number() {
     cli_rejects(
-        &["--column", "a_xp"],
+        &["--axis", "z", "--column", "a_xp"],
         |p| {
             write_csv(p, 1000.0, 2.0, 4.0, |k, t, a| {
                 if k == 300 {
@@ -486,7 +486,7 @@ fn cli_rejects_a_cell_that_is_not_a_number() {
 #[test]
 fn cli_rejects_a_rate_below_one_kilohertz() {
     cli_rejects(
-        &["--column", "a_xp", "--rate", "500"],
+        &["--axis", "z", "--column", "a_xp", "--rate", "500"],
         |p| write_csv(p, 1000.0, 2.0, 4.0, keep),
         &["--rate", "500 Hz", "1000 Hz"],
     );
@@ -511,7 +511,7 @@ fn cli_help_has_an_example_and_unknown_axes_are_refused() {
 #[test]
 fn cli_rejects_a_file_rate_past_the_bound_before_allocating() {
     cli_rejects(
-        &["--column", "a_xp"],
+        &["--axis", "z", "--column", "a_xp"],
         |p| {
             let mut text = String::from("t,a_xp\n");
             for k in 0..2001 {
@@ -522,7 +522,7 @@ fn cli_rejects_a_file_rate_past_the_bound_before_allocating() {
         &["bad.csv, line 3", "1e6 Hz", "--rate"],
     );
     cli_rejects(
-        &["--column", "a_xp", "--rate", "2e6"],
+        &["--axis", "z", "--column", "a_xp", "--rate", "2e6"],
         |p| write_csv(p, 1000.0, 2.0, 4.0, keep),
         &["2000000 Hz", "1e6 Hz", "lower --rate"],
     );
@@ -533,7 +533,7 @@ fn cli_rejects_a_file_rate_past_the_bound_before_allocating() {
 #[test]
 fn cli_rejects_a_file_too_sparse_to_resample() {
     cli_rejects(
-        &["--column", "a_xp"],
+        &["--axis", "z", "--column", "a_xp"],
         |p| {
             let mut text = String::from("t,a_xp\n");
             for k in 0..11 {
@@ -550,7 +550,7 @@ fn cli_rejects_a_file_too_sparse_to_resample() {
 #[test]
 fn cli_rejects_accelerations_whose_powers_overflow() {
     cli_rejects(
-        &["--column", "a_xp"],
+        &["--axis", "z", "--column", "a_xp"],
         |p| {
             write_csv(p, 1000.0, 2.0, 4.0, |k, t, a| {
                 if k == 10 {
@@ -568,7 +568,7 @@ fn cli_rejects_accelerations_whose_powers_overflow() {
 #[test]
 fn cli_rejects_an_infinite_rate_as_not_finite() {
     cli_rejects(
-        &["--column", "a_xp", "--rate", "inf"],
+        &["--axis", "z", "--column", "a_xp", "--rate", "inf"],
         |p| write_csv(p, 1000.0, 2.0, 4.0, keep),
         &["--rate", "not a finite rate"],
     );
@@ -578,7 +578,7 @@ fn cli_rejects_an_infinite_rate_as_not_finite() {
 #[test]
 fn cli_rejects_a_column_named_twice() {
     cli_rejects(
-        &["--column", "a_xp"],
+        &["--axis", "z", "--column", "a_xp"],
         |p| {
             let mut text = String::from("t,a_xp,a_xp\n");
             for k in 0..=2000 {
@@ -599,7 +599,15 @@ fn cli_refuses_to_write_its_json_over_the_input() {
     let before = std::fs::read(&csv).unwrap();
     let out = vdyn()
         .current_dir(dir.path())
-        .args(["comfort", "--column", "a_xp", "--json", "./history.csv"])
+        .args([
+            "comfort",
+            "--axis",
+            "z",
+            "--column",
+            "a_xp",
+            "--json",
+            "./history.csv",
+        ])
         .arg(&csv)
         .assert()
         .code(2);

@@ -332,3 +332,99 @@ fn roads_without_a_spectrum_are_not_classified() {
         }
     }
 }
+
+/// A 4 Hz sine of amplitude 1 (m/s^2) over 10 s at 1 kHz in a column `name`, the time in
+/// column `time`.
+fn sine_csv(path: &Path, time: &str, name: &str) {
+    let mut text = format!("{time},{name}\n");
+    for i in 0..=10_000 {
+        let t = i as f64 / 1000.0;
+        text += &format!("{t},{}\n", (2.0 * std::f64::consts::PI * 4.0 * t).sin());
+    }
+    std::fs::write(path, text).unwrap();
+}
+
+/// `vdyn comfort` weights a column ending in `_z` by Wk and one ending in `_x` by Wd when no
+/// `--axis` is given, and says so; ISO 2631-1 Table 3: Wk(4 Hz) = 0.967, Wd(4 Hz) = 0.512, so
+/// aw = W / sqrt(2) for a unit sine.
+#[test]
+fn comfort_takes_the_axis_from_the_column_name() {
+    let tmp = TempDir::new().unwrap();
+    for (name, factor, weighting) in [("a_seat_z", 0.967, "Wk"), ("a_seat_x", 0.512, "Wd")] {
+        let csv = tmp.path().join(format!("{name}.csv"));
+        let json = tmp.path().join(format!("{name}.json"));
+        sine_csv(&csv, "t", name);
+        let out = vdyn()
+            .args(["comfort", "--column", name, "--json"])
+            .arg(&json)
+            .arg(&csv)
+            .assert()
+            .success();
+        let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+        let axis = &name[name.len() - 1..];
+        assert!(
+            stderr.contains(&format!("axis {axis} ({weighting}) from the column name")),
+            "{stderr}"
+        );
+        let aw = serde_json::from_str::<serde_json::Value>(&read(&json)).unwrap()["aw"]
+            .as_f64()
+            .unwrap();
+        assert!(
+            (aw / (factor / std::f64::consts::SQRT_2) - 1.0).abs() < 0.01,
+            "{name}: {aw}"
+        );
+    }
+}
+
+/// A column whose name says no axis is refused (exit 2, asking for --axis), not weighted by
+/// Wk unasked; nothing is written.
+#[test]
+fn comfort_asks_for_the_axis_of_a_column_that_does_not_say_it() {
+    let tmp = TempDir::new().unwrap();
+    let csv = tmp.path().join("s.csv");
+    let json = tmp.path().join("s.json");
+    sine_csv(&csv, "t", "accel");
+    let out = vdyn()
+        .args(["comfort", "--column", "accel", "--json"])
+        .arg(&json)
+        .arg(&csv)
+        .assert()
+        .code(2);
+    let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+    assert!(
+        stderr.contains("--column accel") && stderr.contains("--axis"),
+        "{stderr}"
+    );
+    assert!(!json.exists());
+}
+
+/// `--time-column NAME` reads the times from another column: the same signal gives the same
+/// aw as with `t`; without it the file is refused naming the missing `t`.
+#[test]
+fn comfort_reads_the_time_column_it_is_given() {
+    let tmp = TempDir::new().unwrap();
+    let csv = tmp.path().join("rec.csv");
+    let json = tmp.path().join("rec.json");
+    sine_csv(&csv, "time_s", "accel");
+    vdyn()
+        .args(["comfort", "--column", "accel", "--axis", "z"])
+        .args(["--time-column", "time_s", "--json"])
+        .arg(&json)
+        .arg(&csv)
+        .assert()
+        .success();
+    let aw = serde_json::from_str::<serde_json::Value>(&read(&json)).unwrap()["aw"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        (aw / (0.967 / std::f64::consts::SQRT_2) - 1.0).abs() < 0.01,
+        "{aw}"
+    );
+    let out = vdyn()
+        .args(["comfort", "--column", "accel", "--axis", "z"])
+        .arg(&csv)
+        .assert()
+        .code(2);
+    let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+    assert!(stderr.contains("`t`"), "{stderr}");
+}

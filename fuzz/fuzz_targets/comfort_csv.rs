@@ -38,6 +38,7 @@ fuzz_target!(|data: &[u8]| {
     let signal = CsvSignal {
         path: "fuzz.csv".into(),
         column,
+        time_column: vdyn::comfort::TIME_COLUMN.into(),
         axis,
         rate_hz,
     };

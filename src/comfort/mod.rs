@@ -31,7 +31,8 @@ pub use metrics::{
     MetricsAccumulator, PointAxes, PointMetrics, MTVV_TAU_S,
 };
 pub use signal::{
-    CsvEvaluation, CsvSignal, Resampling, MIN_DURATION_S, STEP_TOLERANCE, TIME_COLUMN,
+    axis_of_column, CsvEvaluation, CsvSignal, Resampling, MIN_DURATION_S, STEP_TOLERANCE,
+    TIME_COLUMN,
 };
 // The seat figures resample a history the way `vdyn comfort` resamples a file.
 pub(crate) use signal::Resampler;

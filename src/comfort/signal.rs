@@ -1,13 +1,21 @@
-//! One acceleration column of a CSV file with a `t` column (a vdyn history or a measured
-//! recording), streamed row by row through an [`AxisEvaluator`], resampled when asked.
+//! One acceleration column of a CSV file with a time column (`t` in a vdyn history; any name in
+//! a measured recording), streamed row by row through an [`AxisEvaluator`], resampled when
+//! asked.
 
 use super::metrics::{Axis, AxisEvaluator, AxisMetrics};
 use super::weighting::{check_rate, MIN_RATE_HZ};
 use crate::error::{Error, Result};
 use std::path::PathBuf;
 
-/// The name of the time column, s.
+/// The name of the time column, s, unless [`CsvSignal::time_column`] names another.
 pub const TIME_COLUMN: &str = "t";
+
+/// The axis a column's name says: a name ending in `_x`, `_y`, `_z`, `_roll` or `_pitch`
+/// (as a vdyn history's `a_<point>_<axis>` does); `None` for any other name.
+pub fn axis_of_column(column: &str) -> Option<Axis> {
+    let (_, suffix) = column.rsplit_once('_')?;
+    Axis::ALL.into_iter().find(|a| a.name() == suffix)
+}
 
 /// The least duration a signal must cover, s (one MTVV window).
 pub const MIN_DURATION_S: f64 = super::metrics::MTVV_TAU_S;
@@ -37,6 +45,8 @@ pub struct CsvSignal {
     pub path: PathBuf,
     /// The column of accelerations (m/s^2, rad/s^2 for rotations).
     pub column: String,
+    /// The column of times, s ([`TIME_COLUMN`] in a vdyn history).
+    pub time_column: String,
     /// The axis, which picks the weighting.
     pub axis: Axis,
     /// Resample (linear interpolation) to this rate, Hz (at least [`MIN_RATE_HZ`]); `None`
@@ -175,7 +185,8 @@ impl CsvSignal {
                 ));
             }
         }
-        let (it, ix) = (find(TIME_COLUMN)?, find(&self.column)?);
+        let time = self.time_column.as_str();
+        let (it, ix) = (find(time)?, find(&self.column)?);
 
         let mut record = csv::StringRecord::new();
         let mut rows = 0usize;
@@ -234,7 +245,7 @@ impl CsvSignal {
                 if dt <= 0.0 {
                     return Err(bad(
                         line,
-                        format!("`t` must increase, but {t} follows {last_t}"),
+                        format!("`{time}` must increase, but {t} follows {last_t}"),
                     ));
                 }
                 if run.is_none() {
@@ -259,7 +270,7 @@ impl CsvSignal {
                         return Err(bad(
                             line,
                             format!(
-                                "the first step of `t` is {step:e} s ({file_rate:e} Hz), more \
+                                "the first step of `{time}` is {step:e} s ({file_rate:e} Hz), more \
                                  than {MAX_UPSAMPLING:e} samples of the filter's {rate} Hz: a \
                                  file this sparse holds nothing of the ISO 2631-1 band"
                             ),
@@ -283,7 +294,7 @@ impl CsvSignal {
                     return Err(bad(
                         line,
                         format!(
-                            "`t` is not uniform: t = {t} follows {last_t} (a step of {dt:e} s, \
+                            "`{time}` is not uniform: {time} = {t} follows {last_t} (a step of {dt:e} s, \
                              the first step is {step:e} s)"
                         ),
                     ));
@@ -309,9 +320,8 @@ impl CsvSignal {
             return Err(bad(
                 None,
                 format!(
-                    "`{}` covers {covered} s ({rows} rows); at least {MIN_DURATION_S} s of data \
-                     are needed",
-                    TIME_COLUMN
+                    "`{time}` covers {covered} s ({rows} rows); at least {MIN_DURATION_S} s of \
+                     data are needed"
                 ),
             ));
         };

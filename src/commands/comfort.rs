@@ -4,7 +4,9 @@
 use crate::cli::ComfortArgs;
 use anyhow::{Context, Result};
 use std::process::ExitCode;
-use vdyn::comfort::{check_rate, CsvSignal, PointAxes, PointMetrics, Resampling, MIN_RATE_HZ};
+use vdyn::comfort::{
+    axis_of_column, check_rate, CsvSignal, PointAxes, PointMetrics, Resampling, MIN_RATE_HZ,
+};
 use vdyn::output::write_atomic;
 
 pub fn run(args: &ComfortArgs) -> Result<ExitCode> {
@@ -24,15 +26,38 @@ pub fn run(args: &ComfortArgs) -> Result<ExitCode> {
             .into());
         }
     }
+    // The weighting follows the axis: given, or said by the column's name, never assumed.
+    let axis = match args.axis {
+        Some(axis) => axis,
+        None => match axis_of_column(&args.column) {
+            Some(axis) => {
+                eprintln!(
+                    "note: axis {} ({}) from the column name `{}`; --axis sets another",
+                    axis.name(),
+                    axis.weighting().name(),
+                    args.column
+                );
+                axis
+            }
+            None => {
+                return Err(super::UsageError(format!(
+                    "--column {}: its name does not end in _x, _y, _z, _roll or _pitch, which \
+                     would say the axis; give --axis z (Wk), x or y (Wd), roll or pitch (We)",
+                    args.column
+                ))
+                .into())
+            }
+        },
+    };
     let signal = CsvSignal {
         path: args.file.clone(),
         column: args.column.clone(),
-        axis: args.axis,
+        time_column: args.time_column.clone(),
+        axis,
         rate_hz: args.rate,
     };
     let ev = signal.evaluate()?;
     let m = ev.metrics;
-    let axis = args.axis;
     let unit = axis.unit();
     let weighting = axis.weighting().name();
     println!(
