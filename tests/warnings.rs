@@ -1185,10 +1185,15 @@ fn mode_frequencies_out_of_their_ranges_are_implausible() {
     let dir = dir_with(&stiff, &[]);
     let (_, hop) = two_mass_frequencies(1.0e5, 5.0e7);
     let warnings = implausible_warnings(dir.path());
-    // All four hop modes are near 178 Hz (the body barely couples them): one warning each.
+    // All four wheel modes (hop, tramp, warp) are near 178 Hz (the body barely couples them):
+    // one warning each.
+    let body = ["bounce ", "pitch ", "roll "];
     let hops: Vec<_> = warnings
         .iter()
-        .filter(|w| w["element"].as_str().unwrap().contains("hop"))
+        .filter(|w| {
+            let element = w["element"].as_str().unwrap();
+            element.ends_with(" frequency") && !body.iter().any(|b| element.starts_with(b))
+        })
         .collect();
     assert_eq!(hops.len(), 4, "{warnings:?}");
     for w in &hops {
