@@ -23,5 +23,6 @@ mod scenario_format;
 mod spectral;
 mod sweep;
 mod sweep_figures;
+mod text;
 mod validation;
 mod warnings;

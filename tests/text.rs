@@ -1,6 +1,6 @@
 //! Names and numbers in terminal text and JSON, checked against the rules they follow.
 
-mod common;
+use crate::common;
 
 use common::{read, shipped, vdyn};
 use std::path::Path;
