@@ -57,8 +57,12 @@ fn run_plot_draws_the_four_history_figures() {
     for (stem, panels, label) in [
         ("road", 1, "elevation z (m)"),
         ("wheels", 1, "x about static equilibrium (m)"),
-        ("bounce", 1, "bounce xp (m)"),
-        ("pitch_roll", 2, "roll theta2 (rad)"),
+        ("bounce", 1, "bounce xp about static (m; static xp = "),
+        (
+            "pitch_roll",
+            2,
+            "roll theta2 about static (rad; static theta2 = 0 rad)",
+        ),
     ] {
         check_png(&d.join(format!("{stem}.png")), panels);
         check_svg(
@@ -91,7 +95,10 @@ fn compare_sweep_curves_and_bode_figures() {
     check_png(&t.join("cmp/compare_wheels.png"), 4);
     check_svg(
         &t.join("cmp/compare_chassis.svg"),
-        &["pitch theta1 (rad)", "cobblestone_loaded_nonlinear"],
+        &[
+            "pitch theta1 about rest (rad)",
+            "cobblestone_loaded_nonlinear",
+        ],
     );
 
     vdyn()
@@ -151,7 +158,7 @@ fn compare_sweep_curves_and_bode_figures() {
         &t.join("hole_loaded/bode.svg"),
         &[
             "frequency (Hz)",
-            "phase, unwrapped (deg)",
+            "phase, wrapped to (-180, 180] (deg)",
             "magnitude (rad/m)",
         ],
     );
@@ -990,4 +997,477 @@ fn a_set_sweep_figure_plots_every_dof_against_the_key() {
         common::read(&t.join("sp/sweep_amplitudes.svg")),
         common::read(&t.join("sp2/sweep_amplitudes.svg"))
     );
+}
+
+/// The texts of an SVG figure: (x, y, text).
+fn svg_texts(svg: &str) -> Vec<(f64, f64, String)> {
+    let attr = |tag: &str, name: &str| -> f64 {
+        let key = format!(" {name}=\"");
+        tag.split_once(&key)
+            .and_then(|(_, rest)| rest.split('"').next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(f64::NAN)
+    };
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|chunk| {
+            let (tag, rest) = chunk.split_once('>')?;
+            let (text, _) = rest.split_once("</text>")?;
+            Some((attr(tag, "x"), attr(tag, "y"), text.trim().to_string()))
+        })
+        .collect()
+}
+
+/// A polyline of an SVG figure: stroke colour, stroke width, points.
+type Polyline = (String, u32, Vec<(f64, f64)>);
+
+/// The polylines of an SVG figure.
+fn svg_polylines(svg: &str) -> Vec<Polyline> {
+    svg.split("<polyline")
+        .skip(1)
+        .filter_map(|chunk| {
+            let tag = chunk.split_once("/>")?.0;
+            let get = |name: &str| {
+                tag.split_once(&format!(" {name}=\""))
+                    .and_then(|(_, r)| r.split('"').next())
+                    .map(str::to_string)
+            };
+            let points = get("points")?
+                .split_whitespace()
+                .filter_map(|p| {
+                    let (x, y) = p.split_once(',')?;
+                    Some((x.parse().ok()?, y.parse().ok()?))
+                })
+                .collect();
+            Some((get("stroke")?, get("stroke-width")?.parse().ok()?, points))
+        })
+        .collect()
+}
+
+/// The legend frames of an SVG figure: the black outlines of unfilled rectangles,
+/// (x0, y0, x1, y1).
+fn legend_frames(svg: &str) -> Vec<(f64, f64, f64, f64)> {
+    svg.split("<rect")
+        .skip(1)
+        .filter_map(|chunk| {
+            let tag = chunk.split_once("/>")?.0;
+            if !(tag.contains("fill=\"none\"") && tag.contains("stroke=\"#000000\"")) {
+                return None;
+            }
+            let get = |name: &str| -> Option<f64> {
+                tag.split_once(&format!(" {name}=\""))
+                    .and_then(|(_, r)| r.split('"').next())
+                    .and_then(|v| v.parse().ok())
+            };
+            let (x, y) = (get("x")?, get("y")?);
+            Some((x, y, x + get("width")?, y + get("height")?))
+        })
+        .collect()
+}
+
+/// The tick labels of the y axes of a figure (texts right-aligned at the axis, x = 98 px), by
+/// panel (0 = top), each panel's labels in the order drawn.
+fn y_ticks(svg: &str) -> Vec<Vec<String>> {
+    let mut panels: Vec<Vec<String>> = Vec::new();
+    for (x, y, t) in svg_texts(svg) {
+        if x == 98.0 {
+            let k = ((y - 50.0) / f64::from(vdyn::figures::plot::PANEL_HEIGHT)).floor() as usize;
+            if panels.len() <= k {
+                panels.resize(k + 1, Vec::new());
+            }
+            panels[k].push(t);
+        }
+    }
+    panels
+}
+
+/// Whether `t` reads as a power of ten in the form `1e<exponent>`, and which.
+fn power_of_ten(t: &str) -> Option<i32> {
+    t.strip_prefix("1e").and_then(|e| e.parse().ok())
+}
+
+/// The log axes of the road PSD and the spectral PSDs label every decade as its value, in one
+/// form per axis: an ISO 8608 class C road's PSD spans 1e-9 .. 0.1 m^3 over 0.01 .. 10
+/// cycles/m, so its axis has decades below 1e-6 (which read `0` when the tick formatter
+/// treated them as rounding noise) and decades above 1e-3 (which read `0.001` beside `1.00e-4`).
+#[test]
+fn log_axes_label_every_decade_as_a_power_of_ten() {
+    let tmp = TempDir::new().unwrap();
+    let t = tmp.path();
+    vdyn()
+        .args(["road", "--plot"])
+        .arg(shipped("iso8608_class_c_loaded.toml"))
+        .arg("-o")
+        .arg(t)
+        .assert()
+        .success();
+    let svg = common::read(&t.join("iso8608_class_c_loaded/road_psd.svg"));
+    let ticks = y_ticks(&svg);
+    assert_eq!(ticks.len(), 1);
+    let decades: Vec<i32> = ticks[0]
+        .iter()
+        .map(|l| power_of_ten(l).unwrap_or_else(|| panic!("`{l}` is no power of ten")))
+        .collect();
+    // In the order drawn (bottom to top), one decade apart, reaching below 1e-6.
+    assert!(decades.windows(2).all(|w| w[1] == w[0] + 1), "{decades:?}");
+    assert!(decades.iter().any(|e| *e < -6), "{decades:?}");
+
+    vdyn()
+        .args(["spectral", "--plot", "--points", "200"])
+        .arg(shipped("iso8608_class_c_loaded.toml"))
+        .arg("-o")
+        .arg(t)
+        .assert()
+        .success();
+    let svg = common::read(&t.join("iso8608_class_c_loaded/spectral_psd.svg"));
+    let panels = y_ticks(&svg);
+    assert!(panels.len() >= 5, "{panels:?}");
+    for labels in &panels {
+        assert!(labels.len() >= 2, "{labels:?}");
+        for l in labels {
+            let v: f64 = l.parse().unwrap_or_else(|_| panic!("`{l}` is no number"));
+            assert!(v > 0.0, "a log axis labels `{l}`");
+        }
+        // One form per axis: all powers of ten `1eN`, or all plain decimals.
+        let powers = labels.iter().filter(|l| power_of_ten(l).is_some()).count();
+        assert!(powers == 0 || powers == labels.len(), "{labels:?}");
+    }
+    assert!(
+        panels
+            .iter()
+            .flatten()
+            .any(|l| power_of_ten(l).is_some_and(|e| e < -6)),
+        "{panels:?}"
+    );
+}
+
+/// The colour of each legend entry of an SVG figure: (panel, text, colour of the sample line
+/// drawn 32 px left of the text at its height).
+fn legend_colours(svg: &str) -> Vec<(usize, String, String)> {
+    let lines = svg_polylines(svg);
+    svg_texts(svg)
+        .into_iter()
+        .filter_map(|(x, y, t)| {
+            let sample = lines.iter().find(|(_, w, p)| {
+                *w == 3 && p.len() == 2 && p[0].1 == y && (p[0].0 - (x - 32.0)).abs() < 1.0
+            })?;
+            let panel = ((y - 50.0) / f64::from(vdyn::figures::plot::PANEL_HEIGHT)) as usize;
+            Some((panel, t, sample.0.clone()))
+        })
+        .collect()
+}
+
+/// The Bode figure names its input, gives each DOF one colour in every panel (five DOFs, five
+/// colours), wraps the phase to (-180, 180] and says so, and names a DOF that the input does
+/// not move (roll under the same input on both tracks) as zero.
+#[test]
+fn the_bode_figure_keeps_one_colour_per_dof_and_wraps_the_phase() {
+    let tmp = TempDir::new().unwrap();
+    let t = tmp.path();
+    for (input, dir) in [("wheel3", "w3"), ("road", "road")] {
+        vdyn()
+            .arg("frf")
+            .arg(shipped("hole_loaded.toml"))
+            .args(["--plot", "--points", "200", "--input", input, "-o"])
+            .arg(t.join(dir))
+            .assert()
+            .success();
+    }
+    let svg = common::read(&t.join("w3/hole_loaded/bode.svg"));
+    let texts: Vec<String> = svg_texts(&svg).into_iter().map(|x| x.2).collect();
+    assert!(
+        texts[0].contains("frequency response to wheel3"),
+        "{}",
+        texts[0]
+    );
+    assert!(texts
+        .iter()
+        .any(|t| t == "phase, wrapped to (-180, 180] (deg)"));
+    // The phase axis ticks lie within the half-open turn.
+    let ticks = y_ticks(&svg);
+    for l in &ticks[2] {
+        let v: f64 = l.parse().unwrap();
+        assert!(v > -180.0 && v <= 180.0, "phase tick {v}");
+    }
+    let entries = legend_colours(&svg);
+    let mut by_dof: std::collections::BTreeMap<String, Vec<(usize, String)>> =
+        std::collections::BTreeMap::new();
+    for (panel, text, colour) in &entries {
+        let dof = text.split(' ').next().unwrap().to_string();
+        by_dof
+            .entry(dof)
+            .or_default()
+            .push((*panel, colour.clone()));
+    }
+    assert_eq!(
+        by_dof.keys().collect::<Vec<_>>(),
+        ["theta1", "theta2", "x3", "x4", "xp"],
+        "{entries:?}"
+    );
+    let mut colours: Vec<&String> = Vec::new();
+    for (dof, seen) in &by_dof {
+        // Each DOF is in its magnitude panel and in the phase panel, in one colour.
+        assert_eq!(seen.len(), 2, "{dof}: {seen:?}");
+        assert_eq!(seen[0].1, seen[1].1, "{dof} changes colour: {seen:?}");
+        assert_ne!(seen[0].0, seen[1].0);
+        colours.push(&seen[0].1);
+    }
+    colours.sort();
+    colours.dedup();
+    assert_eq!(colours.len(), 5, "{by_dof:?}");
+    // Every drawn line of the phase panel stays in (-180, 180]: its pixels lie between the
+    // ticks' extremes, never thousands of degrees away.
+
+    let svg = common::read(&t.join("road/hole_loaded/bode.svg"));
+    let texts: Vec<String> = svg_texts(&svg).into_iter().map(|x| x.2).collect();
+    assert!(
+        texts[0].contains("frequency response to road"),
+        "{}",
+        texts[0]
+    );
+    assert_eq!(
+        texts
+            .iter()
+            .filter(|t| *t == "theta2 (rad/m): zero for this input")
+            .count(),
+        2,
+        "listed in its magnitude panel and the phase panel"
+    );
+    for l in &y_ticks(&svg)[2] {
+        let v: f64 = l.parse().unwrap();
+        assert!(v > -180.0 && v <= 180.0, "phase tick {v} of the road input");
+    }
+}
+
+/// A heat map of a sweep over two stiffness values centres its cells on them and ticks them:
+/// the x axis labels read exactly `0.8` and `1.2` (the cells span 0.6 .. 1.0 and 1.0 .. 1.4;
+/// the library's own ticks at 0.6, 0.7 ... carried no tick at either value).
+#[test]
+fn heat_map_ticks_are_the_swept_values() {
+    let tmp = TempDir::new().unwrap();
+    let t = tmp.path();
+    vdyn()
+        .current_dir(t)
+        .args([
+            "sweep",
+            "-q",
+            "--stiffness",
+            "0.8,1.2",
+            "--damping",
+            "0.6..1.4:0.4",
+            "-o",
+            "sw",
+        ])
+        .arg(shipped("speed_bump_loaded.toml"))
+        .assert()
+        .success();
+    vdyn()
+        .current_dir(t)
+        .args(["plot", "sweep", "sw", "-o", "maps"])
+        .assert()
+        .success();
+    let svg = common::read(&t.join("maps/sweep_heatmap.svg"));
+    let first = 50.0 + f64::from(vdyn::figures::plot::PANEL_HEIGHT);
+    let texts: Vec<(f64, f64, String)> = svg_texts(&svg)
+        .into_iter()
+        .filter(|(_, y, _)| *y < first)
+        .collect();
+    // The x tick labels sit below the map, the y ones at its left (x = 98).
+    let y_axis: Vec<&str> = texts
+        .iter()
+        .filter(|(x, _, _)| *x == 98.0)
+        .map(|t| t.2.as_str())
+        .collect();
+    assert_eq!(y_axis, ["0.6", "1", "1.4"], "{texts:?}");
+    let x_axis: Vec<&str> = texts
+        .iter()
+        .filter(|(x, y, t)| *x > 98.0 && *x < 1000.0 && *y > 300.0 && t.parse::<f64>().is_ok())
+        .map(|t| t.2.as_str())
+        .collect();
+    assert_eq!(x_axis, ["0.8", "1.2"], "{texts:?}");
+}
+
+/// Whether the segment from `a` to `b` passes through the box `r` (sampled every pixel).
+fn crosses(a: (f64, f64), b: (f64, f64), r: (f64, f64, f64, f64)) -> bool {
+    let n = ((b.0 - a.0).abs().max((b.1 - a.1).abs()).ceil() as usize).max(1);
+    (0..=n).any(|k| {
+        let f = k as f64 / n as f64;
+        let (x, y) = (a.0 + f * (b.0 - a.0), a.1 + f * (b.1 - a.1));
+        x > r.0 && x < r.2 && y > r.1 && y < r.3
+    })
+}
+
+/// With 17 curves a panel (`--factors 0.5..2`: the curve, its fit, 15 factors) the legend
+/// covers no line of the data and stays in its panel (it ran 40 px into the next one); the
+/// lines take 17 distinct looks (15 colours, then dashed).
+#[test]
+fn a_long_legend_covers_no_data_and_stays_in_its_panel() {
+    let tmp = TempDir::new().unwrap();
+    let t = tmp.path();
+    vdyn()
+        .args(["plot", "curves", "--factors", "0.5..2"])
+        .arg(shipped("hole_loaded.toml"))
+        .arg("-o")
+        .arg(t)
+        .assert()
+        .success();
+    for fig in ["springs", "dampers"] {
+        let svg = common::read(&t.join(format!("hole_loaded/{fig}.svg")));
+        let frames = legend_frames(&svg);
+        assert_eq!(frames.len(), 2, "{fig}: one legend a panel");
+        let data: Vec<_> = svg_polylines(&svg)
+            .into_iter()
+            .filter(|(c, w, _)| *w == 2 && c != "#000000")
+            .collect();
+        assert!(data.len() >= 17 * 2, "{fig}: {} lines", data.len());
+        // The panels share the height below the title (at most 50 px) evenly: panel k lies
+        // within k .. k + 1 of an even split of the whole height, whatever the title's height.
+        let height = 50.0 + 2.0 * f64::from(vdyn::figures::plot::PANEL_HEIGHT);
+        for (k, r) in frames.iter().enumerate() {
+            let (top, bottom) = (k as f64 * height / 2.0, (k + 1) as f64 * height / 2.0);
+            assert!(
+                r.1 >= top && r.3 <= bottom,
+                "{fig}: legend {r:?} leaves its panel"
+            );
+            for (c, _, p) in &data {
+                for w in p.windows(2) {
+                    assert!(
+                        !crosses(w[0], w[1], *r),
+                        "{fig}: a {c} line under the legend"
+                    );
+                }
+            }
+        }
+        let entries = svg_texts(&svg)
+            .into_iter()
+            .filter(|t| {
+                t.2.starts_with("x ") || t.2.ends_with(" curve") || t.2.starts_with("linear fit")
+            })
+            .count();
+        assert_eq!(entries, 2 * 17, "{fig}");
+    }
+}
+
+/// `run --plot` draws bounce, pitch and roll about static equilibrium, the static value in the
+/// axis title, and `plot compare` draws each run about its rest at t = 0 with that value in
+/// its legend entry: a run from rest in static equilibrium (as the shipped ones) starts at 0,
+/// so every y tick lies within the DOF's amplitude about its initial value (summary.json), and
+/// the loaded and unloaded trucks no longer sit 6 cm apart.
+#[test]
+fn body_motion_is_drawn_about_static_equilibrium() {
+    let tmp = TempDir::new().unwrap();
+    let t = tmp.path();
+    vdyn()
+        .args(["run", "-q", "--plot"])
+        .arg(shipped("speed_bump_loaded.toml"))
+        .arg(shipped("speed_bump_unloaded.toml"))
+        .arg("-o")
+        .arg(t)
+        .assert()
+        .success();
+    let dofs = |run: &str| -> serde_json::Value {
+        let s: serde_json::Value =
+            serde_json::from_str(&common::read(&t.join(run).join("summary.json"))).unwrap();
+        s["dofs"].clone()
+    };
+    // 4 significant digits of the static value, as the title writes it.
+    let four = |v: f64| {
+        let d = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+        format!("{v:.d$}")
+    };
+    let within = |labels: &[String], amplitude: f64, what: &str| {
+        assert!(labels.len() >= 2, "{what}: {labels:?}");
+        for l in labels {
+            let v: f64 = l.parse().unwrap_or_else(|_| panic!("{what}: `{l}`"));
+            assert!(
+                v.abs() <= 1.5 * amplitude,
+                "{what}: tick {v}, amplitude {amplitude}"
+            );
+        }
+    };
+    let d = dofs("speed_bump_loaded");
+    let svg = common::read(&t.join("speed_bump_loaded/bounce.svg"));
+    let xp = d["xp"]["initial"].as_f64().unwrap();
+    let title = format!("bounce xp about static (m; static xp = {} m)", four(xp));
+    assert!(svg.contains(&title), "no `{title}`");
+    within(
+        &y_ticks(&svg)[0],
+        d["xp"]["amplitude"].as_f64().unwrap(),
+        "xp",
+    );
+    let svg = common::read(&t.join("speed_bump_loaded/pitch_roll.svg"));
+    let th = d["theta1"]["initial"].as_f64().unwrap();
+    let title = format!(
+        "pitch theta1 about static (rad; static theta1 = {} rad)",
+        four(th)
+    );
+    assert!(svg.contains(&title), "no `{title}`");
+    within(
+        &y_ticks(&svg)[0],
+        d["theta1"]["amplitude"].as_f64().unwrap(),
+        "theta1",
+    );
+
+    vdyn()
+        .args(["plot", "compare"])
+        .arg(t.join("speed_bump_unloaded"))
+        .arg(t.join("speed_bump_loaded"))
+        .arg("-o")
+        .arg(t.join("cmp"))
+        .assert()
+        .success();
+    let svg = common::read(&t.join("cmp/compare_chassis.svg"));
+    let u = dofs("speed_bump_unloaded");
+    for (run, d) in [("speed_bump_unloaded", &u), ("speed_bump_loaded", &d)] {
+        let entry = format!(
+            "{run} (at rest xp = {} m)",
+            four(d["xp"]["initial"].as_f64().unwrap())
+        );
+        assert!(svg.contains(&entry), "no `{entry}`");
+    }
+    let amp = |d: &serde_json::Value| d["xp"]["amplitude"].as_f64().unwrap();
+    within(&y_ticks(&svg)[0], amp(&u).max(amp(&d)), "compared xp");
+}
+
+/// The curve figures say "representative curves" for the preset's shipped tables only: a
+/// vehicle with linear rates of its own is not titled so.
+#[test]
+fn only_the_shipped_curves_are_called_representative() {
+    let tmp = TempDir::new().unwrap();
+    let t = tmp.path();
+    let own = std::fs::read_to_string(shipped("hole_loaded.toml"))
+        .unwrap()
+        .replace(
+            "preset = \"light-truck-loaded\"\n",
+            "preset = \"light-truck-loaded\"\nfront.spring = 90000.0\nrear.spring = 250000.0\n\
+             front.damper = 6000.0\nrear.damper = 9000.0\n",
+        );
+    let path = t.join("own.toml");
+    std::fs::write(&path, own).unwrap();
+    for (scenario, out) in [(shipped("hole_loaded.toml"), "shipped"), (path, "own")] {
+        vdyn()
+            .args(["plot", "curves"])
+            .arg(scenario)
+            .arg("-o")
+            .arg(t.join(out))
+            .assert()
+            .success();
+    }
+    for fig in ["springs", "dampers"] {
+        let title = |out: &str| {
+            svg_texts(&common::read(
+                &t.join(format!("{out}/hole_loaded/{fig}.svg")),
+            ))[0]
+                .2
+                .clone()
+        };
+        assert!(
+            title("shipped").contains("(representative curves, tension +)"),
+            "{}",
+            title("shipped")
+        );
+        let own = title("own");
+        assert!(!own.contains("representative"), "{own}");
+        assert!(own.contains("tension +"), "{own}");
+    }
 }

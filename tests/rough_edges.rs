@@ -227,10 +227,11 @@ fn a_two_axis_sweep_is_drawn_as_heat_maps() {
     }
 }
 
-/// The Bode chart keeps m/m and rad/m on separate magnitude axes and unwraps the phase: no
-/// jump of 180 degrees or more between neighbouring frequencies of 400 log-spaced points.
+/// The Bode chart keeps m/m and rad/m on separate magnitude axes and wraps the phase to
+/// (-180, 180]: the line breaks where it wraps, and no jump of 180 degrees or more is drawn
+/// between neighbouring frequencies of 400 log-spaced points.
 #[test]
-fn the_bode_chart_separates_units_and_unwraps_the_phase() {
+fn the_bode_chart_separates_units_and_wraps_the_phase() {
     let tmp = TempDir::new().unwrap();
     vdyn()
         .args(["frf", "-o"])
@@ -258,21 +259,22 @@ fn the_bode_chart_separates_units_and_unwraps_the_phase() {
             })
         })
         .collect();
-    let fig = vdyn::figures::bode_chart("hole_loaded", &f, &resp, Path::new("bode")).unwrap();
+    let fig =
+        vdyn::figures::bode_chart("hole_loaded", "road", &f, &resp, Path::new("bode")).unwrap();
     let labels: Vec<&str> = fig.panels.iter().map(|p| p.y_label.as_str()).collect();
     assert_eq!(
         labels,
         [
             "magnitude (m/m)",
             "magnitude (rad/m)",
-            "phase, unwrapped (deg)"
+            "phase, wrapped to (-180, 180] (deg)"
         ]
     );
     for s in &fig.panels[0].series {
-        assert!(s.name.ends_with("(m/m)"), "{}", s.name);
+        assert!(s.name.contains("(m/m)"), "{}", s.name);
     }
     for s in &fig.panels[1].series {
-        assert!(s.name.ends_with("(rad/m)"), "{}", s.name);
+        assert!(s.name.contains("(rad/m)"), "{}", s.name);
     }
     let wrapped = |s: &str| {
         let k = col(&format!("{s}_phase_deg"));
@@ -280,7 +282,23 @@ fn the_bode_chart_separates_units_and_unwraps_the_phase() {
     };
     assert!(wrapped("xp"), "the bounce phase passes through ±180 deg");
     for s in &fig.panels[2].series {
-        for w in s.points.windows(2) {
+        let drawn: Vec<f64> = s
+            .points
+            .iter()
+            .map(|p| p.1)
+            .filter(|p| p.is_finite())
+            .collect();
+        assert!(
+            drawn.iter().all(|p| *p > -180.0 && *p <= 180.0),
+            "{}: a phase outside (-180, 180]",
+            s.name
+        );
+        // A point that is not finite breaks the line: no segment joins across it.
+        for w in s
+            .points
+            .windows(2)
+            .filter(|w| w[0].1.is_finite() && w[1].1.is_finite())
+        {
             assert!(
                 (w[1].1 - w[0].1).abs() < 180.0,
                 "{}: {} -> {} deg at {} Hz",

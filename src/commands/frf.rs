@@ -83,20 +83,23 @@ pub fn run(args: &FrfArgs) -> Result<ExitCode> {
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let path = dir.join("frf.csv");
     write_atomic(&path, csv.as_bytes())?;
+    let described = match input {
+        FrfInput::Road { delay } => format!("both tracks, rear delayed {delay:.4} s"),
+        FrfInput::Wheel(n) => format!("wheel {} alone", n + 1),
+        FrfInput::Track { right, delay } => format!(
+            "{} track alone, rear delayed {delay:.4} s",
+            if right { "right" } else { "left" }
+        ),
+    };
     if args.plot {
-        vdyn::figures::bode_figure(&sim.scenario.name, &freqs, &resp, &dir)?;
+        // The title names the input as --input does, with what it means.
+        let named = format!("{} ({described})", args.input);
+        vdyn::figures::bode_figure(&sim.scenario.name, &named, &freqs, &resp, &dir)?;
     }
     println!(
         "{}: frequency response ({}) {} .. {} Hz, {} points -> {}",
         sim.scenario.name,
-        match input {
-            FrfInput::Road { delay } => format!("both tracks, rear delayed {delay:.4} s"),
-            FrfInput::Wheel(n) => format!("wheel {} alone", n + 1),
-            FrfInput::Track { right, delay } => format!(
-                "{} track alone, rear delayed {delay:.4} s",
-                if right { "right" } else { "left" }
-            ),
-        },
+        described,
         args.fmin,
         args.fmax,
         args.points,

@@ -20,20 +20,34 @@ const DRAWN: [(&str, &str); 5] = [
 /// Draw [`bode_chart`] into `dir/bode.png` and `.svg`.
 pub fn bode_figure(
     title: &str,
+    input: &str,
     f_hz: &[f64],
     resp: &[[Complex<f64>; NOUT]],
     dir: &Path,
 ) -> Result<Vec<PathBuf>> {
     let stem = dir.join("bode");
-    draw(&bode_chart(title, f_hz, resp, &stem)?, &stem)
+    draw(&bode_chart(title, input, f_hz, resp, &stem)?, &stem)
 }
 
-/// Bode chart of a frequency response: `resp[i]` is the response at `f_hz[i]`, its outputs in
-/// [`output_names`] order. One magnitude panel per unit (m/m, then rad/m), then the phase of
-/// every response, unwrapped along the frequency axis ([`unwrap_degrees`]). `stem` names the
-/// figure in errors.
+/// The y label of the phase panel: the phase of each response, wrapped.
+pub const PHASE_LABEL: &str = "phase, wrapped to (-180, 180] (deg)";
+
+/// A response whose largest magnitude is below this fraction of the largest of all drawn is
+/// zero for the input (roll under an input on both tracks: rounding noise of 1e-17).
+const ZERO_FRACTION: f64 = 1e-6;
+
+/// Bode chart of a frequency response to `input` (its name in the title: `road`, `wheel3`,
+/// ...): `resp[i]` is the response at `f_hz[i]`, its outputs in [`output_names`] order. One
+/// magnitude panel per unit (m/m, then rad/m), then the phase of every response wrapped to
+/// (-180, 180] degrees, as `arg` gives it, the line broken where it wraps (a rear wheel's
+/// input delayed by the wheelbase turns its phase through many turns: unwrapped, it would
+/// reach thousands of degrees). Each response keeps one colour in every panel (its place in
+/// [`DRAWN`]). A response that is zero for this input (below 1e-6 of the largest) is drawn
+/// nowhere but named in the legend of its magnitude panel and of the phase panel as
+/// `<name>: zero for this input`. `stem` names the figure in errors.
 pub fn bode_chart(
     title: &str,
+    input: &str,
     f_hz: &[f64],
     resp: &[[Complex<f64>; NOUT]],
     stem: &Path,
@@ -41,7 +55,8 @@ pub fn bode_chart(
     let names = output_names();
     let all = DRAWN
         .iter()
-        .map(|(name, unit)| {
+        .enumerate()
+        .map(|(colour, (name, unit))| {
             let k = names
                 .iter()
                 .position(|n| n == name)
@@ -49,18 +64,16 @@ pub fn bode_chart(
                     path: stem.to_path_buf(),
                     message: format!("the frequency response has no output `{name}`"),
                 })?;
-            Ok((k, *unit, format!("{name} ({unit})")))
+            Ok((k, colour, *name, *unit))
         })
         .collect::<Result<Vec<_>>>()?;
-    // A response that is zero by symmetry (roll for inputs on both tracks) is rounding noise:
-    // leave it out rather than let it set the magnitude axis.
     let peak = |k: usize| resp.iter().map(|r| r[k].norm()).fold(0.0, f64::max);
-    let top = all.iter().map(|(k, _, _)| peak(*k)).fold(0.0, f64::max);
-    let picks: Vec<(usize, &str, String)> = all
-        .into_iter()
-        .filter(|(k, _, _)| peak(*k) > 1e-6 * top)
-        .collect();
-    let magnitude = |k: usize, label: &str| {
+    let top = all.iter().map(|(k, ..)| peak(*k)).fold(0.0, f64::max);
+    let zero = |k: usize| peak(k) <= ZERO_FRACTION * top;
+    let zero_entry = |name: &str, unit: &str, colour: usize| {
+        Series::line(format!("{name} ({unit}): zero for this input"), Vec::new()).coloured(colour)
+    };
+    let magnitude = |k: usize, label: String, colour: usize| {
         Series::line(
             label,
             f_hz.iter()
@@ -68,20 +81,35 @@ pub fn bode_chart(
                 .map(|(f, r)| (*f, r[k].norm()))
                 .collect(),
         )
+        .coloured(colour)
     };
-    let phase = |k: usize, label: &str| {
-        let wrapped: Vec<f64> = resp.iter().map(|r| r[k].arg().to_degrees()).collect();
-        Series::line(
-            label,
-            f_hz.iter().copied().zip(unwrap_degrees(&wrapped)).collect(),
-        )
+    let phase = |k: usize, label: String, colour: usize| {
+        let wrapped: Vec<f64> = resp
+            .iter()
+            .map(|r| wrap_degrees(r[k].arg().to_degrees()))
+            .collect();
+        let mut points = Vec::with_capacity(f_hz.len());
+        for (i, (f, p)) in f_hz.iter().zip(&wrapped).enumerate() {
+            // A jump of more than half a turn is the wrap: the line breaks there.
+            if i > 0 && (p - wrapped[i - 1]).abs() > 180.0 {
+                points.push((*f, f64::NAN));
+            }
+            points.push((*f, *p));
+        }
+        Series::line(label, points).coloured(colour)
     };
     let mut panels = Vec::new();
     for unit in ["m/m", "rad/m"] {
-        let series: Vec<Series> = picks
+        let series: Vec<Series> = all
             .iter()
-            .filter(|(_, u, _)| *u == unit)
-            .map(|(k, _, l)| magnitude(*k, l))
+            .filter(|(.., u)| *u == unit)
+            .map(|&(k, colour, name, u)| {
+                if zero(k) {
+                    zero_entry(name, u, colour)
+                } else {
+                    magnitude(k, format!("{name} ({u})"), colour)
+                }
+            })
             .collect();
         if !series.is_empty() {
             panels.push(Panel {
@@ -93,15 +121,33 @@ pub fn bode_chart(
         }
     }
     panels.push(panel(
-        "phase, unwrapped (deg)",
-        picks.iter().map(|(k, _, l)| phase(*k, l)).collect(),
+        PHASE_LABEL,
+        all.iter()
+            .map(|&(k, colour, name, u)| {
+                if zero(k) {
+                    zero_entry(name, u, colour)
+                } else {
+                    phase(k, format!("{name} ({u})"), colour)
+                }
+            })
+            .collect(),
     ));
     Ok(Figure {
-        title: format!("{title}: frequency response to road elevation"),
+        title: format!("{title}: frequency response to {input}"),
         x_label: "frequency (Hz)".into(),
         log_x: true,
         panels,
     })
+}
+
+/// `p` degrees wrapped to (-180, 180].
+pub fn wrap_degrees(p: f64) -> f64 {
+    let w = p - 360.0 * (p / 360.0).round();
+    if w <= -180.0 {
+        w + 360.0
+    } else {
+        w
+    }
 }
 
 /// A phase in degrees made continuous: where it jumps by more than 180 degrees from one point
@@ -123,6 +169,15 @@ pub fn unwrap_degrees(wrapped: &[f64]) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn wrapping_maps_every_phase_into_the_half_open_turn() {
+        assert_eq!(wrap_degrees(-180.0), 180.0);
+        assert_eq!(wrap_degrees(180.0), 180.0);
+        assert!((wrap_degrees(-6500.0) + 20.0).abs() < 1e-9);
+        assert_eq!(wrap_degrees(540.0), 180.0);
+        assert!((wrap_degrees(-190.0) - 170.0).abs() < 1e-12);
+    }
 
     #[test]
     fn unwrapping_removes_the_jumps_of_the_wrapped_phase() {

@@ -8,6 +8,24 @@ use crate::error::Result;
 use crate::scenario::Scenario;
 use std::path::{Path, PathBuf};
 
+/// `"representative curves, "` when every element of `elements` is the preset's shipped
+/// curve of its name (`builtin:<name>`, point for point), else nothing: a user's own tables or
+/// linear rates are the scenario's, not the representative ones.
+fn representative(elements: &[(&Element, &str)]) -> &'static str {
+    let shipped = elements.iter().all(|(e, name)| match e {
+        Element::Table(c) => matches!(
+            crate::scenario::presets::builtin_curve(name),
+            Some(Ok(b)) if b.x() == c.x() && b.y() == c.y()
+        ),
+        Element::Linear(_) => false,
+    });
+    if shipped {
+        "representative curves, "
+    } else {
+        ""
+    }
+}
+
 /// Spring and damper curves of a scenario with their least-squares linear fits and the curves
 /// scaled by `factors` (paper Figs. 3 and 8).
 pub fn curve_figures(s: &Scenario, factors: &[f64], dir: &Path) -> Result<Vec<PathBuf>> {
@@ -35,7 +53,14 @@ pub fn curve_figures(s: &Scenario, factors: &[f64], dir: &Path) -> Result<Vec<Pa
     };
     let v = &s.vehicle;
     let springs = Figure {
-        title: format!("{}: springs (representative curves, tension +)", s.name),
+        title: format!(
+            "{}: springs ({}tension +)",
+            s.name,
+            representative(&[
+                (&v.front.spring, "front_spring"),
+                (&v.rear.spring, "rear_spring")
+            ])
+        ),
         x_label: "deflection (m, extension +)".into(),
         log_x: false,
         panels: vec![
@@ -44,7 +69,14 @@ pub fn curve_figures(s: &Scenario, factors: &[f64], dir: &Path) -> Result<Vec<Pa
         ],
     };
     let dampers = Figure {
-        title: format!("{}: dampers (representative curves, tension +)", s.name),
+        title: format!(
+            "{}: dampers ({}tension +)",
+            s.name,
+            representative(&[
+                (&v.front.damper, "front_damper"),
+                (&v.rear.damper, "rear_damper")
+            ])
+        ),
         x_label: "velocity (m/s, extension +)".into(),
         log_x: false,
         panels: vec![

@@ -36,12 +36,17 @@ pub enum Style {
 /// One line, or set of markers, of a panel.
 #[derive(Debug, Clone)]
 pub struct Series {
-    /// Legend entry.
+    /// Legend entry; an empty name has none (a continuation of a named series).
     pub name: String,
-    /// Points (x, y).
+    /// Points (x, y). A line breaks at a point that is not finite (or not positive on a
+    /// logarithmic axis): the points on either side are not joined.
     pub points: Vec<(f64, f64)>,
     /// How the points are drawn.
     pub style: Style,
+    /// Index into [`COLOURS`] (past the 15th the colour repeats, drawn dashed); `None` takes
+    /// the series' place in its panel. A quantity drawn in several panels keeps one colour
+    /// by giving the same index in each.
+    pub colour: Option<usize>,
 }
 
 impl Series {
@@ -51,6 +56,7 @@ impl Series {
             name: name.into(),
             points,
             style: Style::Line,
+            colour: None,
         }
     }
 
@@ -60,6 +66,7 @@ impl Series {
             name: name.into(),
             points: vec![(x0, y), (x1, y)],
             style: Style::Reference,
+            colour: None,
         }
     }
 
@@ -73,7 +80,14 @@ impl Series {
             name: name.into(),
             points,
             style: Style::Markers { labels },
+            colour: None,
         }
+    }
+
+    /// The same series in colour `k` of [`COLOURS`] whatever its place in its panel.
+    pub fn coloured(mut self, k: usize) -> Series {
+        self.colour = Some(k);
+        self
     }
 }
 
@@ -202,23 +216,91 @@ pub fn zero_included(lo: f64, hi: f64) -> (f64, f64) {
     (lo.min(0.0), hi.max(0.0))
 }
 
-/// A readable tick label of an axis spanning `span`: plain decimals for ordinary magnitudes,
-/// otherwise scientific; a tick that rounding put a hair off zero (within 1e-6 of the span,
-/// far less than the distance between ticks) is 0.
-pub fn tick(v: f64, span: f64) -> String {
-    let a = v.abs();
-    if a == 0.0 || a < 1e-6 * span.abs() {
-        "0".into()
-    } else if (1e-3..1e5).contains(&a) {
-        let s = format!("{v:.4}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
+/// Plain decimals are used on an axis whose ticks all lie in this range of magnitudes;
+/// an axis reaching outside it writes every tick in scientific form.
+const PLAIN: std::ops::Range<f64> = 1e-3..1e6;
+
+/// The label of tick `v` on an axis from `lo` to `hi` (logarithmic with `log`), in one format
+/// for the whole axis, decided by the axis alone:
+///
+/// - a linear axis whose ends lie within [`PLAIN`] in magnitude writes decimals, as many as
+///   its span needs (`0.025`, `-1.5`); otherwise every tick is scientific (`5e-5`, `1.5e-4`,
+///   `2e5`). A tick that rounding put a hair off zero (within 1e-6 of the span, far less than
+///   the distance between ticks) is `0`.
+/// - a logarithmic axis (no zero on it) writes decimals when both ends lie within [`PLAIN`]
+///   (`0.01`, `0.1`, `1`, `10`), otherwise every tick as a power of ten (`1e-7`, `1e-6`, or
+///   `2e-6` between decades).
+pub fn tick(v: f64, lo: f64, hi: f64, log: bool) -> String {
+    let (lo, hi) = (lo.min(hi), lo.max(hi));
+    if !v.is_finite() {
+        return v.to_string();
+    }
+    if log {
+        let plain = PLAIN.contains(&lo) && PLAIN.contains(&hi);
+        return if plain {
+            shortest(round_significant(v, 6))
+        } else {
+            scientific(v, 3)
+        };
+    }
+    let span = hi - lo;
+    if v == 0.0 || v.abs() < 1e-6 * span.abs() {
+        return "0".into();
+    }
+    let magnitude = lo.abs().max(hi.abs());
+    if PLAIN.contains(&magnitude) {
+        // The ticks are at least a hundredth of the span apart: enough decimals for that.
+        let decimals = (-(span / 100.0).log10()).ceil().clamp(0.0, 12.0) as usize;
+        let s = format!("{v:.decimals$}");
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            s.as_str()
+        };
         if s == "-0" {
             "0".into()
         } else {
             s.to_string()
         }
     } else {
-        format!("{v:.2e}")
+        scientific(v, 4)
+    }
+}
+
+/// `v` rounded to `digits` significant digits.
+fn round_significant(v: f64, digits: i32) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let e = v.abs().log10().floor() as i32;
+    let scale = 10f64.powi(digits - 1 - e);
+    (v * scale).round() / scale
+}
+
+/// The shortest decimal text of `v` (`0.3`, `20`).
+fn shortest(v: f64) -> String {
+    let s = format!("{v}");
+    if s == "-0" {
+        "0".into()
+    } else {
+        s
+    }
+}
+
+/// `v` as `<mantissa>e<exponent>` with at most `digits` significant digits and no trailing
+/// zeros (`1e-6`, `2.5e-6`, `-1.25e5`).
+fn scientific(v: f64, digits: usize) -> String {
+    let s = format!("{:.*e}", digits.saturating_sub(1), v);
+    match s.split_once('e') {
+        Some((m, e)) => {
+            let m = if m.contains('.') {
+                m.trim_end_matches('0').trim_end_matches('.')
+            } else {
+                m
+            };
+            format!("{m}e{e}")
+        }
+        None => s,
     }
 }
 
@@ -247,6 +329,18 @@ pub fn legend_corner(
     width: f64,
     height: f64,
 ) -> Corner {
+    legend_place(series, x, y, log, width, height).0
+}
+
+/// [`legend_corner`] with the number of points (counted as there) that its box covers.
+pub fn legend_place(
+    series: &[Series],
+    x: (f64, f64),
+    y: (f64, f64),
+    log: (bool, bool),
+    width: f64,
+    height: f64,
+) -> (Corner, usize) {
     const CORNERS: [Corner; 4] = [
         Corner::UpperRight,
         Corner::UpperLeft,
@@ -266,35 +360,44 @@ pub fn legend_corner(
     };
     let mut covered = [0usize; 4];
     for s in series {
-        let pts: Vec<(f64, f64)> = s
-            .points
-            .iter()
-            .filter(|(a, b)| {
-                a.is_finite() && b.is_finite() && (!log.0 || *a > 0.0) && (!log.1 || *b > 0.0)
-            })
-            .map(|&(a, b)| (fraction(a, x.0, x.1, log.0), fraction(b, y.0, y.1, log.1)))
-            .collect();
-        // Each point, and points every 1 % of the chart along each segment between them.
-        let mut count = |p: (f64, f64)| {
-            for (k, c) in CORNERS.iter().enumerate() {
-                if inside(*c, p) {
-                    covered[k] += 1;
+        for run in runs(&s.points, log) {
+            let pts: Vec<(f64, f64)> = run
+                .iter()
+                .map(|&(a, b)| (fraction(a, x.0, x.1, log.0), fraction(b, y.0, y.1, log.1)))
+                .collect();
+            let mut count = |p: (f64, f64)| {
+                for (k, c) in CORNERS.iter().enumerate() {
+                    if inside(*c, p) {
+                        covered[k] += 1;
+                    }
                 }
-            }
-        };
-        for (k, p) in pts.iter().enumerate() {
-            count(*p);
-            if let Some(q) = pts.get(k + 1) {
-                let n = ((q.0 - p.0).abs().max((q.1 - p.1).abs()) / 0.01).ceil() as usize;
-                for j in 1..n.min(100) {
-                    let f = j as f64 / n as f64;
-                    count((p.0 + f * (q.0 - p.0), p.1 + f * (q.1 - p.1)));
-                }
+            };
+            if matches!(s.style, Style::Markers { .. }) {
+                // Markers are not joined: only they count.
+                pts.iter().for_each(|p| count(*p));
+            } else {
+                count_along(&pts, &mut count);
             }
         }
     }
     let best = (0..4).min_by_key(|k| covered[*k]).unwrap_or(0);
-    CORNERS[best]
+    (CORNERS[best], covered[best])
+}
+
+/// Call `count` with each point of the polyline `pts` (fractions of the chart) and with points
+/// every 1 % of the chart along each segment between them (at most 100 a segment), so that a
+/// steep segment through a corner counts too.
+fn count_along(pts: &[(f64, f64)], count: &mut dyn FnMut((f64, f64))) {
+    for (k, p) in pts.iter().enumerate() {
+        count(*p);
+        if let Some(q) = pts.get(k + 1) {
+            let n = ((q.0 - p.0).abs().max((q.1 - p.1).abs()) / 0.01).ceil() as usize;
+            for j in 1..n.min(100) {
+                let f = j as f64 / n as f64;
+                count((p.0 + f * (q.0 - p.0), p.1 + f * (q.1 - p.1)));
+            }
+        }
+    }
 }
 
 /// Where `v` lies between `lo` and `hi`, 0 to 1 (on a logarithmic scale with `log`).
@@ -403,9 +506,216 @@ fn titled_panels<DB: DrawingBackend>(
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
     root.fill(&WHITE).map_err(e)?;
     let root = root
-        .titled(title, ("sans-serif", 26).into_font())
+        .titled(title, ("sans-serif", TITLE_FONT).into_font())
         .map_err(e)?;
     Ok(root.split_evenly((n.max(1), 1)))
+}
+
+/// The font sizes of the figures, px. Every one is even: the plotting library's rasteriser
+/// places each glyph at half the font size plus its top, truncated to whole pixels, and at an
+/// odd size that half is a half pixel, which truncation moves up for the glyphs that sit low
+/// (a full stop: `20.0` drawn as `20·0`) and down for the tall ones.
+pub const FONT_SIZES: [u32; 6] = [
+    TITLE_FONT,
+    TICK_FONT,
+    AXIS_FONT,
+    MARKER_FONT,
+    BAR_TICK_FONT,
+    BAR_AXIS_FONT,
+];
+const TITLE_FONT: u32 = 26;
+const TICK_FONT: u32 = 16;
+const AXIS_FONT: u32 = 18;
+const MARKER_FONT: u32 = 14;
+const BAR_TICK_FONT: u32 = 14;
+const BAR_AXIS_FONT: u32 = 16;
+/// The legend's font sizes, largest first: a legend of many entries takes the largest at
+/// which they fit in the panel's height.
+pub const LEGEND_FONTS: [u32; 4] = [16, 14, 12, 10];
+
+/// The size of the plotting area of a panel, px (the panel less its margins and the areas of
+/// the tick labels), less the strip of a legend beside the charts.
+const PLOT_AREA: (f64, f64) = (
+    WIDTH as f64 - 2.0 * 12.0 - 96.0,
+    PANEL_HEIGHT as f64 - 2.0 * 12.0 - 46.0,
+);
+
+/// A panel's legend: its entries (series index, name), font size and size in px.
+struct Legend {
+    entries: Vec<usize>,
+    font: u32,
+    width: f64,
+    height: f64,
+}
+
+impl Legend {
+    fn row(font: u32) -> f64 {
+        f64::from(font) + 6.0
+    }
+
+    /// The legend of `panel`'s named series, in the largest of [`LEGEND_FONTS`] whose rows fit
+    /// in `room` px of height; `measure` gives the width of a text in px at a font size.
+    fn of(panel: &Panel, room: f64, measure: &dyn Fn(&str, u32) -> f64) -> Option<Legend> {
+        let entries: Vec<usize> = (0..panel.series.len())
+            .filter(|k| !panel.series[*k].name.is_empty())
+            .collect();
+        // A single series needs no legend: the axis title names it.
+        if panel.series.len() <= 1 || entries.is_empty() {
+            return None;
+        }
+        let n = entries.len();
+        let height = |f: u32| 12.0 + Legend::row(f) * n as f64;
+        let font = LEGEND_FONTS
+            .iter()
+            .copied()
+            .find(|f| height(*f) <= room)
+            .unwrap_or(LEGEND_FONTS[LEGEND_FONTS.len() - 1]);
+        let text = entries
+            .iter()
+            .map(|k| measure(&panel.series[*k].name, font))
+            .fold(0.0, f64::max);
+        Some(Legend {
+            entries,
+            font,
+            width: 12.0 + 24.0 + 8.0 + text + 8.0,
+            height: height(font),
+        })
+    }
+}
+
+/// The colour of series `k` of a panel and whether its line is dashed (past the 15th colour).
+fn colour_of(s: &Series, k: usize) -> (RGBColor, bool) {
+    let c = s.colour.unwrap_or(k);
+    (
+        COLOURS[c % COLOURS.len()],
+        c >= COLOURS.len() && s.style == Style::Line,
+    )
+}
+
+/// The runs of consecutive drawable points of `points` (finite, positive on a logarithmic
+/// axis), clamped to what the axes reach: a line is drawn through each run on its own.
+fn runs(points: &[(f64, f64)], log: (bool, bool)) -> Vec<Vec<(f64, f64)>> {
+    let mut out = vec![Vec::new()];
+    for &(x, y) in points {
+        if x.is_finite() && y.is_finite() && (!log.0 || x > 0.0) && (!log.1 || y > 0.0) {
+            if let Some(last) = out.last_mut() {
+                last.push((drawable(x, log.0), drawable(y, log.1)));
+            }
+        } else if out.last().is_some_and(|r| !r.is_empty()) {
+            out.push(Vec::new());
+        }
+    }
+    out.retain(|r| !r.is_empty());
+    out
+}
+
+/// Draw `legend` of `panel` on `area` (pixel coordinates) with its top left corner at `at`:
+/// a white box with a black frame, and per entry the series' sample and name.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    legend: &Legend,
+    at: (i32, i32),
+) -> std::result::Result<(), String> {
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
+    let (x0, y0) = at;
+    let corner = (x0 + legend.width as i32, y0 + legend.height as i32);
+    area.draw(&Rectangle::new([at, corner], WHITE.filled()))
+        .map_err(e)?;
+    area.draw(&Rectangle::new([at, corner], BLACK.stroke_width(1)))
+        .map_err(e)?;
+    let row = Legend::row(legend.font);
+    for (i, &k) in legend.entries.iter().enumerate() {
+        let s = &panel.series[k];
+        let (colour, dashed) = colour_of(s, k);
+        let y = y0 + (6.0 + row * (i as f64 + 0.5)) as i32;
+        let x = x0 + 12;
+        match &s.style {
+            Style::Line if !dashed => {
+                area.draw(&PathElement::new(
+                    vec![(x, y), (x + 24, y)],
+                    colour.stroke_width(3),
+                ))
+                .map_err(e)?;
+            }
+            Style::Line | Style::Reference => {
+                let w = if dashed { 3 } else { 1 };
+                for (a, b) in [(0, 10), (14, 24)] {
+                    area.draw(&PathElement::new(
+                        vec![(x + a, y), (x + b, y)],
+                        colour.stroke_width(w),
+                    ))
+                    .map_err(e)?;
+                }
+            }
+            Style::Markers { .. } => {
+                area.draw(&Circle::new((x + 12, y), MARKER_RADIUS, colour.filled()))
+                    .map_err(e)?;
+            }
+        }
+        let style = TextStyle::from(("sans-serif", legend.font).into_font())
+            .pos(Pos::new(HPos::Left, VPos::Center));
+        area.draw(&Text::new(s.name.clone(), (x + 32, y), style))
+            .map_err(e)?;
+    }
+    Ok(())
+}
+
+/// Where each panel's legend goes: in the corner of its chart that covers no point of its
+/// data, or, where no corner is free (or the entries do not fit), in a strip to the right of
+/// the charts. The strip, when any panel needs it, is as wide as its widest legend and every
+/// panel leaves it, so that the panels keep one x axis. Returns the strip's width (0 for
+/// none) and per panel its legend and its corner (`None`: in the strip).
+#[allow(clippy::type_complexity)]
+fn place_legends(
+    fig: &Figure,
+    x: (f64, f64),
+    ys: &[(f64, f64)],
+    measure: &dyn Fn(&str, u32) -> f64,
+) -> (f64, Vec<Option<(Legend, Option<Corner>)>>) {
+    let mut strip = 0.0_f64;
+    // Up to three passes: the strip narrows every chart, which can take a free corner away.
+    for _ in 0..3 {
+        let (w, h) = (PLOT_AREA.0 - strip, PLOT_AREA.1);
+        let mut need = 0.0_f64;
+        let mut out = Vec::new();
+        for (panel, y) in fig.panels.iter().zip(ys) {
+            let Some(legend) = Legend::of(panel, h, measure) else {
+                out.push(None);
+                continue;
+            };
+            let (corner, covered) = legend_place(
+                &panel.series,
+                x,
+                *y,
+                (fig.log_x, panel.log_y),
+                (legend.width + 8.0) / w,
+                (legend.height + 8.0) / h,
+            );
+            let inside = covered == 0 && legend.height <= h && legend.width <= w;
+            if !inside {
+                need = need.max(legend.width + 12.0);
+            }
+            out.push(Some((legend, inside.then_some(corner))));
+        }
+        if need <= strip {
+            return (strip, out);
+        }
+        strip = need;
+    }
+    // Past the passes, every legend goes to the strip.
+    let h = PLOT_AREA.1;
+    let out: Vec<_> = fig
+        .panels
+        .iter()
+        .map(|p| Legend::of(p, h, measure).map(|l| (l, None)))
+        .collect();
+    let widest = out
+        .iter()
+        .flatten()
+        .map(|(l, _)| l.width + 12.0)
+        .fold(0.0, f64::max);
+    (widest, out)
 }
 
 fn render<DB: DrawingBackend>(
@@ -413,6 +723,11 @@ fn render<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
 ) -> std::result::Result<(), String> {
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
+    let measure = |text: &str, font: u32| {
+        root.estimate_text_size(text, &TextStyle::from(("sans-serif", font).into_font()))
+            .map(|(w, _)| f64::from(w))
+            .unwrap_or(0.6 * f64::from(font) * text.chars().count() as f64)
+    };
     let areas = titled_panels(root, &fig.title, fig.panels.len())?;
     let (x0, x1) = range(
         fig.panels
@@ -420,33 +735,36 @@ fn render<DB: DrawingBackend>(
             .flat_map(|p| p.series.iter().flat_map(|s| s.points.iter().map(|q| q.0))),
         fig.log_x,
     );
-    for (area, panel) in areas.iter().zip(&fig.panels) {
-        let (y0, y1) = range(
-            panel
-                .series
-                .iter()
-                .flat_map(|s| s.points.iter().map(|q| q.1)),
-            panel.log_y,
-        );
-        let (y0, y1) = if panel.include_zero && !panel.log_y {
-            zero_included(y0, y1)
+    let ys: Vec<(f64, f64)> = fig
+        .panels
+        .iter()
+        .map(|panel| {
+            let (y0, y1) = range(
+                panel
+                    .series
+                    .iter()
+                    .flat_map(|s| s.points.iter().map(|q| q.1)),
+                panel.log_y,
+            );
+            if panel.include_zero && !panel.log_y {
+                zero_included(y0, y1)
+            } else {
+                (y0, y1)
+            }
+        })
+        .collect();
+    let (strip, legends) = place_legends(fig, (x0, x1), &ys, &measure);
+    for (((area, panel), &(y0, y1)), legend) in areas.iter().zip(&fig.panels).zip(&ys).zip(legends)
+    {
+        let (area, side) = if strip > 0.0 {
+            let (a, b) = area.split_horizontally(WIDTH - strip.ceil() as u32);
+            (a, Some(b))
         } else {
-            (y0, y1)
+            (area.clone(), None)
         };
-        // The legend's size as a fraction of the plotting area (about 1080 x 280 px): its
-        // longest entry in 8 px characters plus the sample line, 22 px per entry.
-        let longest = panel.series.iter().map(|s| s.name.chars().count()).max();
-        let legend = legend_corner(
-            &panel.series,
-            (x0, x1),
-            (y0, y1),
-            (fig.log_x, panel.log_y),
-            (60.0 + 8.0 * longest.unwrap_or(0) as f64) / 1080.0,
-            (10.0 + 22.0 * panel.series.len() as f64) / 280.0,
-        );
         macro_rules! chart {
             ($xr:expr, $yr:expr) => {{
-                let mut chart = ChartBuilder::on(area)
+                let mut chart = ChartBuilder::on(&area)
                     .margin(12)
                     .x_label_area_size(46)
                     .y_label_area_size(96)
@@ -456,61 +774,37 @@ fn render<DB: DrawingBackend>(
                     .configure_mesh()
                     .x_desc(fig.x_label.as_str())
                     .y_desc(panel.y_label.as_str())
-                    .label_style(("sans-serif", 16))
-                    .axis_desc_style(("sans-serif", 18))
-                    .y_label_formatter(&|v| tick(*v, y1 - y0))
-                    .x_label_formatter(&|v| tick(*v, x1 - x0))
+                    .label_style(("sans-serif", TICK_FONT))
+                    .axis_desc_style(("sans-serif", AXIS_FONT))
+                    .y_label_formatter(&|v| tick(*v, y0, y1, panel.log_y))
+                    .x_label_formatter(&|v| tick(*v, x0, x1, fig.log_x))
                     .draw()
                     .map_err(e)?;
                 for (k, s) in panel.series.iter().enumerate() {
                     stop()?;
-                    let colour = COLOURS[k % COLOURS.len()];
-                    let pts = s
-                        .points
-                        .iter()
-                        .copied()
-                        .filter(|(x, y)| {
-                            x.is_finite()
-                                && y.is_finite()
-                                && (!panel.log_y || *y > 0.0)
-                                && (!fig.log_x || *x > 0.0)
-                        })
-                        .map(|(x, y)| (drawable(x, fig.log_x), drawable(y, panel.log_y)));
+                    let (colour, dashed) = colour_of(s, k);
                     match &s.style {
-                        Style::Line => {
-                            chart
-                                .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
-                                .map_err(e)?
-                                .label(s.name.as_str())
-                                .legend(move |(x, y)| {
-                                    PathElement::new(
-                                        vec![(x, y), (x + 24, y)],
-                                        colour.stroke_width(3),
-                                    )
-                                });
-                        }
-                        Style::Reference => {
-                            let pts: Vec<_> = pts.collect();
-                            chart
-                                .draw_series(DashedLineSeries::new(
-                                    pts,
-                                    DASH.0,
-                                    DASH.1,
-                                    colour.stroke_width(1),
-                                ))
-                                .map_err(e)?
-                                .label(s.name.as_str())
-                                .legend(move |(x, y)| {
-                                    EmptyElement::at((x, y))
-                                        + PathElement::new(
-                                            vec![(0, 0), (10, 0)],
-                                            colour.stroke_width(1),
-                                        )
-                                        + PathElement::new(
-                                            vec![(14, 0), (24, 0)],
-                                            colour.stroke_width(1),
-                                        )
-                                });
+                        Style::Line | Style::Reference => {
+                            let width = if s.style == Style::Line { 2 } else { 1 };
+                            for run in runs(&s.points, (fig.log_x, panel.log_y)) {
+                                if s.style == Style::Reference || dashed {
+                                    chart
+                                        .draw_series(DashedLineSeries::new(
+                                            run,
+                                            DASH.0,
+                                            DASH.1,
+                                            colour.stroke_width(width),
+                                        ))
+                                        .map_err(e)?;
+                                } else {
+                                    chart
+                                        .draw_series(LineSeries::new(
+                                            run,
+                                            colour.stroke_width(width),
+                                        ))
+                                        .map_err(e)?;
+                                }
+                            }
                         }
                         Style::Markers { labels } => {
                             let label_of = |k: usize| labels.get(k).cloned().unwrap_or_default();
@@ -536,37 +830,38 @@ fn render<DB: DrawingBackend>(
                                     } else {
                                         (MARKER_RADIUS + 3, HPos::Left)
                                     };
-                                    let style = TextStyle::from(("sans-serif", 15).into_font())
-                                        .pos(Pos::new(h, VPos::Bottom));
+                                    let style =
+                                        TextStyle::from(("sans-serif", MARKER_FONT).into_font())
+                                            .pos(Pos::new(h, VPos::Bottom));
                                     EmptyElement::at(p)
                                         + Circle::new((0, 0), MARKER_RADIUS, colour.filled())
                                         + Text::new(label_of(k), (dx, -MARKER_RADIUS - 2), style)
                                 });
-                            chart
-                                .draw_series(marks)
-                                .map_err(e)?
-                                .label(s.name.as_str())
-                                .legend(move |(x, y)| {
-                                    Circle::new((x + 12, y), MARKER_RADIUS, colour.filled())
-                                });
+                            chart.draw_series(marks).map_err(e)?;
                         }
                     }
                 }
-                // A single series needs no legend: the axis title names it.
-                if panel.series.len() > 1 {
-                    chart
-                        .configure_series_labels()
-                        .background_style(WHITE.mix(0.85))
-                        .border_style(BLACK)
-                        .label_font(("sans-serif", 16))
-                        .position(match legend {
-                            Corner::UpperRight => SeriesLabelPosition::UpperRight,
-                            Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
-                            Corner::LowerRight => SeriesLabelPosition::LowerRight,
-                            Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
-                        })
-                        .draw()
-                        .map_err(e)?;
+                if let Some((legend, place)) = &legend {
+                    match place {
+                        Some(corner) => {
+                            let plot = chart.plotting_area().strip_coord_spec();
+                            let (w, h) = plot.dim_in_pixel();
+                            let (lw, lh) = (legend.width as i32, legend.height as i32);
+                            let (w, h) = (w as i32, h as i32);
+                            let at = match corner {
+                                Corner::UpperRight => (w - lw - 8, 8),
+                                Corner::UpperLeft => (8, 8),
+                                Corner::LowerRight => (w - lw - 8, h - lh - 8),
+                                Corner::LowerLeft => (8, h - lh - 8),
+                            };
+                            draw_legend(&plot, panel, legend, at)?;
+                        }
+                        None => {
+                            if let Some(side) = &side {
+                                draw_legend(side, panel, legend, (0, 12))?;
+                            }
+                        }
+                    }
                 }
             }};
         }
@@ -631,6 +926,53 @@ pub fn cell_edges(values: &[f64]) -> (Vec<f64>, Vec<f64>) {
     (v, edges)
 }
 
+/// A linear axis whose ticks are the given values (a heat map's swept values).
+struct Ticked {
+    axis: plotters::coord::types::RangedCoordf64,
+    ticks: Vec<f64>,
+}
+
+impl Ticked {
+    fn new(range: std::ops::Range<f64>, ticks: Vec<f64>) -> Ticked {
+        Ticked {
+            axis: range.into(),
+            ticks,
+        }
+    }
+}
+
+impl plotters::coord::ranged1d::Ranged for Ticked {
+    type FormatOption = plotters::coord::ranged1d::DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.axis.map(value, limit)
+    }
+
+    fn key_points<Hint: plotters::coord::ranged1d::KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        // The light mesh lines are disabled: only the values' own ticks.
+        if hint.weight().allow_light_points() {
+            Vec::new()
+        } else {
+            self.ticks.clone()
+        }
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.axis.range()
+    }
+}
+
+/// The most ticks a heat map's axis carries: one per swept value up to this many.
+pub const HEAT_TICKS: usize = 12;
+
+/// The values of a heat map's axis that carry a tick: all of `sorted` up to [`HEAT_TICKS`],
+/// otherwise every k-th from the first, k the smallest step that keeps at most that many.
+pub fn tick_subset(sorted: &[f64]) -> Vec<f64> {
+    let step = sorted.len().div_ceil(HEAT_TICKS).max(1);
+    sorted.iter().copied().step_by(step).collect()
+}
+
 /// The colour of `t` (0 to 1, clamped) on the viridis scale (dark blue, teal, green, yellow):
 /// perceptually uniform and readable in grey.
 pub fn viridis(t: f64) -> RGBColor {
@@ -691,21 +1033,24 @@ fn render_heat<DB: DrawingBackend>(
         };
         let (x0, x1) = (xe[0], xe[xe.len() - 1]);
         let (y0, y1) = (ye[0], ye[ye.len() - 1]);
+        // Ticks at the swept values, at the centres of their cells (every k-th of a long
+        // grid, at most HEAT_TICKS of them).
+        let (xt, yt) = (tick_subset(&xs), tick_subset(&ys));
         let mut chart = ChartBuilder::on(&map_area)
             .margin(12)
             .x_label_area_size(46)
             .y_label_area_size(96)
-            .build_cartesian_2d(x0..x1, y0..y1)
+            .build_cartesian_2d(Ticked::new(x0..x1, xt), Ticked::new(y0..y1, yt))
             .map_err(e)?;
         chart
             .configure_mesh()
             .disable_mesh()
             .x_desc(fig.x_label.as_str())
             .y_desc(fig.y_label.as_str())
-            .label_style(("sans-serif", 16))
-            .axis_desc_style(("sans-serif", 18))
-            .y_label_formatter(&|v| tick(*v, y1 - y0))
-            .x_label_formatter(&|v| tick(*v, x1 - x0))
+            .label_style(("sans-serif", TICK_FONT))
+            .axis_desc_style(("sans-serif", AXIS_FONT))
+            .y_label_formatter(&|v| tick(*v, y0, y1, false))
+            .x_label_formatter(&|v| tick(*v, x0, x1, false))
             .draw()
             .map_err(e)?;
         let nx = panel.x.len();
@@ -747,9 +1092,9 @@ fn render_heat<DB: DrawingBackend>(
             .map_err(e)?;
         bar.configure_secondary_axes()
             .y_desc(panel.label.as_str())
-            .label_style(("sans-serif", 14))
-            .axis_desc_style(("sans-serif", 16))
-            .y_label_formatter(&|v| tick(*v, z1 - z0))
+            .label_style(("sans-serif", BAR_TICK_FONT))
+            .axis_desc_style(("sans-serif", BAR_AXIS_FONT))
+            .y_label_formatter(&|v| tick(*v, z0, z1, false))
             .draw()
             .map_err(e)?;
         const STEPS: usize = 64;
@@ -796,14 +1141,111 @@ mod tests {
     #[test]
     fn ticks_a_hair_off_zero_read_0() {
         // The tick search lands on lo + k * step, which is 0 only to rounding.
-        assert_eq!(tick(-2.22e-16, 1e-9), "0");
-        assert_eq!(tick(1.73e-18, 1e-9), "0");
-        assert_eq!(tick(3.47e-18, 0.09), "0");
-        assert_eq!(tick(-1e-7, 1.0), "0");
+        assert_eq!(tick(-2.22e-16, -5e-10, 5e-10, false), "0");
+        assert_eq!(tick(1.73e-18, -5e-10, 5e-10, false), "0");
+        assert_eq!(tick(3.47e-18, -0.045, 0.045, false), "0");
+        assert_eq!(tick(-1e-7, -0.5, 0.5, false), "0");
         // Real ticks keep their value.
-        assert_eq!(tick(0.01, 0.09), "0.01");
-        assert_eq!(tick(-0.025, 0.09), "-0.025");
-        assert_eq!(tick(2e-10, 1e-9), "2.00e-10");
+        assert_eq!(tick(0.01, -0.045, 0.045, false), "0.01");
+        assert_eq!(tick(-0.025, -0.045, 0.045, false), "-0.025");
+        assert_eq!(tick(2e-10, -5e-10, 5e-10, false), "2e-10");
+    }
+
+    #[test]
+    fn a_linear_axis_writes_every_tick_in_one_format_with_the_digits_its_span_needs() {
+        // 0 .. 2e-3 in steps of 2.5e-4: decimals to the 1e-5 (a hundredth of the span).
+        assert_eq!(tick(0.00125, 0.0, 0.002, false), "0.00125");
+        assert_eq!(tick(0.00025, 0.0, 0.002, false), "0.00025");
+        assert_eq!(tick(0.001, 0.0, 0.002, false), "0.001");
+        // An axis reaching only 2e-4 is scientific throughout: 5e-5 and 1.5e-4, not a mix.
+        assert_eq!(tick(5e-5, 0.0, 2e-4, false), "5e-5");
+        assert_eq!(tick(1.5e-4, 0.0, 2e-4, false), "1.5e-4");
+        assert_eq!(tick(0.0, 0.0, 2e-4, false), "0");
+        // Forces to 1e6 N are plain, beyond scientific, both ends alike.
+        assert_eq!(tick(-150000.0, -1.6e5, 0.0, false), "-150000");
+        assert_eq!(tick(1.5e6, 0.0, 2e6, false), "1.5e6");
+        assert_eq!(tick(-1.5, -2.0, 2.0, false), "-1.5");
+        assert_eq!(tick(40000.0, 30000.0, 60000.0, false), "40000");
+    }
+
+    #[test]
+    fn a_log_axis_writes_every_decade_as_its_value_in_one_format() {
+        // A PSD axis from 3e-9 to 0.2: each decade a power of ten, none 0, the decades past
+        // 1e-3 alike (the tick search multiplies by 10, so 1e-7 arrives as 9.999...e-8).
+        let (lo, hi) = (3e-9, 0.2);
+        assert_eq!(tick(1e-8, lo, hi, true), "1e-8");
+        let near = 1e-7 * (1.0 - 4.0 * f64::EPSILON);
+        assert_ne!(near, 1e-7);
+        assert_eq!(tick(near, lo, hi, true), "1e-7");
+        assert_eq!(tick(1e-6, lo, hi, true), "1e-6");
+        assert_eq!(tick(0.001, lo, hi, true), "1e-3");
+        assert_eq!(tick(0.1, lo, hi, true), "1e-1");
+        assert_eq!(tick(2e-6, lo, hi, true), "2e-6");
+        assert_eq!(tick(1e5, 2e4, 3e7, true), "1e5");
+        assert_eq!(tick(1e5, 2e4, 3e5, true), "100000");
+        // A frequency axis from 0.008 to 12 Hz: plain decimals, rounding noise removed.
+        assert_eq!(tick(0.01, 0.008, 12.0, true), "0.01");
+        assert_eq!(tick(0.1 * 3.0, 0.008, 12.0, true), "0.3");
+        assert_eq!(
+            tick(10.0 * (1.0 + 2.0 * f64::EPSILON), 0.008, 12.0, true),
+            "10"
+        );
+    }
+
+    /// The lowest row of `text` drawn at `size` px with the figures' font: where ink of at
+    /// least half coverage ends.
+    fn lowest_row(text: &str, size: u32) -> Option<usize> {
+        register_font();
+        let (w, h) = (80usize, 80usize);
+        let mut buf = vec![255u8; w * h * 3];
+        {
+            let root =
+                BitMapBackend::with_buffer(&mut buf, (w as u32, h as u32)).into_drawing_area();
+            let style = TextStyle::from(("sans-serif", size).into_font());
+            root.draw(&Text::new(text.to_string(), (10, 10), style))
+                .unwrap();
+            root.present().unwrap();
+        }
+        (0..h)
+            .rev()
+            .find(|y| (0..w).any(|x| buf[(y * w + x) * 3] < 128))
+    }
+
+    #[test]
+    fn a_full_stop_sits_on_the_baseline_at_every_font_size_of_the_figures() {
+        // `1` and `.` both stand on the baseline: their ink ends on the same row.
+        for size in FONT_SIZES.iter().chain(&LEGEND_FONTS) {
+            assert_eq!(size % 2, 0, "font size {size}");
+            let (one, stop) = (lowest_row("1", *size), lowest_row(".", *size));
+            assert!(one.is_some(), "nothing drawn at {size} px");
+            assert_eq!(one, stop, "at {size} px");
+        }
+        // The defect this avoids: at an odd size the full stop is drawn above the baseline.
+        assert_ne!(lowest_row("1", 15), lowest_row(".", 15));
+    }
+
+    #[test]
+    fn a_heat_map_axis_ticks_its_values_or_an_even_subset() {
+        assert_eq!(tick_subset(&[0.8, 1.2]), vec![0.8, 1.2]);
+        let many: Vec<f64> = (0..30).map(f64::from).collect();
+        let t = tick_subset(&many);
+        assert!(t.len() <= HEAT_TICKS);
+        assert_eq!(t[..3], [0.0, 3.0, 6.0]);
+    }
+
+    #[test]
+    fn a_line_breaks_at_a_point_that_is_not_drawable() {
+        let r = runs(
+            &[
+                (1.0, 1.0),
+                (2.0, f64::NAN),
+                (3.0, 3.0),
+                (4.0, 4.0),
+                (5.0, -1.0),
+            ],
+            (false, true),
+        );
+        assert_eq!(r, vec![vec![(1.0, 1.0)], vec![(3.0, 3.0), (4.0, 4.0)]]);
     }
 
     #[test]

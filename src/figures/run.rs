@@ -4,7 +4,7 @@
 
 use super::columns::{wheel_columns, BOUNCE, PITCH, ROLL};
 use super::history::History;
-use super::plot::{draw, Figure, Series};
+use super::plot::{draw, Figure, Panel, Series, MIN_SPAN};
 use super::seat::seat_figures;
 use super::wheels::{self, RunSummary};
 use super::{panel, time_figure};
@@ -81,17 +81,17 @@ pub fn run_figures(
         (
             "bounce",
             time_figure(
-                format!("{name}: bounce"),
-                vec![panel("bounce xp (m)", vec![h.series(BOUNCE, BOUNCE)?])],
+                format!("{name}: bounce about static equilibrium"),
+                vec![about_static(&h, BOUNCE, "bounce", "m", equilibrium)?],
             ),
         ),
         (
             "pitch_roll",
             time_figure(
-                format!("{name}: pitch and roll"),
+                format!("{name}: pitch and roll about static equilibrium"),
                 vec![
-                    panel("pitch theta1 (rad)", vec![h.series(PITCH, PITCH)?]),
-                    panel("roll theta2 (rad)", vec![h.series(ROLL, ROLL)?]),
+                    about_static(&h, PITCH, "pitch", "rad", equilibrium)?,
+                    about_static(&h, ROLL, "roll", "rad", equilibrium)?,
                 ],
             ),
         ),
@@ -119,6 +119,45 @@ pub fn run_figures(
     }
     out.extend(seat_figures(name, history, dir)?);
     Ok(out)
+}
+
+/// A DOF's value as text for an axis title or legend: 4 significant digits (`-0.1639`,
+/// `0.01142`, `2.500e-5`); below [`MIN_SPAN`] (rounding noise: the roll of a symmetric
+/// vehicle at rest, 1e-18 rad) `0`.
+fn static_value(v: f64) -> String {
+    if v.abs() < MIN_SPAN {
+        return "0".into();
+    }
+    let digits = 4 - 1 - v.abs().log10().floor() as i32;
+    if (-3..=12).contains(&(digits - 3)) && v.abs() >= 1e-4 {
+        format!("{v:.*}", digits.max(0) as usize)
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
+/// The panel of DOF `dof` of history `h` about its value in static equilibrium
+/// (`equilibrium`, DOF order): 0 is the body at rest, and the axis title gives the static
+/// value (`bounce xp about static (m; static xp = -0.1639 m)`).
+fn about_static(
+    h: &History,
+    dof: &str,
+    what: &str,
+    unit: &str,
+    equilibrium: &[f64; DOF],
+) -> Result<Panel> {
+    let k = DOF_NAMES.iter().position(|d| *d == dof).unwrap_or_default();
+    let mut s = h.series(dof, dof)?;
+    for p in &mut s.points {
+        p.1 -= equilibrium[k];
+    }
+    Ok(panel(
+        &format!(
+            "{what} {dof} about static ({unit}; static {dof} = {} {unit})",
+            static_value(equilibrium[k])
+        ),
+        vec![s],
+    ))
 }
 
 /// The wheels' displacements x1 .. x4 of a run about their values in static equilibrium
@@ -157,26 +196,40 @@ pub fn compare_figures(runs: &[PathBuf], dir: &Path) -> Result<Vec<PathBuf>> {
     }
     let names: Vec<&str> = hs.iter().map(|(l, _)| l.as_str()).collect();
     let title = names.join(" vs ");
-    let over =
-        |col: &str| -> Result<Vec<Series>> { hs.iter().map(|(l, h)| h.series(col, l)).collect() };
+    // Each run about its state at t = 0, the first row of its history: a run that starts at
+    // rest in static equilibrium (`run.initial = "static"`, the default) starts at 0, and the
+    // legend gives the value it is taken about.
+    let over = |col: &str, unit: &str| -> Result<Vec<Series>> {
+        hs.iter()
+            .map(|(l, h)| {
+                let mut s = h.series(col, l)?;
+                let start = s.points.first().map_or(0.0, |p| p.1);
+                for p in &mut s.points {
+                    p.1 -= start;
+                }
+                s.name = format!("{l} (at rest {col} = {} {unit})", static_value(start));
+                Ok(s)
+            })
+            .collect()
+    };
     let wheels = time_figure(
-        format!("{title}: wheel displacements"),
+        format!("{title}: wheel displacements about rest at t = 0"),
         wheel_columns("x")
             .iter()
             .map(|w| {
                 Ok(panel(
-                    &format!("{}, {} (m)", w.column, w.wheel_label()),
-                    over(w.column)?,
+                    &format!("{}, {} about rest (m)", w.column, w.wheel_label()),
+                    over(w.column, "m")?,
                 ))
             })
             .collect::<Result<_>>()?,
     );
     let body = time_figure(
-        format!("{title}: chassis"),
+        format!("{title}: chassis about rest at t = 0"),
         vec![
-            panel("bounce xp (m)", over(BOUNCE)?),
-            panel("pitch theta1 (rad)", over(PITCH)?),
-            panel("roll theta2 (rad)", over(ROLL)?),
+            panel("bounce xp about rest (m)", over(BOUNCE, "m")?),
+            panel("pitch theta1 about rest (rad)", over(PITCH, "rad")?),
+            panel("roll theta2 about rest (rad)", over(ROLL, "rad")?),
         ],
     );
     let mut out = draw(&wheels, &dir.join("compare_wheels"))?;
