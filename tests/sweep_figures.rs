@@ -614,3 +614,38 @@ fn sweep_plot_takes_metrics_too() {
         .code(2);
     assert!(!t.join("sw2/sweep.csv").exists());
 }
+
+/// A sweep's figures do not call its curves "representative": the sweep file does not say
+/// whether the base scenario used the preset's shipped tables (a linear model has none).
+#[test]
+fn sweep_titles_make_no_claim_about_the_curves() {
+    let tmp = TempDir::new().unwrap();
+    let t = tmp.path();
+    sweep(
+        t,
+        "cobblestone_loaded_linear.toml",
+        &[
+            "--stiffness",
+            "0.8,1.2",
+            "--damping",
+            "0.9,1.1",
+            "--plot",
+            "-o",
+            "sw",
+        ],
+    );
+    for f in [
+        "sweep_amplitudes.svg",
+        "sweep_heatmap.svg",
+        "sweep_metrics.svg",
+    ] {
+        let path = t.join("sw").join(f);
+        if !path.exists() {
+            assert_ne!(f, "sweep_amplitudes.svg", "no amplitude figure");
+            continue;
+        }
+        let svg = common::read(&path);
+        assert!(!svg.contains("representative"), "{f}");
+        assert!(svg.contains("cobblestone_loaded_linear: "), "{f}");
+    }
+}

@@ -533,7 +533,7 @@ pub fn heat_figure(sweep: &SweepResults) -> Option<HeatFigure> {
         .collect();
     Some(HeatFigure {
         title: format!(
-            "{}: amplitude over {} and {} (representative curves)",
+            "{}: amplitude over {} and {}",
             sweep.scenario,
             first.param.name(),
             second.param.name()
@@ -588,10 +588,7 @@ pub fn amplitude_figure(sweep: &SweepResults) -> Figure {
     };
     let x_label = axis_label(first);
     Figure {
-        title: format!(
-            "{}: amplitude vs {what} (representative curves)",
-            sweep.scenario
-        ),
+        title: format!("{}: amplitude vs {what}", sweep.scenario),
         x_label,
         log_x: false,
         panels,

@@ -424,7 +424,7 @@ pub const TRADEOFF_STEM: &str = "tradeoff";
 /// Width of the table beside the chart, px.
 const TABLE_WIDTH: u32 = 340;
 /// Font size of the case numbers beside the points, px (as the other figures' point labels).
-const LABEL_FONT: f64 = 15.0;
+const LABEL_FONT: f64 = 16.0;
 /// Font size and row height of the table, px.
 const TABLE_FONT: f64 = 14.0;
 const TABLE_ROW: i32 = 19;
@@ -607,8 +607,8 @@ fn render_tradeoff<DB: DrawingBackend>(
         .y_desc(t.y_label.as_str())
         .label_style(("sans-serif", 16))
         .axis_desc_style(("sans-serif", 18))
-        .y_label_formatter(&|v| tick(*v, y1 - y0))
-        .x_label_formatter(&|v| tick(*v, x1 - x0))
+        .y_label_formatter(&|v| tick(*v, y0, y1, false))
+        .x_label_formatter(&|v| tick(*v, x0, x1, false))
         .draw()
         .map_err(e)?;
     let (px, py) = chart.plotting_area().get_pixel_range();
