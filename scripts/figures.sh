@@ -37,6 +37,7 @@ $vdyn plot tradeoff "$work/tradeoff" >/dev/null
 cp "$work/tradeoff/tradeoff.png" "$gallery/tradeoff_iso8608_class_c_loaded.png"
 $vdyn plot sweep "$work/tradeoff" -o "$work/tradeoff_maps" >/dev/null
 cp "$work/tradeoff_maps/sweep_heatmap.png" "$gallery/sweep_iso8608_class_c_loaded_heatmap.png"
+cp "$work/tradeoff_maps/sweep_metrics.png" "$gallery/sweep_iso8608_class_c_loaded_metrics.png"
 $vdyn road --plot scenarios/iso8608_class_c_loaded.toml -o "$work/road" >/dev/null
 cp "$work/road/iso8608_class_c_loaded/road_psd.png" "$gallery/road_iso8608_class_c_psd.png"
 
