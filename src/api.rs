@@ -217,12 +217,16 @@ impl RunOutput {
 pub struct SweepOptions {
     /// Worker threads (at least 1; more than the cases are not started).
     pub jobs: usize,
+    /// Keep every case's [`CaseResult`] in [`SweepOutput::cases`]; without it only the table
+    /// is kept (a few hundred bytes a case instead of a few kilobytes).
+    pub keep_cases: bool,
 }
 
 impl Default for SweepOptions {
     fn default() -> Self {
         SweepOptions {
             jobs: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            keep_cases: true,
         }
     }
 }
@@ -231,7 +235,7 @@ impl Default for SweepOptions {
 /// what ran.
 #[derive(Debug, Clone)]
 pub struct SweepOutput {
-    /// The cases' results, in case order.
+    /// The cases' results, in case order (with [`SweepOptions::keep_cases`]; else empty).
     pub cases: Vec<CaseResult>,
     /// The `sweep.csv` text of those cases (header first), as `vdyn sweep` writes it.
     pub csv: String,
@@ -241,7 +245,8 @@ pub struct SweepOutput {
 
 /// Run `plan`'s cases in parallel (results independent of `jobs`), keeping the results in
 /// memory. The key axes' values are checked first, as `vdyn sweep` checks them before it
-/// starts; a case's own failure is a failed row, not an error.
+/// starts; a case's own failure is a failed row, not an error. A signal or
+/// [`crate::interrupt::request`] stops it with [`crate::Error::Interrupted`].
 pub fn sweep(plan: &Sweep, options: &SweepOptions) -> Result<SweepOutput> {
     sweep_with_progress(plan, options, &|| {})
 }
@@ -258,9 +263,15 @@ pub fn sweep_with_progress(
     let mut cases = Vec::new();
     let outcome = plan.run(options.jobs.max(1), progress, None, &mut |r| {
         table.push(r);
-        cases.push(r.clone());
+        if options.keep_cases {
+            cases.push(r.clone());
+        }
         Ok(())
     })?;
+    // Stopped by a signal or a request: not a table of the whole sweep.
+    if let Some(signal) = outcome.signal {
+        return Err(crate::Error::Interrupted { signal });
+    }
     Ok(SweepOutput {
         cases,
         csv: table.finish(),

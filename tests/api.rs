@@ -126,7 +126,14 @@ fn a_sweep_in_memory_gives_the_sweep_csv_of_vdyn_sweep() {
     };
     let expected = read(&tmp.path().join("sw/sweep.csv"));
     for jobs in [1, 3] {
-        let out = vdyn::sweep(&plan, &SweepOptions { jobs }).unwrap();
+        let out = vdyn::sweep(
+            &plan,
+            &SweepOptions {
+                jobs,
+                keep_cases: true,
+            },
+        )
+        .unwrap();
         assert_eq!(out.csv, expected, "jobs = {jobs}");
         assert_eq!(out.cases.len(), 4);
         assert_eq!(out.outcome.done, 4);

@@ -9,14 +9,14 @@
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyBytes;
+use pyo3::types::PyByteArray;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
 use vdyn::output::HistoryFormat;
 use vdyn::scenario::ScenarioSource;
-use vdyn::sweep::{parse_values, Axis, AxisKind, Param, Shard, Sweep};
+use vdyn::sweep::{parse_range, parse_values, Axis, AxisKind, Param, Shard, Sweep};
 use vdyn::{RunOptions, RunOutput, SweepOptions};
 
 create_exception!(
@@ -90,28 +90,52 @@ fn toml_of_json(json: &str) -> PyResult<String> {
     }
 }
 
-/// The scenario `text` (named `file` in messages, relative paths against `dir`) with the keys
-/// of `set` (a JSON object of key to value) set on it.
-fn source(text: &str, file: &str, dir: &str, set: Option<&str>) -> PyResult<ScenarioSource> {
+/// The scenario `text` (named `file` in messages, relative paths against `dir`) and the keys
+/// of `set` (a JSON object of key to value): values other than numbers set on it, numbers
+/// returned to be set as `--set` sets them ([`ScenarioSource::with_numbers`]: the key must be a
+/// number in the scenario, an integer value is written as one).
+fn source(
+    text: &str,
+    file: &str,
+    dir: &str,
+    set: Option<&str>,
+) -> PyResult<(ScenarioSource, Vec<(String, f64)>)> {
     let mut source =
         ScenarioSource::new(text.to_string(), Path::new(file), Path::new(dir)).map_err(py_err)?;
+    let mut numbers = Vec::new();
     if let Some(set) = set {
         let keys: serde_json::Map<String, serde_json::Value> =
-            serde_json::from_str(set).map_err(|e| ScenarioError::new_err(e.to_string()))?;
+            serde_json::from_str(set).map_err(|e| ScenarioError::new_err(format!("set: {e}")))?;
         for (key, v) in &keys {
-            let value = toml_value(key, v).map_err(ScenarioError::new_err)?;
-            source.set(key, value).map_err(py_err)?;
+            match v.as_f64() {
+                Some(x) if v.is_number() => numbers.push((key.clone(), x)),
+                _ => {
+                    let value = toml_value(key, v).map_err(ScenarioError::new_err)?;
+                    source.set(key, value).map_err(py_err)?;
+                }
+            }
         }
     }
-    Ok(source)
+    Ok((source, numbers))
+}
+
+/// The scenario of `source` with `numbers` set, validated together (as `vdyn run --set`).
+fn scenario_with(source: &ScenarioSource, numbers: &[(String, f64)]) -> PyResult<vdyn::Scenario> {
+    if numbers.is_empty() {
+        return source.scenario().map_err(py_err);
+    }
+    let keys: Vec<(&str, f64)> = numbers.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+    source.with_numbers(&keys).map_err(py_err)
 }
 
 /// Run `work` on a thread of its own, the GIL released, checking for Python signals meanwhile;
-/// `tick` is called on the waiting thread, with the GIL, at each check (a progress line).
+/// `tick` is called on the waiting thread, with the GIL, at each check (a progress line). An
+/// exception from `tick` (a `KeyboardInterrupt` raised while it ran Python code) stops the work
+/// as a signal does.
 fn cancellable<T: Send>(
     py: Python<'_>,
     work: impl FnOnce() -> vdyn::Result<T> + Send,
-    tick: &dyn Fn(Python<'_>),
+    tick: &dyn Fn(Python<'_>) -> PyResult<()>,
 ) -> PyResult<T> {
     vdyn::interrupt::reset();
     std::thread::scope(|scope| {
@@ -139,8 +163,7 @@ fn cancellable<T: Send>(
                 }
                 Err(mpsc::RecvTimeoutError::Timeout) => {}
             }
-            tick(py);
-            if let Err(e) = py.check_signals() {
+            if let Err(e) = tick(py).and_then(|_| py.check_signals()) {
                 // Stop the work at its next check and wait for it: nothing runs on after the
                 // exception is raised.
                 vdyn::interrupt::request(2);
@@ -181,9 +204,9 @@ impl NativeRun {
             .map_or_else(Vec::new, |h| h.names().to_vec())
     }
 
-    /// Column `j` of the history as little-endian f64 bytes (NumPy reads them without a copy
-    /// per value).
-    fn history_column<'py>(&self, py: Python<'py>, j: usize) -> PyResult<Bound<'py, PyBytes>> {
+    /// Column `j` of the history as little-endian f64 bytes, a `bytearray` (NumPy reads it
+    /// without a copy per value, as an array the caller may change).
+    fn history_column<'py>(&self, py: Python<'py>, j: usize) -> PyResult<Bound<'py, PyByteArray>> {
         let h = self
             .out
             .history
@@ -197,7 +220,7 @@ impl NativeRun {
         for v in c {
             bytes.extend_from_slice(&v.to_le_bytes());
         }
-        Ok(PyBytes::new(py, &bytes))
+        Ok(PyByteArray::new(py, &bytes))
     }
 
     /// Write the files `vdyn run` writes into `dir`, with the history in `history_format`
@@ -208,7 +231,7 @@ impl NativeRun {
             None => self.format,
             Some(f) => f.parse().map_err(ScenarioError::new_err)?,
         };
-        cancellable(py, || self.out.write_dir(&dir, format), &|_| {})
+        cancellable(py, || self.out.write_dir(&dir, format), &|_| Ok(()))
     }
 }
 
@@ -223,12 +246,13 @@ fn run(
     set: Option<&str>,
     history: bool,
 ) -> PyResult<NativeRun> {
-    let scenario = source(text, file, dir, set)?.scenario().map_err(py_err)?;
+    let (source, numbers) = source(text, file, dir, set)?;
+    let scenario = scenario_with(&source, &numbers)?;
     let format = scenario.run.history_format;
     let out = cancellable(
         py,
         || vdyn::run(&scenario, &RunOptions { history }),
-        &|_| {},
+        &|_| Ok(()),
     )?;
     Ok(NativeRun { out, format })
 }
@@ -250,14 +274,30 @@ fn sweep(
     step: f64,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
-    let source = source(text, file, dir, set)?;
+    let (mut source, numbers) = source(text, file, dir, set)?;
+    // Keys set on every case: written into the base, each checked as `--set` checks it.
+    for (key, v) in &numbers {
+        source.with_numbers(&[(key.as_str(), *v)]).map_err(py_err)?;
+        let value = if v.fract() == 0.0 && v.abs() <= vdyn::sweep::MAX_EXACT_INTEGER {
+            toml::Value::Integer(*v as i64)
+        } else {
+            toml::Value::Float(*v)
+        };
+        source.set(key, value).map_err(py_err)?;
+    }
     let base = source.scenario().map_err(py_err)?;
+    // A broken base fails every case: refused before any runs, as `vdyn sweep` refuses it.
+    vdyn::Simulation::prepare(base.clone()).map_err(py_err)?;
     let given: Vec<(String, serde_json::Value)> =
         serde_json::from_str(axes).map_err(|e| ScenarioError::new_err(e.to_string()))?;
     let mut keys = Vec::new();
     let mut factors = Vec::new();
     for (name, values) in given {
+        let kind = AxisKind::ALL.into_iter().find(|k| k.name() == name);
         let values = match &values {
+            // Factors as `--stiffness` takes them (each > 0), key values as `--set` does.
+            serde_json::Value::String(range) if kind.is_some() => parse_range(range, step)
+                .map_err(|e| ScenarioError::new_err(format!("{name}: {e}")))?,
             serde_json::Value::String(range) => parse_values(range, step)
                 .map_err(|e| ScenarioError::new_err(format!("{name}: {e}")))?,
             serde_json::Value::Array(a) => a
@@ -276,8 +316,15 @@ fn sweep(
                 )))
             }
         };
-        match AxisKind::ALL.into_iter().find(|k| k.name() == name) {
-            Some(kind) => factors.push(Axis::factor(kind, values)),
+        match kind {
+            Some(kind) => {
+                if let Some(v) = values.iter().find(|v| **v <= 0.0) {
+                    return Err(ScenarioError::new_err(format!(
+                        "{name}: factor {v}: a factor must be > 0"
+                    )));
+                }
+                factors.push(Axis::factor(kind, values))
+            }
             None if name.contains('.') => keys.push(Axis::key(name, values)),
             None => {
                 let names: Vec<&str> = AxisKind::ALL.iter().map(|k| k.name()).collect();
@@ -309,9 +356,16 @@ fn sweep(
         histories: None,
     };
     let options = SweepOptions {
+        keep_cases: false,
         jobs: match jobs {
             Some(0) => return Err(ScenarioError::new_err("jobs must be at least 1")),
-            Some(n) => n.min(vdyn::sweep::MAX_JOBS),
+            Some(n) if n > vdyn::sweep::MAX_JOBS => {
+                return Err(ScenarioError::new_err(format!(
+                    "jobs = {n}: at most {} threads",
+                    vdyn::sweep::MAX_JOBS
+                )))
+            }
+            Some(n) => n,
             None => SweepOptions::default().jobs,
         },
     };
@@ -324,8 +378,11 @@ fn sweep(
             })
         },
         &|py| {
-            if let Some(p) = &progress {
-                let _ = p.call1(py, (done.load(Ordering::Relaxed), total));
+            // The last line is the final call's, below.
+            let n = done.load(Ordering::Relaxed);
+            match &progress {
+                Some(p) if n < total => p.call1(py, (n, total)).map(|_| ()),
+                _ => Ok(()),
             }
         },
     )?;

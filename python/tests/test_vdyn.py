@@ -112,7 +112,8 @@ def test_a_sweep_without_axes_or_with_an_unknown_factor_is_bad_input():
         vdyn.sweep(s, set={"run.speed_kmh": [20, -5]}, progress=False)
 
 
-def test_ctrl_c_during_a_sweep_raises_keyboard_interrupt_and_the_next_call_runs(tmp_path):
+@pytest.mark.parametrize("progress", [False, True])
+def test_ctrl_c_during_a_sweep_raises_keyboard_interrupt_and_the_next_call_runs(progress, tmp_path):
     script = tmp_path / "long.py"
     script.write_text(
         textwrap.dedent(
@@ -121,28 +122,71 @@ def test_ctrl_c_during_a_sweep_raises_keyboard_interrupt_and_the_next_call_runs(
             s = {str(ROOT / "scenarios" / "hole_loaded.toml")!r}
             print("started", flush=True)
             try:
-                vdyn.sweep(s, set={{"run.speed_kmh": "10..100:0.01"}}, progress=False)
+                vdyn.sweep(s, set={{"run.speed_kmh": "10..100:0.01"}}, progress={progress})
                 print("finished")
             except KeyboardInterrupt:
-                t = time.monotonic()
                 print("interrupted", flush=True)
             r = vdyn.run(s, history=False)
             print("next run", r.summary["scenario"], flush=True)
             """
         )
     )
-    child = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
+    child = subprocess.Popen(
+        [sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
     assert child.stdout.readline().strip() == "started"
     time.sleep(1.0)
     sent = time.monotonic()
     child.send_signal(signal.SIGINT)
-    assert child.stdout.readline().strip() == "interrupted"
+    # 9 001 cases take minutes: ending within the timeout means the sweep stopped.
+    out, err = child.communicate(timeout=120)
     latency = time.monotonic() - sent
-    rest = child.stdout.read()
-    assert child.wait(timeout=60) == 0
-    assert "next run hole_loaded" in rest
-    # Reported, not asserted (shared machines): the time from Ctrl-C to the exception.
-    print(f"KeyboardInterrupt {latency:.3f} s after SIGINT")
+    assert child.returncode == 0, err
+    assert out.split("\n")[:2] == ["interrupted", "next run hole_loaded"], (out, err)
+    # Reported, not asserted (shared machines): the time from Ctrl-C to the end of the script.
+    print(f"progress={progress}: script ended {latency:.3f} s after SIGINT")
+
+
+def test_sweep_text_is_sweep_csv_byte_for_byte_with_fixed_keys(tmp_path):
+    s = ROOT / "scenarios" / "speed_bump_unloaded.toml"
+    done = cli("sweep", s, "-q", "--integrator", "dopri5", "--set", "run.speed_kmh=20,40", "-o", tmp_path)
+    assert done.returncode == 0, done.stderr
+    # A string that is not a range, and a number, set every case (not axes).
+    got = vdyn.sweep(s, set={"run.integrator": "dopri5", "run.speed_kmh": [20, 40]}, progress=False)
+    pd.testing.assert_frame_equal(got, pd.read_csv(tmp_path / "sweep.csv"), check_exact=True)
+    text, file, folder = vdyn._source(s)
+    axes = json.dumps([["run.speed_kmh", [20.0, 40.0]]])
+    native = vdyn._native.sweep(text, file, folder, axes, json.dumps({"run.integrator": "dopri5"}))
+    assert native == (tmp_path / "sweep.csv").read_text()
+
+
+def test_factors_must_be_positive_and_jobs_bounded():
+    s = ROOT / "scenarios" / "hole_loaded.toml"
+    with pytest.raises(vdyn.ScenarioError, match="must be > 0"):
+        vdyn.sweep(s, damping=[0.0, 1.0], progress=False)
+    with pytest.raises(vdyn.ScenarioError):
+        vdyn.sweep(s, stiffness="-1..1", progress=False)
+    with pytest.raises(vdyn.ScenarioError, match="at most 1024 threads"):
+        vdyn.sweep(s, stiffness=[1.0], jobs=5000, progress=False)
+
+
+def test_set_takes_the_command_lines_route():
+    s = ROOT / "scenarios" / "hole_loaded.toml"
+    # A number on a curve key is refused, as --set refuses it.
+    with pytest.raises(vdyn.ScenarioError) as e:
+        vdyn.run(s, set={"vehicle.front.spring": 1e5})
+    done = cli("run", s, "-q", "--set", "vehicle.front.spring=100000", "-o", "/nonexistent/x")
+    assert done.returncode == 2
+    assert str(e.value).splitlines()[-1] in done.stderr, (str(e.value), done.stderr)
+    with pytest.raises(vdyn.ScenarioError, match="not a finite number"):
+        vdyn.run(s, set={"run.speed_kmh": float("nan")})
+
+
+def test_history_arrays_are_writable():
+    r = vdyn.run(ROOT / "scenarios" / "speed_bump_unloaded.toml")
+    a = np.frombuffer(r._native.history_column(0), dtype="<f8")
+    assert a.flags.writeable
+    a[0] = 1.0
 
 
 def rss_bytes():

@@ -51,17 +51,29 @@ def _source(scenario: Scenario) -> "tuple[str, str, str]":
             raise ScenarioError(f"{path}: cannot read the scenario: {e.strerror}") from None
         return text, path, os.path.dirname(os.path.abspath(path))
     if isinstance(scenario, str):
+        if "\n" not in scenario and os.sep in scenario and "=" not in scenario:
+            raise ScenarioError(f"{scenario}: cannot read the scenario: no such file")
         return scenario, "<string>", os.getcwd()
     raise TypeError(
         f"scenario: expected a path, a TOML string or a dict, got {type(scenario).__name__}"
     )
 
 
+def _plain(v: Any) -> Any:
+    """NumPy scalars as Python numbers, for json."""
+    if isinstance(v, np.generic):
+        return v.item()
+    raise TypeError(f"{type(v).__name__} is not a TOML value")
+
+
 def _set_json(set: Optional[Mapping[str, Any]], integrator: Optional[str]) -> Optional[str]:
     keys: Dict[str, Any] = dict(set or {})
     if integrator is not None:
         keys["run.integrator"] = integrator
-    return json.dumps(keys) if keys else None
+    for key, v in keys.items():
+        if isinstance(v, float) and not np.isfinite(v):
+            raise ScenarioError(f"set {key}: {v} is not a finite number")
+    return json.dumps(keys, default=_plain) if keys else None
 
 
 def _pandas():
@@ -96,7 +108,7 @@ class Run:
             return None
         if self._history is None:
             columns = {
-                name: np.frombuffer(self._native.history_column(j), dtype="<f8")
+                name: np.frombuffer(self._native.history_column(j), dtype="<f8")  # writable
                 for j, name in enumerate(names)
             }
             pd = _pandas()
@@ -190,8 +202,10 @@ def sweep(
     fixed: Dict[str, Any] = {}
     axes: List[Any] = []
     for key, values in (set or {}).items():
-        if isinstance(values, (str, list, tuple, np.ndarray)):
-            axes.append([key, list(np.asarray(values, dtype=float)) if not isinstance(values, str) else values])
+        if isinstance(values, str) and (".." in values or "," in values):
+            axes.append([key, values])  # a range or list text, as --set takes it
+        elif isinstance(values, (list, tuple, np.ndarray)):
+            axes.append([key, [float(v) for v in values]])
         else:
             fixed[key] = values
     named = dict(factors or {})

@@ -29,7 +29,7 @@ pub use file::{
 pub use merge::{merge, Merged};
 pub use plan::{
     case, case_count, parse_range, parse_values, Axis, AxisKind, Case, Param, RangeError, Shard,
-    MAX_CASES,
+    MAX_CASES, MAX_EXACT_INTEGER,
 };
 pub use run::{CaseResult, CaseStatus, Outcome, Previous, Sweep, MAX_JOBS};
 pub use tally::{kinds_column, FirstCase, KindCount, WarningTally};
