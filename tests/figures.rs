@@ -677,7 +677,7 @@ fn tradeoff_draws_the_cases_and_marks_the_pareto_front() {
         .iter()
         .map(|c| (c[xc].parse().unwrap(), c[yc].parse().unwrap()))
         .collect();
-    let optimal = pareto_by_definition(&p);
+    let optimal = common::pareto_by_definition(&p);
     assert!(!optimal.is_empty() && optimal.len() < p.len());
     let all = circles(&svg, "#1F77B4");
     let front = circles(&svg, "#2CA02C");
@@ -742,18 +742,6 @@ fn tradeoff_draws_the_cases_and_marks_the_pareto_front() {
     assert_eq!(circles(&svg, "#1F77B4").len(), 5 + 1);
 }
 
-/// The indices of the cases no other case dominates (at least as small in both coordinates
-/// and smaller in one): the Pareto set by its definition, in O(n^2).
-fn pareto_by_definition(p: &[(f64, f64)]) -> Vec<usize> {
-    (0..p.len())
-        .filter(|&i| {
-            !(0..p.len()).any(|j| {
-                p[j].0 <= p[i].0 && p[j].1 <= p[i].1 && (p[j].0 < p[i].0 || p[j].1 < p[i].1)
-            })
-        })
-        .collect()
-}
-
 #[test]
 fn tradeoff_of_many_cases_labels_only_the_pareto_optimal() {
     let tmp = TempDir::new().unwrap();
@@ -786,7 +774,7 @@ fn tradeoff_of_many_cases_labels_only_the_pareto_optimal() {
         .iter()
         .map(|c| (c[xc].parse().unwrap(), c[yc].parse().unwrap()))
         .collect();
-    let optimal = pareto_by_definition(&p);
+    let optimal = common::pareto_by_definition(&p);
     assert!(!optimal.is_empty() && optimal.len() < cases.len());
     for (i, c) in cases.iter().enumerate() {
         let label = format!("s={} d={}", c["stiffness"], c["damping"]);

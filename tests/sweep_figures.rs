@@ -387,18 +387,6 @@ fn text_box(t: &SvgText) -> TextBox {
     )
 }
 
-/// The cases no other case dominates (at least as small in both and smaller in one): the
-/// Pareto set by its definition.
-fn pareto_by_definition(p: &[(f64, f64)]) -> Vec<usize> {
-    (0..p.len())
-        .filter(|&i| {
-            !(0..p.len()).any(|j| {
-                p[j].0 <= p[i].0 && p[j].1 <= p[i].1 && (p[j].0 < p[i].0 || p[j].1 < p[i].1)
-            })
-        })
-        .collect()
-}
-
 /// A 25-case sweep whose comfort vs travel trade-off has a long Pareto front: only the
 /// Pareto-optimal cases are labelled, by their case number, no two labels overlap, the table
 /// beside the chart lists their factors, and tradeoff.csv holds every case with its values and
@@ -422,7 +410,7 @@ fn tradeoff_numbers_the_pareto_cases_with_no_two_labels_overlapping() {
     let cases = rows(&t.join("sw/sweep.csv"));
     assert_eq!(cases.len(), 25);
     let p: Vec<(f64, f64)> = cases.iter().map(|c| (num(c, xc), num(c, yc))).collect();
-    let optimal = pareto_by_definition(&p);
+    let optimal = common::pareto_by_definition(&p);
     assert!(optimal.len() >= 8, "a long front: {optimal:?}");
     let mut want: Vec<String> = optimal
         .iter()
@@ -533,7 +521,7 @@ fn a_small_tradeoff_lists_every_case_and_numbers_the_optimal() {
             .fold(f64::NEG_INFINITY, f64::max)
     };
     let p: Vec<(f64, f64)> = cases.iter().map(|c| (num(c, xc), largest(c))).collect();
-    let optimal = pareto_by_definition(&p);
+    let optimal = common::pareto_by_definition(&p);
     let out = rows(&t.join("fig/tradeoff.csv"));
     assert_eq!(out.len(), 4);
     for (k, (o, c)) in out.iter().zip(&cases).enumerate() {

@@ -92,3 +92,15 @@ pub fn rejects(toml: &str, files: &[(&str, &str)], needles: &[&str]) {
         "output dir created for:\n{toml}"
     );
 }
+
+/// The indices of the cases no other case dominates (at least as small in both coordinates
+/// and smaller in one): the Pareto set by its definition, in O(n^2).
+pub fn pareto_by_definition(p: &[(f64, f64)]) -> Vec<usize> {
+    (0..p.len())
+        .filter(|&i| {
+            !(0..p.len()).any(|j| {
+                p[j].0 <= p[i].0 && p[j].1 <= p[i].1 && (p[j].0 < p[i].0 || p[j].1 < p[i].1)
+            })
+        })
+        .collect()
+}
