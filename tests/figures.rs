@@ -590,17 +590,8 @@ fn pareto_front_of_hand_made_points() {
 
 /// The cases of a `sweep.csv` (case, columns by name): ok cases only.
 fn sweep_cases(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
-    let text = common::read(path);
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    lines
-        .map(|l| {
-            header
-                .iter()
-                .zip(l.split(','))
-                .map(|(h, c)| (h.to_string(), c.to_string()))
-                .collect::<std::collections::HashMap<_, _>>()
-        })
+    common::csv_rows(path)
+        .into_iter()
         .filter(|c| c["status"] == "ok")
         .collect()
 }

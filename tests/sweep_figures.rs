@@ -23,18 +23,7 @@ fn texts(svg: &str) -> Vec<String> {
 
 /// The rows of a CSV file as maps from column name to cell.
 fn rows(path: &Path) -> Vec<HashMap<String, String>> {
-    let text = common::read(path);
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    lines
-        .map(|l| {
-            header
-                .iter()
-                .zip(l.split(','))
-                .map(|(h, c)| (h.to_string(), c.to_string()))
-                .collect()
-        })
-        .collect()
+    common::csv_rows(path)
 }
 
 fn num(row: &HashMap<String, String>, column: &str) -> f64 {

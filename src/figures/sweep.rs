@@ -136,6 +136,14 @@ impl SweepResults {
     }
 }
 
+/// What an axis sweeps, for titles: `stiffness factor`, or the key.
+fn axis_name(axis: &Axis) -> String {
+    match &axis.param {
+        Param::Factor(kind) => format!("{} factor", kind.name()),
+        Param::Key(key) => key.clone(),
+    }
+}
+
 /// The stem of the figure of the sweep's metrics ([`metrics_figure`]).
 pub const METRICS_STEM: &str = "sweep_metrics";
 
@@ -488,10 +496,7 @@ pub fn metrics_figure(
             panel
         })
         .collect();
-    let what = match &first.param {
-        Param::Factor(kind) => format!("{} factor", kind.name()),
-        Param::Key(key) => key.clone(),
-    };
+    let what = axis_name(first);
     Ok(Some(Figure {
         title: format!("{}: sweep metrics vs {what}", sweep.scenario),
         x_label: axis_label(first),
@@ -582,10 +587,7 @@ pub fn amplitude_figure(sweep: &SweepResults) -> Figure {
             panel
         })
         .collect();
-    let what = match &first.param {
-        Param::Factor(kind) => format!("{} factor", kind.name()),
-        Param::Key(key) => key.clone(),
-    };
+    let what = axis_name(first);
     let x_label = axis_label(first);
     Figure {
         title: format!("{}: amplitude vs {what}", sweep.scenario),

@@ -104,3 +104,19 @@ pub fn pareto_by_definition(p: &[(f64, f64)]) -> Vec<usize> {
         })
         .collect()
 }
+
+/// The rows of a CSV file (no quoted commas) as maps from column name to cell.
+pub fn csv_rows(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
+    let text = read(path);
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    lines
+        .map(|l| {
+            header
+                .iter()
+                .zip(l.split(','))
+                .map(|(h, c)| (h.to_string(), c.to_string()))
+                .collect()
+        })
+        .collect()
+}
