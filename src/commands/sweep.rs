@@ -162,11 +162,7 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
         axes: sw.axes.clone(),
         total_cases: total,
         shard,
-        corner_columns: {
-            let mut c = vdyn::metrics::flat_names(sw.base.vehicle.tire_contact);
-            c.extend(vdyn::metrics::Comfort::flat_names(&sw.base.comfort_points));
-            c
-        },
+        corner_columns: sweep::corner_columns(&sw.base),
         files: source
             .files()
             .texts()
