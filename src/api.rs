@@ -15,6 +15,7 @@
 use crate::analysis::warnings::Warning;
 use crate::error::Result;
 use crate::integrate::{GridObserver, Sample};
+use crate::interrupt::CancelToken;
 use crate::metrics::Summary;
 use crate::output::{finished, AtomicFile, HistoryFormat, HistoryWriter, Layout, OutputSet};
 use crate::scenario::Scenario;
@@ -22,17 +23,23 @@ use crate::sim::Simulation;
 use crate::sweep::{CaseResult, Outcome, Sweep};
 use std::path::Path;
 
-/// What [`run`] keeps besides the summary.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// What [`run`] keeps besides the summary, and how it can be stopped.
+#[derive(Debug, Clone)]
 pub struct RunOptions {
     /// Keep the time history (the columns of `history.csv`) in memory; without it the run
     /// computes the summary only, as a sweep case does.
     pub history: bool,
+    /// Stop the run when this token is cancelled ([`CancelToken::cancel`], from another
+    /// thread): it ends with [`crate::Error::Interrupted`]. Other calls of the process run on.
+    pub cancel: Option<CancelToken>,
 }
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { history: true }
+        RunOptions {
+            history: true,
+            cancel: None,
+        }
     }
 }
 
@@ -101,8 +108,12 @@ pub struct RunOutput {
 
 /// Prepare and run `scenario` as `vdyn run` does, keeping the results in memory. Bad input is
 /// an error naming the key, as for the command; so is a run that diverges. A signal, or
-/// [`crate::interrupt::request`], stops it with [`crate::Error::Interrupted`].
+/// cancelling [`RunOptions::cancel`], stops it with [`crate::Error::Interrupted`].
 pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput> {
+    crate::interrupt::within(options.cancel.as_ref(), || run_here(scenario, options))
+}
+
+fn run_here(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput> {
     let sim = Simulation::prepare(scenario.clone())?;
     let (summary, history) = if options.history {
         let layout = history_layout(&sim.scenario);
@@ -136,6 +147,23 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput> {
     })
 }
 
+/// Run the prepared `sim` as `vdyn run` does, its history written into `dir` as the run goes
+/// (a long history is never held in memory) and every file of the run staged into `set` as
+/// [`RunOutput::stage`] stages them; the output returned holds no history. The caller adds
+/// what else it owns to `set` and commits it: until then no earlier output in `dir` is touched.
+pub fn run_into(sim: &Simulation, dir: &Path, set: &mut OutputSet) -> Result<RunOutput> {
+    let (summary, history) = sim.run_to_history(dir)?;
+    let out = RunOutput {
+        warnings: summary.warnings.clone(),
+        road_csv: crate::roadgen::road_csv(&sim.scenario),
+        summary,
+        history: None,
+    };
+    out.stage_results(dir, set)?;
+    history.stage(set)?;
+    Ok(out)
+}
+
 /// The history columns of a run of `scenario`: the fixed ones, then each seat point's.
 fn history_layout(scenario: &Scenario) -> Layout {
     Layout::new(
@@ -146,11 +174,6 @@ fn history_layout(scenario: &Scenario) -> Layout {
     )
 }
 
-/// The files a run writes into its directory besides its history: a run removes those of an
-/// earlier run that it does not write. (`road.csv` is not one: `vdyn road` writes it there
-/// too.)
-pub const RUN_FILES: [&str; 2] = ["summary.json", "summary.csv"];
-
 impl RunOutput {
     /// The run's files as `vdyn run` writes them into `dir` (`summary.json`, `summary.csv`,
     /// the history in `format` when it was kept, `road.csv` for a generated road), staged into
@@ -158,20 +181,7 @@ impl RunOutput {
     /// history, an earlier run's history is removed, as are both history formats' files other
     /// than the one written.
     pub fn stage(&self, dir: &Path, format: HistoryFormat, set: &mut OutputSet) -> Result<()> {
-        let json_path = dir.join("summary.json");
-        let json =
-            serde_json::to_string_pretty(&self.summary).map_err(|error| crate::Error::Json {
-                path: json_path.clone(),
-                error,
-            })? + "\n";
-        set.add(finished(&json_path, json.as_bytes())?);
-        set.add(finished(
-            &dir.join("summary.csv"),
-            self.summary.to_csv().as_bytes(),
-        )?);
-        if let Some(csv) = &self.road_csv {
-            set.add(finished(&dir.join("road.csv"), csv.as_bytes())?);
-        }
+        self.stage_results(dir, set)?;
         for f in [HistoryFormat::Csv, HistoryFormat::Npy] {
             if f != format || self.history.is_none() {
                 set.remove(dir.join(f.file_name()));
@@ -198,6 +208,26 @@ impl RunOutput {
         Ok(())
     }
 
+    /// `summary.json`, `summary.csv` and, for a generated road, `road.csv`, staged into `set`.
+    fn stage_results(&self, dir: &Path, set: &mut OutputSet) -> Result<()> {
+        let json_path = dir.join("summary.json");
+        let json =
+            serde_json::to_string_pretty(&self.summary).map_err(|error| crate::Error::Json {
+                path: json_path.clone(),
+                error,
+            })? + "\n";
+        set.add(finished(&json_path, json.as_bytes())?);
+        set.add(finished(
+            &dir.join("summary.csv"),
+            self.summary.to_csv().as_bytes(),
+        )?);
+        // A generated road (ISO 8608) is part of the run's inputs: written beside its results.
+        if let Some(csv) = &self.road_csv {
+            set.add(finished(&dir.join("road.csv"), csv.as_bytes())?);
+        }
+        Ok(())
+    }
+
     /// Write the run's files into `dir` (created if need be), replacing an earlier run's there
     /// together ([`RunOutput::stage`]).
     pub fn write_dir(&self, dir: &Path, format: HistoryFormat) -> Result<()> {
@@ -212,14 +242,17 @@ impl RunOutput {
     }
 }
 
-/// How [`sweep`] runs its cases.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How [`sweep`] runs its cases, and how it can be stopped.
+#[derive(Debug, Clone)]
 pub struct SweepOptions {
     /// Worker threads (at least 1; more than the cases are not started).
     pub jobs: usize,
     /// Keep every case's [`CaseResult`] in [`SweepOutput::cases`]; without it only the table
     /// is kept (a few hundred bytes a case instead of a few kilobytes).
     pub keep_cases: bool,
+    /// Stop the sweep when this token is cancelled (from another thread): it ends with
+    /// [`crate::Error::Interrupted`], the cases under way stopping at their next check.
+    pub cancel: Option<CancelToken>,
 }
 
 impl Default for SweepOptions {
@@ -227,6 +260,7 @@ impl Default for SweepOptions {
         SweepOptions {
             jobs: std::thread::available_parallelism().map_or(1, |n| n.get()),
             keep_cases: true,
+            cancel: None,
         }
     }
 }
@@ -239,20 +273,30 @@ pub struct SweepOutput {
     pub cases: Vec<CaseResult>,
     /// The `sweep.csv` text of those cases (header first), as `vdyn sweep` writes it.
     pub csv: String,
-    /// Cases run, failed and missing (a signal or [`crate::interrupt::request`] stopped it).
+    /// Cases run, failed and missing.
     pub outcome: Outcome,
 }
 
 /// Run `plan`'s cases in parallel (results independent of `jobs`), keeping the results in
 /// memory. The key axes' values are checked first, as `vdyn sweep` checks them before it
-/// starts; a case's own failure is a failed row, not an error. A signal or
-/// [`crate::interrupt::request`] stops it with [`crate::Error::Interrupted`].
+/// starts; a case's own failure is a failed row, not an error. A signal or cancelling
+/// [`SweepOptions::cancel`] stops it with [`crate::Error::Interrupted`].
 pub fn sweep(plan: &Sweep, options: &SweepOptions) -> Result<SweepOutput> {
     sweep_with_progress(plan, options, &|| {})
 }
 
 /// [`sweep`], calling `progress` (from the worker threads) as each case ends.
 pub fn sweep_with_progress(
+    plan: &Sweep,
+    options: &SweepOptions,
+    progress: &(dyn Fn() + Sync),
+) -> Result<SweepOutput> {
+    crate::interrupt::within(options.cancel.as_ref(), || {
+        sweep_here(plan, options, progress)
+    })
+}
+
+fn sweep_here(
     plan: &Sweep,
     options: &SweepOptions,
     progress: &(dyn Fn() + Sync),
@@ -268,7 +312,7 @@ pub fn sweep_with_progress(
         }
         Ok(())
     })?;
-    // Stopped by a signal or a request: not a table of the whole sweep.
+    // Stopped by a signal or the token: not a table of the whole sweep.
     if let Some(signal) = outcome.signal {
         return Err(crate::Error::Interrupted { signal });
     }

@@ -1,14 +1,23 @@
-//! Stopping cleanly on SIGINT and SIGTERM.
+//! Stopping cleanly: on SIGINT and SIGTERM, and when a library caller cancels its call.
 //!
-//! [`install`] makes the two signals set a flag instead of killing the process; long loops (the
-//! integrators, a sweep's cases) poll it with [`check`] and return [`Error::Interrupted`], which
-//! unwinds through the ordinary error path: every `Drop` runs, so half-written files are removed
-//! and the binary exits 128 + the signal's number (130 for SIGINT, 143 for SIGTERM).
+//! [`install`] makes the two signals set a process-wide flag instead of killing the process;
+//! long loops (the integrators, a sweep's cases) poll [`check`] and return
+//! [`Error::Interrupted`], which unwinds through the ordinary error path: every `Drop` runs, so
+//! half-written files are removed and the binary exits 128 + the signal's number (130 for
+//! SIGINT, 143 for SIGTERM).
 //!
-//! The flag is process-wide state, a departure from the library's explicit-argument style: a
-//! signal is process-wide too, and threading a token through every run and stepper would put it
-//! in every signature for a check that costs one relaxed load. Without [`install`] (the library
-//! used from another program) the flag is never set and [`check`] always succeeds.
+//! A library caller (an embedder's cancel button, the Python module's `KeyboardInterrupt`)
+//! stops one call, not the process: it makes a [`CancelToken`], runs the call under it
+//! ([`CancelToken::run`], or the `cancel` field of [`crate::RunOptions`] and
+//! [`crate::SweepOptions`]) and calls [`CancelToken::cancel`] from another thread; other calls
+//! of the same process run on. [`check`] sees the token of the call running on its thread; a
+//! sweep hands its token to its worker threads.
+//!
+//! Neither the flag nor the token is an argument of the steppers, a departure from the
+//! library's explicit-argument style: threading a token through every run and stepper would
+//! put it in every signature for a check that costs one relaxed load and a thread-local read
+//! every few thousand steps. Without [`install`] and without a token, [`check`] always
+//! succeeds.
 
 use crate::error::{Error, Result};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -43,28 +52,93 @@ pub fn install() -> std::io::Result<()> {
     Ok(())
 }
 
-/// Stop the work under way as a signal would (an embedder's cancel button, a Python
-/// `KeyboardInterrupt`): the next [`check`] fails with [`Error::Interrupted`] naming `signal`
-/// (`libc::SIGINT`, say). Process-wide, like the signals: every run and sweep of the process
-/// stops. [`reset`] clears it for the next call.
-pub fn request(signal: i32) {
-    flag().store(signal.max(1) as usize, Ordering::Relaxed);
+/// A stop request for the calls run under it: [`CancelToken::cancel`] makes their next
+/// [`check`] fail with [`Error::Interrupted`]. Clones share one flag, so a clone can be kept by
+/// the thread that cancels.
+#[derive(Debug, Clone, Default)]
+pub struct CancelToken(Arc<AtomicUsize>);
+
+impl CancelToken {
+    /// A token not cancelled.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Stop the calls under this token as SIGINT (Ctrl-C) would: their error names SIGINT.
+    pub fn cancel(&self) {
+        self.cancel_as(libc::SIGINT);
+    }
+
+    /// Stop the calls under this token, the error naming `signal`.
+    pub fn cancel_as(&self, signal: i32) {
+        self.0.store(signal.max(1) as usize, Ordering::Relaxed);
+    }
+
+    /// Make the token usable again: calls started after this run to their end.
+    pub fn reset(&self) {
+        self.0.store(0, Ordering::Relaxed);
+    }
+
+    /// The signal it was cancelled as, if it was.
+    pub fn cancelled(&self) -> Option<i32> {
+        match self.0.load(Ordering::Relaxed) {
+            0 => None,
+            s => Some(s as i32),
+        }
+    }
+
+    /// Run `work` on this thread under this token: [`check`] within it fails once the token is
+    /// cancelled. Nested calls run under the innermost token (and the signals).
+    pub fn run<R>(&self, work: impl FnOnce() -> R) -> R {
+        within(Some(self), work)
+    }
 }
 
-/// Clear a signal received or a [`request`]: work started after this runs to its end again.
-pub fn reset() {
-    flag().store(0, Ordering::Relaxed);
+thread_local! {
+    /// The token of the call running on this thread.
+    static CURRENT: std::cell::RefCell<Option<CancelToken>> = const { std::cell::RefCell::new(None) };
 }
 
-/// The signal received, if any.
+/// The token of the call running on this thread, to hand to the threads it starts.
+pub fn current() -> Option<CancelToken> {
+    CURRENT.with(|c| c.borrow().clone())
+}
+
+/// Run `work` under `token` (none: under no token), restoring this thread's previous token
+/// afterwards, whether `work` returns or unwinds.
+pub fn within<R>(token: Option<&CancelToken>, work: impl FnOnce() -> R) -> R {
+    let _within = Within::new(token);
+    work()
+}
+
+/// While it lives, this thread runs under a token ([`within`] as a guard, for code with early
+/// returns); dropping it restores the thread's previous token.
+#[must_use = "the token holds only while the guard lives"]
+pub struct Within(Option<CancelToken>);
+
+impl Within {
+    /// Run under `token` (none: under no token) from now until the guard is dropped.
+    pub fn new(token: Option<&CancelToken>) -> Self {
+        Within(CURRENT.with(|c| c.replace(token.cloned())))
+    }
+}
+
+impl Drop for Within {
+    fn drop(&mut self) {
+        let previous = self.0.take();
+        CURRENT.with(|c| *c.borrow_mut() = previous);
+    }
+}
+
+/// The signal received, or the signal the current call's token was cancelled as, if any.
 pub fn received() -> Option<i32> {
     match flag().load(Ordering::Relaxed) {
-        0 => None,
+        0 => CURRENT.with(|c| c.borrow().as_ref().and_then(CancelToken::cancelled)),
         s => Some(s as i32),
     }
 }
 
-/// [`Error::Interrupted`] once a signal has arrived.
+/// [`Error::Interrupted`] once a signal has arrived or the current call's token is cancelled.
 #[inline]
 pub fn check() -> Result<()> {
     match received() {

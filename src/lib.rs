@@ -61,6 +61,7 @@ pub use api::{
 };
 pub use curve::{Curve, Element};
 pub use error::{Error, Result};
+pub use interrupt::CancelToken;
 pub use metrics::{Summary, SummaryBuilder};
 pub use model::{Model, State, DOF, DOF_NAMES};
 

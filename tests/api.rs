@@ -66,7 +66,14 @@ fn a_run_in_memory_writes_the_files_of_vdyn_run() {
 fn a_run_without_history_has_the_same_summary() {
     let sc = Scenario::from_file(&shipped("hole_loaded.toml")).unwrap();
     let with = vdyn::run(&sc, &RunOptions::default()).unwrap();
-    let without = vdyn::run(&sc, &RunOptions { history: false }).unwrap();
+    let without = vdyn::run(
+        &sc,
+        &RunOptions {
+            history: false,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     assert!(without.history.is_none());
     assert_eq!(
         serde_json::to_string(&with.summary).unwrap(),
@@ -81,10 +88,20 @@ fn a_scenario_string_is_read_as_its_file_would_be() {
     let path = shipped("hole_loaded.toml");
     let text = read(&path);
     let from_str = Scenario::from_toml_str(&text, path.parent().unwrap()).unwrap();
-    let a = vdyn::run(&from_str, &RunOptions { history: false }).unwrap();
+    let a = vdyn::run(
+        &from_str,
+        &RunOptions {
+            history: false,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let b = vdyn::run(
         &Scenario::from_file(&path).unwrap(),
-        &RunOptions { history: false },
+        &RunOptions {
+            history: false,
+            ..Default::default()
+        },
     )
     .unwrap();
     assert_eq!(a.summary.dofs, b.summary.dofs);
@@ -131,6 +148,7 @@ fn a_sweep_in_memory_gives_the_sweep_csv_of_vdyn_sweep() {
             &SweepOptions {
                 jobs,
                 keep_cases: true,
+                cancel: None,
             },
         )
         .unwrap();
@@ -139,4 +157,75 @@ fn a_sweep_in_memory_gives_the_sweep_csv_of_vdyn_sweep() {
         assert_eq!(out.outcome.done, 4);
         assert!(out.outcome.missing.is_empty());
     }
+}
+
+/// A sweep of `speed_bump_loaded` over `n` stiffness factors.
+fn stiffness_sweep(n: usize) -> Sweep {
+    let file = shipped("speed_bump_loaded.toml");
+    let source =
+        vdyn::scenario::ScenarioSource::new(read(&file), &file, file.parent().unwrap()).unwrap();
+    Sweep {
+        base: source.scenario().unwrap(),
+        source: Some(std::sync::Arc::new(source)),
+        axes: vec![Axis::factor(
+            AxisKind::Stiffness,
+            (0..n).map(|i| 0.8 + 0.4 * i as f64 / n as f64).collect(),
+        )],
+        shard: Shard::ALL,
+        histories: None,
+    }
+}
+
+/// A cancelled token stops the run and the sweep under it (on every worker thread of the
+/// sweep) with `Interrupted`, and only those: a run beside them under no token, or under a
+/// token reset, runs to its end and gives what an undisturbed run gives.
+#[test]
+fn a_cancel_token_stops_its_own_call_and_no_other() {
+    let sc = Scenario::from_file(&shipped("hole_loaded.toml")).unwrap();
+    let quiet = RunOptions {
+        history: false,
+        ..Default::default()
+    };
+    let undisturbed = vdyn::run(&sc, &quiet).unwrap().summary;
+    let token = vdyn::CancelToken::new();
+    token.cancel();
+    let cancelled = RunOptions {
+        history: false,
+        cancel: Some(token.clone()),
+    };
+    match vdyn::run(&sc, &cancelled) {
+        Err(vdyn::Error::Interrupted { signal }) => assert_eq!(signal, libc::SIGINT),
+        other => panic!("a cancelled run gave {other:?}"),
+    }
+    // Two worker threads, neither of them the caller's: each must see the caller's token.
+    let plan = stiffness_sweep(4);
+    let options = SweepOptions {
+        jobs: 2,
+        keep_cases: false,
+        cancel: Some(token.clone()),
+    };
+    assert!(matches!(
+        vdyn::sweep(&plan, &options),
+        Err(vdyn::Error::Interrupted { .. })
+    ));
+    // Cancelled while it runs, from the progress callback (another thread than the caller's),
+    // with an uncancelled run going on beside it.
+    let running = vdyn::CancelToken::new();
+    let options = SweepOptions {
+        jobs: 2,
+        keep_cases: false,
+        cancel: Some(running.clone()),
+    };
+    let plan = stiffness_sweep(40);
+    let (swept, beside) = std::thread::scope(|s| {
+        let beside = s.spawn(|| vdyn::run(&sc, &quiet));
+        let swept = vdyn::sweep_with_progress(&plan, &options, &|| running.cancel());
+        (swept, beside.join().unwrap())
+    });
+    assert!(matches!(swept, Err(vdyn::Error::Interrupted { .. })));
+    assert_eq!(beside.unwrap().summary, undisturbed);
+    // The caller's thread is under no token afterwards, and a reset token runs to the end.
+    assert_eq!(vdyn::run(&sc, &quiet).unwrap().summary, undisturbed);
+    token.reset();
+    assert_eq!(vdyn::run(&sc, &cancelled).unwrap().summary, undisturbed);
 }

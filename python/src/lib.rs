@@ -4,7 +4,7 @@
 //!
 //! The work runs on a thread of its own while the calling thread, without the GIL, waits for
 //! it and looks for Python signals every 50 ms: Ctrl-C stops the run or sweep at its next check
-//! ([`vdyn::interrupt::request`]) and raises `KeyboardInterrupt`.
+//! (the call's [`vdyn::CancelToken`], cancelled) and raises `KeyboardInterrupt`.
 
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -137,11 +137,13 @@ fn cancellable<T: Send>(
     work: impl FnOnce() -> vdyn::Result<T> + Send,
     tick: &dyn Fn(Python<'_>) -> PyResult<()>,
 ) -> PyResult<T> {
-    vdyn::interrupt::reset();
+    // This call's own stop request: other calls (other Python threads) run on.
+    let token = vdyn::CancelToken::new();
     std::thread::scope(|scope| {
         let (tx, rx) = mpsc::channel();
+        let work_token = token.clone();
         scope.spawn(move || {
-            let _ = tx.send(work());
+            let _ = tx.send(work_token.run(work));
         });
         // Only this thread receives; the mutex makes the receiver shareable with `detach`.
         let rx = std::sync::Mutex::new(rx);
@@ -166,9 +168,8 @@ fn cancellable<T: Send>(
             if let Err(e) = tick(py).and_then(|_| py.check_signals()) {
                 // Stop the work at its next check and wait for it: nothing runs on after the
                 // exception is raised.
-                vdyn::interrupt::request(2);
+                token.cancel();
                 let _ = py.detach(|| recv(None));
-                vdyn::interrupt::reset();
                 return Err(e);
             }
         }
@@ -251,7 +252,15 @@ fn run(
     let format = scenario.run.history_format;
     let out = cancellable(
         py,
-        || vdyn::run(&scenario, &RunOptions { history }),
+        || {
+            vdyn::run(
+                &scenario,
+                &RunOptions {
+                    history,
+                    ..RunOptions::default()
+                },
+            )
+        },
         &|_| Ok(()),
     )?;
     Ok(NativeRun { out, format })
@@ -368,6 +377,8 @@ fn sweep(
             Some(n) => n,
             None => SweepOptions::default().jobs,
         },
+        // The call's own token, set by `cancellable`.
+        cancel: None,
     };
     let done = AtomicUsize::new(0);
     let out = cancellable(

@@ -7,7 +7,7 @@ use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
-use vdyn::output::{finished, OutputSet};
+use vdyn::output::OutputSet;
 use vdyn::{Simulation, Summary, DOF_NAMES};
 
 /// Load and prepare every scenario first, so that bad input anywhere stops the command before
@@ -84,37 +84,19 @@ fn run_one(sim: &Simulation, dir: &Path, plot: bool) -> Result<Summary> {
     result
 }
 
-/// The files a run writes into its directory, besides its history (and the figures of
-/// `--plot`, [`vdyn::figures::run_figure_files`]): a run removes those it does not write.
-/// (`road.csv` is not one: `vdyn road` writes it there too.)
-const RUN_FILES: [&str; 2] = ["summary.json", "summary.csv"];
-
+/// The run's files ([`vdyn::api::run_into`]), replacing those of the previous run in `dir`,
+/// and with them the figures of an earlier `--plot`, which describe the previous outputs (this
+/// run's are drawn once its outputs are in place).
 fn write_outputs(sim: &Simulation, dir: &Path) -> Result<Summary> {
-    let (summary, history) = sim.run_to_history(dir)?;
-    let json = serde_json::to_string_pretty(&summary)? + "\n";
     let mut set = OutputSet::new();
-    set.add(finished(&dir.join("summary.json"), json.as_bytes())?);
-    set.add(finished(
-        &dir.join("summary.csv"),
-        summary.to_csv().as_bytes(),
-    )?);
-    // A generated road (ISO 8608) is part of the run's inputs: written beside its results.
-    if let Some(csv) = vdyn::roadgen::road_csv(&sim.scenario) {
-        set.add(finished(&dir.join("road.csv"), csv.as_bytes())?);
-    }
-    history.stage(&mut set)?;
-    for name in RUN_FILES {
-        set.remove(dir.join(name));
-    }
-    // Figures of an earlier `--plot` describe the previous outputs: they go with them (this
-    // run's are drawn once its outputs are in place).
+    let out = vdyn::api::run_into(sim, dir, &mut set)?;
     for f in vdyn::figures::run_figure_files(dir) {
         set.remove(f);
     }
     // The last moment to stop: once committed, the run is complete.
     vdyn::interrupt::check()?;
     set.commit()?;
-    Ok(summary)
+    Ok(out.summary)
 }
 
 fn print_table(summary: &Summary, dir: &Path, seconds: f64) {

@@ -225,6 +225,7 @@ impl Sweep {
             .build()
             .map_err(|error| Error::ThreadPool { threads, error })?;
         let mut out = Outcome::default();
+        let token = crate::interrupt::current();
         // Set when a case fails to write: the cases not yet started are not started.
         let stop = std::sync::atomic::AtomicBool::new(false);
         // Blocks are large enough to keep every thread busy and small enough that their
@@ -269,6 +270,8 @@ impl Sweep {
                     .par_iter()
                     .zip(earlier.into_par_iter())
                     .map(|(&i, earlier)| {
+                        // The caller's cancel token holds on the worker threads too.
+                        let _token = crate::interrupt::Within::new(token.as_ref());
                         let r = match earlier {
                             Some(r) => r,
                             None => {
