@@ -200,6 +200,16 @@ pub enum Error {
     /// half-written was removed.
     #[error("interrupted by {} (signal {signal})", signal_name(*signal))]
     Interrupted { signal: i32 },
+
+    /// An option of an analysis is out of its range (`--points 1`, `--fmin` above `--fmax`);
+    /// `message` names the option and what it takes.
+    #[error("{message}")]
+    Option { message: String },
+
+    /// An analysis of a valid scenario gave a value that is not finite (the frequency
+    /// response of a linearised model singular at a frequency asked for).
+    #[error("{}: {message}", file.display())]
+    NotFinite { file: PathBuf, message: String },
 }
 
 /// `SIGINT`, `SIGTERM` or `signal N`, for messages.
@@ -249,7 +259,8 @@ impl Error {
             | Error::Signal { .. }
             | Error::SampleRate { .. }
             | Error::SpectralRoad { .. }
-            | Error::SpectralStandstill { .. } => true,
+            | Error::SpectralStandstill { .. }
+            | Error::Option { .. } => true,
             Error::Diverged { .. }
             | Error::StepTooSmall { .. }
             | Error::TooManySteps { .. }
@@ -258,6 +269,7 @@ impl Error {
             | Error::Json { .. }
             | Error::Figure { .. }
             | Error::Locked { .. }
+            | Error::NotFinite { .. }
             | Error::Interrupted { .. } => false,
         }
     }

@@ -56,6 +56,10 @@ pub mod sweep;
 pub(crate) mod table;
 
 pub use api::{
+    check, comfort, comfort_file, frf, modes, road, spectral, CheckOutput, CheckReport,
+    ComfortOutput, FrfOptions, FrfOutput, ModesOutput, RoadOutput, SpectralOptions, SpectralOutput,
+};
+pub use api::{
     run, sweep, sweep_with_progress, HistoryColumns, RunOptions, RunOutput, SweepOptions,
     SweepOutput,
 };

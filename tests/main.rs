@@ -5,6 +5,7 @@
 mod common;
 
 mod adaptive;
+mod analyses_api;
 mod analysis;
 mod api;
 mod cli;

@@ -34,9 +34,9 @@ pub use signal::{
     axis_of_column, CsvEvaluation, CsvSignal, Resampling, MIN_DURATION_S, STEP_TOLERANCE,
     TIME_COLUMN,
 };
-// The seat figures resample a history the way `vdyn comfort` resamples a file.
-#[cfg(feature = "figures")] // the seat figures resample as the metrics do
-pub(crate) use signal::Resampler;
+// The seat figures and the in-memory evaluation (`crate::api::comfort`) resample a signal the
+// way `vdyn comfort` resamples a file, within the bounds it keeps.
+pub(crate) use signal::{Resampler, MAX_ACCELERATION, MAX_RATE_HZ, MAX_UPSAMPLING};
 pub use weighting::{
     analog_magnitude, check_rate, Params, Weighting, WeightingFilter, MIN_RATE_HZ,
 };

@@ -1,12 +1,10 @@
 //! `vdyn check`: validate a scenario and show what would be simulated.
 
-use super::WHEELS;
 use crate::cli::CheckArgs;
 use anyhow::Result;
 use std::process::ExitCode;
 use vdyn::curve::Element;
 use vdyn::output::text::num;
-use vdyn::{Simulation, DOF_NAMES};
 
 fn element(e: &Element, unit: &str) -> String {
     match e {
@@ -23,12 +21,12 @@ fn element(e: &Element, unit: &str) -> String {
 
 pub fn run(args: &CheckArgs) -> Result<ExitCode> {
     let sets = super::set_values(&args.set.set)?;
-    let scenario = super::load_scenario(&args.scenario, &sets)?;
-    let sim = Simulation::prepare(scenario)?;
+    let out = vdyn::check(&super::load_scenario(&args.scenario, &sets)?)?;
     if args.quiet {
         return Ok(ExitCode::SUCCESS);
     }
-    let s = &sim.scenario;
+    let report = &out.report;
+    let s = &out.scenario;
     let v = &s.vehicle;
     println!("{}: ok", args.scenario.display());
     for (key, v) in &sets {
@@ -134,7 +132,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
             num(s.run.speed_kmh),
             num(s.run.duration),
             num(s.run.step),
-            s.run.steps(),
+            report.rk4_steps.unwrap_or_default(),
             num(s.run.output_step),
             s.run.history_format.file_name()
         ),
@@ -146,7 +144,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
             s.run.adaptive.rtol,
             s.run.adaptive.atol,
             num(s.run.adaptive.max_step),
-            sim.model.input_breakpoints(s.run.duration).len(),
+            report.road_breakpoints.unwrap_or_default(),
             num(s.run.output_step),
             s.run.history_format.file_name()
         ),
@@ -165,43 +163,33 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
         num(s.metrics_window.to)
     );
     println!("static equilibrium (m, rad):");
-    for (name, q) in DOF_NAMES.iter().zip(&sim.equilibrium) {
+    for (name, q) in report.dofs.iter().zip(&report.equilibrium) {
         println!("  {name:<7} {q:>12.6}");
     }
-    let reference = sim.reference();
     println!("at rest (static equilibrium), per wheel:");
     println!(
         "  {:<12} {:>14} {:>16} {:>16} {:>18} {:>18}",
         "wheel", "load (N)", "deflection (m)", "to bump (m)", "to rebound (m)", "spring rate (N/m)"
     );
-    for (i, wheel) in WHEELS.iter().enumerate() {
-        let gap = |v: Option<f64>| v.map_or("no stop".to_string(), |g| format!("{g:.4}"));
-        let to_bump = reference.bump_at[i].map(|at| reference.static_deflection[i] - at);
-        let to_rebound = reference.rebound_at[i].map(|at| at - reference.static_deflection[i]);
-        // The tangent rate of the spring as simulated (factors applied) at its static
-        // deflection.
-        let rate = sim.model.suspensions()[i]
-            .spring
-            .mean_tangent(reference.static_deflection[i]);
+    let gap = |v: Option<f64>| v.map_or("no stop".to_string(), |g| format!("{g:.4}"));
+    for w in &report.wheels {
         println!(
             "  {:<12} {:>14} {:>16.4} {:>16} {:>18} {:>18}",
-            wheel,
-            num(reference.static_load[i]),
-            reference.static_deflection[i],
-            gap(to_bump),
-            gap(to_rebound),
-            num(rate)
+            w.wheel,
+            num(w.load_n),
+            w.deflection_m,
+            gap(w.to_bump_m),
+            gap(w.to_rebound_m),
+            num(w.spring_rate_n_per_m)
         );
     }
-    for w in vdyn::analysis::warnings::before_run(&sim) {
+    for w in &report.warnings {
         eprintln!("warning: {w}");
     }
-    match &sim.stability {
+    match &report.stability {
         Some(st) => println!(
             "stability: largest |lambda| = {:.1} 1/s, RK4 step limit {:.3e} s (step is {:.1}% of it)",
-            st.lambda_max,
-            st.step_limit,
-            100.0 * s.run.step / st.step_limit
+            st.lambda_max_per_s, st.step_limit_s, st.step_percent_of_limit
         ),
         None => println!("stability: the adaptive method controls its own steps"),
     }

@@ -1,12 +1,10 @@
 //! `vdyn comfort`: ISO 2631-1 evaluation of one column of a CSV file; the work is in
-//! `vdyn::comfort`.
+//! `vdyn::comfort_file`.
 
 use crate::cli::ComfortArgs;
 use anyhow::{Context, Result};
 use std::process::ExitCode;
-use vdyn::comfort::{
-    axis_of_column, check_rate, CsvSignal, PointAxes, PointMetrics, Resampling, MIN_RATE_HZ,
-};
+use vdyn::comfort::{axis_of_column, check_rate, CsvSignal, Resampling, MIN_RATE_HZ};
 use vdyn::output::write_atomic;
 
 pub fn run(args: &ComfortArgs) -> Result<ExitCode> {
@@ -56,8 +54,8 @@ pub fn run(args: &ComfortArgs) -> Result<ExitCode> {
         axis,
         rate_hz: args.rate,
     };
-    let ev = signal.evaluate()?;
-    let m = ev.metrics;
+    let out = vdyn::comfort_file(&signal)?;
+    let m = out.metrics;
     let unit = axis.unit();
     let weighting = axis.weighting().name();
     println!(
@@ -66,18 +64,18 @@ pub fn run(args: &ComfortArgs) -> Result<ExitCode> {
         args.column,
         axis.name(),
         m.duration_s,
-        ev.rate_hz
+        out.rate_hz
     );
-    match ev.resampling {
+    match out.resampling {
         Resampling::None => {}
         Resampling::Requested => println!(
             "  resampled from {} Hz to {} Hz (linear interpolation)",
-            ev.file_rate_hz, ev.rate_hz
+            out.signal_rate_hz, out.rate_hz
         ),
         Resampling::RaisedToMinimum => println!(
             "  note: the file's rate of {} Hz is below {MIN_RATE_HZ} Hz; resampled to \
              {MIN_RATE_HZ} Hz (linear interpolation)",
-            ev.file_rate_hz
+            out.signal_rate_hz
         ),
     }
     let vdv_unit = unit.replace("s^2", "s^1.75");
@@ -91,21 +89,18 @@ pub fn run(args: &ComfortArgs) -> Result<ExitCode> {
     for (key, what, value, unit) in rows {
         println!("  {key:<6} {what:<26} {value:>12.5} {unit}");
     }
-    let mut axes = PointAxes::default();
-    axes.set(axis, m);
-    let point = PointMetrics::from_axes(&axes);
     let k_unit = if unit == "m/s^2" { "" } else { " m/rad" };
     println!(
         "  av     k aw = {:.4} m/s^2 (k = {}{k_unit}): {} (ISO 2631-1 Annex C)",
-        point.av,
+        out.point.av,
         axis.comfort_factor(),
-        point.label
+        out.point.label
     );
-    for note in m.basic_method_notes() {
+    for note in &out.notes {
         println!("note: {note}");
     }
     if let Some(path) = &args.json {
-        write_atomic(path, (serde_json::to_string_pretty(&m)? + "\n").as_bytes())?;
+        write_atomic(path, out.json.as_bytes())?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -170,13 +170,7 @@ pub fn load_scenario(path: &std::path::Path, sets: &[(String, f64)]) -> anyhow::
 }
 
 /// Wheel names in the paper's order, for terminal text.
-pub const WHEELS: [&str; 4] = ["front left", "rear left", "front right", "rear right"];
-
-/// One sentence per stop that is engaged with the vehicle at rest (a subset of the warnings of
-/// [`vdyn::analysis::warnings::before_run`], for the commands that do not run the model).
-pub fn stops_engaged_at_rest(sim: &vdyn::Simulation) -> Vec<vdyn::analysis::warnings::Warning> {
-    vdyn::analysis::warnings::stops_engaged_at_rest(sim)
-}
+pub const WHEELS: [&str; 4] = vdyn::api::WHEEL_NAMES;
 
 /// One line per kind of warning among a sweep's cases, on stderr: how many cases have it, and
 /// the first of them with its axis values and warning, e.g. `warning: feature_not_reached in 2

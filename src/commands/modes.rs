@@ -1,22 +1,22 @@
-//! `vdyn modes`: natural frequencies, damping ratios and mode shapes at static equilibrium.
+//! `vdyn modes`: natural frequencies, damping ratios and mode shapes at static equilibrium;
+//! the work is in `vdyn::modes`.
 
 use crate::cli::ModesArgs;
 use anyhow::Result;
 use std::process::ExitCode;
 use vdyn::output::write_atomic;
-use vdyn::{Simulation, DOF_NAMES};
+use vdyn::DOF_NAMES;
 
 pub fn run(args: &ModesArgs) -> Result<ExitCode> {
-    let sim = Simulation::prepare(super::load_scenario(
+    let out = vdyn::modes(&super::load_scenario(
         &args.scenario,
         &super::set_values(&args.set.set)?,
     )?)?;
-    let lin = vdyn::analysis::Linearisation::at_equilibrium(&sim)?;
-    let report = vdyn::analysis::modes::ModesReport::new(&sim.scenario.name, &lin);
+    let report = &out.report;
     let modes = &report.modes;
     println!(
         "{}: modes of the model linearised at static equilibrium ({} suspension)",
-        sim.scenario.name, sim.scenario.suspension.model
+        report.scenario, out.suspension
     );
     // The name column fits the longest name (a wheel mix names two motions).
     let width = modes
@@ -32,7 +32,7 @@ pub fn run(args: &ModesArgs) -> Result<ExitCode> {
     for d in DOF_NAMES {
         head += &format!(" {d:>7}");
     }
-    for w in super::stops_engaged_at_rest(&sim) {
+    for w in &out.stops_at_rest {
         println!("note: {w}; the linearisation includes the stop as it is at rest");
     }
     println!("{head}");
@@ -57,23 +57,19 @@ pub fn run(args: &ModesArgs) -> Result<ExitCode> {
         }
         println!("{line}");
     }
-    let eig = lin.eigenvalues();
     if modes.iter().any(|m| m.damping_source != "state matrix") {
         println!("  (*: damping from the modal projection; the mode is overdamped or unmatched)");
     }
     println!("  state-matrix eigenvalues (1/s):");
-    for pair in eig.chunks(4) {
+    for pair in report.state_eigenvalues.chunks(4) {
         let cells: Vec<String> = pair
             .iter()
-            .map(|l| format!("{:>10.3} {:+10.3}i", l.re, l.im))
+            .map(|[re, im]| format!("{re:>10.3} {im:+10.3}i"))
             .collect();
         println!("    {}", cells.join("   "));
     }
     if let Some(path) = &args.json {
-        write_atomic(
-            path,
-            (serde_json::to_string_pretty(&report)? + "\n").as_bytes(),
-        )?;
+        write_atomic(path, out.json.as_bytes())?;
         println!("-> {}", path.display());
     }
     Ok(ExitCode::SUCCESS)

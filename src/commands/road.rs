@@ -1,4 +1,5 @@
-//! `vdyn road`: the road a scenario drives, its r.m.s., ISO 8608 class and IRI.
+//! `vdyn road`: the road a scenario drives, its r.m.s., ISO 8608 class and IRI; the work is in
+//! `vdyn::road`.
 
 use crate::cli::RoadArgs;
 use anyhow::{Context, Result};
@@ -35,31 +36,16 @@ fn line(name: &str, t: &TrackReport, report: &RoadReport) -> String {
 
 pub fn run(args: &RoadArgs) -> Result<ExitCode> {
     let scenario = Scenario::from_file(&args.scenario)?;
-    let tracks = roadgen::driven_tracks(&scenario)?;
-    let (mut report, psds) =
-        roadgen::analyse(&scenario.name, &tracks, roadgen::fit_band_of(&scenario));
-    // A road with no spectrum is not classified (a flat track would read class A, a hole
-    // class D).
-    if let Some(reason) = roadgen::not_random(&scenario, report.length_m) {
-        report.fit_band = None;
-        for t in [&mut report.left, &mut report.right] {
-            t.gd_n0_m3 = None;
-            t.class = None;
-        }
-        report.not_random = Some(reason);
-    }
+    let out = vdyn::road(&scenario)?;
+    let report = &out.report;
     let dir = args.output.join(&scenario.name);
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     // Held until the end (figures included): another vdyn writing there is refused.
     let _lock = vdyn::output::OutputLock::exclusive(&dir)?;
-    let json = serde_json::to_string_pretty(&report)? + "\n";
     // Both replace the previous pair together.
     let mut set = OutputSet::new();
-    set.add(finished(
-        &dir.join("road.csv"),
-        roadgen::tracks_csv(&tracks).as_bytes(),
-    )?);
-    set.add(finished(&dir.join("road.json"), json.as_bytes())?);
+    set.add(finished(&dir.join("road.csv"), out.csv.as_bytes())?);
+    set.add(finished(&dir.join("road.json"), out.json.as_bytes())?);
     if !args.plot {
         // The figures of an earlier `--plot` would stand beside a road they do not show.
         let owned = |stem: &str| matches!(stem, "road_profile" | "road_psd");
@@ -70,18 +56,18 @@ pub fn run(args: &RoadArgs) -> Result<ExitCode> {
     // A signal during the work leaves the previous outputs (the staged files are removed).
     vdyn::interrupt::check()?;
     set.commit()?;
-    println!("{}: road {}", scenario.name, scenario.road_label());
+    println!("{}: road {}", scenario.name, out.label);
     println!(
         "  {} samples every {} m over {} m -> {}",
-        tracks.distance.len(),
+        out.tracks.distance.len(),
         report.spacing_m,
         report.length_m,
         dir.display()
     );
-    println!("{}", line("left", &report.left, &report));
-    println!("{}", line("right", &report.right, &report));
+    println!("{}", line("left", &report.left, report));
+    println!("{}", line("right", &report.right, report));
     if args.plot {
-        roadgen::plot::road_figures(&scenario.name, &tracks, &psds, &dir)?;
+        vdyn::roadgen::plot::road_figures(&scenario.name, &out.tracks, &out.psds, &dir)?;
     }
     Ok(ExitCode::SUCCESS)
 }

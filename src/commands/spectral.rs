@@ -1,39 +1,24 @@
 //! `vdyn spectral`: r.m.s. responses to an ISO 8608 random road by the spectral method; the
-//! work is in `vdyn::analysis::spectral`.
+//! work is in `vdyn::spectral`.
 
-use super::UsageError;
 use crate::cli::SpectralArgs;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
-use vdyn::analysis::spectral::{self, Spectral, WEIGHTED_SUFFIX};
+use vdyn::analysis::spectral::{Spectral, WEIGHTED_SUFFIX};
 use vdyn::comfort::Axis;
 use vdyn::figures::plot::{draw, Figure, Panel, Series};
-use vdyn::model::Contact;
 use vdyn::output::{finished, OutputSet};
-use vdyn::scenario::{Enveloping, SuspensionModel};
-use vdyn::Simulation;
-
-/// Most grid points `--points` accepts.
-const MAX_POINTS: usize = 1_000_000;
 
 pub fn run(args: &SpectralArgs) -> Result<ExitCode> {
-    if !(2..=MAX_POINTS).contains(&args.points) {
-        return Err(UsageError(format!(
-            "--points {}: expected 2 .. {MAX_POINTS}",
-            args.points
-        ))
-        .into());
-    }
-    let sim = Simulation::prepare(super::load_scenario(
-        &args.scenario,
-        &super::set_values(&args.set.set)?,
-    )?)?;
-    let started = Instant::now();
-    let s = spectral::spectral(&sim, args.points)?;
-    let elapsed = started.elapsed();
-    let scenario = &sim.scenario;
+    let options = vdyn::SpectralOptions {
+        points: args.points,
+    };
+    // The option before the scenario, which takes longer to read.
+    options.check()?;
+    let scenario = super::load_scenario(&args.scenario, &super::set_values(&args.set.set)?)?;
+    let out = vdyn::spectral(&scenario, &options)?;
+    let s = &out.spectral;
     let dir = args.output.join(&scenario.name);
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     // Held until the end (figures included): another vdyn writing there is refused.
@@ -42,11 +27,8 @@ pub fn run(args: &SpectralArgs) -> Result<ExitCode> {
     let csv = dir.join("spectral_psd.csv");
     // Both replace the previous pair together.
     let mut set = OutputSet::new();
-    set.add(finished(
-        &json,
-        spectral::to_json(&scenario.name, &s)?.as_bytes(),
-    )?);
-    set.add(finished(&csv, spectral::to_csv(&s).as_bytes())?);
+    set.add(finished(&json, out.json.as_bytes())?);
+    set.add(finished(&csv, out.csv.as_bytes())?);
     if !args.plot {
         // The figures of an earlier `--plot` would stand beside results they do not show.
         for f in vdyn::figures::owned_figures(&dir, &|stem| stem == "spectral_psd") {
@@ -56,61 +38,27 @@ pub fn run(args: &SpectralArgs) -> Result<ExitCode> {
     // A signal during the work leaves the previous outputs (the staged files are removed).
     vdyn::interrupt::check()?;
     set.commit()?;
-    let road = scenario
-        .road_generator
-        .as_ref()
-        .map(ToString::to_string)
-        .unwrap_or_default();
     println!(
-        "{}: spectral method, road {road}, {} km/h, {:.4} .. {:.4} Hz, {} points, {:.3} ms",
+        "{}: spectral method, road {}, {} km/h, {:.4} .. {:.4} Hz, {} points, {:.3} ms",
         scenario.name,
+        out.road,
         scenario.run.speed_kmh,
         s.f_hz.first().copied().unwrap_or(0.0),
         s.f_hz.last().copied().unwrap_or(0.0),
         s.n.len(),
-        elapsed.as_secs_f64() * 1e3
+        out.elapsed.as_secs_f64() * 1e3
     );
-    for note in notes(&sim) {
+    for note in &out.notes {
         println!("note: {note}");
     }
-    print_table(&s);
+    print_table(s);
     let mut written: Vec<PathBuf> = vec![json, csv];
     if args.plot {
-        written.extend(psd_figure(&scenario.name, &s, &dir)?);
+        written.extend(psd_figure(&scenario.name, s, &dir)?);
     }
     let shown: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
     println!("-> {}", shown.join(", "));
     Ok(ExitCode::SUCCESS)
-}
-
-/// What the linear method leaves out of this scenario.
-fn notes(sim: &Simulation) -> Vec<String> {
-    let scenario = &sim.scenario;
-    let mut out = Vec::new();
-    if scenario.suspension.model == SuspensionModel::Nonlinear {
-        out.push(
-            "the suspension curves count with their slopes at the static equilibrium".to_string(),
-        );
-    }
-    if sim.model.vehicle().tire_contact == Contact::Unilateral {
-        out.push(
-            "the tyres may leave the road in a run (contact = \"unilateral\"); the spectral \
-             method takes them to stay on it"
-                .to_string(),
-        );
-    }
-    if scenario.enveloping != Enveloping::None {
-        out.push(
-            "tyre enveloping filters the road in a run; the spectral method takes point contact"
-                .to_string(),
-        );
-    }
-    for w in super::stops_engaged_at_rest(sim) {
-        out.push(format!(
-            "{w}; the linearisation includes the stop as it is at rest"
-        ));
-    }
-    out
 }
 
 fn print_table(s: &Spectral) {
