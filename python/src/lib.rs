@@ -392,6 +392,110 @@ fn sweep(
     Ok(out.csv)
 }
 
+/// The scenario `text` (see [`source`]) with the keys of `set` set, validated.
+fn scenario_of(text: &str, file: &str, dir: &str, set: Option<&str>) -> PyResult<vdyn::Scenario> {
+    let (source, numbers) = source(text, file, dir, set)?;
+    scenario_with(&source, &numbers)
+}
+
+/// What `vdyn check` shows of scenario `text`, as JSON (see the Python `vdyn.check`).
+#[pyfunction]
+#[pyo3(signature = (text, file, dir, set=None))]
+fn check(py: Python<'_>, text: &str, file: &str, dir: &str, set: Option<&str>) -> PyResult<String> {
+    let scenario = scenario_of(text, file, dir, set)?;
+    cancellable(py, || vdyn::check(&scenario).map(|o| o.json), &|_| Ok(()))
+}
+
+/// The modes JSON of `vdyn modes --json` for scenario `text` (see the Python `vdyn.modes`).
+#[pyfunction]
+#[pyo3(signature = (text, file, dir, set=None))]
+fn modes(py: Python<'_>, text: &str, file: &str, dir: &str, set: Option<&str>) -> PyResult<String> {
+    let scenario = scenario_of(text, file, dir, set)?;
+    cancellable(py, || vdyn::modes(&scenario).map(|o| o.json), &|_| Ok(()))
+}
+
+/// The `frf.csv` text of `vdyn frf` for scenario `text` (see the Python `vdyn.frf`).
+#[pyfunction]
+#[pyo3(signature = (text, file, dir, set=None, fmin=0.1, fmax=50.0, points=400, input="road", no_delay=false))]
+#[allow(clippy::too_many_arguments)] // the options of `vdyn frf`, by keyword from Python
+fn frf(
+    py: Python<'_>,
+    text: &str,
+    file: &str,
+    dir: &str,
+    set: Option<&str>,
+    fmin: f64,
+    fmax: f64,
+    points: usize,
+    input: &str,
+    no_delay: bool,
+) -> PyResult<String> {
+    let scenario = scenario_of(text, file, dir, set)?;
+    let options = vdyn::FrfOptions {
+        fmin,
+        fmax,
+        points,
+        input: input.to_string(),
+        no_delay,
+    };
+    cancellable(
+        py,
+        || vdyn::frf(&scenario, &options).map(|o| o.csv),
+        &|_| Ok(()),
+    )
+}
+
+/// `spectral.json` and `spectral_psd.csv` of `vdyn spectral` for scenario `text` (see the
+/// Python `vdyn.spectral`).
+#[pyfunction]
+#[pyo3(signature = (text, file, dir, set=None, points=vdyn::analysis::spectral::DEFAULT_POINTS))]
+fn spectral(
+    py: Python<'_>,
+    text: &str,
+    file: &str,
+    dir: &str,
+    set: Option<&str>,
+    points: usize,
+) -> PyResult<(String, String)> {
+    let options = vdyn::SpectralOptions { points };
+    options.check().map_err(py_err)?;
+    let scenario = scenario_of(text, file, dir, set)?;
+    cancellable(
+        py,
+        || vdyn::spectral(&scenario, &options).map(|o| (o.json, o.csv)),
+        &|_| Ok(()),
+    )
+}
+
+/// `road.json` and `road.csv` of `vdyn road` for scenario `text` (see the Python `vdyn.road`).
+#[pyfunction]
+fn road(py: Python<'_>, text: &str, file: &str, dir: &str) -> PyResult<(String, String)> {
+    let scenario = scenario_of(text, file, dir, None)?;
+    cancellable(
+        py,
+        || vdyn::road(&scenario).map(|o| (o.json, o.csv)),
+        &|_| Ok(()),
+    )
+}
+
+/// The JSON of `vdyn comfort --json` for `signal`, little-endian f64 samples at `rate` Hz on
+/// `axis` (see the Python `vdyn.comfort`).
+#[pyfunction]
+fn comfort(py: Python<'_>, signal: &[u8], rate: f64, axis: &str) -> PyResult<String> {
+    let axis: vdyn::comfort::Axis = axis
+        .parse()
+        .map_err(|e: String| ScenarioError::new_err(format!("axis: {e}")))?;
+    let samples: Vec<f64> = signal
+        .chunks_exact(8)
+        .map(|b| f64::from_le_bytes(b.try_into().unwrap_or([0; 8])))
+        .collect();
+    cancellable(
+        py,
+        || vdyn::comfort(&samples, rate, axis).map(|o| o.json),
+        &|_| Ok(()),
+    )
+}
+
 /// The Rust side of `vdyn`.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -402,5 +506,15 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(toml_of_json, m)?)?;
+    for f in [
+        wrap_pyfunction!(check, m)?,
+        wrap_pyfunction!(modes, m)?,
+        wrap_pyfunction!(frf, m)?,
+        wrap_pyfunction!(spectral, m)?,
+        wrap_pyfunction!(road, m)?,
+        wrap_pyfunction!(comfort, m)?,
+    ] {
+        m.add_function(f)?;
+    }
     Ok(())
 }

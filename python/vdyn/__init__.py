@@ -8,6 +8,10 @@ processes in between::
     run.summary["dofs"]["xp"]["amplitude"]     # summary.json, as a dict
     run.history["xp"]                          # history.csv, as a DataFrame (or NumPy arrays)
     table = vdyn.sweep("scenarios/hole_loaded.toml", set={"run.speed_kmh": [20, 40, 60]})
+    vdyn.modes("scenarios/hole_loaded.toml")["modes"][0]["natural_frequency_hz"]
+
+The analyses are here too, each as its command computes it: :func:`check`, :func:`modes`,
+:func:`frf`, :func:`spectral`, :func:`road` and :func:`comfort` (of a signal in memory).
 
 A scenario is a path to a TOML file, a TOML string or a dict of the same tables. Bad input
 raises :class:`ScenarioError` (a ``ValueError``) with the message the command prints; a valid
@@ -21,7 +25,7 @@ import io
 import json
 import os
 import sys
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Callable, Dict, List, Mapping, NamedTuple, Optional, Sequence, Union
 
 import numpy as np
 
@@ -29,7 +33,22 @@ from . import _native
 from ._native import ScenarioError, SimulationError
 
 __version__: str = _native.__version__
-__all__ = ["run", "sweep", "Run", "ScenarioError", "SimulationError", "__version__"]
+__all__ = [
+    "run",
+    "sweep",
+    "check",
+    "modes",
+    "frf",
+    "spectral",
+    "road",
+    "comfort",
+    "Run",
+    "SpectralResult",
+    "RoadResult",
+    "ScenarioError",
+    "SimulationError",
+    "__version__",
+]
 
 Scenario = Union[str, "os.PathLike[str]", Mapping[str, Any]]
 
@@ -234,3 +253,193 @@ def sweep(
 
     rows = list(csv_module.reader(io.StringIO(csv)))
     return {name: [r[j] for r in rows[1:]] for j, name in enumerate(rows[0])}
+
+
+def _table(csv: str) -> Any:
+    """A CSV text of numbers as a pandas DataFrame, or without pandas as a dict of NumPy arrays
+    by column; every value the double the text writes (its shortest round-trip decimal)."""
+    pd = _pandas()
+    if pd is not None:
+        # pandas 3 reads every decimal to the nearest double; before it, only on request.
+        exact = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
+        return pd.read_csv(io.StringIO(csv), **exact)
+    lines = csv.rstrip("\n").split("\n")
+    names = lines[0].split(",")
+    values = np.array(
+        [float(c) for line in lines[1:] for c in line.split(",")], dtype="<f8"
+    ).reshape(len(lines) - 1, len(names))
+    return {name: np.ascontiguousarray(values[:, j]) for j, name in enumerate(names)}
+
+
+def check(scenario: Scenario, *, set: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]:
+    """Validate and prepare a scenario without running it, as ``vdyn check`` does.
+
+    Args:
+        scenario: a path, a TOML string or a dict (as for :func:`run`).
+        set: keys to set on the scenario (as ``--set``).
+
+    Returns:
+        A dict of what ``vdyn check`` computes: ``scenario`` (its name), ``dofs`` and
+        ``equilibrium`` (the static equilibrium, m and rad), ``wheels`` (per wheel at rest:
+        ``wheel``, ``load_n``, ``deflection_m``, ``to_bump_m``, ``to_rebound_m`` (``None``
+        without a stop), ``spring_rate_n_per_m``), ``rk4_steps`` or ``road_breakpoints`` (the
+        adaptive method's), ``stability`` (``lambda_max_per_s``, ``step_limit_s``,
+        ``step_percent_of_limit``; ``None`` for the adaptive method) and ``warnings`` (as in
+        ``summary.json``).
+
+    Raises:
+        ScenarioError: bad input, with the message ``vdyn check`` prints (it would exit 2).
+    """
+    text, file, folder = _source(scenario)
+    return json.loads(_native.check(text, file, folder, _set_json(set, None)))
+
+
+def modes(scenario: Scenario, *, set: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]:
+    """Natural frequencies, damping ratios and mode shapes of the model linearised at its
+    static equilibrium, as ``vdyn modes`` computes them.
+
+    Args:
+        scenario: a path, a TOML string or a dict (as for :func:`run`).
+        set: keys to set on the scenario (as ``--set``).
+
+    Returns:
+        The content of ``vdyn modes --json``: ``scenario``, ``dofs``, ``equilibrium``,
+        ``modes`` (by natural frequency: ``name``, ``natural_frequency_hz``,
+        ``damped_frequency_hz``, ``damping_ratio``, ``damping_source``, ``shape``,
+        ``energy_share``) and ``state_eigenvalues`` (``[re, im]`` pairs, 1/s).
+
+    Raises:
+        ScenarioError: bad input (it would exit 2), with the command's message.
+    """
+    text, file, folder = _source(scenario)
+    return json.loads(_native.modes(text, file, folder, _set_json(set, None)))
+
+
+def frf(
+    scenario: Scenario,
+    *,
+    set: Optional[Mapping[str, Any]] = None,
+    fmin: float = 0.1,
+    fmax: float = 50.0,
+    points: int = 400,
+    input: str = "road",
+    no_delay: bool = False,
+) -> Any:
+    """The frequency response of the model linearised at its static equilibrium to road
+    input, as ``vdyn frf`` computes it.
+
+    Args:
+        scenario: a path, a TOML string or a dict (as for :func:`run`).
+        set: keys to set on the scenario (as ``--set``).
+        fmin, fmax: the band, Hz (``--fmin``, ``--fmax``).
+        points: the number of log-spaced frequencies (``--points``).
+        input: ``"road"`` (both tracks in phase, the rear delayed by wheelbase / speed) or
+            ``"wheel1"`` .. ``"wheel4"`` (``--input``).
+        no_delay: with ``"road"``, all four wheels in phase (``--no-delay``).
+
+    Returns:
+        The table of ``frf.csv``: ``f_hz``, then ``<output>_mag`` and ``<output>_phase_deg`` of
+        every output, per metre of road input; a pandas DataFrame, or a dict of NumPy arrays
+        without pandas.
+
+    Raises:
+        ScenarioError: bad input or an option out of range, with the command's message.
+        SimulationError: a response that is not finite (it would exit 1).
+    """
+    text, file, folder = _source(scenario)
+    csv = _native.frf(
+        text, file, folder, _set_json(set, None), float(fmin), float(fmax), int(points), input,
+        bool(no_delay)
+    )
+    return _table(csv)
+
+
+class SpectralResult(NamedTuple):
+    """The results of :func:`spectral`: ``report``, the content of ``spectral.json`` (a dict),
+    and ``psd``, the table of ``spectral_psd.csv`` (a DataFrame, or a dict of NumPy arrays
+    without pandas)."""
+
+    report: Dict[str, Any]
+    psd: Any
+
+
+def spectral(
+    scenario: Scenario,
+    *,
+    set: Optional[Mapping[str, Any]] = None,
+    points: int = 2000,
+) -> SpectralResult:
+    """The r.m.s. responses to an ISO 8608 random road (``road.kind = "iso8608"``) by the
+    spectral method, without a run, as ``vdyn spectral`` computes them.
+
+    Args:
+        scenario: a path, a TOML string or a dict (as for :func:`run`).
+        set: keys to set on the scenario (as ``--set``).
+        points: log-spaced spatial frequencies over the road's band (``--points``).
+
+    Returns:
+        A :class:`SpectralResult` ``(report, psd)``: ``report`` holds ``rms`` per quantity,
+        ``comfort`` per point (weighted r.m.s. per axis, ``av``, ``label``),
+        ``static_load_n`` and ``dynamic_load_coefficient`` per wheel; ``psd`` the PSD of every
+        quantity over ``n_cycles_per_m`` and ``f_hz``.
+
+    Raises:
+        ScenarioError: bad input (a road that is not ``iso8608``, a speed of 0, ``points`` out
+            of range), with the command's message.
+        KeyboardInterrupt: Ctrl-C; the method stops.
+    """
+    text, file, folder = _source(scenario)
+    report, csv = _native.spectral(text, file, folder, _set_json(set, None), int(points))
+    return SpectralResult(json.loads(report), _table(csv))
+
+
+class RoadResult(NamedTuple):
+    """The results of :func:`road`: ``report``, the content of ``road.json`` (a dict), and
+    ``profile``, the table of ``road.csv`` (``distance_m``, ``left_m``, ``right_m``: a
+    DataFrame, or a dict of NumPy arrays without pandas)."""
+
+    report: Dict[str, Any]
+    profile: Any
+
+
+def road(scenario: Scenario) -> RoadResult:
+    """The road a scenario drives, sampled, with the r.m.s., ISO 8608 class and IRI of each
+    track, as ``vdyn road`` computes it.
+
+    Args:
+        scenario: a path, a TOML string or a dict (as for :func:`run`).
+
+    Returns:
+        A :class:`RoadResult` ``(report, profile)``.
+
+    Raises:
+        ScenarioError: bad input, with the command's message.
+    """
+    text, file, folder = _source(scenario)
+    report, csv = _native.road(text, file, folder)
+    return RoadResult(json.loads(report), _table(csv))
+
+
+def comfort(signal: Any, rate: float, axis: str) -> Dict[str, Any]:
+    """The ISO 2631-1 evaluation of one acceleration signal, as ``vdyn comfort`` evaluates a
+    column of a file.
+
+    Args:
+        signal: the accelerations, m/s² (rad/s² for roll and pitch), sampled uniformly: a
+            sequence of numbers, a NumPy array or a pandas Series.
+        rate: the sample rate, Hz; a rate below 1000 Hz is raised to it by linear
+            interpolation, as the command does with a file.
+        axis: ``"z"`` (weighting Wk), ``"x"`` or ``"y"`` (Wd), ``"roll"`` or ``"pitch"`` (We).
+
+    Returns:
+        The content of ``vdyn comfort --json``: ``aw`` (weighted r.m.s.), ``vdv``, ``mtvv``,
+        ``crest``, ``peak`` and ``duration_s``.
+
+    Raises:
+        ScenarioError: bad input (a sample that is not finite, less than 1 s of signal, a rate
+            or an axis out of range).
+    """
+    samples = np.ascontiguousarray(np.asarray(signal, dtype=float), dtype="<f8")
+    if samples.ndim != 1:
+        raise ScenarioError(f"signal: expected one dimension of samples, got shape {samples.shape}")
+    return json.loads(_native.comfort(samples.tobytes(), float(rate), str(axis)))

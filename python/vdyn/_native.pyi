@@ -1,7 +1,8 @@
-"""Type stubs of the Rust side of vdyn (the Python package wraps it; use `vdyn.run` and
-`vdyn.sweep`)."""
+"""Type stubs of the Rust side of vdyn (the Python package wraps it; use `vdyn.run`,
+`vdyn.sweep`, `vdyn.check`, `vdyn.modes`, `vdyn.frf`, `vdyn.spectral`, `vdyn.road` and
+`vdyn.comfort`)."""
 
-from typing import Callable, List, Optional
+from typing import Callable, List, Optional, Tuple
 
 __version__: str
 
@@ -29,3 +30,21 @@ def sweep(
     progress: Optional[Callable[[int, int], None]] = None,
 ) -> str: ...
 def toml_of_json(json: str) -> str: ...
+def check(text: str, file: str, dir: str, set: Optional[str] = None) -> str: ...
+def modes(text: str, file: str, dir: str, set: Optional[str] = None) -> str: ...
+def frf(
+    text: str,
+    file: str,
+    dir: str,
+    set: Optional[str] = None,
+    fmin: float = 0.1,
+    fmax: float = 50.0,
+    points: int = 400,
+    input: str = "road",
+    no_delay: bool = False,
+) -> str: ...
+def spectral(
+    text: str, file: str, dir: str, set: Optional[str] = None, points: int = 2000
+) -> Tuple[str, str]: ...
+def road(text: str, file: str, dir: str) -> Tuple[str, str]: ...
+def comfort(signal: bytes, rate: float, axis: str) -> str: ...
