@@ -4,7 +4,7 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
 use std::path::Path;
-use vdyn::integrate::NoObserver;
+use vdyn::integrate::{NoObserver, Rk4};
 use vdyn::model::{CornerRecord, Scratch, NSTATE};
 use vdyn::sweep::{Axis, AxisKind, Shard, Sweep};
 use vdyn::{Scenario, Simulation};
@@ -38,7 +38,11 @@ fn benches(c: &mut Criterion) {
     g.throughput(Throughput::Elements(1000));
     g.bench_function("1000_steps", |b| {
         b.iter(|| {
-            vdyn::integrate::integrate(&sim.model, black_box(y), 1e-4, 1000, &mut NoObserver)
+            let mut rk4 = Rk4 {
+                step: 1e-4,
+                steps: 1000,
+            };
+            vdyn::integrate::integrate(&sim.model, &mut rk4, black_box(y), &mut NoObserver, &mut [])
                 .expect("run")
         })
     });

@@ -4,8 +4,9 @@
 
 use crate::analysis::{self, one_sided_eigenvalues, rest_state};
 use crate::error::{Error, Result};
-use crate::integrate::dopri5::{self, GridFeed, Stream};
-use crate::integrate::{self, rk4, Both, Grid, GridObserver, Method, Observer, OutputGrid, Stats};
+use crate::integrate::dopri5::{self, Dopri5};
+use crate::integrate::{integrate, rk4, Both, GridFeed, GridObserver, Method, Observer};
+use crate::integrate::{OutputGrid, Rk4, Stats};
 use crate::metrics::{ComfortAccumulator, Reference, Summary, SummaryBuilder};
 use crate::model::{Model, State, DOF};
 use crate::output::{AtomicFile, HistoryWriter, Layout, PendingHistory};
@@ -196,79 +197,31 @@ impl Simulation {
         feeds: &mut [GridFeed<'_>],
     ) -> Result<(State, Stats)> {
         let run = &self.scenario.run;
+        let y0 = self.initial_state;
         match run.integrator {
             Method::Rk4 => {
-                let steps = run.steps();
-                let mut grids: Vec<Grid<'_, dyn GridObserver>> = feeds
-                    .iter_mut()
-                    .map(|f| Grid::new(&self.model, f.grid, &mut *f.observer))
-                    .collect();
-                let last = match grids.as_mut_slice() {
-                    [] => integrate::integrate(
-                        &self.model,
-                        self.initial_state,
-                        run.step,
-                        steps,
-                        observer,
-                    )?,
-                    [a] => integrate::integrate(
-                        &self.model,
-                        self.initial_state,
-                        run.step,
-                        steps,
-                        &mut Both {
-                            first: observer,
-                            second: a,
-                        },
-                    )?,
-                    [a, b] => integrate::integrate(
-                        &self.model,
-                        self.initial_state,
-                        run.step,
-                        steps,
-                        &mut Both {
-                            first: observer,
-                            second: &mut Both {
-                                first: a,
-                                second: b,
-                            },
-                        },
-                    )?,
-                    _ => unreachable!("a run has at most two output grids"),
+                let mut rk4 = Rk4 {
+                    step: run.step,
+                    steps: run.steps(),
                 };
-                let interpolated: u64 = grids.iter().map(|g| g.interpolated_count()).sum();
-                Ok((
-                    last,
-                    Stats {
-                        method: "rk4",
-                        steps,
-                        rejected: 0,
-                        evaluations: 1 + 4 * steps,
-                        events: 0,
-                        output_evaluations: interpolated,
-                    },
-                ))
+                let (last, stats) = integrate(&self.model, &mut rk4, y0, observer, feeds)?;
+                Ok((last, stats.into()))
             }
             Method::Dopri5 => {
                 let mut breakpoints = self.model.input_breakpoints(run.duration);
                 breakpoints.dedup();
-                let settings = dopri5::Settings {
-                    max_step: run.adaptive.max_step.min(self.model.input_step_cap()),
-                    ..run.adaptive
-                };
-                dopri5::integrate(
-                    &self.model,
-                    self.initial_state,
-                    run.duration,
-                    &settings,
-                    &breakpoints,
-                    &mut crate::model::ModelSwitches::new(&self.model),
-                    Stream {
-                        observer,
-                        grid: self.summary_grid(),
+                let mut dopri5 = Dopri5 {
+                    t_end: run.duration,
+                    settings: dopri5::Settings {
+                        max_step: run.adaptive.max_step.min(self.model.input_step_cap()),
+                        ..run.adaptive
                     },
-                    feeds,
-                )
+                    breakpoints: &breakpoints,
+                    switches: crate::model::ModelSwitches::new(&self.model),
+                    grid: self.summary_grid(),
+                };
+                let (last, stats) = integrate(&self.model, &mut dopri5, y0, observer, feeds)?;
+                Ok((last, stats.into()))
             }
         }
     }

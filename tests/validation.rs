@@ -540,10 +540,13 @@ fn rk4_stability_check_uses_the_whole_stability_region() {
     // Past the limit the integration does blow up: the rejection is not over-cautious.
     let blown = vdyn::integrate::integrate(
         &probe.model,
+        &mut vdyn::integrate::Rk4 {
+            step: 0.0145,
+            steps: 400,
+        },
         probe.initial_state,
-        0.0145,
-        400,
         &mut vdyn::integrate::NoObserver,
+        &mut [],
     );
     assert!(
         matches!(blown, Err(vdyn::Error::Diverged { .. })),

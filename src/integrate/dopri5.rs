@@ -34,9 +34,10 @@
 //! grid, also from the dense output. Each sample inside a step costs one evaluation of the
 //! equations of motion (for its derivative and corner record), counted apart from the method's.
 
-use super::{check_finite, GridObserver, Interval, Observer, OutputGrid, Sample, Stats};
+use super::Stats;
+use super::{check_finite, GridFeed, Integrator, Interval, Method, Observer, OutputGrid, Sample};
 use crate::error::{Error, Result};
-use crate::model::{CornerRecord, Model, Scratch, State, DOF, NSTATE};
+use crate::model::{CornerRecord, Derivative, Scratch, State, Switches, DOF, NSTATE};
 
 /// Tolerances and step limit of the method.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -152,107 +153,80 @@ impl Dense {
     }
 }
 
-/// Piecewise definitions of the forces (tyre in contact or not, a stop engaged or not, the
-/// segment of a table a deflection is on): the method ends a step wherever one of them changes
-/// its piece.
-pub trait Switches {
-    /// Number of switches.
-    fn count(&self) -> usize;
-    /// The piece switch `j` is on at `(t, y)`.
-    fn region(&mut self, j: usize, t: f64, y: &State) -> u32;
-}
-
-/// No switches.
-pub struct NoSwitches;
-
-impl Switches for NoSwitches {
-    fn count(&self) -> usize {
-        0
-    }
-    fn region(&mut self, _: usize, _: f64, _: &State) -> u32 {
-        0
-    }
-}
-
-/// A uniform grid and the observer of its samples.
-pub struct GridFeed<'a> {
-    /// The times.
+/// Dormand–Prince 5(4) from `t = 0` to `t_end`, ending steps at `breakpoints` (sorted times;
+/// those outside `(0, t_end)` are ignored) and at the switches of `switches`. The observer sees
+/// the initial sample, the end of every step and the samples inside steps described in the
+/// module documentation, on `grid`; each feed sees its own grid.
+#[derive(Debug, Clone)]
+pub struct Dopri5<'a, W: Switches> {
+    /// End time, s (> 0).
+    pub t_end: f64,
+    /// Tolerances and largest step.
+    pub settings: Settings,
+    /// Times no step crosses, s, sorted.
+    pub breakpoints: &'a [f64],
+    /// Where the forces switch.
+    pub switches: W,
+    /// The times at which the observer also sees the solution inside steps.
     pub grid: OutputGrid,
-    /// Gets the sample at each.
-    pub observer: &'a mut dyn GridObserver,
-    next: u64,
 }
 
-impl<'a> GridFeed<'a> {
-    /// Feed `observer` the samples of `grid`.
-    pub fn new(grid: OutputGrid, observer: &'a mut dyn GridObserver) -> GridFeed<'a> {
-        GridFeed {
-            grid,
-            observer,
-            next: 0,
+/// What a dopri5 integration cost.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Dopri5Stats {
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps.
+    pub rejected: u64,
+    /// Evaluations of the equations of motion by the method (all stages, accepted or not).
+    pub evaluations: u64,
+    /// Steps ended at a located switch of the forces.
+    pub events: u64,
+    /// Evaluations for samples inside steps (output grids, extremes).
+    pub output_evaluations: u64,
+}
+
+impl From<Dopri5Stats> for Stats {
+    fn from(s: Dopri5Stats) -> Stats {
+        Stats {
+            method: Method::Dopri5.name(),
+            steps: s.steps,
+            rejected: s.rejected,
+            evaluations: s.evaluations,
+            events: s.events,
+            output_evaluations: s.output_evaluations,
         }
     }
+}
 
-    fn next_time(&self) -> Option<f64> {
-        (self.next < self.grid.count).then(|| self.grid.time(self.next))
+impl<W: Switches> Integrator for Dopri5<'_, W> {
+    type Stats = Dopri5Stats;
+
+    fn integrate<D: Derivative, O: Observer + ?Sized>(
+        &mut self,
+        eqs: D,
+        y0: State,
+        observer: &mut O,
+        feeds: &mut [GridFeed<'_>],
+    ) -> Result<(State, Dopri5Stats)> {
+        Run::new(eqs, &self.settings, self.switches.count(), self.grid).solve(
+            y0,
+            self.t_end,
+            self.breakpoints,
+            &mut self.switches,
+            observer,
+            feeds,
+        )
     }
 }
 
-/// What the run's observer sees besides the step ends: the samples of `grid` (and, always, the
-/// extremes of the displacements inside each step).
-pub struct Stream<'a, O: Observer + ?Sized> {
-    /// The observer.
-    pub observer: &'a mut O,
-    /// Its grid.
-    pub grid: OutputGrid,
-}
-
-/// Integrate `model` from `y0` at `t = 0` to `t_end`, ending steps at `breakpoints` (sorted
-/// times; those outside `(0, t_end)` are ignored) and at the switches of `switches`. The stream's
-/// observer sees the initial sample, the end of every step and the samples inside steps described
-/// in the module documentation; each feed sees its grid. Returns the final state and the counts.
-#[allow(clippy::too_many_arguments)]
-pub fn integrate<O: Observer + ?Sized, W: Switches>(
-    model: &Model,
-    y0: State,
-    t_end: f64,
-    settings: &Settings,
-    breakpoints: &[f64],
-    switches: &mut W,
-    stream: Stream<'_, O>,
-    feeds: &mut [GridFeed<'_>],
-) -> Result<(State, Stats)> {
-    // One copy of the loop per model variant, chosen here once.
-    macro_rules! run_as {
-        ($exact:literal, $stops:literal) => {
-            Run::<$exact, $stops>::new(model, settings, switches.count(), stream.grid).solve(
-                y0,
-                t_end,
-                breakpoints,
-                switches,
-                stream,
-                feeds,
-            )
-        };
-    }
-    match (model.exact_kinematics(), model.has_stops()) {
-        (false, false) => run_as!(false, false),
-        (false, true) => run_as!(false, true),
-        (true, false) => run_as!(true, false),
-        (true, true) => run_as!(true, true),
-    }
-}
-
-impl<'m, const EXACT: bool, const STOPS: bool> Run<'m, EXACT, STOPS> {
-    fn new(model: &'m Model, settings: &Settings, switch_count: usize, grid: OutputGrid) -> Self {
+impl<D: Derivative> Run<D> {
+    fn new(eqs: D, settings: &Settings, switch_count: usize, grid: OutputGrid) -> Self {
         Run {
-            model,
+            eqs,
             settings: *settings,
             scratch: Scratch::default(),
-            stats: Stats {
-                method: "dopri5",
-                ..Stats::default()
-            },
+            stats: Dopri5Stats::default(),
             k: [[0.0; NSTATE]; 7],
             rec_end: CornerRecord::default(),
             unused: CornerRecord::default(),
@@ -279,13 +253,13 @@ struct Prev {
     dy: State,
 }
 
-/// One integration, for the model variant chosen at compile time (`EXACT` kinematics, `STOPS`;
-/// see [`Model::deriv_as`]) so that the hot loop has no dispatch.
-struct Run<'m, const EXACT: bool, const STOPS: bool> {
-    model: &'m Model,
+/// One integration, of the model variant `D` chosen at compile time (see
+/// [`crate::model::variant`]) so that the hot loop has no dispatch.
+struct Run<D: Derivative> {
+    eqs: D,
     settings: Settings,
     scratch: Scratch,
-    stats: Stats,
+    stats: Dopri5Stats,
     /// Stage derivatives; `k[0]` is the derivative at the current time (the step's start).
     k: [State; 7],
     rec_end: CornerRecord,
@@ -307,17 +281,12 @@ struct Run<'m, const EXACT: bool, const STOPS: bool> {
     prev: Prev,
 }
 
-impl<const EXACT: bool, const STOPS: bool> Run<'_, EXACT, STOPS> {
+impl<D: Derivative> Run<D> {
     #[inline(always)]
     fn eval(&mut self, t: f64, y: &State, into: usize) {
         self.stats.evaluations += 1;
-        self.model.deriv_as::<false, EXACT, STOPS>(
-            t,
-            y,
-            &mut self.k[into],
-            &mut self.scratch,
-            &mut self.unused,
-        );
+        self.eqs
+            .deriv::<false>(t, y, &mut self.k[into], &mut self.scratch, &mut self.unused);
     }
 
     fn solve<O: Observer + ?Sized, W: Switches>(
@@ -326,23 +295,17 @@ impl<const EXACT: bool, const STOPS: bool> Run<'_, EXACT, STOPS> {
         t_end: f64,
         breakpoints: &[f64],
         switches: &mut W,
-        stream: Stream<'_, O>,
+        observer: &mut O,
         feeds: &mut [GridFeed<'_>],
-    ) -> Result<(State, Stats)> {
-        let observer = stream.observer;
+    ) -> Result<(State, Dopri5Stats)> {
         let mut t = 0.0;
         let mut y = y0;
         check_finite(0.0, &y)?;
         let mut rec = CornerRecord::default();
         {
             let mut dy = [0.0; NSTATE];
-            self.model.deriv_as::<true, EXACT, STOPS>(
-                0.0,
-                &y,
-                &mut dy,
-                &mut self.scratch,
-                &mut rec,
-            );
+            self.eqs
+                .deriv::<true>(0.0, &y, &mut dy, &mut self.scratch, &mut rec);
             self.stats.evaluations += 1;
             self.k[0] = dy;
         }
@@ -523,7 +486,7 @@ impl<const EXACT: bool, const STOPS: bool> Run<'_, EXACT, STOPS> {
         }
         let y1 = self.y1;
         self.stats.evaluations += 1;
-        self.model.deriv_as::<true, EXACT, STOPS>(
+        self.eqs.deriv::<true>(
             t1,
             &y1,
             &mut self.k[6],
@@ -592,13 +555,8 @@ impl<const EXACT: bool, const STOPS: bool> Run<'_, EXACT, STOPS> {
         let y1: State = std::array::from_fn(|i| y[i] + h * f0[i]);
         let mut f1 = [0.0; NSTATE];
         self.stats.evaluations += 1;
-        self.model.deriv_as::<false, EXACT, STOPS>(
-            h,
-            &y1,
-            &mut f1,
-            &mut self.scratch,
-            &mut self.unused,
-        );
+        self.eqs
+            .deriv::<false>(h, &y1, &mut f1, &mut self.scratch, &mut self.unused);
         let diff: State = std::array::from_fn(|i| f1[i] - f0[i]);
         let der2 = norm(&diff) / h;
         let der12 = der2.max(dnf);
@@ -698,13 +656,8 @@ impl<const EXACT: bool, const STOPS: bool> Run<'_, EXACT, STOPS> {
             }
             let ys = self.dense.state(next);
             let mut dys = [0.0; NSTATE];
-            self.model.deriv_as::<true, EXACT, STOPS>(
-                next,
-                &ys,
-                &mut dys,
-                &mut self.scratch,
-                &mut rec,
-            );
+            self.eqs
+                .deriv::<true>(next, &ys, &mut dys, &mut self.scratch, &mut rec);
             self.stats.output_evaluations += 1;
             let sample = Sample {
                 t: next,
@@ -838,10 +791,11 @@ impl<const EXACT: bool, const STOPS: bool> Run<'_, EXACT, STOPS> {
         };
         for (k, row) in f.iter_mut().enumerate().skip(first) {
             let (z, zd) = self
-                .model
+                .eqs
+                .model()
                 .wheel_inputs(t + k as f64 / 4.0 * h, &mut segments);
             for i in 0..4 {
-                row[i] = self.model.tyres()[i].force(x[k][i] - z[i], v[k][i] - zd[i]);
+                row[i] = self.eqs.model().tyres()[i].force(x[k][i] - z[i], v[k][i] - zd[i]);
             }
         }
         self.tyre_end = (t + h, f[4]);

@@ -1,4 +1,4 @@
-//! Uniform output times fed by any method: [`Grid`] turns the accepted steps of an integrator
+//! Uniform output times fed by any method ([`GridFeed`]): [`Grid`] turns the accepted steps of an integrator
 //! into samples at `t_k = k * dt`. A grid time that coincides with the end of a step (to a
 //! millionth of the step, as with RK4 and an output step that is a whole number of steps) takes
 //! that sample as it is; a grid time inside a step is interpolated (cubic Hermite on the states
@@ -43,6 +43,32 @@ impl OutputGrid {
 pub trait GridObserver {
     /// One sample.
     fn sample(&mut self, sample: &Sample) -> Result<()>;
+}
+
+/// A uniform grid and the observer of its samples, as every [`super::Integrator`] takes them:
+/// RK4 interpolates them inside its steps (through a [`Grid`]), dopri5 takes them from its dense
+/// output.
+pub struct GridFeed<'a> {
+    /// The times.
+    pub grid: OutputGrid,
+    /// Gets the sample at each.
+    pub observer: &'a mut dyn GridObserver,
+    pub(super) next: u64,
+}
+
+impl<'a> GridFeed<'a> {
+    /// Feed `observer` the samples of `grid`.
+    pub fn new(grid: OutputGrid, observer: &'a mut dyn GridObserver) -> GridFeed<'a> {
+        GridFeed {
+            grid,
+            observer,
+            next: 0,
+        }
+    }
+
+    pub(super) fn next_time(&self) -> Option<f64> {
+        (self.next < self.grid.count).then(|| self.grid.time(self.next))
+    }
 }
 
 /// An [`Observer`] that feeds a [`GridObserver`] the samples of an [`OutputGrid`].

@@ -7,16 +7,22 @@
 //! sample by the step's length (time-weighted statistics) or interpolate inside the step. Uniform
 //! output grids (histories, later comfort filters) are built on top of that by [`grid`], whatever
 //! the steps were. The divergence guard is part of every integration.
+//!
+//! Every method is an [`Integrator`] ([`Rk4`], [`Dopri5`]), run through the one entry point
+//! [`integrate`], which picks the model's variant once (see [`crate::model::variant`]) and
+//! returns the method's own counts ([`rk4::Rk4Stats`], [`dopri5::Dopri5Stats`]), each of which
+//! reads as the summary's [`Stats`].
 
 pub mod dopri5;
 pub mod grid;
 pub mod rk4;
 
 use crate::error::{Error, Result};
-use crate::model::{CornerRecord, State};
+use crate::model::{CornerRecord, Derivative, Model, State, WithDerivative};
 
-pub use grid::{Grid, GridObserver, OutputGrid};
-pub use rk4::integrate;
+pub use dopri5::Dopri5;
+pub use grid::{Grid, GridFeed, GridObserver, OutputGrid};
+pub use rk4::Rk4;
 
 /// The integration method (`run.integrator`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
@@ -53,7 +59,54 @@ impl std::str::FromStr for Method {
     }
 }
 
-/// What an integration cost (`summary.json` `integrator`).
+/// An integration method: from `y0` at `t = 0`, the observer fed the initial sample and every
+/// accepted step (and, as the method says, samples inside steps), each feed the samples of its
+/// grid. Returns the final state and what the integration cost, in the method's own terms.
+pub trait Integrator {
+    /// The method's counts.
+    type Stats: Into<Stats>;
+
+    /// Integrate the equations `eqs` of one model variant.
+    fn integrate<D: Derivative, O: Observer + ?Sized>(
+        &mut self,
+        eqs: D,
+        y0: State,
+        observer: &mut O,
+        feeds: &mut [GridFeed<'_>],
+    ) -> Result<(State, Self::Stats)>;
+}
+
+/// Integrate `model` from `y0` at `t = 0` with `method` (see [`Integrator`]), monomorphised for
+/// the model's variant: the entry point of every method.
+pub fn integrate<I: Integrator, O: Observer + ?Sized>(
+    model: &Model,
+    method: &mut I,
+    y0: State,
+    observer: &mut O,
+    feeds: &mut [GridFeed<'_>],
+) -> Result<(State, I::Stats)> {
+    struct Job<'a, 'g, I, O: ?Sized> {
+        method: &'a mut I,
+        y0: State,
+        observer: &'a mut O,
+        feeds: &'a mut [GridFeed<'g>],
+    }
+    impl<I: Integrator, O: Observer + ?Sized> WithDerivative for Job<'_, '_, I, O> {
+        type Output = Result<(State, I::Stats)>;
+        fn with<D: Derivative>(self, eqs: D) -> Self::Output {
+            self.method
+                .integrate(eqs, self.y0, self.observer, self.feeds)
+        }
+    }
+    model.with_variant(Job {
+        method,
+        y0,
+        observer,
+        feeds,
+    })
+}
+
+/// What an integration cost (`summary.json` `integrator`), whichever the method.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 pub struct Stats {
     /// `rk4` or `dopri5`.

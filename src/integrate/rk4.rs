@@ -3,32 +3,124 @@
 //! The workspace (two states and two first-stage derivatives used in turn, three more stage
 //! derivatives and one stage state) lives on the stack and is reused for every step; the loop
 //! neither allocates, validates nor copies states. Time is `t = n * step`, never
-//! accumulated (see [`integrate`] for its rounding). The first stage derivative
+//! accumulated (see `run` for its rounding). The first stage derivative
 //! `k1 = f(t_n, y_n)` of every step is the derivative at the sample the previous step ended at,
 //! so it is handed to the observer together with the corner record of that evaluation: outputs
 //! cost no extra evaluation of the equations of motion.
 
-use super::{check_finite, Interval, Observer, Sample};
+use super::{check_finite, Both, Grid, GridFeed, GridObserver, Integrator, Interval, Observer};
+use super::{Method, Sample, Stats};
 use crate::error::Result;
-use crate::model::{CornerRecord, Model, Scratch, State, NSTATE};
+use crate::model::{CornerRecord, Derivative, Scratch, State, NSTATE};
 use nalgebra::Complex;
 
-/// Integrate `model` from `y0` at `t = 0` for `steps` steps of `step` seconds and return the
-/// final state. The observer sees the initial sample and the end of every step; a state that
-/// stops being finite is [`crate::Error::Diverged`].
-pub fn integrate<O: Observer + ?Sized>(
-    model: &Model,
-    y0: State,
-    step: f64,
-    steps: u64,
-    observer: &mut O,
-) -> Result<State> {
-    // The model's variant (kinematics, stops) is chosen once here, not in every evaluation.
-    match (model.exact_kinematics(), model.has_stops()) {
-        (false, false) => integrate_as::<O, false, false>(model, y0, step, steps, observer),
-        (false, true) => integrate_as::<O, false, true>(model, y0, step, steps, observer),
-        (true, false) => integrate_as::<O, true, false>(model, y0, step, steps, observer),
-        (true, true) => integrate_as::<O, true, true>(model, y0, step, steps, observer),
+/// Classic RK4: `steps` steps of `step` seconds from `t = 0`. The observer sees the initial
+/// sample and the end of every step; each grid feed sees the samples of its grid, a time that
+/// falls inside a step interpolated there (see [`super::grid`]). A state that stops being finite
+/// is [`crate::Error::Diverged`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rk4 {
+    /// The step, s (> 0).
+    pub step: f64,
+    /// Number of steps.
+    pub steps: u64,
+}
+
+/// What an RK4 integration cost.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Rk4Stats {
+    /// Steps taken.
+    pub steps: u64,
+    /// Evaluations of the equations of motion by the method: one at the start, four per step.
+    pub evaluations: u64,
+    /// Evaluations for grid samples interpolated inside steps.
+    pub output_evaluations: u64,
+}
+
+impl From<Rk4Stats> for Stats {
+    fn from(s: Rk4Stats) -> Stats {
+        Stats {
+            method: Method::Rk4.name(),
+            steps: s.steps,
+            rejected: 0,
+            evaluations: s.evaluations,
+            events: 0,
+            output_evaluations: s.output_evaluations,
+        }
+    }
+}
+
+/// Every grid of a run with more than two, fed in turn.
+struct Grids<'s, 'g, 'o>(&'s mut [Grid<'g, dyn GridObserver + 'o>]);
+
+impl Observer for Grids<'_, '_, '_> {
+    fn observe(&mut self, sample: &Sample, step: Option<&Interval>) -> Result<()> {
+        self.0.iter_mut().try_for_each(|g| g.observe(sample, step))
+    }
+}
+
+impl Integrator for Rk4 {
+    type Stats = Rk4Stats;
+
+    fn integrate<D: Derivative, O: Observer + ?Sized>(
+        &mut self,
+        eqs: D,
+        y0: State,
+        observer: &mut O,
+        feeds: &mut [GridFeed<'_>],
+    ) -> Result<(State, Rk4Stats)> {
+        let Rk4 { step, steps } = *self;
+        let mut grids: Vec<Grid<'_, dyn GridObserver + '_>> = feeds
+            .iter_mut()
+            .map(|f| Grid::new(eqs.model(), f.grid, &mut *f.observer))
+            .collect();
+        // The observers of one or two grids (a run's comfort and history) are chained at
+        // compile time.
+        let last = match grids.as_mut_slice() {
+            [] => run(eqs, y0, step, steps, observer)?,
+            [a] => run(
+                eqs,
+                y0,
+                step,
+                steps,
+                &mut Both {
+                    first: observer,
+                    second: a,
+                },
+            )?,
+            [a, b] => run(
+                eqs,
+                y0,
+                step,
+                steps,
+                &mut Both {
+                    first: observer,
+                    second: &mut Both {
+                        first: a,
+                        second: b,
+                    },
+                },
+            )?,
+            more => run(
+                eqs,
+                y0,
+                step,
+                steps,
+                &mut Both {
+                    first: observer,
+                    second: &mut Grids(more),
+                },
+            )?,
+        };
+        let output_evaluations = grids.iter().map(|g| g.interpolated_count()).sum();
+        Ok((
+            last,
+            Rk4Stats {
+                steps,
+                evaluations: 1 + 4 * steps,
+                output_evaluations,
+            },
+        ))
     }
 }
 
@@ -47,8 +139,8 @@ struct Stages {
 /// compiler that the buffers do not overlap.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // the step's buffers, kept apart on purpose (see above)
-fn advance<const EXACT: bool, const STOPS: bool>(
-    model: &Model,
+fn advance<D: Derivative>(
+    eqs: &D,
     t: f64,
     step: f64,
     half: f64,
@@ -69,22 +161,23 @@ fn advance<const EXACT: bool, const STOPS: bool>(
     for i in 0..NSTATE {
         tmp[i] = y[i] + half * k1[i];
     }
-    model.deriv_as::<false, EXACT, STOPS>(t + half, tmp, k2, scratch, unused);
+    eqs.deriv::<false>(t + half, tmp, k2, scratch, unused);
     for i in 0..NSTATE {
         tmp[i] = y[i] + half * k2[i];
     }
-    model.deriv_as::<false, EXACT, STOPS>(t + half, tmp, k3, scratch, unused);
+    eqs.deriv::<false>(t + half, tmp, k3, scratch, unused);
     for i in 0..NSTATE {
         tmp[i] = y[i] + step * k3[i];
     }
-    model.deriv_as::<false, EXACT, STOPS>(t + step, tmp, k4, scratch, unused);
+    eqs.deriv::<false>(t + step, tmp, k4, scratch, unused);
     for i in 0..NSTATE {
         y_end[i] = y[i] + sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
 }
 
-fn integrate_as<O: Observer + ?Sized, const EXACT: bool, const STOPS: bool>(
-    model: &Model,
+/// The loop: `steps` steps of `step` from `y0` at `t = 0`, the final state returned.
+fn run<D: Derivative, O: Observer + ?Sized>(
+    eqs: D,
     y0: State,
     step: f64,
     steps: u64,
@@ -124,7 +217,7 @@ fn integrate_as<O: Observer + ?Sized, const EXACT: bool, const STOPS: bool>(
         }
     };
     check_finite(0.0, y)?;
-    model.deriv_as::<true, EXACT, STOPS>(0.0, y, k1, &mut w.scratch, &mut rec);
+    eqs.deriv::<true>(0.0, y, k1, &mut w.scratch, &mut rec);
     let initial = Sample {
         t: 0.0,
         y,
@@ -134,14 +227,14 @@ fn integrate_as<O: Observer + ?Sized, const EXACT: bool, const STOPS: bool>(
     observer.observe(&initial, None)?;
     for n in 0..steps {
         let t = time(n);
-        advance::<EXACT, STOPS>(model, t, step, half, sixth, y, k1, y_end, &mut w);
+        advance(&eqs, t, step, half, sixth, y, k1, y_end, &mut w);
         let t1 = time(n + 1);
         check_finite(t1, y_end)?;
         if n.is_multiple_of(crate::interrupt::CHECK_EVERY) {
             crate::interrupt::check()?;
         }
         // The next step's first stage, and the derivative the observer sees at this sample.
-        model.deriv_as::<true, EXACT, STOPS>(t1, y_end, k1_end, &mut w.scratch, &mut rec);
+        eqs.deriv::<true>(t1, y_end, k1_end, &mut w.scratch, &mut rec);
         let interval = Interval {
             t0: t,
             h: step,

@@ -13,6 +13,7 @@ use super::geometry::{self, ChassisPoint, Kinematics};
 use super::road::Road;
 use super::suspension::{CornerSuspension, Hints};
 use super::tyre::Tyre;
+use super::variant::{Derivative, WithDerivative};
 use super::vehicle::Vehicle;
 use crate::curve::Curve;
 use std::sync::Arc;
@@ -220,12 +221,28 @@ impl Model {
         scratch: &mut Scratch,
         rec: &mut CornerRecord,
     ) {
-        match (self.exact_kinematics(), self.has_stops()) {
-            (false, false) => self.deriv_as::<RECORD, false, false>(t, y, dy, scratch, rec),
-            (false, true) => self.deriv_as::<RECORD, false, true>(t, y, dy, scratch, rec),
-            (true, false) => self.deriv_as::<RECORD, true, false>(t, y, dy, scratch, rec),
-            (true, true) => self.deriv_as::<RECORD, true, true>(t, y, dy, scratch, rec),
+        /// One evaluation, for whichever variant.
+        struct Once<'a, const RECORD: bool> {
+            t: f64,
+            y: &'a State,
+            dy: &'a mut State,
+            scratch: &'a mut Scratch,
+            rec: &'a mut CornerRecord,
         }
+        impl<const RECORD: bool> WithDerivative for Once<'_, RECORD> {
+            type Output = ();
+            #[inline(always)]
+            fn with<D: Derivative>(self, eqs: D) {
+                eqs.deriv::<RECORD>(self.t, self.y, self.dy, self.scratch, self.rec);
+            }
+        }
+        self.with_variant(Once::<RECORD> {
+            t,
+            y,
+            dy,
+            scratch,
+            rec,
+        });
     }
 
     /// True with the exact (sin/cos) corner kinematics.
@@ -240,11 +257,11 @@ impl Model {
         self.stops
     }
 
-    /// [`Model::deriv`] with the model's variant chosen at compile time, for loops that choose
-    /// it once: `EXACT` must be [`Model::exact_kinematics`] and `STOPS` [`Model::has_stops`]
-    /// (`STOPS = true` is also right without stops, only slower).
+    /// [`Model::deriv`] with the model's variant chosen at compile time (through
+    /// [`Model::with_variant`]): `EXACT` must be [`Model::exact_kinematics`] and `STOPS`
+    /// [`Model::has_stops`] (`STOPS = true` is also right without stops, only slower).
     #[inline(always)]
-    pub fn deriv_as<const RECORD: bool, const EXACT: bool, const STOPS: bool>(
+    pub(super) fn deriv_as<const RECORD: bool, const EXACT: bool, const STOPS: bool>(
         &self,
         t: f64,
         y: &State,

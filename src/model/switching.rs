@@ -1,13 +1,12 @@
 //! Where the forces of the model stop being smooth, for an integrator that must not step across
 //! such a point: the times at which a wheel's road input has a kink or starts
 //! ([`Model::input_breakpoints`]), and the switch functions of tyre contact and stop engagement
-//! ([`ModelSwitches`]).
+//! ([`Switches`], implemented for a model by [`ModelSwitches`]).
 
 use super::eom::{Model, State};
 use super::geometry::Kinematics;
 use super::road::Feature;
 use super::tyre::{Contact, Tyre};
-use crate::integrate::dopri5::Switches;
 
 /// Breakpoints closer than this (s) are one.
 const MERGE: f64 = 1e-10;
@@ -124,6 +123,28 @@ fn envelope_kinks(c: &crate::curve::Curve) -> Vec<f64> {
         }
     }
     out
+}
+
+/// Piecewise definitions of the forces (tyre in contact or not, a stop engaged or not, the
+/// segment of a table a deflection is on): the method ends a step wherever one of them changes
+/// its piece.
+pub trait Switches {
+    /// Number of switches.
+    fn count(&self) -> usize;
+    /// The piece switch `j` is on at `(t, y)`.
+    fn region(&mut self, j: usize, t: f64, y: &State) -> u32;
+}
+
+/// No switches.
+pub struct NoSwitches;
+
+impl Switches for NoSwitches {
+    fn count(&self) -> usize {
+        0
+    }
+    fn region(&mut self, _: usize, _: f64, _: &State) -> u32 {
+        0
+    }
 }
 
 /// One switch of the model's forces.
