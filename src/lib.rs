@@ -48,6 +48,7 @@ pub mod integrate;
 pub mod interrupt;
 pub mod metrics;
 pub mod model;
+mod named;
 pub mod output;
 pub mod roadgen;
 pub mod scenario;

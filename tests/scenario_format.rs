@@ -127,7 +127,7 @@ fn docs_state_every_default_of_the_code() {
     let road = "## `[road]`";
     assert_eq!(
         cell(doc, road, 0, "kind", "default"),
-        format!("`{}`", defaults::ROAD_KIND.def().name)
+        format!("`{}`", defaults::ROAD_KIND.name())
     );
     assert_eq!(
         number(&cell(doc, road, 0, "start", "default")),

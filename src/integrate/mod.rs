@@ -19,43 +19,22 @@ pub mod rk4;
 
 use crate::error::{Error, Result};
 use crate::model::{CornerRecord, Derivative, Model, State, WithDerivative};
+use crate::named::named_enum;
 
 pub use dopri5::Dopri5;
 pub use grid::{Grid, GridFeed, GridObserver, OutputGrid};
 pub use rk4::Rk4;
 
-/// The integration method (`run.integrator`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Method {
-    /// Classic fourth-order Runge-Kutta with the fixed `run.step` (the paper's method).
-    #[default]
-    Rk4,
-    /// Dormand–Prince 5(4), adaptive and error-controlled (`run.rtol`, `run.atol`,
-    /// `run.max_step`), with road breakpoints, located switching events and dense output.
-    Dopri5,
-}
-
-impl Method {
-    /// Every method, in the order the docs list them.
-    pub const ALL: [Method; 2] = [Method::Rk4, Method::Dopri5];
-
-    /// The method's name as written in scenarios, on the command line and in `summary.json`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Rk4 => "rk4",
-            Method::Dopri5 => "dopri5",
-        }
-    }
-}
-
-impl std::str::FromStr for Method {
-    type Err = String;
-    fn from_str(s: &str) -> std::result::Result<Method, String> {
-        Method::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| format!("unknown integrator `{s}`, expected `rk4` or `dopri5`"))
+named_enum! {
+    /// The integration method (`run.integrator`).
+    #[derive(Default)]
+    pub enum Method: "integrator" {
+        /// Classic fourth-order Runge-Kutta with the fixed `run.step` (the paper's method).
+        #[default]
+        Rk4 = "rk4",
+        /// Dormand–Prince 5(4), adaptive and error-controlled (`run.rtol`, `run.atol`,
+        /// `run.max_step`), with road breakpoints, located switching events and dense output.
+        Dopri5 = "dopri5",
     }
 }
 

@@ -9,14 +9,16 @@
 
 use super::vehicle::Vehicle;
 use super::DOF;
+use crate::named::named_enum;
 
-/// Corner kinematics of paper Eq. (2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kinematics {
-    /// The paper's small-rotation form `u_i = xp + l_i theta1 + s_i theta2`.
-    SmallAngle,
-    /// The sin/cos form `u_i = xp + l_i sin(theta1) + s_i cos(theta1) sin(theta2)`.
-    Exact,
+named_enum! {
+    /// Corner kinematics of paper Eq. (2) (`suspension.kinematics`).
+    pub enum Kinematics: "kinematics" {
+        /// The paper's small-rotation form `u_i = xp + l_i theta1 + s_i theta2`.
+        SmallAngle = "small-angle",
+        /// The sin/cos form `u_i = xp + l_i sin(theta1) + s_i cos(theta1) sin(theta2)`.
+        Exact = "exact",
+    }
 }
 
 /// A point fixed to the chassis.

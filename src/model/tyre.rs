@@ -3,15 +3,19 @@
 //! wheel leaves the road when it would pull). The one home of the tyre force and its strain
 //! energy.
 
-/// How the tyre meets the road.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub enum Contact {
-    /// The tyre only pushes: no force when the wheel is off the road, and the damper can never
-    /// make it pull.
-    #[default]
-    Unilateral,
-    /// The paper's model: a linear spring-damper that also pulls the wheel down.
-    Bilateral,
+use crate::named::named_enum;
+
+named_enum! {
+    /// How the tyre meets the road (`tire.contact`).
+    #[derive(Default)]
+    pub enum Contact: "tyre contact" {
+        /// The tyre only pushes: no force when the wheel is off the road, and the damper can
+        /// never make it pull.
+        #[default]
+        Unilateral = "unilateral",
+        /// The paper's model: a linear spring-damper that also pulls the wheel down.
+        Bilateral = "bilateral",
+    }
 }
 
 /// Vertical tyre parameters of one wheel.

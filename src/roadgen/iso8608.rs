@@ -91,24 +91,15 @@ impl fmt::Display for Class {
     }
 }
 
-/// How the right track relates to the left (`road.coherence`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Coherence {
-    /// Kamash and Robson's isotropic surface: the coherence falls with `n B`.
-    Isotropic,
-    /// Both tracks the same (coherence 1).
-    Identical,
-    /// Independent tracks of the same PSD (coherence 0).
-    Independent,
-}
-
-impl fmt::Display for Coherence {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str(match self {
-            Coherence::Isotropic => "isotropic",
-            Coherence::Identical => "identical",
-            Coherence::Independent => "independent",
-        })
+crate::named::named_enum! {
+    /// How the right track relates to the left (`road.coherence`).
+    pub enum Coherence: "coherence" {
+        /// Kamash and Robson's isotropic surface: the coherence falls with `n B`.
+        Isotropic = "isotropic",
+        /// Both tracks the same (coherence 1).
+        Identical = "identical",
+        /// Independent tracks of the same PSD (coherence 0).
+        Independent = "independent",
     }
 }
 

@@ -20,18 +20,20 @@ use crate::curve::Element;
 use crate::error::{Error, Result};
 use crate::model::road::envelope::envelope_track;
 use crate::model::{Kinematics, Model, Road, Vehicle, DOF};
+use crate::named::named_enum;
 use crate::output::HistoryFormat;
 use raw::{RawScenario, RawVehicle};
 use std::path::{Path, PathBuf};
 use validate::Ctx;
 
-/// Suspension element model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SuspensionModel {
-    /// The tabulated curves.
-    Nonlinear,
-    /// Each curve replaced by its least-squares slope through the origin.
-    Linear,
+named_enum! {
+    /// Suspension element model (`suspension.model`).
+    pub enum SuspensionModel: "suspension model" {
+        /// The tabulated curves.
+        Nonlinear = "nonlinear",
+        /// Each curve replaced by its least-squares slope through the origin.
+        Linear = "linear",
+    }
 }
 
 /// Multipliers of the suspension forces (paper Fig. 8), per axle. All > 0.
@@ -57,28 +59,30 @@ impl Factors {
     };
 }
 
-/// How a stiffness factor scales a spring (`suspension.stiffness_scaling`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum StiffnessScaling {
-    /// `F'(d) = factor F(d)` (paper Fig. 8): the free length stays, so the ride height changes
-    /// with the factor.
-    FreeLength,
-    /// `F'(d) = F(d_s) + factor (F(d) - F(d_s))`, with `d_s` the axle's static deflection at
-    /// factor 1: the preload is adjusted so that the vehicle keeps its ride height.
-    RideHeight,
+named_enum! {
+    /// How a stiffness factor scales a spring (`suspension.stiffness_scaling`).
+    pub enum StiffnessScaling: "stiffness scaling" {
+        /// `F'(d) = factor F(d)` (paper Fig. 8): the free length stays, so the ride height
+        /// changes with the factor.
+        FreeLength = "free-length",
+        /// `F'(d) = F(d_s) + factor (F(d) - F(d_s))`, with `d_s` the axle's static deflection
+        /// at factor 1: the preload is adjusted so that the vehicle keeps its ride height.
+        RideHeight = "ride-height",
+    }
 }
 
-/// Which straight line replaces a curve with `model = "linear"` (`suspension.linear_fit`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum LinearFit {
-    /// The least-squares slope through the origin over the table's points (the paper's
-    /// "equivalent" coefficient, [`Element::equivalent_rate`]).
-    Table,
-    /// The tangent at the static state: a spring becomes the tangent line of its curve at the
-    /// axle's static deflection `d_s` (`F(d_s) + k (d - d_s)`, so the ride height is kept), a
-    /// damper its tangent rate at zero velocity (through the origin). At a breakpoint the
-    /// tangent is the mean of the two one-sided slopes.
-    RideHeight,
+named_enum! {
+    /// Which straight line replaces a curve with `model = "linear"` (`suspension.linear_fit`).
+    pub enum LinearFit: "linear fit" {
+        /// The least-squares slope through the origin over the table's points (the paper's
+        /// "equivalent" coefficient, [`Element::equivalent_rate`]).
+        Table = "table",
+        /// The tangent at the static state: a spring becomes the tangent line of its curve at
+        /// the axle's static deflection `d_s` (`F(d_s) + k (d - d_s)`, so the ride height is
+        /// kept), a damper its tangent rate at zero velocity (through the origin). At a
+        /// breakpoint the tangent is the mean of the two one-sided slopes.
+        RideHeight = "ride-height",
+    }
 }
 
 /// The `[suspension]` table.
@@ -269,15 +273,17 @@ pub struct SeatPoint {
     pub behind_front_axle: f64,
 }
 
-/// How a tyre follows the road's shape (`[tire] enveloping`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub enum Enveloping {
-    /// Point contact: the wheel follows the road elevation under it (the paper's).
-    #[default]
-    None,
-    /// The wheel follows the lowest point of a rigid circle of the axle's `tire_radius`
-    /// rolling on its track.
-    RollingCircle,
+named_enum! {
+    /// How a tyre follows the road's shape (`[tire] enveloping`).
+    #[derive(Default)]
+    pub enum Enveloping: "enveloping" {
+        /// Point contact: the wheel follows the road elevation under it (the paper's).
+        #[default]
+        None = "none",
+        /// The wheel follows the lowest point of a rigid circle of the axle's `tire_radius`
+        /// rolling on its track.
+        RollingCircle = "rolling-circle",
+    }
 }
 
 impl Scenario {

@@ -1,57 +1,13 @@
-//! How scenario and model values read in user-facing text: the TOML spellings (`nonlinear`,
-//! `small-angle`, `right`, `hole 1 m x 0.15 m`), never Rust's Debug forms.
+//! How scenario and model values read in user-facing text: the TOML spellings, never Rust's
+//! Debug forms. A choice (`nonlinear`, `small-angle`, `right`) reads as its name, from its one
+//! definition (see `named_enum!`); a road feature reads as its key and values
+//! (`hole 1 m x 0.15 m`).
 
-use super::{Enveloping, LinearFit, Scenario, StiffnessScaling, SuspensionModel};
+use super::Scenario;
 use crate::curve::Curve;
-use crate::model::{Feature, Kinematics, Side};
+use crate::model::Feature;
 use std::fmt;
 use std::path::Path;
-
-impl fmt::Display for SuspensionModel {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str(match self {
-            SuspensionModel::Nonlinear => "nonlinear",
-            SuspensionModel::Linear => "linear",
-        })
-    }
-}
-
-impl fmt::Display for StiffnessScaling {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str(match self {
-            StiffnessScaling::FreeLength => "free-length",
-            StiffnessScaling::RideHeight => "ride-height",
-        })
-    }
-}
-
-impl fmt::Display for LinearFit {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str(match self {
-            LinearFit::Table => "table",
-            LinearFit::RideHeight => "ride-height",
-        })
-    }
-}
-
-impl fmt::Display for Kinematics {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str(match self {
-            Kinematics::SmallAngle => "small-angle",
-            Kinematics::Exact => "exact",
-        })
-    }
-}
-
-impl fmt::Display for Side {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str(match self {
-            Side::Both => "both",
-            Side::Left => "left",
-            Side::Right => "right",
-        })
-    }
-}
 
 /// A road feature in words, with the profile's file when it is known: `hole 1 m x 0.15 m`,
 /// `profile road.csv: 2001 points, distance [0, 100] m, elevation left [-0.01, 0.02] m,
@@ -174,71 +130,76 @@ impl Scenario {
     }
 }
 
-impl fmt::Display for crate::model::Contact {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str(match self {
-            crate::model::Contact::Unilateral => "unilateral",
-            crate::model::Contact::Bilateral => "bilateral",
-        })
-    }
-}
-
-impl fmt::Display for Enveloping {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str(match self {
-            Enveloping::None => "none",
-            Enveloping::RollingCircle => "rolling-circle",
-        })
-    }
-}
-
 #[cfg(test)]
 mod tests {
-    use super::super::raw::{
-        KinematicsName, RawRoad, RawSuspension, SideName, SuspensionModelName,
-    };
+    use super::super::raw::{RawRoad, RawSuspension, RawTire};
+    use super::super::{Enveloping, LinearFit, StiffnessScaling, SuspensionModel};
     use super::*;
+    use crate::model::{Contact, Kinematics, Side};
 
-    /// Each Display spelling is the value's TOML spelling: it parses back through the serde
-    /// mirror to the same value.
+    /// Each choice reads as its TOML spelling: its text parses back through the serde mirror
+    /// to the same value.
     #[test]
     fn names_are_the_toml_spellings() {
-        for (model, want, name) in [
-            (
-                SuspensionModel::Nonlinear,
-                "nonlinear",
-                SuspensionModelName::Nonlinear,
-            ),
-            (
-                SuspensionModel::Linear,
-                "linear",
-                SuspensionModelName::Linear,
-            ),
-        ] {
-            assert_eq!(model.to_string(), want);
-            let raw: RawSuspension = toml::from_str(&format!("model = \"{model}\"")).unwrap();
-            assert_eq!(raw.model, Some(name));
+        fn back<T: serde::de::DeserializeOwned>(key: &str, text: &str) -> T {
+            toml::from_str(&format!("{key} = \"{text}\"")).unwrap()
         }
-        for (k, want, name) in [
-            (
-                Kinematics::SmallAngle,
-                "small-angle",
-                KinematicsName::SmallAngle,
-            ),
-            (Kinematics::Exact, "exact", KinematicsName::Exact),
+        for (v, want) in [
+            (SuspensionModel::Nonlinear, "nonlinear"),
+            (SuspensionModel::Linear, "linear"),
         ] {
-            assert_eq!(k.to_string(), want);
-            let raw: RawSuspension = toml::from_str(&format!("kinematics = \"{k}\"")).unwrap();
-            assert_eq!(raw.kinematics, Some(name));
+            assert_eq!(v.to_string(), want);
+            assert_eq!(back::<RawSuspension>("model", want).model, Some(v));
         }
-        for (side, want, name) in [
-            (Side::Both, "both", SideName::Both),
-            (Side::Left, "left", SideName::Left),
-            (Side::Right, "right", SideName::Right),
+        for (v, want) in [
+            (Kinematics::SmallAngle, "small-angle"),
+            (Kinematics::Exact, "exact"),
         ] {
-            assert_eq!(side.to_string(), want);
-            let raw: RawRoad = toml::from_str(&format!("side = \"{side}\"")).unwrap();
-            assert_eq!(raw.side, Some(name));
+            assert_eq!(v.to_string(), want);
+            assert_eq!(
+                back::<RawSuspension>("kinematics", want).kinematics,
+                Some(v)
+            );
+        }
+        for (v, want) in [
+            (StiffnessScaling::FreeLength, "free-length"),
+            (StiffnessScaling::RideHeight, "ride-height"),
+        ] {
+            assert_eq!(v.to_string(), want);
+            let raw = back::<RawSuspension>("stiffness_scaling", want);
+            assert_eq!(raw.stiffness_scaling, Some(v));
+        }
+        for (v, want) in [
+            (LinearFit::Table, "table"),
+            (LinearFit::RideHeight, "ride-height"),
+        ] {
+            assert_eq!(v.to_string(), want);
+            assert_eq!(
+                back::<RawSuspension>("linear_fit", want).linear_fit,
+                Some(v)
+            );
+        }
+        for (v, want) in [
+            (Side::Both, "both"),
+            (Side::Left, "left"),
+            (Side::Right, "right"),
+        ] {
+            assert_eq!(v.to_string(), want);
+            assert_eq!(back::<RawRoad>("side", want).side, Some(v));
+        }
+        for (v, want) in [
+            (Contact::Unilateral, "unilateral"),
+            (Contact::Bilateral, "bilateral"),
+        ] {
+            assert_eq!(v.to_string(), want);
+            assert_eq!(back::<RawTire>("contact", want).contact, Some(v));
+        }
+        for (v, want) in [
+            (Enveloping::None, "none"),
+            (Enveloping::RollingCircle, "rolling-circle"),
+        ] {
+            assert_eq!(v.to_string(), want);
+            assert_eq!(back::<RawTire>("enveloping", want).enveloping, Some(v));
         }
     }
 

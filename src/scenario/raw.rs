@@ -2,6 +2,10 @@
 //! here so that presets and defaults can be merged, and validation (in `validate`) can
 //! name the key path of anything missing or out of range.
 
+use super::{Enveloping, LinearFit, StiffnessScaling, SuspensionModel};
+use crate::model::{Contact, Kinematics, Side};
+use crate::named::named_enum;
+use crate::roadgen::Coherence;
 use serde::de::{self, Deserializer, Visitor};
 use serde::Deserialize;
 use std::fmt;
@@ -120,22 +124,8 @@ impl<'de> Deserialize<'de> for DurationSpec {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawTire {
-    pub contact: Option<ContactName>,
-    pub enveloping: Option<EnvelopingName>,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-pub enum ContactName {
-    Unilateral,
-    Bilateral,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-pub enum EnvelopingName {
-    None,
-    RollingCircle,
+    pub contact: Option<Contact>,
+    pub enveloping: Option<Enveloping>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -268,103 +258,71 @@ impl<'de> Deserialize<'de> for ElementSpec {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawSuspension {
-    pub model: Option<SuspensionModelName>,
+    pub model: Option<SuspensionModel>,
     pub stiffness_factor: Option<f64>,
     pub damping_factor: Option<f64>,
-    pub kinematics: Option<KinematicsName>,
-    pub stiffness_scaling: Option<StiffnessScalingName>,
-    pub linear_fit: Option<LinearFitName>,
+    pub kinematics: Option<Kinematics>,
+    pub stiffness_scaling: Option<StiffnessScaling>,
+    pub linear_fit: Option<LinearFit>,
 }
 
-/// `suspension.linear_fit`.
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-pub enum LinearFitName {
-    Table,
-    RideHeight,
+named_enum! {
+    /// `road.kind`.
+    pub enum RoadKind: "road kind" {
+        /// `flat`.
+        Flat = "flat",
+        /// `speed_bump`.
+        SpeedBump = "speed_bump",
+        /// `hole`.
+        Hole = "hole",
+        /// `cobblestone`.
+        Cobblestone = "cobblestone",
+        /// `sine`.
+        Sine = "sine",
+        /// `profile`.
+        Profile = "profile",
+        /// `iso8608`.
+        Iso8608 = "iso8608",
+    }
 }
 
-/// `suspension.stiffness_scaling`.
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-pub enum StiffnessScalingName {
-    FreeLength,
-    RideHeight,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-pub enum SuspensionModelName {
-    Nonlinear,
-    Linear,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-pub enum KinematicsName {
-    SmallAngle,
-    Exact,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum RoadKind {
-    Flat,
-    SpeedBump,
-    Hole,
-    Cobblestone,
-    Sine,
-    Profile,
-    Iso8608,
-}
-
-/// A road kind as written in the TOML: its `kind = "..."` name and the keys it accepts besides
-/// the keys of every kind (`kind`, `start`, `side`, `right_offset`).
+/// A road kind's keys besides the keys of every kind (`kind`, `start`, `side`, `right_offset`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RoadKindDef {
     /// The variant.
     pub kind: RoadKind,
-    /// The spelling of `road.kind` (the serde name of the variant).
-    pub name: &'static str,
     /// The kind-specific keys, in the order messages list them.
     pub keys: &'static [&'static str],
 }
 
-/// The road kinds: the one table of each kind's name and keys.
+/// The road kinds: the one table of each kind's keys.
 pub const ROAD_KINDS: [RoadKindDef; 7] = [
     RoadKindDef {
         kind: RoadKind::Flat,
-        name: "flat",
         keys: &[],
     },
     RoadKindDef {
         kind: RoadKind::SpeedBump,
-        name: "speed_bump",
         keys: &["length", "height"],
     },
     RoadKindDef {
         kind: RoadKind::Hole,
-        name: "hole",
         keys: &["length", "depth"],
     },
     RoadKindDef {
         kind: RoadKind::Cobblestone,
-        name: "cobblestone",
         keys: &["stone_width", "gap", "depth", "length"],
     },
     RoadKindDef {
         kind: RoadKind::Sine,
-        name: "sine",
         keys: &["amplitude", "wavelength", "cycles"],
     },
     RoadKindDef {
         kind: RoadKind::Profile,
-        name: "profile",
         keys: &["file"],
     },
     RoadKindDef {
         kind: RoadKind::Iso8608,
-        name: "iso8608",
         keys: &[
             "class",
             "gd_n0",
@@ -407,14 +365,6 @@ pub fn road_kind_keys() -> Vec<&'static str> {
     all
 }
 
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum SideName {
-    Both,
-    Left,
-    Right,
-}
-
 /// One flat table for every road kind, so that a key of another kind gets a message naming the
 /// kind (serde's internally tagged enums would report it as merely unknown). Which kind-specific
 /// keys a kind accepts is [`ROAD_KINDS`]'s business.
@@ -423,7 +373,7 @@ pub enum SideName {
 pub struct RawRoad {
     pub kind: Option<RoadKind>,
     pub start: Option<f64>,
-    pub side: Option<SideName>,
+    pub side: Option<Side>,
     pub right_offset: Option<f64>,
     pub length: Option<f64>,
     pub height: Option<f64>,
@@ -441,23 +391,17 @@ pub struct RawRoad {
     pub n_max: Option<f64>,
     pub spacing: Option<f64>,
     pub seed: Option<i64>,
-    pub coherence: Option<CoherenceName>,
+    pub coherence: Option<Coherence>,
 }
 
-/// `road.coherence` of `kind = "iso8608"`.
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum CoherenceName {
-    Isotropic,
-    Identical,
-    Independent,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum InitialName {
-    Static,
-    Zero,
+named_enum! {
+    /// The named initial states of `run.initial` (besides a displacement vector).
+    pub enum InitialName: "initial state" {
+        /// `static`: at rest in static equilibrium.
+        Static = "static",
+        /// `zero`: at rest, undeflected.
+        Zero = "zero",
+    }
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -490,16 +434,15 @@ impl<'de> Deserialize<'de> for InitialSpec {
         impl<'de> Visitor<'de> for V {
             type Value = InitialSpec;
             fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                f.write_str(
-                    "\"static\", \"zero\", or seven displacements [x1, x2, x3, x4, xp, theta1, theta2]",
-                )
+                for name in InitialName::NAMES {
+                    write!(f, "\"{name}\", ")?;
+                }
+                f.write_str("or seven displacements [x1, x2, x3, x4, xp, theta1, theta2]")
             }
             fn visit_str<E: de::Error>(self, v: &str) -> Result<InitialSpec, E> {
-                match v {
-                    "static" => Ok(InitialSpec::Named(InitialName::Static)),
-                    "zero" => Ok(InitialSpec::Named(InitialName::Zero)),
-                    other => Err(E::invalid_value(de::Unexpected::Str(other), &self)),
-                }
+                v.parse()
+                    .map(InitialSpec::Named)
+                    .map_err(|_: String| E::invalid_value(de::Unexpected::Str(v), &self))
             }
             fn visit_seq<A: de::SeqAccess<'de>>(self, mut seq: A) -> Result<InitialSpec, A::Error> {
                 let mut v = Vec::new();
@@ -518,9 +461,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn each_road_kind_name_is_its_serde_spelling() {
+    fn each_road_kind_has_its_row() {
+        assert_eq!(ROAD_KINDS.map(|d| d.kind), RoadKind::ALL);
         for def in ROAD_KINDS {
-            let raw: RawRoad = toml::from_str(&format!("kind = \"{}\"", def.name)).unwrap();
+            let raw: RawRoad = toml::from_str(&format!("kind = \"{}\"", def.kind)).unwrap();
             assert_eq!(raw.kind, Some(def.kind));
             assert_eq!(def.kind.def(), &def);
         }

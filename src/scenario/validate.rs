@@ -3,23 +3,21 @@
 
 use super::files::FileCache;
 use super::raw::{
-    road_kind_keys, ElementSpec, InitialName, InitialSpec, KinematicsName, RawAxle, RawComfort,
-    RawRoad, RawRun, RawSuspension, RawVehicle, RoadKind, SideName, SuspensionModelName,
+    road_kind_keys, ElementSpec, InitialName, InitialSpec, RawAxle, RawComfort, RawRoad, RawRun,
+    RawSuspension, RawVehicle, RoadKind,
 };
-use super::raw::{CoherenceName, ContactName, EnvelopingName, RawTire, StopSpec};
 use super::raw::{DurationSpec, RawMetrics, WindowSpec};
-use super::raw::{LinearFitName, StiffnessScalingName};
-use super::StiffnessScaling;
+use super::raw::{RawTire, StopSpec};
 use super::{
-    defaults, presets, Enveloping, Factors, Initial, LinearFit, MetricsWindow, RunSettings,
-    SeatPoint, Suspension, SuspensionModel,
+    defaults, presets, Enveloping, Factors, Initial, MetricsWindow, RunSettings, SeatPoint,
+    Suspension,
 };
 use crate::curve::{Curve, Element, DAMPER_HEADER, SPRING_HEADER, STOP_HEADER};
 use crate::error::{Error, Result};
 use crate::model::vehicle::{pitch_inertia_eq5, roll_inertia_eq5};
-use crate::model::{Axle, Contact, Feature, Kinematics, Road, Side, Stop, Vehicle, DOF};
+use crate::model::{Axle, Contact, Feature, Road, Stop, Vehicle, DOF};
 use crate::output::columns::number_cell;
-use crate::roadgen::iso8608::{Class, Coherence, Iso8608, Level, CLASS_NAMES};
+use crate::roadgen::iso8608::{Class, Iso8608, Level, CLASS_NAMES};
 use std::path::{Path, PathBuf};
 
 /// The position keys of a `[comfort] points` entry, in the order messages list them.
@@ -147,17 +145,10 @@ impl<'a> Ctx<'a> {
 
     /// `[tire]`: the contact model and the enveloping.
     pub fn tire(&self, rt: &RawTire) -> Result<(Contact, Enveloping)> {
-        let contact = match rt.contact {
-            None => defaults::TIRE_CONTACT,
-            Some(ContactName::Unilateral) => Contact::Unilateral,
-            Some(ContactName::Bilateral) => Contact::Bilateral,
-        };
-        let enveloping = match rt.enveloping {
-            None => defaults::TIRE_ENVELOPING,
-            Some(EnvelopingName::None) => Enveloping::None,
-            Some(EnvelopingName::RollingCircle) => Enveloping::RollingCircle,
-        };
-        Ok((contact, enveloping))
+        Ok((
+            rt.contact.unwrap_or(defaults::TIRE_CONTACT),
+            rt.enveloping.unwrap_or(defaults::TIRE_ENVELOPING),
+        ))
     }
 
     /// `[vehicle]`, its preset (if any) already merged in.
@@ -355,28 +346,16 @@ impl<'a> Ctx<'a> {
             "(a multiplier)",
         )?;
         Ok(Suspension {
-            model: match rs.model {
-                None => defaults::SUSPENSION_MODEL,
-                Some(SuspensionModelName::Nonlinear) => SuspensionModel::Nonlinear,
-                Some(SuspensionModelName::Linear) => SuspensionModel::Linear,
-            },
+            model: rs.model.unwrap_or(defaults::SUSPENSION_MODEL),
             factors: Factors {
                 front_stiffness: stiffness,
                 rear_stiffness: stiffness,
                 front_damping: damping,
                 rear_damping: damping,
             },
-            kinematics: match rs.kinematics {
-                None => defaults::KINEMATICS,
-                Some(KinematicsName::SmallAngle) => Kinematics::SmallAngle,
-                Some(KinematicsName::Exact) => Kinematics::Exact,
-            },
-            stiffness_scaling: stiffness_scaling(rs.stiffness_scaling),
-            linear_fit: match rs.linear_fit {
-                None => defaults::LINEAR_FIT,
-                Some(LinearFitName::Table) => LinearFit::Table,
-                Some(LinearFitName::RideHeight) => LinearFit::RideHeight,
-            },
+            kinematics: rs.kinematics.unwrap_or(defaults::KINEMATICS),
+            stiffness_scaling: rs.stiffness_scaling.unwrap_or(defaults::STIFFNESS_SCALING),
+            linear_fit: rs.linear_fit.unwrap_or(defaults::LINEAR_FIT),
         })
     }
 
@@ -391,7 +370,7 @@ impl<'a> Ctx<'a> {
     ) -> Result<(Road, Option<PathBuf>, Option<Iso8608>)> {
         let kind = raw.kind.unwrap_or(defaults::ROAD_KIND);
         let def = kind.def();
-        let kind_name = def.name;
+        let kind_name = kind.name();
         for key in road_kind_keys() {
             if written.contains_key(key) && !def.keys.contains(&key) {
                 return Err(self.invalid(
@@ -496,12 +475,7 @@ impl<'a> Ctx<'a> {
         let road = Road {
             feature,
             start: self.finite("road.start", raw.start.unwrap_or(defaults::ROAD_START), "m")?,
-            side: match raw.side {
-                None => defaults::ROAD_SIDE,
-                Some(SideName::Both) => Side::Both,
-                Some(SideName::Left) => Side::Left,
-                Some(SideName::Right) => Side::Right,
-            },
+            side: raw.side.unwrap_or(defaults::ROAD_SIDE),
             right_offset: self.finite(
                 "road.right_offset",
                 raw.right_offset.unwrap_or(default_offset),
@@ -600,12 +574,7 @@ impl<'a> Ctx<'a> {
                 self.invalid("road.seed", format!("is {s}, expected an integer >= 0"))
             })?,
         };
-        let coherence = match raw.coherence {
-            None => defaults::ISO8608_COHERENCE,
-            Some(CoherenceName::Isotropic) => Coherence::Isotropic,
-            Some(CoherenceName::Identical) => Coherence::Identical,
-            Some(CoherenceName::Independent) => Coherence::Independent,
-        };
+        let coherence = raw.coherence.unwrap_or(defaults::ISO8608_COHERENCE);
         let spec = Iso8608 {
             level,
             waviness,
@@ -1014,15 +983,6 @@ impl<'a> Ctx<'a> {
             ));
         }
         Ok(name)
-    }
-}
-
-/// `suspension.stiffness_scaling`, its default filled in.
-fn stiffness_scaling(name: Option<StiffnessScalingName>) -> StiffnessScaling {
-    match name {
-        None => defaults::STIFFNESS_SCALING,
-        Some(StiffnessScalingName::FreeLength) => StiffnessScaling::FreeLength,
-        Some(StiffnessScalingName::RideHeight) => StiffnessScaling::RideHeight,
     }
 }
 

@@ -10,17 +10,19 @@ mod profile;
 pub(crate) use profile::smooth_at as smooth_profile_at;
 
 use crate::curve::Curve;
+use crate::named::named_enum;
 use std::f64::consts::PI;
 
-/// Which wheel track carries the feature.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Side {
-    /// Both tracks (left and right wheels).
-    Both,
-    /// Left wheels (1, 2) only.
-    Left,
-    /// Right wheels (3, 4) only.
-    Right,
+named_enum! {
+    /// Which wheel track carries the feature (`road.side`).
+    pub enum Side: "road side" {
+        /// Both tracks (left and right wheels).
+        Both = "both",
+        /// Left wheels (1, 2) only.
+        Left = "left",
+        /// Right wheels (3, 4) only.
+        Right = "right",
+    }
 }
 
 /// The shape of a road feature, starting at `s = 0` (the [`Road`] shifts it by `start`).
