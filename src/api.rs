@@ -12,10 +12,10 @@
 //! The values are those `vdyn run` and `vdyn sweep` write: the same computation, and the files
 //! hold the shortest text that reads back to each `f64`.
 
-use crate::analysis::warnings::Warning;
 use crate::error::Result;
 use crate::integrate::{GridObserver, Sample};
 use crate::metrics::Summary;
+use crate::metrics::Warning;
 use crate::output::{finished, AtomicFile, HistoryFormat, HistoryWriter, Layout, OutputSet};
 use crate::scenario::Scenario;
 use crate::sim::Simulation;
@@ -130,7 +130,10 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput> {
     };
     Ok(RunOutput {
         warnings: summary.warnings.clone(),
-        road_csv: crate::roadgen::road_csv(&sim.scenario),
+        road_csv: crate::roadgen::road_csv(
+            sim.scenario.road_generator.as_ref(),
+            &sim.scenario.road,
+        ),
         summary,
         history,
     })

@@ -7,8 +7,11 @@
 //! The pipeline: [`scenario`] (TOML in, validated domain types out) -> [`model`] (geometry, tyre,
 //! suspension, road, equations of motion) -> [`integrate`] (steppers behind one time-based
 //! observer contract, output grid) -> observers ([`metrics`] summaries, [`output`] histories) ->
-//! files. [`analysis`] linearises the model once for equilibrium, modes and frequency response;
-//! [`sweep`] runs many cases in parallel.
+//! files. [`sim`] runs a prepared scenario: it assembles the model of a validated scenario, finds
+//! its static equilibrium, checks it and warns about it before and after a run. [`analysis`]
+//! linearises the model once for equilibrium, modes and frequency response; it takes a model, a
+//! state and scenario parts, and `sim` calls it, never the reverse. [`sweep`] runs many cases in
+//! parallel. Every number written as text goes through [`numtext`].
 //!
 //! ```
 //! use vdyn::{Scenario, Simulation};
@@ -48,6 +51,7 @@ pub mod integrate;
 pub mod interrupt;
 pub mod metrics;
 pub mod model;
+pub mod numtext;
 pub mod output;
 pub mod roadgen;
 pub mod scenario;

@@ -2,7 +2,7 @@
 //! profiles, so both report malformed input the same way (source, line, what was expected).
 
 use crate::error::{Error, Result};
-use crate::output::columns::number_cell;
+use crate::numtext;
 
 /// A validated numeric table: `columns[j][i]` is row `i` of column `j`. The first column is
 /// strictly increasing and every value is finite.
@@ -104,8 +104,8 @@ pub(crate) fn parse(
                             format!(
                                 "`{}` must be strictly increasing, but {} follows {}",
                                 headers.get(0).unwrap_or("?"),
-                                number_cell(value),
-                                number_cell(prev)
+                                numtext::cell(value),
+                                numtext::cell(prev)
                             ),
                         ));
                     }
@@ -135,11 +135,11 @@ pub(crate) fn parse(
                     at(i),
                     at(i + 1),
                     name(j),
-                    number_cell(columns[j][i]),
-                    number_cell(columns[j][i + 1]),
+                    numtext::cell(columns[j][i]),
+                    numtext::cell(columns[j][i + 1]),
                     name(0),
-                    number_cell(columns[0][i]),
-                    number_cell(columns[0][i + 1]),
+                    numtext::cell(columns[0][i]),
+                    numtext::cell(columns[0][i + 1]),
                 ),
             ));
         }
@@ -213,8 +213,8 @@ pub(crate) fn check_points(source_name: &str, x: &[f64], y: &[f64]) -> Result<()
             return Err(err(format!(
                 "point {} ({}, {}) is not finite",
                 i + 1,
-                number_cell(*a),
-                number_cell(*b)
+                numtext::cell(*a),
+                numtext::cell(*b)
             )));
         }
         if i > 0 && *a <= x[i - 1] {
@@ -229,11 +229,11 @@ pub(crate) fn check_points(source_name: &str, x: &[f64], y: &[f64]) -> Result<()
             "the segment between points {} ({}, {}) and {} ({}, {}) cannot be evaluated in \
              double precision: {reason}",
             i + 1,
-            number_cell(x[i]),
-            number_cell(y[i]),
+            numtext::cell(x[i]),
+            numtext::cell(y[i]),
             i + 2,
-            number_cell(x[i + 1]),
-            number_cell(y[i + 1])
+            numtext::cell(x[i + 1]),
+            numtext::cell(y[i + 1])
         )));
     }
     Ok(())

@@ -278,7 +278,7 @@ fn equilibrium_with_springs(points: &[(f64, f64)]) -> ([f64; 7], vdyn::model::Co
     let sim = vdyn::Simulation::prepare(scenario).expect("an equilibrium is found");
     let rec = sim
         .model
-        .record(0.0, &vdyn::analysis::rest_state(&sim.equilibrium));
+        .record(0.0, &vdyn::model::rest_state(&sim.equilibrium));
     (sim.equilibrium, rec)
 }
 

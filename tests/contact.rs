@@ -202,7 +202,7 @@ fn energy_is_conserved_through_stop_contacts() {
         "{base}duration = 2.0\nstep = 2e-5\noutput_step = 2e-5\ninitial = [{}]\n",
         init.join(", ")
     ));
-    let e_rest = s.model.energy(0.0, &vdyn::analysis::rest_state(&q));
+    let e_rest = s.model.energy(0.0, &vdyn::model::rest_state(&q));
     let e0 = s.model.energy(0.0, &s.initial_state) - e_rest;
     let (mut bump, mut rebound, mut worst) = (false, false, 0.0_f64);
     s.run_with(&mut Each(|sample: &Sample| {

@@ -213,19 +213,24 @@ fn roads_beyond_a_metre_rms_are_refused_with_their_keys() {
     assert!(!tmp.path().join("out").exists());
 }
 
+/// The `road.csv` of a scenario's road.
+fn csv_of(s: &vdyn::Scenario) -> Option<String> {
+    roadgen::road_csv(s.road_generator.as_ref(), &s.road)
+}
+
 #[test]
 fn the_same_seed_writes_the_same_bytes_and_another_seed_another_road() {
     let road = "class = \"B\"\nlength = 30.0\nn_max = 4.0";
-    let a = roadgen::road_csv(&scenario(&with_road(&format!("{road}\nseed = 5")))).unwrap();
-    let b = roadgen::road_csv(&scenario(&with_road(&format!("{road}\nseed = 5")))).unwrap();
-    let c = roadgen::road_csv(&scenario(&with_road(&format!("{road}\nseed = 6")))).unwrap();
+    let a = csv_of(&scenario(&with_road(&format!("{road}\nseed = 5")))).unwrap();
+    let b = csv_of(&scenario(&with_road(&format!("{road}\nseed = 5")))).unwrap();
+    let c = csv_of(&scenario(&with_road(&format!("{road}\nseed = 6")))).unwrap();
     assert_eq!(a, b);
     assert_ne!(a, c);
     assert!(a.starts_with("distance_m,left_m,right_m\n0,0,0\n"));
     // 30 m at 1 / (10 * 4) = 0.025 m.
     assert_eq!(a.lines().count(), 1 + 1201);
     // Not a generated road: no road.csv.
-    assert!(roadgen::road_csv(&scenario(&format!("{VEHICLE}{RUN}"))).is_none());
+    assert!(csv_of(&scenario(&format!("{VEHICLE}{RUN}"))).is_none());
     // `vdyn road` twice: the same bytes.
     let tmp = TempDir::new().unwrap();
     std::fs::write(
@@ -257,7 +262,7 @@ fn a_profile_of_the_generated_road_runs_the_same() {
         format!("{head}[road]\nkind = \"iso8608\"\nclass = \"D\"\nlength = 40.0\nn_max = 5.0\nright_offset = 0.3\n{run}");
     std::fs::write(tmp.path().join("gen.toml"), &generated).unwrap();
     let s = vdyn::Scenario::from_file(&tmp.path().join("gen.toml")).unwrap();
-    std::fs::write(tmp.path().join("road.csv"), roadgen::road_csv(&s).unwrap()).unwrap();
+    std::fs::write(tmp.path().join("road.csv"), csv_of(&s).unwrap()).unwrap();
     let profile =
         format!("{head}[road]\nkind = \"profile\"\nfile = \"road.csv\"\nright_offset = 0.3\n{run}");
     std::fs::write(tmp.path().join("prof.toml"), profile).unwrap();

@@ -153,7 +153,8 @@ fn spectral_method_agrees_with_a_long_time_domain_run_of_the_linear_model() {
     let run = format!("duration = 100.0\nstep = {STEP:e}\noutput_step = {STEP:e}");
     let sim = sim(&linear_truck(&road, SPEED_KMH, &run));
     let started = std::time::Instant::now();
-    let s = spectral::spectral(&sim, DEFAULT_POINTS).expect("spectral");
+    let s = spectral::spectral(&sim.scenario, &sim.model, &sim.equilibrium, DEFAULT_POINTS)
+        .expect("spectral");
     eprintln!(
         "spectral method: {:.1} ms (this build)",
         started.elapsed().as_secs_f64() * 1e3
@@ -218,7 +219,8 @@ fn a_road_covering_run_agrees_with_the_spectral_method_at_every_speed() {
     let mut previous = (0.0, 0.0);
     for speed in [30.0, 60.0, 90.0] {
         let sim = sim(&linear_truck(road, speed, &run));
-        let spec = spectral::spectral(&sim, DEFAULT_POINTS).expect("spectral");
+        let spec = spectral::spectral(&sim.scenario, &sim.model, &sim.equilibrium, DEFAULT_POINTS)
+            .expect("spectral");
         let (summary, _) = sim.run_summary().expect("run");
         let comfort = summary.comfort.as_ref().expect("seat points");
         let av_time = comfort.0[0].combined.av;
@@ -284,7 +286,8 @@ points = [{{ name = "cg", behind_front_axle = 2.613, left_of_centre = 0.0, above
 "#
     );
     let sim = sim(&toml);
-    let s = spectral::spectral(&sim, DEFAULT_POINTS).expect("spectral");
+    let s = spectral::spectral(&sim.scenario, &sim.model, &sim.equilibrium, DEFAULT_POINTS)
+        .expect("spectral");
     let v = 20.0;
     let sigma_z = (GD_C * N0 * N0 * (1.0 / n_min - 1.0 / n_max)).sqrt();
     let sigma_a =
@@ -308,7 +311,8 @@ fn in_a_narrow_band_the_weighted_rms_is_the_weighting_times_the_rms() {
     // for the fore-aft axis, |Wd(4 Hz)| = 0.512 (ISO 2631-1:1997 Table 3, three digits).
     let road = "n_min = 0.1995\nn_max = 0.2005\nlength = 200.0\ncoherence = \"isotropic\"";
     let sim = sim(&linear_truck(road, 72.0, "duration = 1.0"));
-    let s = spectral::spectral(&sim, DEFAULT_POINTS).expect("spectral");
+    let s = spectral::spectral(&sim.scenario, &sim.model, &sim.equilibrium, DEFAULT_POINTS)
+        .expect("spectral");
     let driver = &s.comfort[0];
     let z = driver.aw[2] / value(&s, "a_driver_z");
     assert!((z / 0.967 - 1.0).abs() < 0.01, "Wk(4 Hz) = {z}");
@@ -330,7 +334,8 @@ fn identical_tracks_give_the_in_phase_frequency_response() {
     let road = "n_min = 0.02\nn_max = 5.0\nlength = 200.0\ncoherence = \"identical\"";
     let sim = sim(&linear_truck(road, 60.0, "duration = 1.0"));
     let points = 500;
-    let s = spectral::spectral(&sim, points).expect("spectral");
+    let s =
+        spectral::spectral(&sim.scenario, &sim.model, &sim.equilibrium, points).expect("spectral");
     let v = 60.0 / 3.6;
     let delay = sim.scenario.vehicle.cg_to_front + sim.scenario.vehicle.cg_to_rear;
     let n = frf::log_frequencies(0.02, 5.0, points);

@@ -203,7 +203,7 @@ fn energy_drift(model: &str, kinematics: &str) {
     let q = sim(&undamped("\"static\"", 1.0, 1e-4, model, kinematics)).equilibrium;
     let dq = [0.004, -0.003, 0.002, 0.001, 0.02, -0.004, 0.003];
     let s = sim(&undamped(&displaced(&q, &dq), 3.0, 1e-4, model, kinematics));
-    let e_static = s.model.energy(0.0, &analysis::rest_state(&q));
+    let e_static = s.model.energy(0.0, &vdyn::model::rest_state(&q));
     let e0 = s.model.energy(0.0, &s.initial_state) - e_static;
     assert!(e0 > 1.0, "vibration energy {e0} J");
     let mut worst = 0.0_f64;

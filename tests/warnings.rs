@@ -546,7 +546,7 @@ fn linear_fit_ride_height_takes_the_tangents_at_the_static_state() {
     // The modes follow the fit: the bounce frequency of the ride-height fit is that of
     // 25 kN/m springs, not of 102 kN/m ones.
     let bounce = |s: &vdyn::Simulation| {
-        let lin = vdyn::analysis::Linearisation::at_equilibrium(s).unwrap();
+        let lin = s.linearisation().unwrap();
         vdyn::analysis::modes::modes(&lin)
             .into_iter()
             .find(|m| m.name == "bounce")
@@ -958,7 +958,7 @@ fn warnings_are_printed_once_on_stderr_and_q_silences_them() {
 #[test]
 fn the_outputs_doc_lists_every_warning_kind_and_the_sweep_columns() {
     let doc = common::read(&root().join("docs/outputs.md"));
-    for kind in vdyn::analysis::warnings::WarningKind::ALL {
+    for kind in vdyn::metrics::WarningKind::ALL {
         assert!(
             doc.contains(&format!("| `{}` |", kind.name())),
             "docs/outputs.md has no row for the warning kind `{kind}`"

@@ -150,7 +150,7 @@ pub fn to_csv(f_hz: &[f64], resp: &[[Complex<f64>; NOUT]]) -> String {
         let _ = write!(csv, ",{n}_mag,{n}_phase_deg");
     }
     csv.push('\n');
-    let mut fmt = zmij::Buffer::new();
+    let mut fmt = crate::numtext::Shortest::new();
     for (f, row) in f_hz.iter().zip(resp) {
         csv += fmt.format(*f);
         for c in row {

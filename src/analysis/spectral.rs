@@ -31,11 +31,10 @@ use super::frf::{self, FrfInput, NOUT};
 use super::linear::Linearisation;
 use crate::comfort::{analog_magnitude, Axis, AxisMetrics, PointAxes, PointMetrics};
 use crate::error::{Error, Result};
-use crate::metrics::Reference;
-use crate::model::{Side, DOF, DOF_NAMES};
+use crate::model::{Model, Reference, Side, DOF, DOF_NAMES};
 use crate::output::columns::{SUSP_DEFL, TIRE_LOAD};
 use crate::roadgen::Iso8608;
-use crate::sim::Simulation;
+use crate::scenario::Scenario;
 use nalgebra::Complex;
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
@@ -141,30 +140,39 @@ fn trapezoid(n: &[f64], y: &[f64]) -> f64 {
         .sum()
 }
 
-/// The generated road of `sim`'s scenario, or the error saying it has none.
-fn generated_road(sim: &Simulation) -> Result<&Iso8608> {
-    sim.scenario
+/// The generated road of `scenario`, or the error saying it has none.
+fn generated_road(scenario: &Scenario) -> Result<&Iso8608> {
+    scenario
         .road_generator
         .as_ref()
         .ok_or_else(|| Error::SpectralRoad {
-            file: sim.scenario.source.clone(),
-            road: sim.scenario.road_label().to_string(),
+            file: scenario.source.clone(),
+            road: scenario.road_label().to_string(),
         })
 }
 
-/// The spectral method for `sim` on a grid of `points` log-spaced spatial frequencies over its
-/// road's band (at least 2; fewer are taken as 2). Errors: the scenario's road is not
-/// `kind = "iso8608"`, or its speed is 0 (both input errors).
-pub fn spectral(sim: &Simulation, points: usize) -> Result<Spectral> {
-    let road = generated_road(sim)?;
-    let model = &sim.model;
+/// The spectral method for `scenario`, whose assembled model is `model` with static
+/// equilibrium `equilibrium` (as a [`crate::Simulation`] holds them), on a grid of `points`
+/// log-spaced spatial frequencies over its road's band (at least 2; fewer are taken as 2).
+/// Errors: the scenario's road is not `kind = "iso8608"`, or its speed is 0 (both input
+/// errors), or the model does not linearise there ([`Error::Linearisation`]).
+pub fn spectral(
+    scenario: &Scenario,
+    model: &Model,
+    equilibrium: &[f64; DOF],
+    points: usize,
+) -> Result<Spectral> {
+    let road = generated_road(scenario)?;
     let v = model.speed();
     let delay = frf::road_delay(model).ok_or_else(|| Error::SpectralStandstill {
-        file: sim.scenario.source.clone(),
+        file: scenario.source.clone(),
     })?;
     let n = frf::log_frequencies(road.n_min, road.n_max, points.max(2));
     let f_hz: Vec<f64> = n.iter().map(|n| v * n).collect();
-    let lin = Linearisation::at_equilibrium(sim)?;
+    let lin = Linearisation::at(model, equilibrium).map_err(|message| Error::Linearisation {
+        file: scenario.source.clone(),
+        message,
+    })?;
     let left = frf::response(
         model,
         &lin,
@@ -182,7 +190,6 @@ pub fn spectral(sim: &Simulation, points: usize) -> Result<Spectral> {
         [0.0, 0.0],
         &f_hz,
     );
-    let scenario = &sim.scenario;
     let (left_on, right_on) = match scenario.road.side {
         Side::Both => (true, true),
         Side::Left => (true, false),
@@ -254,7 +261,7 @@ pub fn spectral(sim: &Simulation, points: usize) -> Result<Spectral> {
         }
         c.metrics = PointMetrics::from_axes(&axes);
     }
-    let static_load = Reference::at_rest(model, &sim.equilibrium).static_load;
+    let static_load = Reference::at_rest(model, equilibrium).static_load;
     let load = |i: usize| {
         quantities
             .iter()
@@ -326,7 +333,7 @@ pub fn to_csv(s: &Spectral) -> String {
         csv.push_str(WEIGHTED_SUFFIX);
     }
     csv.push('\n');
-    let mut fmt = zmij::Buffer::new();
+    let mut fmt = crate::numtext::Shortest::new();
     for j in 0..s.n.len() {
         csv += fmt.format(s.n[j]);
         csv.push(',');

@@ -5,7 +5,7 @@ use crate::cli::CheckArgs;
 use anyhow::Result;
 use std::process::ExitCode;
 use vdyn::curve::Element;
-use vdyn::output::text::num;
+use vdyn::numtext::num;
 use vdyn::{Simulation, DOF_NAMES};
 
 fn element(e: &Element, unit: &str) -> String {
@@ -193,7 +193,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
             num(rate)
         );
     }
-    for w in vdyn::analysis::warnings::before_run(&sim) {
+    for w in vdyn::sim::warnings::before_run(&sim) {
         eprintln!("warning: {w}");
     }
     match &sim.stability {

@@ -60,7 +60,7 @@ pub fn run(args: &FrfArgs) -> Result<ExitCode> {
     }
     let input = parse_input(&args.input, delay)?;
     let freqs = frf::log_frequencies(args.fmin, args.fmax, args.points);
-    let lin = vdyn::analysis::Linearisation::at_equilibrium(&sim)?;
+    let lin = sim.linearisation()?;
     let resp = frf::response(&sim.model, &lin, input, sim.scenario.comfort_point, &freqs);
     // A value that is not finite is written nowhere: the bound above keeps the solve in range,
     // and this is the rule for every output.

@@ -173,9 +173,9 @@ pub fn load_scenario(path: &std::path::Path, sets: &[(String, f64)]) -> anyhow::
 pub const WHEELS: [&str; 4] = ["front left", "rear left", "front right", "rear right"];
 
 /// One sentence per stop that is engaged with the vehicle at rest (a subset of the warnings of
-/// [`vdyn::analysis::warnings::before_run`], for the commands that do not run the model).
-pub fn stops_engaged_at_rest(sim: &vdyn::Simulation) -> Vec<vdyn::analysis::warnings::Warning> {
-    vdyn::analysis::warnings::stops_engaged_at_rest(sim)
+/// [`vdyn::sim::warnings::before_run`], for the commands that do not run the model).
+pub fn stops_engaged_at_rest(sim: &vdyn::Simulation) -> Vec<vdyn::metrics::Warning> {
+    vdyn::sim::warnings::stops_engaged_at_rest(sim)
 }
 
 /// One line per kind of warning among a sweep's cases, on stderr: how many cases have it, and

@@ -11,7 +11,7 @@ pub fn run(args: &ModesArgs) -> Result<ExitCode> {
         &args.scenario,
         &super::set_values(&args.set.set)?,
     )?)?;
-    let lin = vdyn::analysis::Linearisation::at_equilibrium(&sim)?;
+    let lin = sim.linearisation()?;
     let report = vdyn::analysis::modes::ModesReport::new(&sim.scenario.name, &lin);
     let modes = &report.modes;
     println!(

@@ -35,12 +35,23 @@ fn line(name: &str, t: &TrackReport, report: &RoadReport) -> String {
 
 pub fn run(args: &RoadArgs) -> Result<ExitCode> {
     let scenario = Scenario::from_file(&args.scenario)?;
-    let tracks = roadgen::driven_tracks(&scenario)?;
-    let (mut report, psds) =
-        roadgen::analyse(&scenario.name, &tracks, roadgen::fit_band_of(&scenario));
+    let tracks = roadgen::driven_tracks(
+        &scenario.road,
+        scenario.run.speed() * scenario.run.duration,
+        &scenario.source,
+    )?;
+    let (mut report, psds) = roadgen::analyse(
+        &scenario.name,
+        &tracks,
+        roadgen::fit_band_of(scenario.road_generator.as_ref()),
+    );
     // A road with no spectrum is not classified (a flat track would read class A, a hole
     // class D).
-    if let Some(reason) = roadgen::not_random(&scenario, report.length_m) {
+    if let Some(reason) = roadgen::not_random(
+        scenario.road_generator.as_ref(),
+        &scenario.road,
+        report.length_m,
+    ) {
         report.fit_band = None;
         for t in [&mut report.left, &mut report.right] {
             t.gd_n0_m3 = None;

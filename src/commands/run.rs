@@ -99,7 +99,9 @@ fn write_outputs(sim: &Simulation, dir: &Path) -> Result<Summary> {
         summary.to_csv().as_bytes(),
     )?);
     // A generated road (ISO 8608) is part of the run's inputs: written beside its results.
-    if let Some(csv) = vdyn::roadgen::road_csv(&sim.scenario) {
+    if let Some(csv) =
+        vdyn::roadgen::road_csv(sim.scenario.road_generator.as_ref(), &sim.scenario.road)
+    {
         set.add(finished(&dir.join("road.csv"), csv.as_bytes())?);
     }
     history.stage(&mut set)?;

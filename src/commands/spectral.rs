@@ -31,7 +31,7 @@ pub fn run(args: &SpectralArgs) -> Result<ExitCode> {
         &super::set_values(&args.set.set)?,
     )?)?;
     let started = Instant::now();
-    let s = spectral::spectral(&sim, args.points)?;
+    let s = spectral::spectral(&sim.scenario, &sim.model, &sim.equilibrium, args.points)?;
     let elapsed = started.elapsed();
     let scenario = &sim.scenario;
     let dir = args.output.join(&scenario.name);

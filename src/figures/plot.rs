@@ -4,6 +4,7 @@
 //! series. Every figure has a title, axis labels with units and a legend.
 
 use crate::error::{Error, Result};
+use crate::numtext::{self, fixed, scientific};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -238,7 +239,7 @@ pub fn tick(v: f64, lo: f64, hi: f64, log: bool) -> String {
     if log {
         let plain = PLAIN.contains(&lo) && PLAIN.contains(&hi);
         return if plain {
-            shortest(round_significant(v, 6))
+            numtext::plain(round_significant(v, 6))
         } else {
             scientific(v, 3)
         };
@@ -251,17 +252,7 @@ pub fn tick(v: f64, lo: f64, hi: f64, log: bool) -> String {
     if PLAIN.contains(&magnitude) {
         // The ticks are at least a hundredth of the span apart: enough decimals for that.
         let decimals = (-(span / 100.0).log10()).ceil().clamp(0.0, 12.0) as usize;
-        let s = format!("{v:.decimals$}");
-        let s = if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.')
-        } else {
-            s.as_str()
-        };
-        if s == "-0" {
-            "0".into()
-        } else {
-            s.to_string()
-        }
+        fixed(v, decimals)
     } else {
         scientific(v, 4)
     }
@@ -275,33 +266,6 @@ fn round_significant(v: f64, digits: i32) -> f64 {
     let e = v.abs().log10().floor() as i32;
     let scale = 10f64.powi(digits - 1 - e);
     (v * scale).round() / scale
-}
-
-/// The shortest decimal text of `v` (`0.3`, `20`).
-fn shortest(v: f64) -> String {
-    let s = format!("{v}");
-    if s == "-0" {
-        "0".into()
-    } else {
-        s
-    }
-}
-
-/// `v` as `<mantissa>e<exponent>` with at most `digits` significant digits and no trailing
-/// zeros (`1e-6`, `2.5e-6`, `-1.25e5`).
-fn scientific(v: f64, digits: usize) -> String {
-    let s = format!("{:.*e}", digits.saturating_sub(1), v);
-    match s.split_once('e') {
-        Some((m, e)) => {
-            let m = if m.contains('.') {
-                m.trim_end_matches('0').trim_end_matches('.')
-            } else {
-                m
-            };
-            format!("{m}e{e}")
-        }
-        None => s,
-    }
 }
 
 /// A corner of a chart, where its legend goes.

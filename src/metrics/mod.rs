@@ -5,14 +5,32 @@
 pub mod comfort;
 pub mod dof;
 pub mod summary;
+pub mod warning;
 pub mod wheel;
 
 pub use comfort::{Comfort, ComfortAccumulator, PointComfort};
 pub use dof::{DofStats, DOF_METRICS, SWEEP_DOF_METRICS};
 pub use summary::{ByWheel, Dofs, Peak, Summary, SummaryBuilder, WheelStats, WHEEL_NAMES};
-pub use wheel::{
-    flat_names, Flat, Reference, Travel, Value, WheelLoad, TRAVEL_METRICS, WHEEL_METRICS,
-};
+pub use warning::{Warning, WarningKind};
+pub use wheel::{flat_names, Flat, Travel, Value, WheelLoad, TRAVEL_METRICS, WHEEL_METRICS};
+
+/// `*m = m.min(v)` for a running minimum that is never NaN, as a comparison: the same value
+/// (a NaN `v` is ignored, equal values keep `*m`, as `f64::min` compiles on x86-64) without
+/// `f64::min`'s NaN masking on every call.
+#[inline(always)]
+fn lower(m: &mut f64, v: f64) {
+    if v < *m {
+        *m = v;
+    }
+}
+
+/// `*m = m.max(v)` for a running maximum that is never NaN (see [`lower`]).
+#[inline(always)]
+fn raise(m: &mut f64, v: f64) {
+    if v > *m {
+        *m = v;
+    }
+}
 
 /// The unit of a metric.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

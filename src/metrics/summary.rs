@@ -7,14 +7,13 @@
 //! mean over the samples.
 
 use super::dof::{DofStats, DOF_METRICS};
-use super::wheel::{
-    CornerAccumulator, Reference, Travel, Value, WheelLoad, TRAVEL_METRICS, WHEEL_METRICS,
-};
+use super::wheel::{CornerAccumulator, Travel, Value, WheelLoad, TRAVEL_METRICS, WHEEL_METRICS};
+use super::{lower, raise};
 use crate::error::Result;
 use crate::integrate::{Interval, Observer, Sample};
-use crate::model::Contact;
+use crate::model::{Contact, Reference};
 use crate::model::{DOF, DOF_NAMES};
-use crate::output::columns::number_cell;
+use crate::numtext;
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
 
@@ -147,8 +146,8 @@ pub struct Summary {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub comfort: Option<super::comfort::Comfort>,
     /// Inputs that ran but whose results may not mean what they seem, each a kind, a sentence
-    /// and its fields (see [`crate::analysis::warnings`]); empty when there are none.
-    pub warnings: Vec<crate::analysis::warnings::Warning>,
+    /// and its fields (see [`crate::metrics::warning`]; found by [`crate::sim::warnings`]); empty when there are none.
+    pub warnings: Vec<super::warning::Warning>,
 }
 
 /// Accumulates a [`Summary`] over every step; also stops a run whose state is no longer finite.
@@ -283,24 +282,6 @@ fn widen(range: &mut (f64, f64), v: f64) {
     raise(&mut range.1, v);
 }
 
-/// `*m = m.min(v)` for a running minimum that is never NaN, as a comparison: the same value
-/// (a NaN `v` is ignored, equal values keep `*m`, as `f64::min` compiles on x86-64) without
-/// `f64::min`'s NaN masking on every call.
-#[inline(always)]
-pub(super) fn lower(m: &mut f64, v: f64) {
-    if v < *m {
-        *m = v;
-    }
-}
-
-/// `*m = m.max(v)` for a running maximum that is never NaN (see [`lower`]).
-#[inline(always)]
-pub(super) fn raise(m: &mut f64, v: f64) {
-    if v > *m {
-        *m = v;
-    }
-}
-
 impl Observer for SummaryBuilder {
     #[inline(always)]
     fn observe(&mut self, sample: &Sample, step: Option<&Interval>) -> Result<()> {
@@ -387,7 +368,7 @@ impl Summary {
             out += name;
             for v in st.values() {
                 out.push(',');
-                out += &number_cell(v);
+                out += &numtext::cell(v);
             }
             let corner = (k < 4).then_some(k);
             for m in wheel_metrics() {
@@ -422,7 +403,7 @@ impl Summary {
                         p.combined.av_health,
                     ] {
                         out.push(',');
-                        out += &number_cell(v);
+                        out += &numtext::cell(v);
                     }
                     out.push('\n');
                 }
@@ -458,7 +439,7 @@ const COMFORT_COLUMNS: [&str; 7] = ["aw", "vdv", "mtvv", "crest", "peak", "av", 
 /// A `summary.csv` cell: numbers as elsewhere in the file, counts as integers, nothing empty.
 fn csv_cell(v: Option<Value>) -> String {
     match v {
-        Some(Value::Number(x)) => number_cell(x),
+        Some(Value::Number(x)) => numtext::cell(x),
         Some(Value::Count(n)) => n.to_string(),
         Some(Value::Missing) | None => String::new(),
     }

@@ -5,6 +5,7 @@
 
 pub mod eom;
 pub mod geometry;
+pub mod rest;
 pub mod road;
 pub mod suspension;
 pub mod switching;
@@ -13,6 +14,7 @@ pub mod vehicle;
 
 pub use eom::{CornerRecord, Model, Scratch, State, DOF, DOF_NAMES, NSTATE};
 pub use geometry::{ChassisPoint, Kinematics};
+pub use rest::{rest_state, Reference};
 pub use road::{Feature, Road, Side};
 pub use suspension::{CornerSuspension, Stop};
 pub use switching::ModelSwitches;

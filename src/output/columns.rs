@@ -231,26 +231,6 @@ pub fn row(s: &Sample) -> [f64; NCOLS] {
     r
 }
 
-/// Below this magnitude (and above 0) a `summary.csv` number is written in exponent form: its
-/// plain form would start with seven or more zeros (`0.0000000000000000007328345303975491`).
-pub const EXPONENT_BELOW: f64 = 1e-7;
-/// From this magnitude on a `summary.csv` number is written in exponent form: its plain form
-/// would have 16 or more digits before the point.
-pub const EXPONENT_FROM: f64 = 1e15;
-
-/// A number as `summary.csv` writes it: the shortest text that reads back to the same `f64`
-/// (Rust's, Python's `float()` and pandas agree on it), in plain decimals, or in exponent form
-/// (`7.328345303975491e-19`, `2.5e15`) when its magnitude is below [`EXPONENT_BELOW`] or at
-/// least [`EXPONENT_FROM`]. Not finite values are written as Rust writes them (`NaN`, `inf`).
-pub fn number_cell(x: f64) -> String {
-    let a = x.abs();
-    if x != 0.0 && a.is_finite() && !(EXPONENT_BELOW..EXPONENT_FROM).contains(&a) {
-        format!("{x:e}")
-    } else {
-        x.to_string()
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -287,31 +267,5 @@ mod tests {
         names.sort_unstable();
         names.dedup();
         assert_eq!(names.len(), NCOLS, "column names are unique");
-    }
-
-    #[test]
-    fn summary_numbers_switch_to_exponent_form_only_when_long() {
-        // Long plain forms: exponent form with the shortest mantissa that reads back.
-        let tiny = 7.328345303975491e-19;
-        assert_eq!(number_cell(tiny), "7.328345303975491e-19");
-        assert_eq!(
-            number_cell(-5.074869534603667e-32),
-            "-5.074869534603667e-32"
-        );
-        assert_eq!(number_cell(2.5e15), "2.5e15");
-        assert_eq!(number_cell(1e-8), "1e-8");
-        // Ordinary magnitudes stay plain, as before.
-        assert_eq!(number_cell(-0.015995), "-0.015995");
-        assert_eq!(
-            number_cell(0.000008213510568044756),
-            "0.000008213510568044756"
-        );
-        assert_eq!(number_cell(123456.5), "123456.5");
-        assert_eq!(number_cell(0.0), "0");
-        assert_eq!(number_cell(1e-7), "0.0000001");
-        // Every form reads back to the same number.
-        for x in [tiny, 2.5e15, 1e-8, 1.0 / 3.0, -1e300, 5e-324, 123456.5] {
-            assert_eq!(number_cell(x).parse::<f64>().unwrap(), x, "{x:e}");
-        }
     }
 }

@@ -373,7 +373,7 @@ fn encode_blocks<W: Write>(
     path: PathBuf,
 ) {
     let mut text: Vec<u8> = Vec::new();
-    let mut fmt = zmij::Buffer::new();
+    let mut fmt = crate::numtext::Shortest::new();
     for (k, block) in blocks {
         let bytes = match format {
             HistoryFormat::Npy => &block,

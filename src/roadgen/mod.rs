@@ -16,8 +16,7 @@ pub mod psd;
 
 pub use iso8608::{Class, Coherence, Iso8608, Level, Tracks};
 
-use crate::model::{Feature, Side};
-use crate::scenario::Scenario;
+use crate::model::{Feature, Road, Side};
 use serde::Serialize;
 
 /// Header of `road.csv`: distance from the road's start, left and right elevation.
@@ -42,13 +41,14 @@ pub fn tracks_csv(tracks: &Tracks) -> String {
     out
 }
 
-/// The generated profile of a scenario with a generated road (`kind = "iso8608"`) as
-/// `road.csv`, exactly the samples the model interpolates (before `road.side` and
-/// `road.right_offset`, which apply to it as to any profile): the same scenario with
-/// `kind = "profile"` and `file` naming this text runs identically. `None` for other roads.
-pub fn road_csv(scenario: &Scenario) -> Option<String> {
-    scenario.road_generator.as_ref()?;
-    match &scenario.road.feature {
+/// The generated profile of a road made by `generator` (a scenario's `kind = "iso8608"`
+/// road: its `road_generator` and `road`) as `road.csv`, exactly the samples the model
+/// interpolates (before `road.side` and `road.right_offset`, which apply to it as to any
+/// profile): the same scenario with `kind = "profile"` and `file` naming this text runs
+/// identically. `None` for other roads (no generator).
+pub fn road_csv(generator: Option<&Iso8608>, road: &Road) -> Option<String> {
+    generator?;
+    match &road.feature {
         Feature::Profile { left, right } => Some(tracks_csv(&Tracks {
             distance: left.x().to_vec(),
             left: left.y().to_vec(),
@@ -70,14 +70,14 @@ fn uniform(x: &[f64]) -> bool {
         .all(|(j, &v)| (v - (x[0] + j as f64 * h)).abs() <= 1e-6 * h)
 }
 
-/// The road the scenario's wheels drive, on a uniform grid, distance measured from
+/// The road the wheels drive (a scenario's `road`), on a uniform grid, distance measured from
 /// `road.start`, `road.side` and `road.right_offset` applied: a profile (measured or generated)
 /// at its own samples when they are uniform, else at 1 cm over its extent; an
-/// analytic kind at 1 cm over the front axle's travel in the run
+/// analytic kind at 1 cm over the front axle's `travel` in the run, m
 /// (`speed * duration`, at least two samples). More than [`MAX_DRIVEN_SAMPLES`] samples is an
-/// input error naming `run.duration` (an analytic road) or `road.file` (a non-uniform profile).
-pub fn driven_tracks(scenario: &Scenario) -> crate::Result<Tracks> {
-    let road = &scenario.road;
+/// input error naming `run.duration` (an analytic road) or `road.file` (a non-uniform profile)
+/// of the scenario `file`.
+pub fn driven_tracks(road: &Road, travel: f64, file: &std::path::Path) -> crate::Result<Tracks> {
     let (left_on, right_on) = match road.side {
         Side::Both => (true, true),
         Side::Left => (true, false),
@@ -114,15 +114,12 @@ pub fn driven_tracks(scenario: &Scenario) -> crate::Result<Tracks> {
             let x = left.x();
             (x[0], x[x.len() - 1], "road.file")
         }
-        _ => {
-            let travel = scenario.run.speed() * scenario.run.duration;
-            (-road.start, travel - road.start, "run.duration")
-        }
+        _ => (-road.start, travel - road.start, "run.duration"),
     };
     let samples = (b - a) * SAMPLES_PER_METRE;
     if !samples.is_finite() || samples > MAX_DRIVEN_SAMPLES {
         return Err(crate::Error::Invalid {
-            file: scenario.source.clone(),
+            file: file.to_path_buf(),
             key: key.into(),
             message: format!(
                 "gives a road of {:e} m to sample every {} m, more than the {MAX_DRIVEN_SAMPLES:e} \
@@ -204,10 +201,11 @@ pub fn rms(y: &[f64]) -> f64 {
     (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt()
 }
 
-/// The band of the class fit for `scenario`'s road (see [`psd::fit_band`]): the overlap of
-/// 0.011-2.83 cycles/m with a generated road's `[n_min, n_max]`, all of it otherwise.
-pub fn fit_band_of(scenario: &Scenario) -> Option<(f64, f64)> {
-    match &scenario.road_generator {
+/// The band of the class fit for a scenario's road (see [`psd::fit_band`]): the overlap of
+/// 0.011-2.83 cycles/m with a generated road's `[n_min, n_max]` (its `generator`), all of it
+/// otherwise.
+pub fn fit_band_of(generator: Option<&Iso8608>) -> Option<(f64, f64)> {
+    match generator {
         Some(g) => psd::fit_band(g.n_min, g.n_max),
         None => Some(psd::FIT_BAND),
     }
@@ -217,17 +215,18 @@ pub fn fit_band_of(scenario: &Scenario) -> Option<(f64, f64)> {
 /// that a sampled profile must span to be classified as a random road: 3, 273 m.
 pub const MIN_PROFILE_WAVELENGTHS: f64 = 3.0;
 
-/// Why the road of `scenario`, sampled over `length_m`, is no random road that ISO 8608 can
-/// classify, or `None` when it is one: a generated road (`kind = "iso8608"`) always is, a
+/// Why `road` (a scenario's, with its `generator`), sampled over `length_m`, is no random road
+/// that ISO 8608 can classify, or `None` when it is one: a generated road (`kind = "iso8608"`,
+/// a generator) always is, a
 /// sampled profile when it spans [`MIN_PROFILE_WAVELENGTHS`] wavelengths of the fit band's
 /// lowest frequency; a flat road, a single obstacle (speed bump, hole) and the deterministic
 /// patterns (cobblestone, sine) have no spectrum to classify.
-pub fn not_random(scenario: &Scenario, length_m: f64) -> Option<String> {
-    if scenario.road_generator.is_some() {
+pub fn not_random(generator: Option<&Iso8608>, road: &Road, length_m: f64) -> Option<String> {
+    if generator.is_some() {
         return None;
     }
-    let n = crate::output::text::num;
-    match &scenario.road.feature {
+    let n = crate::numtext::num;
+    match &road.feature {
         Feature::Flat => Some("a flat road".into()),
         Feature::SpeedBump { .. } => Some("a single obstacle, a speed bump".into()),
         Feature::Hole { .. } => Some("a single obstacle, a hole".into()),
@@ -294,6 +293,7 @@ pub fn analyse(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scenario::Scenario;
     use std::path::Path;
 
     /// A class C road generated up to n_max = 1 cycle/m is class C, not class A: the bins
@@ -308,7 +308,12 @@ mod tests {
                  speed_kmh = 60.0\nduration = 60.0\n"
             );
             let s = Scenario::from_toml(&toml, Path::new("c.toml"), Path::new(".")).unwrap();
-            analyse(&s.name, &driven_tracks(&s).unwrap(), fit_band_of(&s)).0
+            analyse(
+                &s.name,
+                &driven_tracks(&s.road, s.run.speed() * s.run.duration, &s.source).unwrap(),
+                fit_band_of(s.road_generator.as_ref()),
+            )
+            .0
         };
         let r = report(0.01, 1.0);
         assert_eq!(r.fit_band, Some((0.011, 1.0)));

@@ -89,7 +89,7 @@ fn profile(f: &mut fmt::Formatter, left: &Curve, right: &Curve) -> fmt::Result {
     let (l0, l1) = range(left.y());
     let (r0, r1) = range(right.y());
     // Terminal text: six significant digits (a generated elevation has 17).
-    let n = crate::output::text::num;
+    let n = crate::numtext::num;
     write!(
         f,
         "{} points, distance [{}, {}] m, elevation left [{}, {}] m, right [{}, {}] m",

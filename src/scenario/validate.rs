@@ -18,7 +18,7 @@ use crate::curve::{Curve, Element, DAMPER_HEADER, SPRING_HEADER, STOP_HEADER};
 use crate::error::{Error, Result};
 use crate::model::vehicle::{pitch_inertia_eq5, roll_inertia_eq5};
 use crate::model::{Axle, Contact, Feature, Kinematics, Road, Side, Stop, Vehicle, DOF};
-use crate::output::columns::number_cell;
+use crate::numtext;
 use crate::roadgen::iso8608::{Class, Coherence, Iso8608, Level, CLASS_NAMES};
 use std::path::{Path, PathBuf};
 
@@ -588,9 +588,9 @@ impl<'a> Ctx<'a> {
                 "road.spacing",
                 format!(
                     "gives {} samples over road.length = {} m, more than the {} allowed",
-                    number_cell((length / spacing).ceil()),
-                    number_cell(length),
-                    number_cell(defaults::ISO8608_MAX_SAMPLES)
+                    numtext::cell((length / spacing).ceil()),
+                    numtext::cell(length),
+                    numtext::cell(defaults::ISO8608_MAX_SAMPLES)
                 ),
             ));
         }
@@ -756,7 +756,7 @@ impl<'a> Ctx<'a> {
                                  +-{} rad (the static equilibrium is a few centimetres from \
                                  zero; initial = \"static\" starts there)",
                                 names[k],
-                                number_cell(*x),
+                                numtext::cell(*x),
                                 defaults::MAX_INITIAL_ANGLE
                             ),
                         ));
@@ -871,8 +871,8 @@ impl<'a> Ctx<'a> {
                                 "is \"road\": all four wheels are on the road from {} s to {} s, \
                                  but run.duration is {end} s; give run.duration = \"road\" (or a \
                                  longer time), or metrics.window = \"run\"",
-                                number_cell(t0),
-                                number_cell(t1)
+                                numtext::cell(t0),
+                                numtext::cell(t1)
                             ),
                         ))
                     }
@@ -1091,8 +1091,8 @@ fn road_window(
         return Err(format!(
             "the road section [{}, {}] m is shorter than the wheelbase ({wheelbase} m): all four \
              wheels are never on it",
-            number_cell(a),
-            number_cell(b)
+            numtext::cell(a),
+            numtext::cell(b)
         ));
     }
     Ok((t0.max(0.0), t1))
@@ -1145,10 +1145,10 @@ fn decreasing_rows(c: &Curve, x_name: &str, unit: &str) -> Option<String> {
                 "data rows {} and {} ({x_name} {} -> {} {unit}, force_n {} -> {} N)",
                 i + 1,
                 i + 2,
-                number_cell(x[i]),
-                number_cell(x[i + 1]),
-                number_cell(y[i]),
-                number_cell(y[i + 1])
+                numtext::cell(x[i]),
+                numtext::cell(x[i + 1]),
+                numtext::cell(y[i]),
+                numtext::cell(y[i + 1])
             )
         })
         .collect();

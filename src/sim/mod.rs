@@ -2,12 +2,16 @@
 //! against RK4's stability region. Everything that can be wrong with the input is found here,
 //! before any output is created.
 
-use crate::analysis::{self, one_sided_eigenvalues, rest_state};
+pub mod assemble;
+pub mod plausibility;
+pub mod warnings;
+
+use crate::analysis::{self, one_sided_eigenvalues, Linearisation};
 use crate::error::{Error, Result};
 use crate::integrate::dopri5::{self, GridFeed, Stream};
 use crate::integrate::{self, rk4, Both, Grid, GridObserver, Method, Observer, OutputGrid, Stats};
-use crate::metrics::{ComfortAccumulator, Reference, Summary, SummaryBuilder};
-use crate::model::{Model, State, DOF};
+use crate::metrics::{ComfortAccumulator, Summary, SummaryBuilder};
+use crate::model::{rest_state, Model, Reference, State, DOF};
 use crate::output::{AtomicFile, HistoryWriter, Layout, PendingHistory};
 use crate::scenario::{Initial, Scenario};
 
@@ -90,7 +94,7 @@ fn kinks_named(scenario: &Scenario) -> (&'static str, &'static str) {
 impl Simulation {
     /// Assemble and check. Errors are input errors ([`Error::is_input`]).
     pub fn prepare(scenario: Scenario) -> Result<Simulation> {
-        let model = scenario.model()?;
+        let model = assemble::model_of(&scenario)?;
         let mut equilibrium =
             analysis::static_equilibrium(&model).map_err(|message| Error::NoEquilibrium {
                 file: scenario.source.clone(),
@@ -106,7 +110,7 @@ impl Simulation {
         }
         // A state no vehicle could rest in (a tyre on its rim, a wheel in the air, a body
         // tipped over) is bad input, most likely a unit.
-        analysis::plausibility::check_rest(&model, &equilibrium, &scenario.source)?;
+        plausibility::check_rest(&model, &equilibrium, &scenario.source)?;
         let initial_q = match &scenario.run.initial {
             Initial::Static => equilibrium,
             Initial::Zero => [0.0; DOF],
@@ -118,8 +122,8 @@ impl Simulation {
             file: scenario.source.clone(),
             message,
         };
-        let lin = analysis::Linearisation::at(&model, &equilibrium).map_err(linearisation)?;
-        if let Some(message) = analysis::linear::instability(&lin) {
+        let lin = Linearisation::at(&model, &equilibrium).map_err(linearisation)?;
+        if let Some(message) = analysis::stability::instability(&lin) {
             return Err(linearisation(message));
         }
         if scenario.run.integrator == Method::Dopri5 {
@@ -175,6 +179,16 @@ impl Simulation {
     /// equilibrium.
     pub fn reference(&self) -> Reference {
         Reference::at_rest(&self.model, &self.equilibrium)
+    }
+
+    /// The model linearised at its static equilibrium, road at `t = 0`
+    /// ([`Linearisation::at`]); its errors are [`Error::Linearisation`] naming the scenario file
+    /// (input errors).
+    pub fn linearisation(&self) -> Result<Linearisation> {
+        Linearisation::at(&self.model, &self.equilibrium).map_err(|message| Error::Linearisation {
+            file: self.scenario.source.clone(),
+            message,
+        })
     }
 
     /// The history's output grid: every `output_step` over the run.
@@ -315,7 +329,7 @@ impl Simulation {
         if let Some((g, h)) = history {
             feeds.push(GridFeed::new(g, h));
         }
-        let mut extremes = analysis::warnings::Extremes::default();
+        let mut extremes = warnings::Extremes::default();
         let (last, stats) = self.integrate(
             &mut Both {
                 first: &mut summary,
@@ -333,9 +347,8 @@ impl Simulation {
         s.steps = stats.steps;
         s.integrator = stats;
         s.comfort = comfort.map(|c| c.finish());
-        s.warnings = analysis::warnings::before_run(self);
-        s.warnings
-            .extend(analysis::warnings::after_run(self, &extremes));
+        s.warnings = warnings::before_run(self);
+        s.warnings.extend(warnings::after_run(self, &extremes));
         Ok((s, last))
     }
 
@@ -468,7 +481,7 @@ mod tests {
             let s = Scenario::from_toml(&toml(rate, step), Path::new("s.toml"), Path::new("."))
                 .unwrap();
             let sim = Simulation::prepare(s).unwrap();
-            let mut w = crate::analysis::warnings::before_run(&sim);
+            let mut w = crate::sim::warnings::before_run(&sim);
             w.retain(|w| w.element.as_deref().is_some_and(|e| e.contains("stop")));
             w
         };
@@ -486,7 +499,7 @@ mod tests {
         assert_eq!(w[0].value, Some(2e-4));
         assert!(w
             .iter()
-            .all(|w| w.kind == crate::analysis::warnings::WarningKind::UnstableWhenEngaged));
+            .all(|w| w.kind == crate::metrics::WarningKind::UnstableWhenEngaged));
         // Within the limit the stop's mode (omega above, undamped) has 2 pi / (omega h) steps
         // per period: 3.44 at 1e-4 s, too few (coarse_when_engaged); 10 at 3.44e-5 s.
         let w = warnings("1e10", "1e-4");
@@ -498,10 +511,7 @@ mod tests {
         );
         assert_eq!(
             (w[0].kind, w[0].limit),
-            (
-                crate::analysis::warnings::WarningKind::CoarseWhenEngaged,
-                Some(10.0)
-            )
+            (crate::metrics::WarningKind::CoarseWhenEngaged, Some(10.0))
         );
         assert!(warnings("1e10", "2.5e-5").is_empty());
         // With the preset's elastomer stops (3.2e6 N/m at their stiffest) nothing is said.

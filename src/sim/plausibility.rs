@@ -4,13 +4,13 @@
 //! ([`implausible`], kind [`WarningKind::Implausible`]). The limits are one table of constants
 //! here; docs/scenarios.md gives them with their reasons.
 
-use super::modes::{modes, Mode};
-use super::warnings::{Warning, WarningKind, WHEELS};
-use super::Linearisation;
+use super::Simulation;
+use crate::analysis::modes::{modes, Mode};
+use crate::analysis::Linearisation;
 use crate::curve::Element;
 use crate::error::{Error, Result};
+use crate::metrics::warning::{axle, wheel, Warning, WarningKind};
 use crate::model::{Model, DOF};
-use crate::sim::Simulation;
 use std::path::Path;
 
 /// Largest static pitch or roll, rad (11.5 degrees): the small-angle kinematics of paper
@@ -35,20 +35,6 @@ pub const BODY_DAMPING_RATIO: (f64, f64) = (0.05, 1.5);
 /// Fewest history rows before a warning: fewer than 100 samples of a run cannot show its
 /// motion (nor a figure of it).
 pub const MIN_HISTORY_ROWS: u64 = 100;
-
-/// "front" or "rear", the axle of corner `i`.
-fn axle(i: usize) -> &'static str {
-    if i.is_multiple_of(2) {
-        "front"
-    } else {
-        "rear"
-    }
-}
-
-/// "wheel 1 (front left)".
-fn wheel(i: usize) -> String {
-    format!("wheel {} ({})", i + 1, WHEELS[i])
-}
 
 fn invalid(file: &Path, key: String, message: String) -> Error {
     Error::Invalid {
@@ -108,7 +94,7 @@ fn softest_spring(model: &Model, deflection: &[f64; 4]) -> (String, String) {
 /// where nothing carries any), pitch and roll within [`MAX_STATIC_ANGLE`]. The error names the
 /// key most likely at fault and its unit; `file` is the scenario's.
 pub fn check_rest(model: &Model, q: &[f64; DOF], file: &Path) -> Result<()> {
-    let rec = model.record(0.0, &super::rest_state(q));
+    let rec = model.record(0.0, &crate::model::rest_state(q));
     let v = model.vehicle();
     // Tyres compressed onto their rims: the worst one.
     let compression: [f64; 4] = rec.tire_defl.map(|d| -d);

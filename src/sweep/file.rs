@@ -10,10 +10,11 @@
 //! ]}
 //! ```
 
+use super::case::CaseResult;
 use super::plan::{case_count, Axis, Shard};
-use super::run::CaseResult;
 use crate::error::{Error, Result};
 use crate::metrics::{Value, DOF_METRICS, SWEEP_DOF_METRICS};
+use crate::numtext::Shortest;
 use crate::output::{AtomicFile, Finished};
 use serde::{Deserialize, Serialize};
 use std::io::Write;
@@ -89,7 +90,7 @@ pub fn corner_columns(base: &crate::Scenario) -> Vec<String> {
 pub struct CsvTable {
     w: csv::Writer<Vec<u8>>,
     corner_columns: Vec<String>,
-    fmt: zmij::Buffer,
+    fmt: Shortest,
 }
 
 impl CsvTable {
@@ -101,7 +102,7 @@ impl CsvTable {
         CsvTable {
             w,
             corner_columns: corner_columns.to_vec(),
-            fmt: zmij::Buffer::new(),
+            fmt: Shortest::new(),
         }
     }
 
@@ -122,7 +123,7 @@ fn write_csv_row<W: Write>(
     w: &mut csv::Writer<W>,
     r: &CaseResult,
     corner_columns: &[String],
-    fmt: &mut zmij::Buffer,
+    fmt: &mut Shortest,
 ) -> csv::Result<()> {
     w.write_field(r.case.to_string())?;
     for v in &r.values {
@@ -366,7 +367,7 @@ impl SweepHeader {
 /// [`SweepWriter::finish`].
 pub struct SweepWriter {
     corner_columns: Vec<String>,
-    csv: Option<(csv::Writer<AtomicFile>, PathBuf, zmij::Buffer)>,
+    csv: Option<(csv::Writer<AtomicFile>, PathBuf, Shortest)>,
     json: AtomicFile,
     first: bool,
 }
@@ -413,7 +414,7 @@ impl SweepWriter {
                 let mut w = csv::Writer::from_writer(AtomicFile::create(csv_path)?);
                 w.write_record(csv_header(&header.axes, &header.corner_columns))
                     .map_err(|e| csv_err(csv_path, e))?;
-                (Some((w, csv_path.clone(), zmij::Buffer::new())), json_path)
+                (Some((w, csv_path.clone(), Shortest::new())), json_path)
             }
             [json_path] => (None, json_path),
             _ => unreachable!("SweepWriter::paths gives one or two files"),
@@ -665,7 +666,7 @@ pub(crate) fn write_interrupted_file(dir: &Path) -> Vec<CaseResult> {
         .map(|i| CaseResult {
             case: i,
             values: vec![values[i]],
-            status: super::run::CaseStatus::Failed,
+            status: super::case::CaseStatus::Failed,
             message: format!("case {i}"),
             warnings: Vec::new(),
             dofs: None,

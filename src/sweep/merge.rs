@@ -1,8 +1,8 @@
 //! Merging shard files back into one whole sweep.
 
+use super::case::CaseStatus;
 use super::file::{CaseReader, SweepHeader, SweepWriter};
 use super::plan::Shard;
-use super::run::CaseStatus;
 use super::tally::WarningTally;
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};

@@ -15,12 +15,14 @@
 //! - the cases' warnings counted per kind ([`WarningTally`]) and their `sweep.csv` column
 //!   ([`kinds_column`]).
 
+mod case;
 mod file;
 mod merge;
 mod plan;
 mod run;
 mod tally;
 
+pub use case::{CaseResult, CaseStatus};
 pub use file::{
     corner_columns, csv_header, shard_file_name, shard_file_pattern, shard_of_file_name,
     CaseReader, Completion, CsvTable, InputFile, SweepFile, SweepHeader, SweepWriter, CSV_NAME,
@@ -31,5 +33,5 @@ pub use plan::{
     case, case_count, parse_range, parse_values, Axis, AxisKind, Case, Param, RangeError, Shard,
     MAX_CASES, MAX_EXACT_INTEGER,
 };
-pub use run::{CaseResult, CaseStatus, Outcome, Previous, Sweep, MAX_JOBS};
+pub use run::{Outcome, Previous, Sweep, MAX_JOBS};
 pub use tally::{kinds_column, FirstCase, KindCount, WarningTally};

@@ -1,64 +1,20 @@
 //! Running a sweep: each case prepared and run exactly as `vdyn run` would, in parallel, with the
 //! results delivered in case order.
 
+use super::case::{CaseResult, CaseStatus};
 use super::file::CaseReader;
 use super::plan::{case, case_count, Axis, Case, Param, Shard};
-use crate::analysis::warnings::Warning;
 use crate::error::{Error, Result};
-use crate::metrics::{DofStats, Flat, Summary};
+use crate::metrics::Summary;
 use crate::scenario::{Scenario, ScenarioSource};
 use crate::sim::Simulation;
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// The most worker threads a sweep takes (`--jobs`): far more than cores on any machine that
 /// runs it, and few enough to start in a moment.
 pub const MAX_JOBS: usize = 1024;
-
-/// The outcome of one case.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CaseResult {
-    /// Case index.
-    pub case: usize,
-    /// Axis values, in axis order.
-    pub values: Vec<f64>,
-    /// `ok` or `failed`.
-    pub status: CaseStatus,
-    /// Why it failed; empty when ok.
-    pub message: String,
-    /// The case's warnings, as in its `summary.json` (empty when failed; files written before
-    /// they were recorded have none).
-    #[serde(default)]
-    pub warnings: Vec<Warning>,
-    /// Per-DOF statistics (absent when failed).
-    pub dofs: Option<[DofStats; crate::model::DOF]>,
-    /// Road holding and travel of every wheel, named as the sweep's `corner_columns`
-    /// (absent when failed).
-    #[serde(default)]
-    pub corners: Option<Flat>,
-}
-
-/// Status of a case.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum CaseStatus {
-    /// Ran to the end.
-    Ok,
-    /// Bad parameters for this case, or diverged.
-    Failed,
-}
-
-impl CaseStatus {
-    /// `ok` or `failed`, as in `sweep.csv` and `sweep.json`.
-    pub fn name(self) -> &'static str {
-        match self {
-            CaseStatus::Ok => "ok",
-            CaseStatus::Failed => "failed",
-        }
-    }
-}
 
 /// Everything a sweep needs.
 #[derive(Debug, Clone)]

@@ -1,8 +1,8 @@
 //! The warnings of a sweep's cases counted per kind, for the lines a sweep ends with and for
 //! `--deny-warnings`: memory does not grow with the number of cases (one entry per kind).
 
-use super::run::CaseResult;
-use crate::analysis::warnings::{Warning, WarningKind};
+use super::case::CaseResult;
+use crate::metrics::{Warning, WarningKind};
 
 /// The first case that has a kind of warning: its index, its axis values and its first warning
 /// of that kind.
