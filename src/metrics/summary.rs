@@ -146,7 +146,8 @@ pub struct Summary {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub comfort: Option<super::comfort::Comfort>,
     /// Inputs that ran but whose results may not mean what they seem, each a kind, a sentence
-    /// and its fields (see [`crate::metrics::warning`]; found by [`crate::sim::warnings`]); empty when there are none.
+    /// and its fields (see [`super::warning`]; found by the simulation's checks before and
+    /// after the run); empty when there are none.
     pub warnings: Vec<super::warning::Warning>,
 }
 

@@ -1,6 +1,7 @@
 //! What a warning is: a stable [`WarningKind`], one sentence, and the fields its kind has
 //! (wheel, element, value, limit). A run's [`crate::metrics::Summary`] lists them; the checks
-//! that find them run with the simulation (`crate::sim::warnings`).
+//! that find them run with the simulation (its `warnings` module), which this layer does
+//! not import.
 
 use serde::{Deserialize, Serialize};
 
