@@ -12,11 +12,11 @@
 //! The values are those `vdyn run` and `vdyn sweep` write: the same computation, and the files
 //! hold the shortest text that reads back to each `f64`.
 
-use crate::analysis::warnings::Warning;
 use crate::error::Result;
 use crate::integrate::{GridObserver, Sample};
 use crate::interrupt::CancelToken;
 use crate::metrics::Summary;
+use crate::metrics::Warning;
 use crate::output::{finished, AtomicFile, HistoryFormat, HistoryWriter, Layout, OutputSet};
 use crate::scenario::Scenario;
 use crate::sim::Simulation;
@@ -141,7 +141,10 @@ fn run_here(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput> {
     };
     Ok(RunOutput {
         warnings: summary.warnings.clone(),
-        road_csv: crate::roadgen::road_csv(&sim.scenario),
+        road_csv: crate::roadgen::road_csv(
+            sim.scenario.road_generator.as_ref(),
+            &sim.scenario.road,
+        ),
         summary,
         history,
     })
@@ -155,7 +158,10 @@ pub fn run_into(sim: &Simulation, dir: &Path, set: &mut OutputSet) -> Result<Run
     let (summary, history) = sim.run_to_history(dir)?;
     let out = RunOutput {
         warnings: summary.warnings.clone(),
-        road_csv: crate::roadgen::road_csv(&sim.scenario),
+        road_csv: crate::roadgen::road_csv(
+            sim.scenario.road_generator.as_ref(),
+            &sim.scenario.road,
+        ),
         summary,
         history: None,
     };
@@ -331,31 +337,11 @@ fn sweep_here(
 use crate::analysis::frf::{FrfInput, NOUT};
 use crate::analysis::modes::ModesReport;
 use crate::analysis::spectral::Spectral;
-use crate::analysis::Linearisation;
 use crate::comfort::{Axis, AxisMetrics, BasicMethodNote, CsvSignal, PointMetrics, Resampling};
 use crate::model::{DOF, DOF_NAMES};
 use crate::roadgen::{psd::Psd, RoadReport, Tracks};
 use nalgebra::Complex;
 use serde::Serialize;
-
-/// Wheel names in the paper's order (front left, rear left, front right, rear right).
-pub const WHEEL_NAMES: [&str; 4] = ["front left", "rear left", "front right", "rear right"];
-
-/// The model of `sim` linearised at its static equilibrium, for every analysis that needs it.
-fn linearised(sim: &Simulation) -> Result<Linearisation> {
-    Linearisation::at_equilibrium(sim)
-}
-
-/// The stops of `sim` engaged with the vehicle at rest (a subset of the warnings before a run),
-/// which a linearisation includes as they are at rest.
-fn stops_at_rest(sim: &Simulation) -> Vec<Warning> {
-    crate::analysis::warnings::stops_engaged_at_rest(sim)
-}
-
-/// The warnings `sim` gives before it runs (stops engaged at rest, road reach, plausibility).
-fn warnings_before_run(sim: &Simulation) -> Vec<Warning> {
-    crate::analysis::warnings::before_run(sim)
-}
 
 /// `value` as the pretty JSON text a command writes (a final newline); `file` names it in the
 /// error, which values of plain numbers and strings never give.
@@ -439,7 +425,7 @@ pub fn check(scenario: &Scenario) -> Result<CheckOutput> {
         .map(|i| {
             let deflection = reference.static_deflection[i];
             WheelAtRest {
-                wheel: WHEEL_NAMES[i],
+                wheel: crate::metrics::warning::WHEELS[i],
                 load_n: reference.static_load[i],
                 deflection_m: deflection,
                 to_bump_m: reference.bump_at[i].map(|at| deflection - at),
@@ -461,7 +447,7 @@ pub fn check(scenario: &Scenario) -> Result<CheckOutput> {
             step_limit_s: st.step_limit,
             step_percent_of_limit: 100.0 * s.run.step / st.step_limit,
         }),
-        warnings: warnings_before_run(&sim),
+        warnings: crate::sim::warnings::before_run(&sim),
     };
     Ok(CheckOutput {
         json: json_text(&report, "check.json")?,
@@ -487,13 +473,13 @@ pub struct ModesOutput {
 /// its static equilibrium, as `vdyn modes` computes them.
 pub fn modes(scenario: &Scenario) -> Result<ModesOutput> {
     let sim = Simulation::prepare(scenario.clone())?;
-    let lin = linearised(&sim)?;
+    let lin = sim.linearisation()?;
     let report = ModesReport::new(&sim.scenario.name, &lin);
     Ok(ModesOutput {
         json: json_text(&report, "modes.json")?,
         report,
         suspension: sim.scenario.suspension.model.to_string(),
-        stops_at_rest: stops_at_rest(&sim),
+        stops_at_rest: crate::sim::warnings::stops_engaged_at_rest(&sim),
     })
 }
 
@@ -603,7 +589,7 @@ pub fn frf(scenario: &Scenario, options: &FrfOptions) -> Result<FrfOutput> {
     };
     let input = frf_input(&o.input, delay)?;
     let f_hz = frf::log_frequencies(o.fmin, o.fmax, o.points);
-    let lin = linearised(&sim)?;
+    let lin = sim.linearisation()?;
     let response = frf::response(&sim.model, &lin, input, sim.scenario.comfort_point, &f_hz);
     // A value that is not finite is written nowhere: the bound above keeps the solve in range,
     // and this is the rule for every output.
@@ -635,7 +621,7 @@ pub fn frf(scenario: &Scenario, options: &FrfOptions) -> Result<FrfOutput> {
         described,
         f_hz,
         response,
-        stops_at_rest: stops_at_rest(&sim),
+        stops_at_rest: crate::sim::warnings::stops_engaged_at_rest(&sim),
     })
 }
 
@@ -710,7 +696,7 @@ fn spectral_notes(sim: &Simulation) -> Vec<String> {
                 .to_string(),
         );
     }
-    for w in stops_at_rest(sim) {
+    for w in crate::sim::warnings::stops_engaged_at_rest(sim) {
         out.push(format!(
             "{w}; the linearisation includes the stop as it is at rest"
         ));
@@ -726,7 +712,7 @@ pub fn spectral(scenario: &Scenario, options: &SpectralOptions) -> Result<Spectr
     options.check()?;
     let sim = Simulation::prepare(scenario.clone())?;
     let started = std::time::Instant::now();
-    let s = spectral::spectral(&sim, options.points)?;
+    let s = spectral::spectral(&sim.scenario, &sim.model, &sim.equilibrium, options.points)?;
     let elapsed = started.elapsed();
     let json = spectral::to_json(&sim.scenario.name, &s).map_err(|error| crate::Error::Json {
         path: "spectral.json".into(),
@@ -768,12 +754,23 @@ pub struct RoadOutput {
 /// computes it. A road with no spectrum (flat, a single obstacle, a pattern) is not classified.
 pub fn road(scenario: &Scenario) -> Result<RoadOutput> {
     use crate::roadgen;
-    let tracks = roadgen::driven_tracks(scenario)?;
-    let (mut report, psds) =
-        roadgen::analyse(&scenario.name, &tracks, roadgen::fit_band_of(scenario));
+    let tracks = roadgen::driven_tracks(
+        &scenario.road,
+        scenario.run.speed() * scenario.run.duration,
+        &scenario.source,
+    )?;
+    let (mut report, psds) = roadgen::analyse(
+        &scenario.name,
+        &tracks,
+        roadgen::fit_band_of(scenario.road_generator.as_ref()),
+    );
     // A road with no spectrum is not classified (a flat track would read class A, a hole
     // class D).
-    if let Some(reason) = roadgen::not_random(scenario, report.length_m) {
+    if let Some(reason) = roadgen::not_random(
+        scenario.road_generator.as_ref(),
+        &scenario.road,
+        report.length_m,
+    ) {
         report.fit_band = None;
         for t in [&mut report.left, &mut report.right] {
             t.gd_n0_m3 = None;

@@ -4,7 +4,7 @@ use crate::cli::CheckArgs;
 use anyhow::Result;
 use std::process::ExitCode;
 use vdyn::curve::Element;
-use vdyn::output::text::num;
+use vdyn::numtext::num;
 
 fn element(e: &Element, unit: &str) -> String {
     match e {

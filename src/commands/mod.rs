@@ -170,7 +170,7 @@ pub fn load_scenario(path: &std::path::Path, sets: &[(String, f64)]) -> anyhow::
 }
 
 /// Wheel names in the paper's order, for terminal text.
-pub const WHEELS: [&str; 4] = vdyn::api::WHEEL_NAMES;
+pub const WHEELS: [&str; 4] = vdyn::metrics::warning::WHEELS;
 
 /// One line per kind of warning among a sweep's cases, on stderr: how many cases have it, and
 /// the first of them with its axis values and warning, e.g. `warning: feature_not_reached in 2
