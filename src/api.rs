@@ -11,6 +11,10 @@
 //!
 //! The values are those `vdyn run` and `vdyn sweep` write: the same computation, and the files
 //! hold the shortest text that reads back to each `f64`.
+//!
+//! Each call stops at SIGINT/SIGTERM (with [`crate::interrupt::install`]) or when a token it
+//! runs under is cancelled, with [`crate::Error::Interrupted`]: [`RunOptions::cancel`] and
+//! [`SweepOptions::cancel`] for runs and sweeps, [`CancelToken::run`] around any call.
 
 use crate::error::Result;
 use crate::integrate::{GridObserver, Sample};
@@ -31,6 +35,7 @@ pub struct RunOptions {
     pub history: bool,
     /// Stop the run when this token is cancelled ([`CancelToken::cancel`], from another
     /// thread): it ends with [`crate::Error::Interrupted`]. Other calls of the process run on.
+    /// A token the caller already runs under ([`CancelToken::run`]) holds as well.
     pub cancel: Option<CancelToken>,
 }
 
@@ -705,8 +710,8 @@ fn spectral_notes(sim: &Simulation) -> Vec<String> {
 }
 
 /// The r.m.s. responses of `scenario` to its ISO 8608 random road by the spectral method, as
-/// `vdyn spectral` computes them. A signal or [`crate::interrupt::request`] stops it with
-/// [`crate::Error::Interrupted`].
+/// `vdyn spectral` computes them. A signal, or cancelling the token it runs under
+/// ([`CancelToken::run`]), stops it with [`crate::Error::Interrupted`].
 pub fn spectral(scenario: &Scenario, options: &SpectralOptions) -> Result<SpectralOutput> {
     use crate::analysis::spectral;
     options.check()?;

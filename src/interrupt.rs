@@ -69,7 +69,8 @@ impl CancelToken {
         self.cancel_as(libc::SIGINT);
     }
 
-    /// Stop the calls under this token, the error naming `signal`.
+    /// Stop the calls under this token, the error naming `signal` (a number below 1 is
+    /// taken as 1: the token's state 0 means "not cancelled").
     pub fn cancel_as(&self, signal: i32) {
         self.0.store(signal.max(1) as usize, Ordering::Relaxed);
     }
@@ -87,58 +88,82 @@ impl CancelToken {
         }
     }
 
-    /// Run `work` on this thread under this token: [`check`] within it fails once the token is
-    /// cancelled. Nested calls run under the innermost token (and the signals).
+    /// Run `work` on this thread under this token: every [`check`] within it, and within the
+    /// threads a sweep starts for it, fails once the token is cancelled. Tokens nest: work
+    /// under an inner token stops when either token is cancelled.
     pub fn run<R>(&self, work: impl FnOnce() -> R) -> R {
         within(Some(self), work)
     }
 }
 
 thread_local! {
-    /// The token of the call running on this thread.
-    static CURRENT: std::cell::RefCell<Option<CancelToken>> = const { std::cell::RefCell::new(None) };
+    /// The tokens of the calls running on this thread, outermost first.
+    static CURRENT: std::cell::RefCell<Vec<CancelToken>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// The token of the call running on this thread, to hand to the threads it starts.
-pub fn current() -> Option<CancelToken> {
-    CURRENT.with(|c| c.borrow().clone())
+/// The tokens the work on this thread runs under, to hand to the threads it starts
+/// ([`Within::set`]).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Tokens(Vec<CancelToken>);
+
+/// The tokens of the call running on this thread.
+pub(crate) fn current() -> Tokens {
+    Tokens(CURRENT.with(|c| c.borrow().clone()))
 }
 
-/// Run `work` under `token` (none: under no token), restoring this thread's previous token
-/// afterwards, whether `work` returns or unwinds.
-pub fn within<R>(token: Option<&CancelToken>, work: impl FnOnce() -> R) -> R {
-    let _within = Within::new(token);
+/// Run `work` under `token` as well as the tokens already in force on this thread (none: under
+/// those only), restoring the thread's tokens afterwards, whether `work` returns or unwinds.
+pub(crate) fn within<R>(token: Option<&CancelToken>, work: impl FnOnce() -> R) -> R {
+    let _within = Within::add(token);
     work()
 }
 
-/// While it lives, this thread runs under a token ([`within`] as a guard, for code with early
-/// returns); dropping it restores the thread's previous token.
-#[must_use = "the token holds only while the guard lives"]
-pub struct Within(Option<CancelToken>);
+/// While it lives, this thread's tokens are changed; dropping it restores them. Crate-private:
+/// guards must be dropped in the reverse order of their making, which scoped use ensures.
+#[must_use = "the tokens hold only while the guard lives"]
+pub(crate) struct Within(Vec<CancelToken>);
 
 impl Within {
-    /// Run under `token` (none: under no token) from now until the guard is dropped.
-    pub fn new(token: Option<&CancelToken>) -> Self {
-        Within(CURRENT.with(|c| c.replace(token.cloned())))
+    fn replace(tokens: Vec<CancelToken>) -> Self {
+        Within(CURRENT.with(|c| c.replace(tokens)))
+    }
+
+    /// `token` too, besides the tokens in force (`None`: no change).
+    pub(crate) fn add(token: Option<&CancelToken>) -> Self {
+        let mut tokens = CURRENT.with(|c| c.borrow().clone());
+        tokens.extend(token.cloned());
+        Self::replace(tokens)
+    }
+
+    /// Exactly `tokens` (a sweep's worker thread, taking its caller's).
+    pub(crate) fn set(tokens: &Tokens) -> Self {
+        Self::replace(tokens.0.clone())
+    }
+
+    /// No token: for a thread that waits for workers and meanwhile may run other work of its
+    /// own thread pool (a rayon worker calling a sweep), which is not under this call's tokens.
+    pub(crate) fn clear() -> Self {
+        Self::replace(Vec::new())
     }
 }
 
 impl Drop for Within {
     fn drop(&mut self) {
-        let previous = self.0.take();
+        let previous = std::mem::take(&mut self.0);
         CURRENT.with(|c| *c.borrow_mut() = previous);
     }
 }
 
-/// The signal received, or the signal the current call's token was cancelled as, if any.
+/// The signal received, or the signal a token in force on this thread was cancelled as, if any.
 pub fn received() -> Option<i32> {
     match flag().load(Ordering::Relaxed) {
-        0 => CURRENT.with(|c| c.borrow().as_ref().and_then(CancelToken::cancelled)),
+        0 => CURRENT.with(|c| c.borrow().iter().find_map(CancelToken::cancelled)),
         s => Some(s as i32),
     }
 }
 
-/// [`Error::Interrupted`] once a signal has arrived or the current call's token is cancelled.
+/// [`Error::Interrupted`] once a signal has arrived or a token in force on this thread is
+/// cancelled.
 #[inline]
 pub fn check() -> Result<()> {
     match received() {

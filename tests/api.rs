@@ -229,3 +229,61 @@ fn a_cancel_token_stops_its_own_call_and_no_other() {
     token.reset();
     assert_eq!(vdyn::run(&sc, &cancelled).unwrap().summary, undisturbed);
 }
+
+/// A token the caller runs under ([`vdyn::CancelToken::run`]) stops the calls inside it, also
+/// those with a token of their own (tokens nest), and does not leak into the other jobs of a
+/// rayon pool whose worker waits for a sweep under it.
+#[test]
+fn a_cancel_token_holds_for_the_calls_it_wraps_and_only_for_them() {
+    let sc = Scenario::from_file(&shipped("hole_loaded.toml")).unwrap();
+    let quiet = RunOptions {
+        history: false,
+        ..Default::default()
+    };
+    let outer = vdyn::CancelToken::new();
+    outer.cancel();
+    let inner = RunOptions {
+        history: false,
+        cancel: Some(vdyn::CancelToken::new()),
+    };
+    for options in [&quiet, &inner] {
+        assert!(matches!(
+            outer.run(|| vdyn::run(&sc, options)),
+            Err(vdyn::Error::Interrupted { .. })
+        ));
+    }
+    let plan = stiffness_sweep(4);
+    let sweep_options = SweepOptions {
+        jobs: 2,
+        keep_cases: false,
+        cancel: None,
+    };
+    assert!(matches!(
+        outer.run(|| vdyn::sweep(&plan, &sweep_options)),
+        Err(vdyn::Error::Interrupted { .. })
+    ));
+    let undisturbed = vdyn::run(&sc, &quiet).unwrap().summary;
+    // One worker: while the sweep's caller waits for the sweep's own pool, it runs the other
+    // half of the join, which is no part of the sweep and must not stop with it.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let token = vdyn::CancelToken::new();
+    let options = SweepOptions {
+        jobs: 2,
+        keep_cases: false,
+        cancel: Some(token.clone()),
+    };
+    let plan = stiffness_sweep(40);
+    let (_, beside) = pool.install(|| {
+        rayon::join(
+            || vdyn::sweep(&plan, &options),
+            || {
+                token.cancel();
+                vdyn::run(&sc, &quiet)
+            },
+        )
+    });
+    assert_eq!(beside.unwrap().summary, undisturbed);
+}

@@ -425,6 +425,17 @@ fn modes(py: Python<'_>, text: &str, file: &str, dir: &str, set: Option<&str>) -
     cancellable(py, || vdyn::modes(&scenario).map(|o| o.json), &|_| Ok(()))
 }
 
+/// A `points=` argument: a negative one is refused as the command refuses a count out of range
+/// (a Python int would otherwise raise `OverflowError`).
+fn points_arg(points: i64) -> PyResult<usize> {
+    usize::try_from(points).map_err(|_| {
+        ScenarioError::new_err(format!(
+            "--points {points}: expected 2 .. {}",
+            vdyn::api::MAX_ANALYSIS_POINTS
+        ))
+    })
+}
+
 /// The `frf.csv` text of `vdyn frf` for scenario `text` (see the Python `vdyn.frf`).
 #[pyfunction]
 #[pyo3(signature = (text, file, dir, set=None, fmin=0.1, fmax=50.0, points=400, input="road", no_delay=false))]
@@ -437,7 +448,7 @@ fn frf(
     set: Option<&str>,
     fmin: f64,
     fmax: f64,
-    points: usize,
+    points: i64,
     input: &str,
     no_delay: bool,
 ) -> PyResult<String> {
@@ -445,7 +456,7 @@ fn frf(
     let options = vdyn::FrfOptions {
         fmin,
         fmax,
-        points,
+        points: points_arg(points)?,
         input: input.to_string(),
         no_delay,
     };
@@ -459,16 +470,18 @@ fn frf(
 /// `spectral.json` and `spectral_psd.csv` of `vdyn spectral` for scenario `text` (see the
 /// Python `vdyn.spectral`).
 #[pyfunction]
-#[pyo3(signature = (text, file, dir, set=None, points=vdyn::analysis::spectral::DEFAULT_POINTS))]
+#[pyo3(signature = (text, file, dir, set=None, points=vdyn::analysis::spectral::DEFAULT_POINTS as i64))]
 fn spectral(
     py: Python<'_>,
     text: &str,
     file: &str,
     dir: &str,
     set: Option<&str>,
-    points: usize,
+    points: i64,
 ) -> PyResult<(String, String)> {
-    let options = vdyn::SpectralOptions { points };
+    let options = vdyn::SpectralOptions {
+        points: points_arg(points)?,
+    };
     options.check().map_err(py_err)?;
     let scenario = scenario_of(text, file, dir, set)?;
     cancellable(

@@ -194,6 +194,13 @@ def test_bad_options_raise_scenario_error_with_the_commands_message(command, fla
     assert str(e.value) and str(e.value) in done.stderr, (str(e.value), done.stderr)
 
 
+@pytest.mark.parametrize("command", ["frf", "spectral"])
+def test_a_negative_point_count_is_a_scenario_error(command):
+    # A Python int that no count can be: refused like a count out of range, not OverflowError.
+    with pytest.raises(vdyn.ScenarioError, match="--points -1: expected 2"):
+        getattr(vdyn, command)(HOLE, points=-1)
+
+
 def test_a_road_that_is_not_random_is_refused_by_spectral_as_by_the_command(tmp_path):
     done = cli("spectral", HOLE, "-o", tmp_path)
     assert done.returncode == 2

@@ -181,7 +181,8 @@ impl Sweep {
             .build()
             .map_err(|error| Error::ThreadPool { threads, error })?;
         let mut out = Outcome::default();
-        let token = crate::interrupt::current();
+        // The caller's cancel tokens, for the worker threads.
+        let tokens = crate::interrupt::current();
         // Set when a case fails to write: the cases not yet started are not started.
         let stop = std::sync::atomic::AtomicBool::new(false);
         // Blocks are large enough to keep every thread busy and small enough that their
@@ -221,13 +222,15 @@ impl Sweep {
                 continue;
             }
             // `Ok(None)`: not started, because another case stopped the sweep.
+            // The calling thread waits under no token: if it is a worker of another pool it
+            // runs that pool's jobs meanwhile, which are not this sweep's.
+            let waiting = crate::interrupt::Within::clear();
             let results: Vec<Result<Option<CaseResult>>> = pool.install(|| {
                 block
                     .par_iter()
                     .zip(earlier.into_par_iter())
                     .map(|(&i, earlier)| {
-                        // The caller's cancel token holds on the worker threads too.
-                        let _token = crate::interrupt::Within::new(token.as_ref());
+                        let _tokens = crate::interrupt::Within::set(&tokens);
                         let r = match earlier {
                             Some(r) => r,
                             None => {
@@ -247,6 +250,7 @@ impl Sweep {
                     })
                     .collect()
             });
+            drop(waiting);
             let mut first_error = None;
             for (&i, r) in block.iter().zip(results) {
                 match r {
