@@ -96,6 +96,17 @@ pub enum Command {
         writes out/iso8608_class_c_loaded/{spectral.json,spectral_psd.csv,spectral_psd.*}"
     )]
     Spectral(SpectralArgs),
+    /// Welch power spectral densities of columns of a history (history.csv or history.npy) or
+    /// of any CSV file with a uniform time column: psd.csv (one-sided, Hann window, 50 %
+    /// overlap, mean removed per segment, in (unit)^2/Hz) and psd.json (rate, segment,
+    /// resolution); the road columns z1..z4 also in m^2/(cycles/m) at --speed-kmh.
+    #[command(
+        after_help = "Examples:\n  vdyn run scenarios/iso8608_class_c_loaded.toml -o out\n  \
+        vdyn psd out/iso8608_class_c_loaded/history.csv --column z1 --column a_driver_z --speed-kmh 60 --plot\n  \
+        writes out/iso8608_class_c_loaded/{psd.csv,psd.json,psd.png,psd.svg}\n  \
+        vdyn psd recording.csv --time-column time --column acc_z --segment 2 -o acc_psd.csv"
+    )]
+    Psd(PsdArgs),
 }
 
 #[derive(Debug, Subcommand)]
@@ -482,4 +493,33 @@ pub struct SpectralArgs {
     pub plot: bool,
     #[command(flatten)]
     pub set: SetArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct PsdArgs {
+    /// A history (history.csv, history.npy) or a CSV file with a header line and a time column
+    /// (s, uniform steps; any rate).
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// A column to estimate; repeatable (one PSD each, in the order given).
+    #[arg(long = "column", value_name = "NAME", required = true, action = ArgAction::Append)]
+    pub columns: Vec<String>,
+    /// The time column, s.
+    #[arg(long, value_name = "NAME", default_value = vdyn::comfort::TIME_COLUMN)]
+    pub time_column: String,
+    /// Welch segment length, s (rounded to whole samples; the frequency resolution is
+    /// 1 / SECONDS); the file must hold at least one segment.
+    #[arg(long, value_name = "SECONDS", default_value_t = vdyn::spectrum::DEFAULT_SEGMENT_S)]
+    pub segment: f64,
+    /// The speed the history was run at, km/h: gives the road columns z1..z4 a spatial PSD in
+    /// m^2/(cycles/m) (for the ISO 8608 classes). A history's summary.json does not record it.
+    #[arg(long, value_name = "KMH")]
+    pub speed_kmh: Option<f64>,
+    /// Output CSV (default: psd.csv beside FILE); psd.json is written beside it with the same
+    /// stem, and the figure with --plot.
+    #[arg(short, long, value_name = "OUT")]
+    pub output: Option<PathBuf>,
+    /// Also draw the PSDs on log-log axes (PNG and SVG, the stem of the output).
+    #[arg(long)]
+    pub plot: bool,
 }

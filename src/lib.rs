@@ -53,6 +53,7 @@ pub mod output;
 pub mod roadgen;
 pub mod scenario;
 pub mod sim;
+pub mod spectrum;
 pub mod sweep;
 pub(crate) mod table;
 

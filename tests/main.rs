@@ -17,6 +17,7 @@ mod history;
 mod interrupts;
 mod output_sets;
 mod paper_model;
+mod psd;
 mod ride;
 mod roads;
 mod rough_edges;

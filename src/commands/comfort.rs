@@ -107,7 +107,7 @@ pub fn run(args: &ComfortArgs) -> Result<ExitCode> {
 
 /// Whether `a` and `b` name one file: the same canonical path (`a` need not exist yet; its
 /// directory is canonicalised then).
-fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
+pub(super) fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
     let canonical = |p: &std::path::Path| {
         p.canonicalize().ok().or_else(|| {
             let dir = match p.parent() {

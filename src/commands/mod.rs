@@ -6,6 +6,7 @@ mod frf;
 mod merge;
 mod modes;
 mod plot;
+mod psd;
 mod road;
 mod run;
 mod spectral;
@@ -52,6 +53,7 @@ pub fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Plot(cmd) => plot::run(&cmd),
         Command::Road(args) => road::run(&args),
         Command::Spectral(args) => spectral::run(&args),
+        Command::Psd(args) => psd::run(&args),
     };
     settle(result, vdyn::interrupt::received())
 }

@@ -11,6 +11,7 @@ pub mod columns;
 pub mod curves;
 pub mod history;
 pub mod plot;
+pub mod psd;
 pub mod run;
 pub mod seat;
 pub mod sweep;
