@@ -2,7 +2,7 @@
 //! a history (`history.csv`, `history.npy`) or of any CSV file with a uniform time column.
 //!
 //! Welch (IEEE Trans. Audio Electroacoust. 15(2), 1967): segments of `N` samples with 50 %
-//! overlap (a step of `N / 2`; the samples after the last whole segment are left out), each with
+//! overlap (a step of `N - floor(N / 2)`; the samples after the last whole segment are left out), each with
 //! its mean removed and the periodic Hann window `w_j = (1 - cos(2 pi j / N)) / 2`; one-sided
 //! `G(f_k) = 2 |X_k|^2 / (fs sum_j w_j^2)` (not doubled at 0 and, for even `N`, at the Nyquist
 //! frequency), averaged over the segments, at `f_k = k fs / N`, `k = 0..=N/2`: the frequency
@@ -98,12 +98,19 @@ impl Welch {
             .collect()
     }
 
+    /// Samples from the start of one segment to the next: `segment - segment / 2` (50 %
+    /// overlap; for an odd segment the overlap is the smaller half, as scipy's `noverlap =
+    /// nperseg // 2`).
+    pub fn step(&self) -> usize {
+        self.segment - self.segment / 2
+    }
+
     /// The number of half-overlapping segments in `samples` samples (0 when fewer than one).
     pub fn segments(&self, samples: usize) -> usize {
         if samples < self.segment {
             0
         } else {
-            1 + (samples - self.segment) / (self.segment / 2)
+            1 + (samples - self.segment) / self.step()
         }
     }
 
@@ -121,7 +128,7 @@ impl Welch {
             });
         }
         let (seg, bins) = (self.segment, self.bins());
-        let step = seg / 2;
+        let step = self.step();
         out.clear();
         out.resize(bins, 0.0);
         for s in 0..count {
