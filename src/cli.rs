@@ -103,7 +103,7 @@ pub enum Command {
     #[command(
         after_help = "Examples:\n  vdyn run scenarios/iso8608_class_c_loaded.toml -o out\n  \
         vdyn psd out/iso8608_class_c_loaded/history.csv --column z1 --column a_driver_z --speed-kmh 60 --plot\n  \
-        writes out/iso8608_class_c_loaded/{psd.csv,psd.json,psd.png,psd.svg}\n  \
+        writes out/iso8608_class_c_loaded/{psd.csv,psd.json,psd.*,psd_spatial.*}\n  \
         vdyn psd recording.csv --time-column time --column acc_z --segment 2 -o acc_psd.csv"
     )]
     Psd(PsdArgs),
