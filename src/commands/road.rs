@@ -67,7 +67,7 @@ pub fn run(args: &RoadArgs) -> Result<ExitCode> {
     println!("{}", line("left", &report.left, report));
     println!("{}", line("right", &report.right, report));
     if args.plot {
-        vdyn::roadgen::plot::road_figures(&scenario.name, &out.tracks, &out.psds, &dir)?;
+        vdyn::figures::road::road_figures(&scenario.name, &out.tracks, &out.psds, &dir)?;
     }
     Ok(ExitCode::SUCCESS)
 }

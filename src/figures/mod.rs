@@ -11,6 +11,8 @@ pub mod columns;
 pub mod curves;
 pub mod history;
 pub mod plot;
+pub mod psd;
+pub mod road;
 pub mod run;
 pub mod seat;
 pub mod sweep;

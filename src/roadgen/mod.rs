@@ -10,8 +10,6 @@
 
 pub mod iri;
 pub mod iso8608;
-#[cfg(feature = "figures")]
-pub mod plot;
 pub mod psd;
 
 pub use iso8608::{Class, Coherence, Iso8608, Level, Tracks};

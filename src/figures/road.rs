@@ -1,11 +1,11 @@
 //! Figures of a road: its two tracks against distance, and their Welch PSDs against the ISO 8608
 //! class boundaries on logarithmic axes.
 
-use super::iso8608::{Class, N0};
-use super::psd::Psd;
-use super::Tracks;
 use crate::error::Result;
 use crate::figures::plot::{draw, Figure, Panel, Series};
+use crate::roadgen::iso8608::{Class, N0};
+use crate::roadgen::psd::Psd;
+use crate::roadgen::Tracks;
 use std::path::{Path, PathBuf};
 
 /// Draw `road_profile.{png,svg}` and `road_psd.{png,svg}` of `tracks` and their PSDs
@@ -67,14 +67,15 @@ pub fn road_figures(
         let g_lo = all.iter().map(at_n0).fold(f64::INFINITY, f64::min);
         let g_hi = all.iter().map(at_n0).fold(0.0, f64::max);
         for c in 0..7u8 {
-            let Some(class) = Class::from_name(super::iso8608::CLASS_NAMES[c as usize]) else {
+            let Some(class) = Class::from_name(crate::roadgen::iso8608::CLASS_NAMES[c as usize])
+            else {
                 continue;
             };
             let bound = 2.0 * class.gd_n0();
             if bound < g_lo / 4.0 || bound > g_hi * 4.0 {
                 continue;
             }
-            let next = super::iso8608::CLASS_NAMES[c as usize + 1];
+            let next = crate::roadgen::iso8608::CLASS_NAMES[c as usize + 1];
             series.push(Series::line(
                 format!("{class}/{next} boundary"),
                 vec![
