@@ -248,7 +248,9 @@ def sweep(
     )
     pd = _pandas()
     if pd is not None:
-        return pd.read_csv(io.StringIO(csv))
+        # copy(): one block per dtype; read_csv's one block per column made every later
+        # `assign` on the table warn that the frame is fragmented.
+        return pd.read_csv(io.StringIO(csv)).copy()
     import csv as csv_module
 
     rows = list(csv_module.reader(io.StringIO(csv)))
