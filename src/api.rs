@@ -678,22 +678,34 @@ pub struct SpectralOutput {
     pub elapsed: std::time::Duration,
 }
 
-/// What the linear method leaves out of the scenario of `sim`.
-fn spectral_notes(sim: &Simulation) -> Vec<String> {
-    use crate::scenario::{Enveloping, SuspensionModel};
+/// What the linear method leaves out of the scenario of `sim`, solved as `s`.
+fn spectral_notes(sim: &Simulation, s: &Spectral) -> Vec<String> {
+    use crate::scenario::{Enveloping, SpectralLinearisation, SuspensionModel};
     let scenario = &sim.scenario;
+    let statistical = s.linearisation == SpectralLinearisation::Statistical;
     let mut out = Vec::new();
     if scenario.suspension.model == SuspensionModel::Nonlinear {
-        out.push(
-            "the suspension curves count with their slopes at the static equilibrium".to_string(),
-        );
+        out.push(if statistical {
+            format!(
+                "the suspension curves and stops count with their gains for the Gaussian motion \
+                 they see (statistical linearisation, {} iterations)",
+                s.iterations
+            )
+        } else {
+            "the suspension curves count with their slopes at the static equilibrium".to_string()
+        });
     }
     if sim.model.vehicle().tire_contact == crate::model::Contact::Unilateral {
-        out.push(
+        out.push(if statistical {
+            "the tyres may leave the road (contact = \"unilateral\"): their rates count with \
+             the probability of contact, and each wheel's lift-off probability is in \
+             spectral.json"
+                .to_string()
+        } else {
             "the tyres may leave the road in a run (contact = \"unilateral\"); the spectral \
              method takes them to stay on it"
-                .to_string(),
-        );
+                .to_string()
+        });
     }
     if scenario.enveloping != Enveloping::None {
         out.push(
@@ -726,7 +738,7 @@ pub fn spectral(scenario: &Scenario, options: &SpectralOptions) -> Result<Spectr
     Ok(SpectralOutput {
         json,
         csv: spectral::to_csv(&s),
-        notes: spectral_notes(&sim),
+        notes: spectral_notes(&sim, &s),
         road: sim
             .scenario
             .road_generator

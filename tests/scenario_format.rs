@@ -173,6 +173,10 @@ fn docs_state_every_default_of_the_code() {
         cell(doc, tire, 0, "enveloping", "default"),
         format!("`{}`", defaults::TIRE_ENVELOPING)
     );
+    assert_eq!(
+        cell(doc, "## `[spectral]`", 0, "linearisation", "default"),
+        format!("`{}`", defaults::SPECTRAL_LINEARISATION)
+    );
 
     let run = "## `[run]`";
     assert_eq!(

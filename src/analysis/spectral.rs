@@ -29,12 +29,14 @@
 
 use super::frf::{self, FrfInput, NOUT};
 use super::linear::Linearisation;
+use super::statistical::{self, Spread};
 use crate::comfort::{analog_magnitude, Axis, AxisMetrics, PointAxes, PointMetrics};
 use crate::error::{Error, Result};
+use crate::metrics::Warning;
 use crate::model::{Model, Reference, Side, DOF, DOF_NAMES};
 use crate::output::columns::{SUSP_DEFL, TIRE_LOAD};
 use crate::roadgen::Iso8608;
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, SpectralLinearisation};
 use nalgebra::Complex;
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
@@ -92,7 +94,12 @@ pub struct Spectral {
     /// `weighted_psd[k][j]`: the same PSD times `|W(f_j)|^2` of the axis's weighting, for the
     /// point accelerations (empty for the other quantities).
     pub weighted_psd: Vec<Vec<f64>>,
-    /// r.m.s. of each quantity about its static value.
+    /// Standard deviation of each quantity about its mean, `sqrt(integral psd dn)`.
+    pub sd: Vec<f64>,
+    /// r.m.s. of each quantity about its static value, `sqrt(sd^2 + (mean - static)^2)`: the
+    /// standard deviation where the mean is the static value (tangent linearisation, the
+    /// accelerations and the tyre loads always), and with the mean shift of the statistical
+    /// linearisation where it is not. What a run's summary gives.
     pub rms: Vec<f64>,
     /// Weighted values per comfort point, in `comfort_points` order.
     pub comfort: Vec<PointComfort>,
@@ -101,6 +108,20 @@ pub struct Spectral {
     /// Dynamic load coefficient per wheel: r.m.s. of the load about its static value over the
     /// static load.
     pub dynamic_load_coefficient: [f64; 4],
+    /// How the nonlinear elements were linearised.
+    pub linearisation: SpectralLinearisation,
+    /// Iterations of the statistical linearisation's fixed point (0: tangent, or a linear
+    /// model).
+    pub iterations: usize,
+    /// The mean state the responses are taken about, DOF order (m, rad): the static
+    /// equilibrium, or with statistical linearisation that of the equivalent model.
+    pub mean: [f64; DOF],
+    /// Mean suspension deflection per wheel, m (extension +).
+    pub mean_deflection: [f64; 4],
+    /// Each wheel's lift-off probability `P(tyre load < 0)` of the Gaussian tyre load.
+    pub lift_off_probability: [f64; 4],
+    /// What makes the linear responses doubtful (`spectral_lift_off`).
+    pub warnings: Vec<Warning>,
 }
 
 /// The quantities of the spectral method for `points` (the comfort points' names), in output
@@ -153,9 +174,11 @@ fn generated_road(scenario: &Scenario) -> Result<&Iso8608> {
 
 /// The spectral method for `scenario`, whose assembled model is `model` with static
 /// equilibrium `equilibrium` (as a [`crate::Simulation`] holds them), on a grid of `points`
-/// log-spaced spatial frequencies over its road's band (at least 2; fewer are taken as 2).
+/// log-spaced spatial frequencies over its road's band (at least 2; fewer are taken as 2), the
+/// nonlinear elements linearised as `scenario.spectral_linearisation` says.
 /// Errors: the scenario's road is not `kind = "iso8608"`, or its speed is 0 (both input
-/// errors), or the model does not linearise there ([`Error::Linearisation`]).
+/// errors), or the model does not linearise there, or its statistical linearisation does not
+/// settle ([`Error::Linearisation`]).
 pub fn spectral(
     scenario: &Scenario,
     model: &Model,
@@ -163,13 +186,113 @@ pub fn spectral(
     points: usize,
 ) -> Result<Spectral> {
     let road = generated_road(scenario)?;
-    let v = model.speed();
     let delay = frf::road_delay(model).ok_or_else(|| Error::SpectralStandstill {
         file: scenario.source.clone(),
     })?;
-    let n = frf::log_frequencies(road.n_min, road.n_max, points.max(2));
-    let f_hz: Vec<f64> = n.iter().map(|n| v * n).collect();
-    let lin = Linearisation::at(model, equilibrium).map_err(|message| Error::Linearisation {
+    let grid = Grid::new(road, model.speed(), points);
+    let (mut s, iterations) = match scenario.spectral_linearisation {
+        SpectralLinearisation::Tangent => {
+            (solve(scenario, road, &grid, model, equilibrium, delay)?, 0)
+        }
+        SpectralLinearisation::Statistical => {
+            let mut evaluate = |m: &Model, mean: &[f64; DOF]| {
+                solve(scenario, road, &grid, m, mean, delay).map(|s| spread(m, &s))
+            };
+            let eq = statistical::fixed_point(&scenario.source, model, equilibrium, &mut evaluate)?;
+            (
+                solve(scenario, road, &grid, &eq.model, &eq.mean, delay)?,
+                eq.iterations,
+            )
+        }
+    };
+    // The rms about the static state: the mean shift of the DOFs and the suspension
+    // deflections counts (the tyre loads' mean is the static load, the accelerations' 0).
+    let at_rest = Reference::at_rest(model, equilibrium).static_deflection;
+    let statics = equilibrium.iter().chain(&at_rest);
+    let means = s.mean.iter().chain(&s.mean_deflection);
+    for (k, (m, st)) in means.zip(statics).enumerate() {
+        s.rms[k] = s.sd[k].hypot(m - st);
+    }
+    s.linearisation = scenario.spectral_linearisation;
+    s.iterations = iterations;
+    s.warnings = lift_off_warnings(&s.lift_off_probability);
+    Ok(s)
+}
+
+/// The `spectral_lift_off` warnings of wheels whose lift-off probability passes
+/// [`statistical::LIFT_OFF_LIMIT`].
+fn lift_off_warnings(p: &[f64; 4]) -> Vec<Warning> {
+    use crate::metrics::warning::{WarningKind, WHEELS};
+    (0..4)
+        .filter(|&i| p[i] > statistical::LIFT_OFF_LIMIT)
+        .map(|i| {
+            Warning::new(
+                WarningKind::SpectralLiftOff,
+                format!(
+                    "wheel {} ({}) leaves the road with probability {:.3} (Gaussian tyre load); \
+                     above {} no linear method can be trusted: run the time domain",
+                    i + 1,
+                    WHEELS[i],
+                    p[i],
+                    statistical::LIFT_OFF_LIMIT
+                ),
+            )
+            .at_corner(i)
+            .value(p[i], statistical::LIFT_OFF_LIMIT)
+        })
+        .collect()
+}
+
+/// The frequency grid of a spectral solution.
+struct Grid {
+    /// Spatial frequencies, cycles/m.
+    n: Vec<f64>,
+    /// Temporal frequencies, Hz.
+    f_hz: Vec<f64>,
+}
+
+impl Grid {
+    fn new(road: &Iso8608, speed: f64, points: usize) -> Grid {
+        let n = frf::log_frequencies(road.n_min, road.n_max, points.max(2));
+        let f_hz = n.iter().map(|n| speed * n).collect();
+        Grid { n, f_hz }
+    }
+}
+
+/// The element motion of one solution `s` of `model`: the suspension deflections' sigmas, their
+/// rates' (`integral S_d (2 pi f)^2 dn`) and the tyre loads'.
+fn spread(model: &Model, s: &Spectral) -> Spread {
+    let sigma = |k: usize| s.sd[k];
+    let rate = |k: usize| {
+        let w2: Vec<f64> = s.psd[k]
+            .iter()
+            .zip(&s.f_hz)
+            .map(|(p, f)| p * (2.0 * PI * f).powi(2))
+            .collect();
+        trapezoid(&s.n, &w2).sqrt()
+    };
+    statistical::spread_of(
+        model,
+        &s.mean,
+        std::array::from_fn(|i| sigma(DOF + i)),
+        std::array::from_fn(|i| rate(DOF + i)),
+        std::array::from_fn(|i| sigma(DOF + 4 + i)),
+    )
+}
+
+/// One spectral solution of `model` linearised at rest at `mean` (its tangents there), on
+/// `grid` ([`Error::Linearisation`] when it does not linearise there).
+fn solve(
+    scenario: &Scenario,
+    road: &Iso8608,
+    grid: &Grid,
+    model: &Model,
+    mean: &[f64; DOF],
+    delay: f64,
+) -> Result<Spectral> {
+    let v = model.speed();
+    let (n, f_hz) = (&grid.n, &grid.f_hz);
+    let lin = Linearisation::at(model, mean).map_err(|message| Error::Linearisation {
         file: scenario.source.clone(),
         message,
     })?;
@@ -181,14 +304,14 @@ pub fn spectral(
             delay,
         },
         [0.0, 0.0],
-        &f_hz,
+        f_hz,
     );
     let right = frf::response(
         model,
         &lin,
         FrfInput::Track { right: true, delay },
         [0.0, 0.0],
-        &f_hz,
+        f_hz,
     );
     let (left_on, right_on) = match scenario.road.side {
         Side::Both => (true, true),
@@ -239,7 +362,8 @@ pub fn spectral(
             }
         }
     }
-    let rms: Vec<f64> = psd.iter().map(|s| trapezoid(&n, s).sqrt()).collect();
+    let sd: Vec<f64> = psd.iter().map(|s| trapezoid(n, s).sqrt()).collect();
+    let rms = sd.clone();
     let mut comfort: Vec<PointComfort> = names
         .iter()
         .map(|name| PointComfort {
@@ -251,7 +375,7 @@ pub fn spectral(
     for (k, q) in quantities.iter().enumerate() {
         if let Some((p, axis)) = q.axis {
             let slot = Axis::ALL.iter().position(|a| *a == axis).unwrap_or(0);
-            comfort[p].aw[slot] = trapezoid(&n, &weighted_psd[k]).sqrt();
+            comfort[p].aw[slot] = trapezoid(n, &weighted_psd[k]).sqrt();
         }
     }
     for c in &mut comfort {
@@ -261,7 +385,8 @@ pub fn spectral(
         }
         c.metrics = PointMetrics::from_axes(&axes);
     }
-    let static_load = Reference::at_rest(model, equilibrium).static_load;
+    let rest = Reference::at_rest(model, mean);
+    let static_load = rest.static_load;
     let load = |i: usize| {
         quantities
             .iter()
@@ -269,19 +394,28 @@ pub fn spectral(
             .map_or(0.0, |k| rms[k])
     };
     let dynamic_load_coefficient = std::array::from_fn(|i| load(i) / static_load[i]);
+    let lift_off_probability =
+        std::array::from_fn(|i| statistical::lift_off_probability(static_load[i], load(i)));
     Ok(Spectral {
         speed: v,
         n_min: road.n_min,
         n_max: road.n_max,
-        n,
-        f_hz,
+        n: n.clone(),
+        f_hz: f_hz.clone(),
         quantities,
         psd,
         weighted_psd,
+        sd,
         rms,
         comfort,
         static_load,
         dynamic_load_coefficient,
+        linearisation: SpectralLinearisation::Tangent,
+        iterations: 0,
+        mean: *mean,
+        mean_deflection: rest.static_deflection,
+        lift_off_probability,
+        warnings: Vec::new(),
     })
 }
 
@@ -384,20 +518,36 @@ struct Report<'a> {
     n_min_cycles_per_m: f64,
     n_max_cycles_per_m: f64,
     points: usize,
+    linearisation: &'static str,
+    iterations: usize,
+    tolerance: f64,
     rms: Ordered<'a, f64>,
+    sd: Ordered<'a, f64>,
+    mean: Ordered<'a, f64>,
     comfort: Ordered<'a, ComfortEntry<'a>>,
     static_load_n: Ordered<'a, f64>,
     dynamic_load_coefficient: Ordered<'a, f64>,
+    lift_off_probability: Ordered<'a, f64>,
+    warnings: &'a [Warning],
 }
 
-/// `spectral.json` of `s` for scenario `name`: `rms.<quantity>`,
-/// `comfort.<point>.{x, y, z, roll, pitch, av, label}`, `static_load_n.<1..4>`,
-/// `dynamic_load_coefficient.<1..4>`, with the speed, the band and the grid size.
+/// `spectral.json` of `s` for scenario `name`: the speed, the band, the grid size, the
+/// linearisation with its iterations and tolerance, `rms.<quantity>` (about the static
+/// state), `sd.<quantity>` (about the mean), `mean.<quantity>` (the
+/// mean state: DOFs, suspension deflections, tyre loads), `comfort.<point>.{x, y, z, roll,
+/// pitch, av, label}`, `static_load_n.<1..4>`, `dynamic_load_coefficient.<1..4>`,
+/// `lift_off_probability.<1..4>` and `warnings`.
 pub fn to_json(name: &str, s: &Spectral) -> serde_json::Result<String> {
     let rms: Vec<(String, f64)> = s
         .quantities
         .iter()
         .zip(&s.rms)
+        .map(|(q, r)| (q.name.clone(), *r))
+        .collect();
+    let sd: Vec<(String, f64)> = s
+        .quantities
+        .iter()
+        .zip(&s.sd)
         .map(|(q, r)| (q.name.clone(), *r))
         .collect();
     let comfort: Vec<(String, ComfortEntry)> = s
@@ -424,16 +574,35 @@ pub fn to_json(name: &str, s: &Spectral) -> serde_json::Result<String> {
             .collect()
     };
     let (loads, dlc) = (wheels(&s.static_load), wheels(&s.dynamic_load_coefficient));
+    let lift_off = wheels(&s.lift_off_probability);
+    let mean_values = s
+        .mean
+        .iter()
+        .chain(&s.mean_deflection)
+        .chain(&s.static_load);
+    let mean: Vec<(String, f64)> = s
+        .quantities
+        .iter()
+        .zip(mean_values)
+        .map(|(q, m)| (q.name.clone(), *m))
+        .collect();
     let report = Report {
         scenario: name,
         speed_kmh: s.speed * 3.6,
         n_min_cycles_per_m: s.n_min,
         n_max_cycles_per_m: s.n_max,
         points: s.n.len(),
+        linearisation: s.linearisation.name(),
+        iterations: s.iterations,
+        tolerance: statistical::TOLERANCE,
         rms: Ordered(&rms),
+        sd: Ordered(&sd),
+        mean: Ordered(&mean),
         comfort: Ordered(&comfort),
         static_load_n: Ordered(&loads),
         dynamic_load_coefficient: Ordered(&dlc),
+        lift_off_probability: Ordered(&lift_off),
+        warnings: &s.warnings,
     };
     Ok(serde_json::to_string_pretty(&report)? + "\n")
 }

@@ -51,6 +51,9 @@ pub fn run(args: &SpectralArgs) -> Result<ExitCode> {
     for note in &out.notes {
         println!("note: {note}");
     }
+    for warning in &s.warnings {
+        println!("warning: {warning}");
+    }
     print_table(s);
     let mut written: Vec<PathBuf> = vec![json, csv];
     if args.plot {

@@ -30,11 +30,14 @@ pub enum WarningKind {
     /// An input that runs but looks physically wrong (a mode frequency or damping out of the
     /// usual range, too few history rows).
     Implausible,
+    /// The spectral method's Gaussian tyre load is below 0 (the wheel off the road) with a
+    /// probability above 1 %, where no linear method can be trusted.
+    SpectralLiftOff,
 }
 
 impl WarningKind {
     /// Every kind, in the order of the docs.
-    pub const ALL: [WarningKind; 9] = [
+    pub const ALL: [WarningKind; 10] = [
         WarningKind::FeatureNotReached,
         WarningKind::PastProfileEnd,
         WarningKind::Extrapolation,
@@ -44,6 +47,7 @@ impl WarningKind {
         WarningKind::UnstableWhenEngaged,
         WarningKind::CoarseWhenEngaged,
         WarningKind::Implausible,
+        WarningKind::SpectralLiftOff,
     ];
 
     /// The kind's name, as in `summary.json`, `sweep.json` and `sweep.csv`.
@@ -58,6 +62,7 @@ impl WarningKind {
             WarningKind::UnstableWhenEngaged => "unstable_when_engaged",
             WarningKind::CoarseWhenEngaged => "coarse_when_engaged",
             WarningKind::Implausible => "implausible",
+            WarningKind::SpectralLiftOff => "spectral_lift_off",
         }
     }
 }

@@ -167,6 +167,17 @@ impl Model {
         }
     }
 
+    /// The same model with each corner's suspension and tyre replaced (the equivalent linear
+    /// model of a statistical linearisation); the vehicle it was built from stays.
+    pub fn with_elements(&self, suspensions: [CornerSuspension; 4], tyres: [Tyre; 4]) -> Model {
+        Model {
+            stops: suspensions.iter().any(CornerSuspension::has_stops),
+            suspensions,
+            tyres,
+            ..self.clone()
+        }
+    }
+
     /// The vehicle the model was built from.
     pub fn vehicle(&self) -> &Vehicle {
         &self.vehicle

@@ -19,6 +19,10 @@ pub const TIRE_CONTACT: crate::model::Contact = crate::model::Contact::Unilatera
 /// `tire.enveloping`.
 pub const TIRE_ENVELOPING: super::Enveloping = super::Enveloping::None;
 
+/// `spectral.linearisation`.
+pub const SPECTRAL_LINEARISATION: super::SpectralLinearisation =
+    super::SpectralLinearisation::Statistical;
+
 /// `suspension.model`.
 pub const SUSPENSION_MODEL: SuspensionModel = SuspensionModel::Nonlinear;
 /// `suspension.stiffness_factor`: multiplier of both springs' forces (dimensionless).

@@ -83,6 +83,17 @@ named_enum! {
     }
 }
 
+named_enum! {
+    /// How the spectral method linearises the nonlinear elements (`spectral.linearisation`).
+    pub enum SpectralLinearisation: "spectral linearisation" {
+        /// Each element replaced by its gain for the Gaussian motion it sees, `E[F']`, at the
+        /// fixed point of the spectral solution ([`crate::analysis::statistical`]).
+        Statistical = "statistical",
+        /// Each element's tangent at the static equilibrium.
+        Tangent = "tangent",
+    }
+}
+
 /// The `[suspension]` table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Suspension {
@@ -215,6 +226,8 @@ pub struct Scenario {
     /// For a generated road (`kind = "iso8608"`), its parameters; `road.feature` holds the
     /// generated profile (see [`crate::roadgen`]).
     pub road_generator: Option<crate::roadgen::Iso8608>,
+    /// `[spectral] linearisation`.
+    pub spectral_linearisation: SpectralLinearisation,
 }
 
 /// A preset's inertias scaled to the sprung mass a scenario gives it: I = I_preset m / m_preset
@@ -405,6 +418,10 @@ impl Scenario {
             road_file,
             run,
             road_generator,
+            spectral_linearisation: raw
+                .spectral
+                .linearisation
+                .unwrap_or(defaults::SPECTRAL_LINEARISATION),
         })
     }
 }

@@ -29,6 +29,15 @@ pub struct RawScenario {
     pub tire: RawTire,
     #[serde(default)]
     pub metrics: RawMetrics,
+    #[serde(default)]
+    pub spectral: RawSpectral,
+}
+
+/// `[spectral]`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSpectral {
+    pub linearisation: Option<super::SpectralLinearisation>,
 }
 
 /// `[metrics]`.
