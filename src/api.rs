@@ -536,6 +536,9 @@ pub struct FrfOutput {
     pub response: Vec<[Complex<f64>; NOUT]>,
     /// `frf.csv` as `vdyn frf` writes it.
     pub csv: String,
+    /// Where `accel_point` is taken, in words: `comfort point driver` (the first of `[comfort]
+    /// points`), `the comfort point` (`[comfort] point`) or `the centre of mass`.
+    pub point: String,
     /// Stops engaged at rest, which the linearisation includes as they are.
     pub stops_at_rest: Vec<Warning>,
 }
@@ -619,9 +622,16 @@ pub fn frf(scenario: &Scenario, options: &FrfOptions) -> Result<FrfOutput> {
             if right { "right" } else { "left" }
         ),
     };
+    // The shorthand `[comfort] point` names its point `point`.
+    let point = match sim.scenario.comfort_points.first() {
+        Some(p) if p.name == "point" => "the comfort point".to_string(),
+        Some(p) => format!("comfort point {}", p.name),
+        None => "the centre of mass".into(),
+    };
     Ok(FrfOutput {
         scenario: sim.scenario.name.clone(),
         csv: frf::to_csv(&f_hz, &response),
+        point,
         input,
         described,
         f_hz,

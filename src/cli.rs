@@ -428,7 +428,8 @@ pub struct FrfArgs {
     /// With `--input road`: no wheelbase delay (all four wheels in phase).
     #[arg(long)]
     pub no_delay: bool,
-    /// Also draw a Bode figure next to frf.csv.
+    /// Also draw the Bode figures next to frf.csv: bode (the DOFs), bode_accel_point,
+    /// bode_tyre_forces and bode_suspension_deflections (PNG and SVG).
     #[arg(long)]
     pub plot: bool,
     /// Output directory; writes DIR/<name>/frf.csv.

@@ -1450,3 +1450,262 @@ fn only_the_shipped_curves_are_called_representative() {
         assert!(own.contains("tension +"), "{own}");
     }
 }
+
+/// `frf.csv` read back as the complex responses it holds (magnitude and phase of each output of
+/// `output_names`), with its frequencies and its columns by name.
+type FrfTable = (
+    Vec<f64>,
+    Vec<[nalgebra::Complex<f64>; vdyn::analysis::frf::NOUT]>,
+    std::collections::HashMap<String, Vec<f64>>,
+);
+
+fn frf_table(path: &Path) -> FrfTable {
+    let csv = common::read(path);
+    let mut lines = csv.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    let columns: std::collections::HashMap<String, Vec<f64>> = header
+        .iter()
+        .enumerate()
+        .map(|(j, h)| (h.clone(), rows.iter().map(|r| r[j]).collect()))
+        .collect();
+    let names = vdyn::analysis::frf::output_names();
+    let resp = (0..rows.len())
+        .map(|i| {
+            std::array::from_fn(|k| {
+                let m = columns[&format!("{}_mag", names[k])][i];
+                let p = columns[&format!("{}_phase_deg", names[k])][i];
+                nalgebra::Complex::from_polar(m, p.to_radians())
+            })
+        })
+        .collect();
+    (columns["f_hz"].clone(), resp, columns)
+}
+
+/// `vdyn frf --plot` draws, beside `bode`, the comfort point's vertical acceleration, the tyre
+/// forces and the suspension deflections of `frf.csv`: each a magnitude panel (log axis, its
+/// unit per metre of road) and a wrapped phase panel, each wheel in one colour in both, titled
+/// with the scenario, the quantity, the point and the input.
+#[test]
+fn frf_plot_draws_the_acceleration_tyre_forces_and_deflections() {
+    let tmp = TempDir::new().unwrap();
+    let t = tmp.path();
+    vdyn()
+        .arg("frf")
+        .arg(shipped("iso8608_class_c_loaded.toml"))
+        .args(["--plot", "--points", "120", "--input", "wheel1", "-o"])
+        .arg(t)
+        .assert()
+        .success();
+    let d = t.join("iso8608_class_c_loaded");
+    check_png(&d.join("bode.png"), 3);
+    let input = "frequency response to wheel1 (wheel 1 alone)";
+    for (stem, labels, legend) in [
+        (
+            "bode_accel_point",
+            vec![
+                "iso8608_class_c_loaded: vertical acceleration at comfort point driver, \
+                 frequency response to wheel1 (wheel 1 alone)",
+                "magnitude ((m/s^2)/m of road)",
+            ],
+            vec![],
+        ),
+        (
+            "bode_tyre_forces",
+            vec![
+                "iso8608_class_c_loaded: tyre forces, frequency response to wheel1 (wheel 1 \
+                 alone)",
+                "tyre force magnitude (N/m of road)",
+            ],
+            vec![
+                "tire_force1, front left",
+                "tire_force2, rear left",
+                "tire_force3, front right",
+                "tire_force4, rear right",
+            ],
+        ),
+        (
+            "bode_suspension_deflections",
+            vec![
+                "iso8608_class_c_loaded: suspension deflections, frequency response to wheel1 \
+                 (wheel 1 alone)",
+                "deflection magnitude (m/m of road)",
+            ],
+            vec![
+                "susp_defl1, front left",
+                "susp_defl2, rear left",
+                "susp_defl3, front right",
+                "susp_defl4, rear right",
+            ],
+        ),
+    ] {
+        check_png(&d.join(format!("{stem}.png")), 2);
+        let svg_path = d.join(format!("{stem}.svg"));
+        let mut all = labels.clone();
+        all.extend(["frequency (Hz)", "phase, wrapped to (-180, 180] (deg)"]);
+        check_svg(&svg_path, &all);
+        let svg = common::read(&svg_path);
+        let texts = svg_texts(&svg);
+        assert!(texts[0].2.ends_with(input), "{}", texts[0].2);
+        // Each wheel is in the legend of both panels, in one colour of its own.
+        let entries = legend_colours(&svg);
+        assert_eq!(entries.len(), 2 * legend.len(), "{stem}: {entries:?}");
+        let mut colours = Vec::new();
+        for name in &legend {
+            let seen: Vec<_> = entries.iter().filter(|e| e.1 == *name).collect();
+            assert_eq!(seen.len(), 2, "{stem} {name}: {entries:?}");
+            assert_eq!((seen[0].0, seen[1].0), (0, 1), "{stem} {name}");
+            assert_eq!(seen[0].2, seen[1].2, "{stem} {name} changes colour");
+            colours.push(seen[0].2.clone());
+        }
+        colours.sort();
+        colours.dedup();
+        assert_eq!(colours.len(), legend.len(), "{stem}: {entries:?}");
+    }
+
+    // The charts draw the columns of frf.csv: each magnitude series is its column's `_mag`, at
+    // the file's frequencies.
+    let (f, resp, columns) = frf_table(&d.join("frf.csv"));
+    let stems: Vec<std::path::PathBuf> = vdyn::figures::bode::OUTPUT_FIGURES
+        .iter()
+        .map(|s| d.join(s))
+        .collect();
+    let charts = vdyn::figures::output_charts(
+        "iso8608_class_c_loaded",
+        "wheel1",
+        "comfort point driver",
+        &f,
+        &resp,
+        &stems,
+    )
+    .unwrap();
+    let drawn = |chart: usize, series: usize, column: &str| {
+        let s = &charts[chart].panels[0].series[series];
+        let want = &columns[&format!("{column}_mag")];
+        assert_eq!(s.points.len(), want.len(), "{}", s.name);
+        for ((x, y), (fk, m)) in s.points.iter().zip(f.iter().zip(want)) {
+            assert_eq!(x, fk);
+            assert!(
+                (y - m).abs() <= 1e-12 * m,
+                "{column} at {fk} Hz: {y} vs {m}"
+            );
+        }
+    };
+    drawn(0, 0, "accel_point");
+    for i in 0..4 {
+        drawn(1, i, &format!("tire_force{}", i + 1));
+        drawn(2, i, &format!("susp_defl{}", i + 1));
+    }
+    for chart in &charts {
+        assert!(chart.panels[0].log_y && chart.log_x);
+    }
+}
+
+/// Without comfort points `accel_point` is the centre of mass's vertical acceleration: its
+/// drawn magnitude is (2 pi f)^2 times that of the bounce `xp` in frf.csv (a harmonic motion's
+/// acceleration), and the title says where it is taken.
+#[test]
+fn the_acceleration_at_the_centre_of_mass_is_the_bounce_times_omega_squared() {
+    let tmp = TempDir::new().unwrap();
+    let t = tmp.path();
+    vdyn()
+        .arg("frf")
+        .arg(shipped("hole_loaded.toml"))
+        .args(["--plot", "--points", "80", "-o"])
+        .arg(t)
+        .assert()
+        .success();
+    let d = t.join("hole_loaded");
+    let svg = common::read(&d.join("bode_accel_point.svg"));
+    assert!(
+        svg_texts(&svg)[0]
+            .2
+            .starts_with("hole_loaded: vertical acceleration at the centre of mass, frequency"),
+        "{}",
+        svg_texts(&svg)[0].2
+    );
+    let (f, resp, columns) = frf_table(&d.join("frf.csv"));
+    let charts = vdyn::figures::output_charts(
+        "hole_loaded",
+        "road",
+        "the centre of mass",
+        &f,
+        &resp,
+        &[d.join("a"), d.join("b"), d.join("c")],
+    )
+    .unwrap();
+    let points = &charts[0].panels[0].series[0].points;
+    for ((fk, a), xp) in f.iter().zip(points).zip(&columns["xp_mag"]) {
+        let w = 2.0 * std::f64::consts::PI * fk;
+        assert!(
+            (a.1 - w * w * xp).abs() <= 1e-9 * a.1,
+            "{fk} Hz: {} vs {}",
+            a.1,
+            w * w * xp
+        );
+    }
+}
+
+/// A title too wide for the figure takes a smaller font and stays whole (the long scenario name
+/// and the road input's words), while a short title keeps the title font; the panels stay where
+/// they are.
+#[test]
+fn a_long_title_takes_a_smaller_font() {
+    let tmp = TempDir::new().unwrap();
+    let t = tmp.path();
+    for (scenario, input) in [
+        ("cobblestone_loaded_enveloping", "road"),
+        ("hole_loaded", "wheel1"),
+    ] {
+        vdyn()
+            .arg("frf")
+            .arg(shipped(&format!("{scenario}.toml")))
+            .args(["--plot", "--points", "40", "--input", input, "-o"])
+            .arg(t)
+            .assert()
+            .success();
+    }
+    let svg = |scenario: &str| {
+        common::read(&t.join(format!("{scenario}/bode_suspension_deflections.svg")))
+    };
+    let (long, short) = (svg("cobblestone_loaded_enveloping"), svg("hole_loaded"));
+    let title_font = |svg: &str| -> f64 {
+        let tag = svg.split("<text").nth(1).unwrap();
+        tag.split_once(" font-size=\"")
+            .and_then(|(_, r)| r.split('"').next())
+            .and_then(|v| v.parse().ok())
+            .unwrap()
+    };
+    assert!(
+        title_font(&long) < title_font(&short),
+        "{} vs {}",
+        title_font(&long),
+        title_font(&short)
+    );
+    assert!(svg_texts(&long)[0].2.ends_with("rear delayed 0.4680 s)"));
+    // The panels are where they are under a title of the title font: both y-axis titles and
+    // the x-axis titles at the same heights.
+    let labels = |svg: &str| -> Vec<f64> {
+        svg_texts(svg)
+            .into_iter()
+            .filter(|t| {
+                t.2.contains("magnitude") || t.2.starts_with("phase") || t.2 == "frequency (Hz)"
+            })
+            .map(|t| t.1)
+            .collect()
+    };
+    let (a, b) = (labels(&long), labels(&short));
+    assert_eq!(a.len(), 4, "{a:?}");
+    assert_eq!(a, b);
+    check_png(
+        &t.join("cobblestone_loaded_enveloping/bode_suspension_deflections.png"),
+        2,
+    );
+}

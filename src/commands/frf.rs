@@ -27,7 +27,14 @@ pub fn run(args: &FrfArgs) -> Result<ExitCode> {
     if args.plot {
         // The title names the input as --input does, with what it means.
         let named = format!("{} ({})", args.input, out.described);
-        vdyn::figures::bode_figure(&out.scenario, &named, &out.f_hz, &out.response, &dir)?;
+        vdyn::figures::frf_figures(
+            &out.scenario,
+            &named,
+            &out.point,
+            &out.f_hz,
+            &out.response,
+            &dir,
+        )?;
     }
     println!(
         "{}: frequency response ({}) {} .. {} Hz, {} points -> {}",

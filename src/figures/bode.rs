@@ -1,10 +1,13 @@
-//! Bode figure of a frequency response: magnitude and phase of bounce, pitch, roll and the
-//! front-right and rear-right wheels.
+//! Bode figures of a frequency response: magnitude and phase of bounce, pitch, roll and the
+//! front-right and rear-right wheels (`bode`), and of the other outputs of `frf.csv`: the
+//! vertical acceleration of the comfort point (`bode_accel_point`), the tyre forces
+//! (`bode_tyre_forces`) and the suspension deflections (`bode_suspension_deflections`).
 
 use super::panel;
 use super::plot::{draw, Figure, Panel, Series};
 use crate::analysis::frf::{output_names, NOUT};
 use crate::error::{Error, Result};
+use crate::metrics::WHEEL_NAMES;
 use nalgebra::Complex;
 use std::path::{Path, PathBuf};
 
@@ -29,12 +32,50 @@ pub fn bode_figure(
     draw(&bode_chart(title, input, f_hz, resp, &stem)?, &stem)
 }
 
+/// The file stems of the figures [`frf_figures`] draws besides `bode`, in the order drawn:
+/// the comfort point's vertical acceleration, the tyre forces and the suspension deflections.
+pub const OUTPUT_FIGURES: [&str; 3] = [
+    "bode_accel_point",
+    "bode_tyre_forces",
+    "bode_suspension_deflections",
+];
+
+/// Draw every figure of `vdyn frf --plot` into `dir`: `bode` ([`bode_chart`]) and the
+/// [`OUTPUT_FIGURES`] ([`output_charts`]), each as `.png` and `.svg`. `point` says where
+/// `accel_point` is taken (`comfort point driver (...)`). Returns the paths written.
+pub fn frf_figures(
+    title: &str,
+    input: &str,
+    point: &str,
+    f_hz: &[f64],
+    resp: &[[Complex<f64>; NOUT]],
+    dir: &Path,
+) -> Result<Vec<PathBuf>> {
+    let mut paths = bode_figure(title, input, f_hz, resp, dir)?;
+    let stems: Vec<PathBuf> = OUTPUT_FIGURES.iter().map(|s| dir.join(s)).collect();
+    for (chart, stem) in output_charts(title, input, point, f_hz, resp, &stems)?
+        .iter()
+        .zip(&stems)
+    {
+        paths.extend(draw(chart, stem)?);
+    }
+    Ok(paths)
+}
+
 /// The y label of the phase panel: the phase of each response, wrapped.
 pub const PHASE_LABEL: &str = "phase, wrapped to (-180, 180] (deg)";
 
 /// A response whose largest magnitude is below this fraction of the largest of all drawn is
 /// zero for the input (roll under an input on both tracks: rounding noise of 1e-17).
 const ZERO_FRACTION: f64 = 1e-6;
+
+/// One response of a chart: its output name in [`output_names`], its unit per metre of road
+/// and its legend entry.
+struct Drawn {
+    name: String,
+    unit: &'static str,
+    label: String,
+}
 
 /// Bode chart of a frequency response to `input` (its name in the title: `road`, `wheel3`,
 /// ...): `resp[i]` is the response at `f_hz[i]`, its outputs in [`output_names`] order. One
@@ -52,26 +93,117 @@ pub fn bode_chart(
     resp: &[[Complex<f64>; NOUT]],
     stem: &Path,
 ) -> Result<Figure> {
+    let drawn: Vec<Drawn> = DRAWN
+        .iter()
+        .map(|(name, unit)| Drawn {
+            name: name.to_string(),
+            unit,
+            label: format!("{name} ({unit})"),
+        })
+        .collect();
+    chart(
+        format!("{title}: frequency response to {input}"),
+        &drawn,
+        &|unit| format!("magnitude ({unit})"),
+        f_hz,
+        resp,
+        stem,
+    )
+}
+
+/// The charts of the outputs of a frequency response besides the DOFs, in [`OUTPUT_FIGURES`]
+/// order, drawn as [`bode_chart`] draws the DOFs (magnitude on a log axis, phase wrapped, one
+/// colour per response, a response zero for the input listed as such): the vertical
+/// acceleration `accel_point` at `point` ((m/s^2)/m), the tyre forces `tire_force1..4` (N/m)
+/// and the suspension deflections `susp_defl1..4` (m/m), all per metre of road elevation
+/// amplitude, as `frf.csv` holds them. `stems[k]` names chart `k` in errors.
+pub fn output_charts(
+    title: &str,
+    input: &str,
+    point: &str,
+    f_hz: &[f64],
+    resp: &[[Complex<f64>; NOUT]],
+    stems: &[PathBuf],
+) -> Result<Vec<Figure>> {
+    let wheels = |prefix: &str, unit: &'static str| -> Vec<Drawn> {
+        WHEEL_NAMES
+            .iter()
+            .enumerate()
+            .map(|(i, wheel)| Drawn {
+                name: format!("{prefix}{}", i + 1),
+                unit,
+                label: format!("{prefix}{}, {}", i + 1, wheel.replace('_', " ")),
+            })
+            .collect()
+    };
+    let charts: [(String, Vec<Drawn>, &str); 3] = [
+        (
+            format!("vertical acceleration at {point}"),
+            vec![Drawn {
+                name: "accel_point".into(),
+                unit: "(m/s^2)/m",
+                label: "accel_point".into(),
+            }],
+            "magnitude ((m/s^2)/m of road)",
+        ),
+        (
+            "tyre forces".into(),
+            wheels("tire_force", "N/m"),
+            "tyre force magnitude (N/m of road)",
+        ),
+        (
+            "suspension deflections".into(),
+            wheels("susp_defl", "m/m"),
+            "deflection magnitude (m/m of road)",
+        ),
+    ];
+    charts
+        .iter()
+        .zip(stems)
+        .map(|((what, drawn, magnitude), stem)| {
+            chart(
+                format!("{title}: {what}, frequency response to {input}"),
+                drawn,
+                &|_| magnitude.to_string(),
+                f_hz,
+                resp,
+                stem,
+            )
+        })
+        .collect()
+}
+
+/// The chart of the responses `drawn`, titled `title`: one magnitude panel per unit (in the
+/// order the units first appear in `drawn`, labelled by `magnitude(unit)`), then the wrapped
+/// phase of all of them (see [`bode_chart`]).
+fn chart(
+    title: String,
+    drawn: &[Drawn],
+    magnitude_label: &dyn Fn(&str) -> String,
+    f_hz: &[f64],
+    resp: &[[Complex<f64>; NOUT]],
+    stem: &Path,
+) -> Result<Figure> {
     let names = output_names();
-    let all = DRAWN
+    let all = drawn
         .iter()
         .enumerate()
-        .map(|(colour, (name, unit))| {
+        .map(|(colour, d)| {
             let k = names
                 .iter()
-                .position(|n| n == name)
+                .position(|n| *n == d.name)
                 .ok_or_else(|| Error::Figure {
                     path: stem.to_path_buf(),
-                    message: format!("the frequency response has no output `{name}`"),
+                    message: format!("the frequency response has no output `{}`", d.name),
                 })?;
-            Ok((k, colour, *name, *unit))
+            Ok((k, colour, d))
         })
         .collect::<Result<Vec<_>>>()?;
     let peak = |k: usize| resp.iter().map(|r| r[k].norm()).fold(0.0, f64::max);
     let top = all.iter().map(|(k, ..)| peak(*k)).fold(0.0, f64::max);
     let zero = |k: usize| peak(k) <= ZERO_FRACTION * top;
-    let zero_entry = |name: &str, unit: &str, colour: usize| {
-        Series::line(format!("{name} ({unit}): zero for this input"), Vec::new()).coloured(colour)
+    let zero_entry = |label: &str, colour: usize| {
+        Series::line(format!("{label}: zero for this input"), Vec::new()).coloured(colour)
     };
     let magnitude = |k: usize, label: String, colour: usize| {
         Series::line(
@@ -98,42 +230,46 @@ pub fn bode_chart(
         }
         Series::line(label, points).coloured(colour)
     };
+    let mut units: Vec<&str> = Vec::new();
+    for d in drawn {
+        if !units.contains(&d.unit) {
+            units.push(d.unit);
+        }
+    }
     let mut panels = Vec::new();
-    for unit in ["m/m", "rad/m"] {
+    for unit in units {
         let series: Vec<Series> = all
             .iter()
-            .filter(|(.., u)| *u == unit)
-            .map(|&(k, colour, name, u)| {
+            .filter(|(.., d)| d.unit == unit)
+            .map(|&(k, colour, d)| {
                 if zero(k) {
-                    zero_entry(name, u, colour)
+                    zero_entry(&d.label, colour)
                 } else {
-                    magnitude(k, format!("{name} ({u})"), colour)
+                    magnitude(k, d.label.clone(), colour)
                 }
             })
             .collect();
-        if !series.is_empty() {
-            panels.push(Panel {
-                y_label: format!("magnitude ({unit})"),
-                series,
-                log_y: true,
-                include_zero: false,
-            });
-        }
+        panels.push(Panel {
+            y_label: magnitude_label(unit),
+            series,
+            log_y: true,
+            include_zero: false,
+        });
     }
     panels.push(panel(
         PHASE_LABEL,
         all.iter()
-            .map(|&(k, colour, name, u)| {
+            .map(|&(k, colour, d)| {
                 if zero(k) {
-                    zero_entry(name, u, colour)
+                    zero_entry(&d.label, colour)
                 } else {
-                    phase(k, format!("{name} ({u})"), colour)
+                    phase(k, d.label.clone(), colour)
                 }
             })
             .collect(),
     ));
     Ok(Figure {
-        title: format!("{title}: frequency response to {input}"),
+        title,
         x_label: "frequency (Hz)".into(),
         log_x: true,
         panels,

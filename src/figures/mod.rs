@@ -1,7 +1,7 @@
 //! The figures of vdyn's results: run histories (paper Figs. 4-7) with their tyre loads,
 //! suspension travel and seat accelerations, comparisons of runs (Figs. 5-6), sweeps
 //! (Figs. 9-10) and their comfort vs road-holding trade-off, suspension curves with their
-//! linear fits and scaled versions (Figs. 3 and 8), and Bode plots.
+//! linear fits and scaled versions (Figs. 3 and 8), and Bode plots of the frequency response.
 //!
 //! [`plot`] draws charts; [`history`] reads a history back and picks its series by column
 //! name ([`columns`] says which); one file per kind of figure builds the charts.
@@ -19,7 +19,7 @@ pub mod sweep;
 pub mod tradeoff;
 pub mod wheels;
 
-pub use bode::{bode_chart, bode_figure, unwrap_degrees};
+pub use bode::{bode_chart, bode_figure, frf_figures, output_charts, unwrap_degrees};
 pub use curves::curve_figures;
 pub use history::History;
 pub use run::{compare_figures, owned_figures, run_figure_files, run_figures, wheel_figure};

@@ -462,6 +462,9 @@ fn encode_png(
 }
 
 /// Fill `root` white, title it and split what is left into `n` panels, one above the other.
+/// A title wider than the figure (less [`TITLE_MARGIN`] on each side) takes the largest of
+/// [`TITLE_FONTS`] at which it fits (the smallest when none does), in the place the
+/// [`TITLE_FONT`] title would take: the panels are where they would be.
 pub(crate) fn titled_panels<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
@@ -469,11 +472,42 @@ pub(crate) fn titled_panels<DB: DrawingBackend>(
 ) -> std::result::Result<Vec<DrawingArea<DB, Shift>>, String> {
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
     root.fill(&WHITE).map_err(e)?;
-    let root = root
-        .titled(title, ("sans-serif", TITLE_FONT).into_font())
-        .map_err(e)?;
-    Ok(root.split_evenly((n.max(1), 1)))
+    let size = |font: u32| {
+        root.estimate_text_size(title, &TextStyle::from(("sans-serif", font).into_font()))
+            .map_err(e)
+    };
+    let (width, height) = size(TITLE_FONT)?;
+    let room = root.dim_in_pixel().0.saturating_sub(2 * TITLE_MARGIN);
+    if width <= room {
+        let root = root
+            .titled(title, ("sans-serif", TITLE_FONT).into_font())
+            .map_err(e)?;
+        return Ok(root.split_evenly((n.max(1), 1)));
+    }
+    let mut font = TITLE_FONTS[TITLE_FONTS.len() - 1];
+    for f in TITLE_FONTS {
+        if size(f)?.0 <= room {
+            font = f;
+            break;
+        }
+    }
+    // As `titled` places a title: 5 px above and below the text (half its height when less).
+    let padding = (height / 2).min(5);
+    let small = size(font)?.1;
+    let style =
+        TextStyle::from(("sans-serif", font).into_font()).pos(Pos::new(HPos::Center, VPos::Top));
+    let centre = i32::try_from(root.dim_in_pixel().0 / 2).unwrap_or(0);
+    let top = i32::try_from(padding + height.saturating_sub(small) / 2).unwrap_or(0);
+    root.draw_text(title, &style, (centre, top)).map_err(e)?;
+    let (_, rest) = root.split_vertically(2 * padding + height);
+    Ok(rest.split_evenly((n.max(1), 1)))
 }
+
+/// The space kept free at each side of a title, px.
+const TITLE_MARGIN: u32 = 10;
+/// The font sizes of a title too wide for [`TITLE_FONT`], largest first (even, as
+/// [`FONT_SIZES`]).
+pub const TITLE_FONTS: [u32; 5] = [24, 22, 20, 18, 16];
 
 /// The font sizes of the figures, px. Every one is even: the plotting library's rasteriser
 /// places each glyph at half the font size plus its top, truncated to whole pixels, and at an
@@ -1178,7 +1212,7 @@ mod tests {
     #[test]
     fn a_full_stop_sits_on_the_baseline_at_every_font_size_of_the_figures() {
         // `1` and `.` both stand on the baseline: their ink ends on the same row.
-        for size in FONT_SIZES.iter().chain(&LEGEND_FONTS) {
+        for size in FONT_SIZES.iter().chain(&LEGEND_FONTS).chain(&TITLE_FONTS) {
             assert_eq!(size % 2, 0, "font size {size}");
             let (one, stop) = (lowest_row("1", *size), lowest_row(".", *size));
             assert!(one.is_some(), "nothing drawn at {size} px");
