@@ -284,9 +284,124 @@ impl PsdOutput {
 /// not a finite number, a time column that does not increase uniformly, fewer samples than one
 /// segment ([`Error::Signal`]); a segment or speed out of range ([`Error::Option`]).
 pub fn psd_file(request: &PsdRequest) -> Result<PsdOutput> {
+    check_request(request)?;
+    let signals = read_columns(&request.path, &request.time_column, &request.columns)?;
+    estimate(request, &signals)
+}
+
+/// Columns in memory, for [`psd_samples`]: a table as a file would hold it.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Samples {
+    /// Every column's name, in order (a missing column's message lists them).
+    pub names: Vec<String>,
+    /// The values of each column of `names`, in its order: every column asked for and, without
+    /// a rate, the time column; `None` for a column given by name only.
+    pub values: Vec<Option<Vec<f64>>>,
+    /// The sample rate, Hz (finite, > 0); `None`: from the request's time column, checked as a
+    /// file's is.
+    pub rate_hz: Option<f64>,
+}
+
+/// The Welch PSD of columns in memory, as [`psd_file`] estimates those of a file: the same
+/// options (`request.path` names the samples in messages, as a file's path is; without a
+/// rate, `request.time_column` is their time column) and the same checks, rows counted from 1
+/// as in a `.npy` history; besides, every column must hold as many values as the first.
+pub fn psd_samples(request: &PsdRequest, samples: &Samples) -> Result<PsdOutput> {
+    check_request(request)?;
+    let path = &request.path;
+    let bad = |message: String| Error::Signal {
+        path: path.clone(),
+        line: None,
+        message,
+    };
+    if samples.values.len() != samples.names.len() {
+        return Err(bad(format!(
+            "{} columns named, {} given",
+            samples.names.len(),
+            samples.values.len()
+        )));
+    }
+    let find = |name: &str| -> Result<&Vec<f64>> {
+        let j = samples
+            .names
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| Error::SignalColumn {
+                path: path.clone(),
+                column: name.to_string(),
+                available: samples.names.clone(),
+            })?;
+        samples.values[j]
+            .as_ref()
+            .ok_or_else(|| bad(format!("column `{name}` is named but has no values")))
+    };
+    let time = match samples.rate_hz {
+        Some(rate) if !(rate.is_finite() && rate > 0.0) => {
+            return Err(Error::Option {
+                message: format!("rate {rate}: expected a sample rate > 0 Hz"),
+            })
+        }
+        Some(_) => None,
+        None => Some((request.time_column.as_str(), find(&request.time_column)?)),
+    };
+    let given = request
+        .columns
+        .iter()
+        .map(|c| find(c))
+        .collect::<Result<Vec<_>>>()?;
+    let rows = time.map_or(given[0].len(), |(_, t)| t.len());
+    let named = time.into_iter().chain(
+        request
+            .columns
+            .iter()
+            .map(String::as_str)
+            .zip(given.iter().copied()),
+    );
+    for (name, v) in named.clone() {
+        if v.len() != rows {
+            return Err(bad(format!(
+                "column `{name}` has {} values, the first {rows}",
+                v.len()
+            )));
+        }
+    }
+    let mut t = Vec::with_capacity(if time.is_some() { rows } else { 0 });
+    for k in 0..rows {
+        for (name, v) in named.clone() {
+            if !v[k].is_finite() {
+                return Err(bad(format!(
+                    "row {} (counted from 1), column `{name}`: {} is not a finite number",
+                    k + 1,
+                    v[k]
+                )));
+            }
+        }
+        if let Some((name, values)) = time {
+            push_time(path, name, None, values[k], &mut t)?;
+        }
+    }
+    let rate_hz = match samples.rate_hz {
+        Some(rate) => rate,
+        None => rate_of(path, &t)?,
+    };
+    let signals = Signals {
+        rate_hz,
+        values: given.into_iter().cloned().collect(),
+    };
+    estimate(request, &signals)
+}
+
+/// The checks of a request's options before any data is read: at least one column, none twice,
+/// a segment and a speed in range.
+fn check_request(request: &PsdRequest) -> Result<()> {
     let option = |message: String| Error::Option { message };
     if request.columns.is_empty() {
         return Err(option("--column: at least one column is needed".into()));
+    }
+    for (j, c) in request.columns.iter().enumerate() {
+        if request.columns[..j].contains(c) {
+            return Err(option(format!("--column {c}: given twice")));
+        }
     }
     if !(request.segment_s.is_finite() && request.segment_s > 0.0) {
         return Err(option(format!(
@@ -301,8 +416,13 @@ pub fn psd_file(request: &PsdRequest) -> Result<PsdOutput> {
             )));
         }
     }
+    Ok(())
+}
+
+/// The Welch PSDs of `signals`, read for `request` (whose options are checked).
+fn estimate(request: &PsdRequest, signals: &Signals) -> Result<PsdOutput> {
+    let option = |message: String| Error::Option { message };
     let path = &request.path;
-    let signals = read_columns(path, &request.time_column, &request.columns)?;
     let bad = |message: String| Error::Signal {
         path: path.clone(),
         line: None,
@@ -392,31 +512,6 @@ fn read_columns(path: &Path, time: &str, columns: &[String]) -> Result<Signals> 
     };
     let mut t: Vec<f64> = Vec::new();
     let mut values: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
-    let check_time = |line: Option<usize>, v: f64, t: &mut Vec<f64>| -> Result<()> {
-        if let Some(&last) = t.last() {
-            let dt = v - last;
-            if dt <= 0.0 {
-                return Err(bad(
-                    line,
-                    format!("`{time}` must increase, but {v} follows {last}"),
-                ));
-            }
-            if t.len() >= 2 {
-                let step = t[1] - t[0];
-                if (dt - step).abs() > STEP_TOLERANCE * step {
-                    return Err(bad(
-                        line,
-                        format!(
-                            "`{time}` is not uniform: {time} = {v} follows {last} (a step of \
-                             {dt:e} s, the first step is {step:e} s)"
-                        ),
-                    ));
-                }
-            }
-        }
-        t.push(v);
-        Ok(())
-    };
     if path.extension().is_some_and(|e| e == "npy") {
         let bytes = std::fs::read(path).map_err(|error| Error::Read {
             path: path.to_path_buf(),
@@ -442,7 +537,7 @@ fn read_columns(path: &Path, time: &str, columns: &[String]) -> Result<Signals> 
                     ));
                 }
             }
-            check_time(None, row[it], &mut t)?;
+            push_time(path, time, None, row[it], &mut t)?;
             for (out, &j) in values.iter_mut().zip(&ix) {
                 out.push(row[j]);
             }
@@ -503,24 +598,59 @@ fn read_columns(path: &Path, time: &str, columns: &[String]) -> Result<Signals> 
                     )),
                 }
             };
-            check_time(line, cell(it)?, &mut t)?;
+            push_time(path, time, line, cell(it)?, &mut t)?;
             for (out, &j) in values.iter_mut().zip(&ix) {
                 out.push(cell(j)?);
             }
         }
     }
+    let rate_hz = rate_of(path, &t)?;
+    Ok(Signals { rate_hz, values })
+}
+
+/// Append the time `v` (of column `time`, at `line` of `path` when known) to `t`, checking that
+/// it increases by the first step within [`STEP_TOLERANCE`].
+fn push_time(path: &Path, time: &str, line: Option<usize>, v: f64, t: &mut Vec<f64>) -> Result<()> {
+    let bad = |message: String| Error::Signal {
+        path: path.to_path_buf(),
+        line,
+        message,
+    };
+    if let Some(&last) = t.last() {
+        let dt = v - last;
+        if dt <= 0.0 {
+            return Err(bad(format!(
+                "`{time}` must increase, but {v} follows {last}"
+            )));
+        }
+        if t.len() >= 2 {
+            let step = t[1] - t[0];
+            if (dt - step).abs() > STEP_TOLERANCE * step {
+                return Err(bad(format!(
+                    "`{time}` is not uniform: {time} = {v} follows {last} (a step of {dt:e} s, \
+                     the first step is {step:e} s)"
+                )));
+            }
+        }
+    }
+    t.push(v);
+    Ok(())
+}
+
+/// The sample rate of the times `t` of `path`, Hz: the mean step over them (uniform within
+/// [`STEP_TOLERANCE`]); at least two are needed.
+fn rate_of(path: &Path, t: &[f64]) -> Result<f64> {
     if t.len() < 2 {
-        return Err(bad(
-            None,
-            format!(
+        return Err(Error::Signal {
+            path: path.to_path_buf(),
+            line: None,
+            message: format!(
                 "{} rows: at least two are needed for a sample rate",
                 t.len()
             ),
-        ));
+        });
     }
-    // The mean step over the file (the steps are uniform within STEP_TOLERANCE).
-    let rate_hz = (t.len() - 1) as f64 / (t[t.len() - 1] - t[0]);
-    Ok(Signals { rate_hz, values })
+    Ok((t.len() - 1) as f64 / (t[t.len() - 1] - t[0]))
 }
 
 #[cfg(test)]

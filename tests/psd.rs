@@ -6,7 +6,7 @@ use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::PI;
 use std::path::Path;
-use vdyn::spectrum::{psd_file, PsdRequest, Welch};
+use vdyn::spectrum::{psd_file, psd_samples, PsdRequest, Samples, Welch};
 
 /// `n` samples uniform in [-0.5, 0.5) (variance 1/12), seeded.
 fn uniform_noise(n: usize, seed: u64) -> Vec<f64> {
@@ -301,5 +301,124 @@ fn bad_input_exits_2_naming_the_file_and_column() {
         d,
         &[d.join("none.csv").to_str().unwrap(), "--column", "a"],
         &["none.csv"],
+    );
+}
+
+/// The request of `vdyn psd --column <columns>` for `path`, with the other options given.
+fn request(path: &Path, columns: &[&str], speed_kmh: Option<f64>) -> PsdRequest {
+    PsdRequest {
+        path: path.to_path_buf(),
+        columns: columns.iter().map(|c| c.to_string()).collect(),
+        time_column: "t".into(),
+        segment_s: 2.0,
+        speed_kmh,
+    }
+}
+
+/// Columns in memory, timed by their `t` column or by a rate, give the PSD that `vdyn psd`
+/// writes for the same values in a file: psd.csv and psd.json text for text.
+#[test]
+fn samples_in_memory_give_the_psd_of_the_same_values_in_a_file() {
+    let t = tempfile::tempdir().unwrap();
+    let input = t.path().join("rec.csv");
+    let rate = 128.0;
+    let (a, z1) = (uniform_noise(3000, 7), uniform_noise(3000, 8));
+    write_csv(&input, rate, &[("acc", &a), ("z1", &z1)]);
+    common::vdyn()
+        .arg("psd")
+        .arg(&input)
+        .args(["--column", "z1", "--column", "acc", "--segment", "2"])
+        .args(["--speed-kmh", "36"])
+        .assert()
+        .success();
+    let csv = common::read(&t.path().join("psd.csv"));
+    let json = common::read(&t.path().join("psd.json"));
+    // The times as the file holds them (its text read back).
+    let times: Vec<f64> = (0..a.len())
+        .map(|k| format!("{}", k as f64 / rate).parse().unwrap())
+        .collect();
+    let names = vec!["t".to_string(), "acc".into(), "z1".into()];
+    let timed = Samples {
+        names: names.clone(),
+        values: vec![Some(times), Some(a.clone()), Some(z1.clone())],
+        rate_hz: None,
+    };
+    let asked = request(Path::new("data"), &["z1", "acc"], Some(36.0));
+    let out = psd_samples(&asked, &timed).unwrap();
+    assert_eq!(out.to_csv(), csv);
+    assert_eq!(out.to_json(), json);
+    // By a rate, without the time column.
+    let rated = Samples {
+        names: names[1..].to_vec(),
+        values: vec![Some(a), Some(z1)],
+        rate_hz: Some(rate),
+    };
+    let out = psd_samples(&asked, &rated).unwrap();
+    assert_eq!(out.to_csv(), csv);
+    assert_eq!(out.to_json(), json);
+}
+
+/// Bad samples in memory are refused as a file's are, with the same messages (the samples'
+/// name in place of the file's), and rows counted from 1.
+#[test]
+fn bad_samples_in_memory_are_refused_with_the_commands_messages() {
+    let rate = 100.0;
+    let x = uniform_noise(1000, 2);
+    let t: Vec<f64> = (0..x.len()).map(|k| k as f64 / rate).collect();
+    let samples = |t: Vec<f64>, x: Vec<f64>| Samples {
+        names: vec!["t".into(), "a".into()],
+        values: vec![Some(t), Some(x)],
+        rate_hz: None,
+    };
+    let data = Path::new("data");
+    let err = |r: &PsdRequest, s: &Samples| {
+        let e = psd_samples(r, s).unwrap_err();
+        assert!(e.is_input(), "{e}");
+        e.to_string()
+    };
+    assert_eq!(
+        err(&request(data, &["b"], None), &samples(t.clone(), x.clone())),
+        "data: no column `b`; the columns are: t, a"
+    );
+    assert_eq!(
+        err(
+            &request(data, &["a", "a"], None),
+            &samples(t.clone(), x.clone())
+        ),
+        "--column a: given twice"
+    );
+    let mut uneven = t.clone();
+    uneven[500] += 0.005;
+    let e = err(&request(data, &["a"], None), &samples(uneven, x.clone()));
+    assert!(
+        e.starts_with("data: `t` is not uniform: t = 5.005 follows 4.99"),
+        "{e}"
+    );
+    let mut nan = x.clone();
+    nan[9] = f64::NAN;
+    assert_eq!(
+        err(&request(data, &["a"], None), &samples(t.clone(), nan)),
+        "data: row 10 (counted from 1), column `a`: NaN is not a finite number"
+    );
+    let e = err(
+        &request(data, &["a"], None),
+        &samples(t.clone(), x[..999].to_vec()),
+    );
+    assert_eq!(e, "data: column `a` has 999 values, the first 1000");
+    let mut long = request(data, &["a"], None);
+    long.segment_s = 20.0;
+    let e = err(&long, &samples(t.clone(), x.clone()));
+    assert!(
+        e.starts_with("data: 1000 samples at 100 Hz (10 s) are fewer than one segment"),
+        "{e}"
+    );
+    let by_rate = Samples {
+        names: vec!["a".into()],
+        values: vec![Some(x)],
+        rate_hz: Some(0.0),
+    };
+    assert_eq!(
+        err(&request(data, &["a"], None), &by_rate),
+        "rate 0: expected a sample rate > 0 Hz"
     );
 }

@@ -31,11 +31,7 @@ pub fn run(args: &PsdArgs) -> Result<ExitCode> {
         segment_s: args.segment,
         speed_kmh: args.speed_kmh,
     };
-    for (j, c) in args.columns.iter().enumerate() {
-        if args.columns[..j].contains(c) {
-            return Err(super::UsageError(format!("--column {c}: given twice")).into());
-        }
-    }
+    // A column given twice is refused by psd_file, before the file is read.
     let out = psd_file(&request)?;
     // Both replace the previous pair together, or neither.
     let mut set = OutputSet::new();
