@@ -537,8 +537,90 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
         wrap_pyfunction!(spectral, m)?,
         wrap_pyfunction!(road, m)?,
         wrap_pyfunction!(comfort, m)?,
+        wrap_pyfunction!(psd, m)?,
+        wrap_pyfunction!(psd_samples, m)?,
     ] {
         m.add_function(f)?;
     }
     Ok(())
+}
+
+/// The request of `vdyn psd` for the columns `columns` of `path` (a file, or the name of samples
+/// in memory in messages).
+fn psd_request(
+    path: PathBuf,
+    columns: Vec<String>,
+    time_column: String,
+    segment: f64,
+    speed_kmh: Option<f64>,
+) -> vdyn::spectrum::PsdRequest {
+    vdyn::spectrum::PsdRequest {
+        path,
+        columns,
+        time_column,
+        segment_s: segment,
+        speed_kmh,
+    }
+}
+
+/// `psd.json` and `psd.csv` of `vdyn psd` for the columns of the file `path` (see the Python
+/// `vdyn.psd`).
+#[pyfunction]
+#[pyo3(signature = (path, columns, time_column, segment, speed_kmh=None))]
+fn psd(
+    py: Python<'_>,
+    path: PathBuf,
+    columns: Vec<String>,
+    time_column: String,
+    segment: f64,
+    speed_kmh: Option<f64>,
+) -> PyResult<(String, String)> {
+    let request = psd_request(path, columns, time_column, segment, speed_kmh);
+    cancellable(
+        py,
+        || vdyn::spectrum::psd_file(&request).map(|o| (o.to_json(), o.to_csv())),
+        &|_| Ok(()),
+    )
+}
+
+/// `psd.json` and `psd.csv` of `vdyn psd` for columns in memory: `names` every column's name,
+/// `values` the little-endian f64 samples of each (`None` for one not given), timed by
+/// `time_column` or, when given, by `rate` Hz; `source` names them in messages (see the Python
+/// `vdyn.psd`).
+#[pyfunction]
+#[pyo3(signature = (source, names, values, columns, time_column, segment, rate=None, speed_kmh=None))]
+#[allow(clippy::too_many_arguments)] // the options of `vdyn psd`, by keyword from Python
+fn psd_samples(
+    py: Python<'_>,
+    source: PathBuf,
+    names: Vec<String>,
+    values: Vec<Option<Bound<'_, pyo3::types::PyBytes>>>,
+    columns: Vec<String>,
+    time_column: String,
+    segment: f64,
+    rate: Option<f64>,
+    speed_kmh: Option<f64>,
+) -> PyResult<(String, String)> {
+    use pyo3::types::PyBytesMethods;
+    let samples = vdyn::spectrum::Samples {
+        names,
+        values: values
+            .iter()
+            .map(|v| {
+                v.as_ref().map(|b| {
+                    b.as_bytes()
+                        .chunks_exact(8)
+                        .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
+                        .collect()
+                })
+            })
+            .collect(),
+        rate_hz: rate,
+    };
+    let request = psd_request(source, columns, time_column, segment, speed_kmh);
+    cancellable(
+        py,
+        || vdyn::spectrum::psd_samples(&request, &samples).map(|o| (o.to_json(), o.to_csv())),
+        &|_| Ok(()),
+    )
 }

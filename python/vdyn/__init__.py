@@ -11,7 +11,8 @@ processes in between::
     vdyn.modes("scenarios/hole_loaded.toml")["modes"][0]["natural_frequency_hz"]
 
 The analyses are here too, each as its command computes it: :func:`check`, :func:`modes`,
-:func:`frf`, :func:`spectral`, :func:`road` and :func:`comfort` (of a signal in memory).
+:func:`frf`, :func:`spectral`, :func:`road`, :func:`comfort` (of a signal in memory) and
+:func:`psd` (Welch PSDs of a file's columns or of columns in memory).
 
 A scenario is a path to a TOML file, a TOML string or a dict of the same tables. Bad input
 raises :class:`ScenarioError` (a ``ValueError``) with the message the command prints; a valid
@@ -42,9 +43,11 @@ __all__ = [
     "spectral",
     "road",
     "comfort",
+    "psd",
     "Run",
     "SpectralResult",
     "RoadResult",
+    "PsdResult",
     "ScenarioError",
     "SimulationError",
     "__version__",
@@ -445,3 +448,110 @@ def comfort(signal: Any, rate: float, axis: str) -> Dict[str, Any]:
     if samples.ndim != 1:
         raise ScenarioError(f"signal: expected one dimension of samples, got shape {samples.shape}")
     return json.loads(_native.comfort(samples.tobytes(), float(rate), str(axis)))
+
+
+class PsdResult(NamedTuple):
+    """The results of :func:`psd`: ``report``, the content of ``psd.json`` (a dict), and
+    ``psd``, the table of ``psd.csv`` (a DataFrame, or a dict of NumPy arrays without
+    pandas)."""
+
+    report: Dict[str, Any]
+    psd: Any
+
+
+def _psd_columns(data: Any) -> "tuple[List[str], Any]":
+    """The column names of ``data`` (a mapping of name to samples, or a DataFrame) and a
+    function giving a column's samples as little-endian f64 bytes."""
+    names = [str(n) for n in data.keys()]
+    by_name = {str(n): n for n in data.keys()}
+
+    def samples(name: str) -> bytes:
+        try:
+            values = np.asarray(data[by_name[name]], dtype=float)
+        except (TypeError, ValueError) as e:
+            raise ScenarioError(f"data: column `{name}`: not numbers ({e})") from None
+        if values.ndim != 1:
+            raise ScenarioError(
+                f"data: column `{name}`: expected one dimension of samples, got shape "
+                f"{values.shape}"
+            )
+        return np.ascontiguousarray(values, dtype="<f8").tobytes()
+
+    return names, samples
+
+
+def psd(
+    data: Any,
+    column: Union[str, Sequence[str]],
+    *,
+    time_column: Optional[str] = None,
+    rate: Optional[float] = None,
+    segment: float = 4.0,
+    speed_kmh: Optional[float] = None,
+) -> PsdResult:
+    """Welch power spectral densities of columns, as ``vdyn psd FILE --column ...`` estimates
+    them (Hann window, 50 % overlap, segment mean removed, one-sided, (unit)²/Hz).
+
+    Args:
+        data: a path (``str`` or ``pathlib.Path``) to a history (``history.csv``, or
+            ``history.npy`` by its extension) or a CSV file with a header line and a time
+            column, as the command reads it; or columns in memory: a pandas DataFrame, or a
+            dict of column name to samples (sequences, NumPy arrays), each as long as the
+            others. Messages name columns in memory ``data``.
+        column: the column to estimate, or a list of them (``--column``, one PSD each, in
+            order).
+        time_column: the time column, s, whose steps must agree with the first to 1 %
+            (``--time-column``; ``"t"`` by default). Columns in memory may give ``rate``
+            instead.
+        rate: for columns in memory, their sample rate, Hz, instead of a time column.
+        segment: the segment length, s, rounded to whole samples (``--segment``); the
+            frequency resolution is 1 / segment.
+        speed_kmh: the speed the road columns ``z1`` .. ``z4`` were recorded at
+            (``--speed-kmh``): gives them a spatial PSD in m²/(cycles/m).
+
+    Returns:
+        A :class:`PsdResult` ``(report, psd)``: ``report`` holds ``columns``, ``rate_hz``,
+        ``samples``, ``segment_samples``, ``segment_s``, ``segments``, ``overlap``, ``window``,
+        ``detrend``, ``df_hz``, ``speed_m_s`` and ``dn_cycles_per_m``; ``psd`` the table of
+        ``f_hz`` and ``<column>_psd`` (with a speed and a road column also ``n_cycles_per_m``
+        and ``<column>_psd_spatial``).
+
+    Raises:
+        ScenarioError: bad input, with the command's message: a missing column (the columns
+            there are listed), a value that is not finite, a time column that does not increase
+            uniformly, fewer samples than one segment, a segment, speed or rate out of range, a
+            column given twice, a rate given with a file or with a time column.
+    """
+    columns = [column] if isinstance(column, str) else [str(c) for c in column]
+    segment_s = float(segment)
+    speed = None if speed_kmh is None else float(speed_kmh)
+    if isinstance(data, (str, os.PathLike)):
+        if rate is not None:
+            raise ScenarioError(
+                "rate: a file is timed by its time column; rate is for columns in memory"
+            )
+        report, csv = _native.psd(
+            os.fspath(data), columns, time_column or "t", segment_s, speed
+        )
+        return PsdResult(json.loads(report), _table(csv))
+    if not hasattr(data, "keys"):
+        raise TypeError(
+            f"data: expected a path, a dict of columns or a DataFrame, got {type(data).__name__}"
+        )
+    if rate is not None and time_column is not None:
+        raise ScenarioError("give a time column or a rate, not both")
+    time = time_column or "t"
+    names, samples = _psd_columns(data)
+    wanted = set(columns) | (set() if rate is not None else {time})
+    values = [samples(n) if n in wanted else None for n in names]
+    report, csv = _native.psd_samples(
+        "data",
+        names,
+        values,
+        columns,
+        time,
+        segment_s,
+        None if rate is None else float(rate),
+        speed,
+    )
+    return PsdResult(json.loads(report), _table(csv))

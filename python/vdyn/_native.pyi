@@ -1,8 +1,8 @@
 """Type stubs of the Rust side of vdyn (the Python package wraps it; use `vdyn.run`,
-`vdyn.sweep`, `vdyn.check`, `vdyn.modes`, `vdyn.frf`, `vdyn.spectral`, `vdyn.road` and
-`vdyn.comfort`)."""
+`vdyn.sweep`, `vdyn.check`, `vdyn.modes`, `vdyn.frf`, `vdyn.spectral`, `vdyn.road`,
+`vdyn.comfort` and `vdyn.psd`)."""
 
-from typing import Callable, List, Optional, Tuple
+from typing import Callable, List, Optional, Sequence, Tuple
 
 __version__: str
 
@@ -48,3 +48,20 @@ def spectral(
 ) -> Tuple[str, str]: ...
 def road(text: str, file: str, dir: str) -> Tuple[str, str]: ...
 def comfort(signal: bytes, rate: float, axis: str) -> str: ...
+def psd(
+    path: str,
+    columns: List[str],
+    time_column: str,
+    segment: float,
+    speed_kmh: Optional[float] = None,
+) -> Tuple[str, str]: ...
+def psd_samples(
+    source: str,
+    names: List[str],
+    values: Sequence[Optional[bytes]],
+    columns: List[str],
+    time_column: str,
+    segment: float,
+    rate: Optional[float] = None,
+    speed_kmh: Optional[float] = None,
+) -> Tuple[str, str]: ...
