@@ -7,6 +7,7 @@
 
 use crate::error::Result;
 use crate::table;
+use std::sync::Arc;
 
 /// Column names of a spring table.
 pub const SPRING_HEADER: [&str; 2] = ["deflection_m", "force_n"];
@@ -35,14 +36,16 @@ fn count_visits(_n: u64) {
 
 /// A validated piecewise-linear curve: at least two points, x strictly increasing, all finite.
 /// Segment slopes and intercepts are precomputed so that an evaluation is one multiply-add.
+/// The points are shared: a clone (a generated road's profile of 10^5 points in every copy of a
+/// scenario or a model) copies three pointers, not the table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Curve {
-    x: Vec<f64>,
-    y: Vec<f64>,
+    x: Arc<[f64]>,
+    y: Arc<[f64]>,
     /// `segments[i]`: the line through points i and i+1, valid on `[lo, hi)`; the first
     /// segment reaches down to -inf and the last up to +inf (linear extension), so a search
     /// always stops inside the table.
-    segments: Vec<Segment>,
+    segments: Arc<[Segment]>,
 }
 
 /// One interpolation segment, `y = intercept + slope x` on `[lo, hi)`.
@@ -83,7 +86,11 @@ impl Curve {
                 }
             })
             .collect();
-        Curve { x, y, segments }
+        Curve {
+            x: x.into(),
+            y: y.into(),
+            segments,
+        }
     }
 
     /// Index of the segment holding `q` (binary search).
@@ -108,7 +115,7 @@ impl Curve {
     pub fn scaled(&self, factor: f64) -> Result<Curve> {
         Curve::new(
             &format!("the table scaled by {factor}"),
-            self.x.clone(),
+            self.x.to_vec(),
             self.y.iter().map(|v| v * factor).collect(),
         )
     }
@@ -116,7 +123,7 @@ impl Curve {
     /// Least-squares slope through the origin over the tabulated points,
     /// `sum(x y) / sum(x^2)`: the paper's "equivalent" linear coefficient.
     pub fn equivalent_rate(&self) -> f64 {
-        let sxy: f64 = self.x.iter().zip(&self.y).map(|(x, y)| x * y).sum();
+        let sxy: f64 = self.x.iter().zip(self.y.iter()).map(|(x, y)| x * y).sum();
         let sxx: f64 = self.x.iter().map(|x| x * x).sum();
         sxy / sxx
     }
@@ -170,7 +177,7 @@ impl Curve {
     /// index (`< number of points - 1`); 0 always is.
     #[inline(always)]
     pub fn eval_from(&self, q: f64, segment: &mut usize) -> f64 {
-        let segs = self.segments.as_slice();
+        let segs: &[Segment] = &self.segments;
         let mut i = (*segment).min(segs.len() - 1);
         // The end segments are unbounded, so both walks stop inside the table for any finite
         // `q`; +inf passes `q >= hi` even on the last segment (whose `hi` is +inf), so the

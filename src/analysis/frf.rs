@@ -7,7 +7,7 @@
 //! forcing `F_i = (k_i1 + i w c_i1) Z_i` on wheel `i`. Responses are per metre of road
 //! elevation amplitude.
 
-use super::linear::Linearisation;
+use super::linear::{Linearisation, Matrices};
 use crate::model::{ChassisPoint, Model, DOF, DOF_NAMES};
 use nalgebra::{Complex, SMatrix, SVector};
 
@@ -52,7 +52,18 @@ pub fn response(
     point: [f64; 2],
     f_hz: &[f64],
 ) -> Vec<[Complex<f64>; NOUT]> {
-    let (m, k, c) = (lin.m, lin.k, lin.c);
+    response_of(model, &lin.matrices(), input, point, f_hz)
+}
+
+/// [`response`] from the matrices of the linearised model alone.
+pub fn response_of(
+    model: &Model,
+    matrices: &Matrices,
+    input: FrfInput,
+    point: [f64; 2],
+    f_hz: &[f64],
+) -> Vec<[Complex<f64>; NOUT]> {
+    let (m, k, c) = (matrices.m, matrices.k, matrices.c);
     let tyres = model.tyres();
     let corners = model.corners();
     let point = ChassisPoint::at(point[0], point[1]);
@@ -162,4 +173,93 @@ pub fn to_csv(f_hz: &[f64], resp: &[[Complex<f64>; NOUT]]) -> String {
         csv.push('\n');
     }
     csv
+}
+
+/// The solutions `x` of `a x = b` for each right-hand side of `rhs`, by Gaussian elimination with
+/// partial pivoting on a copy of `a` (a `DOF` x `DOF` complex dynamic stiffness), `None` when
+/// `a` is singular. Written out for this size: several times fewer instructions than the
+/// generic LU, which matters when a spectral solution is repeated per iteration and per case.
+pub fn solve_dof<const R: usize>(
+    a: &[[Complex<f64>; DOF]; DOF],
+    rhs: &[[Complex<f64>; DOF]; R],
+) -> Option<[[Complex<f64>; DOF]; R]> {
+    let mut a = *a;
+    let mut x = *rhs;
+    let size = |z: Complex<f64>| z.re.abs() + z.im.abs();
+    for col in 0..DOF {
+        let pivot = (col..DOF).max_by(|&i, &j| size(a[i][col]).total_cmp(&size(a[j][col])))?;
+        if size(a[pivot][col]) == 0.0 || !size(a[pivot][col]).is_finite() {
+            return None;
+        }
+        if pivot != col {
+            a.swap(pivot, col);
+            for b in x.iter_mut() {
+                b.swap(pivot, col);
+            }
+        }
+        let inv = a[col][col].inv();
+        for row in col + 1..DOF {
+            let f = a[row][col] * inv;
+            if f == Complex::new(0.0, 0.0) {
+                continue;
+            }
+            let pivot_row = a[col];
+            for (x, v) in a[row][col + 1..].iter_mut().zip(&pivot_row[col + 1..]) {
+                *x -= f * v;
+            }
+            for b in x.iter_mut() {
+                let v = b[col];
+                b[row] -= f * v;
+            }
+        }
+    }
+    for b in x.iter_mut() {
+        for row in (0..DOF).rev() {
+            let mut s = b[row];
+            for k in row + 1..DOF {
+                s -= a[row][k] * b[k];
+            }
+            b[row] = s / a[row][row];
+        }
+    }
+    Some(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_written_out_solver_solves_what_the_generic_lu_solves() {
+        // A dynamic-stiffness-like matrix whose first pivot is small (pivoting needed) and a
+        // matrix with a zero column (singular).
+        let c = |re: f64, im: f64| Complex::new(re, im);
+        let a: [[Complex<f64>; DOF]; DOF] = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                let (x, y) = (i as f64, j as f64);
+                if i == j {
+                    c(if i == 0 { 1e-9 } else { 10.0 + x }, 0.3 * x)
+                } else {
+                    c((x - y).sin(), 0.1 * (x + y).cos())
+                }
+            })
+        });
+        let b: [[Complex<f64>; DOF]; 2] = [
+            std::array::from_fn(|i| c(1.0, i as f64)),
+            std::array::from_fn(|i| c(-(i as f64), 2.0)),
+        ];
+        let x = solve_dof(&a, &b).unwrap();
+        let m = SMatrix::<Complex<f64>, DOF, DOF>::from_fn(|i, j| a[i][j]);
+        for (x, b) in x.iter().zip(&b) {
+            let want = m.lu().solve(&SVector::from_column_slice(b)).unwrap();
+            for i in 0..DOF {
+                assert!((x[i] - want[i]).norm() < 1e-12 * want.norm(), "{i}");
+            }
+        }
+        let mut singular = a;
+        for row in singular.iter_mut() {
+            row[3] = c(0.0, 0.0);
+        }
+        assert!(solve_dof(&singular, &b).is_none());
+    }
 }

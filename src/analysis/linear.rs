@@ -110,6 +110,38 @@ pub fn eigenvalues_of(a: &StateMatrix) -> Result<Vec<Complex<f64>>, String> {
     Ok(schur.complex_eigenvalues().iter().copied().collect())
 }
 
+/// The mass, stiffness and damping matrices of the model linearised at rest at displacements
+/// `q`, road at `t = 0`, by central differences: what a frequency response needs, without the
+/// eigen-analysis of [`Linearisation`].
+#[derive(Debug, Clone)]
+pub struct Matrices {
+    /// Mass matrix diagonal, DOF order.
+    pub m: [f64; DOF],
+    /// Tangent stiffness `K = -M d(q'')/dq`, N/m (and N m/rad).
+    pub k: DofMatrix,
+    /// Tangent damping `C = -M d(q'')/dq'`, N s/m.
+    pub c: DofMatrix,
+}
+
+impl Matrices {
+    /// Linearise `model` at rest at `q`; an error (the reason) when the Jacobian is not finite.
+    pub fn at(model: &Model, q: &[f64; DOF]) -> Result<Matrices, String> {
+        let a = jacobian(model, 0.0, &rest_state(q), Difference::Central);
+        check_finite(&a)?;
+        Ok(Matrices::of(model, &a))
+    }
+
+    /// `M`, `K` and `C` of `model` from its state matrix `a`.
+    fn of(model: &Model, a: &StateMatrix) -> Matrices {
+        let m = model.mass_diagonal();
+        Matrices {
+            k: DofMatrix::from_fn(|i, j| -m[i] * a[(DOF + i, j)]),
+            c: DofMatrix::from_fn(|i, j| -m[i] * a[(DOF + i, DOF + j)]),
+            m,
+        }
+    }
+}
+
 /// The model linearised at rest at displacements `q` (normally the static equilibrium), road at
 /// `t = 0`, by central differences.
 #[derive(Debug, Clone)]
@@ -151,15 +183,25 @@ impl Linearisation {
                 "its undamped eigenproblem M^-1/2 K M^-1/2 is not finite or did not converge"
                     .to_string()
             })?;
+        let Matrices { m, k, c } = Matrices::of(model, &a);
         Ok(Linearisation {
             q: *q,
-            k: DofMatrix::from_fn(|i, j| -m[i] * a[(DOF + i, j)]),
-            c: DofMatrix::from_fn(|i, j| -m[i] * a[(DOF + i, DOF + j)]),
+            k,
+            c,
             a,
             m,
             eigenvalues,
             symmetric,
         })
+    }
+
+    /// Its mass, stiffness and damping matrices.
+    pub fn matrices(&self) -> Matrices {
+        Matrices {
+            m: self.m,
+            k: self.k,
+            c: self.c,
+        }
     }
 
     /// Eigenvalues `lambda` (1/s) of the state matrix, sorted by modulus: complex pairs

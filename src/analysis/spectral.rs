@@ -28,7 +28,7 @@
 //! "unilateral"`) are taken to stay on it.
 
 use super::frf::{self, FrfInput, NOUT};
-use super::linear::Linearisation;
+use super::linear::Matrices;
 use super::statistical::{self, Spread};
 use crate::comfort::{analog_magnitude, Axis, AxisMetrics, PointAxes, PointMetrics};
 use crate::error::{Error, Result};
@@ -189,15 +189,13 @@ pub fn spectral(
     let delay = frf::road_delay(model).ok_or_else(|| Error::SpectralStandstill {
         file: scenario.source.clone(),
     })?;
-    let grid = Grid::new(road, model.speed(), points);
+    let grid = Grid::new(scenario, road, model.speed(), delay, points);
     let (mut s, iterations) = match scenario.spectral_linearisation {
         SpectralLinearisation::Tangent => {
             (solve(scenario, road, &grid, model, equilibrium, delay)?, 0)
         }
         SpectralLinearisation::Statistical => {
-            let mut evaluate = |m: &Model, mean: &[f64; DOF]| {
-                solve(scenario, road, &grid, m, mean, delay).map(|s| spread(m, &s))
-            };
+            let mut evaluate = |m: &Model, mean: &[f64; DOF]| spread(scenario, &grid, m, mean);
             let eq = statistical::fixed_point(&scenario.source, model, equilibrium, &mut evaluate)?;
             (
                 solve(scenario, road, &grid, &eq.model, &eq.mean, delay)?,
@@ -243,41 +241,134 @@ fn lift_off_warnings(p: &[f64; 4]) -> Vec<Warning> {
         .collect()
 }
 
-/// The frequency grid of a spectral solution.
+/// The frequency grid of a spectral solution, with everything on it that depends on the road,
+/// the speed and the seats but not on the vehicle's linearisation: computed once for the
+/// solutions of a statistical linearisation's iterations.
 struct Grid {
     /// Spatial frequencies, cycles/m.
     n: Vec<f64>,
     /// Temporal frequencies, Hz.
     f_hz: Vec<f64>,
+    /// The road's PSD `Gd(n)`, m^3.
+    gd: Vec<f64>,
+    /// The coherence of its tracks at the vehicle's track width.
+    rho: Vec<f64>,
+    /// The right track's lag behind the left (`road.right_offset`), `exp(-i w d / v)`.
+    shift: Vec<Complex<f64>>,
+    /// The rear wheels' delay behind the front ones, s.
+    delay: f64,
+    /// The tracks that see the road (left, right).
+    on: (f64, f64),
+    /// Trapezoid weights: `integral y dn = sum weight_j y_j`.
+    weight: Vec<f64>,
+    /// `|W(f)|^2` of each axis's weighting, [`Axis::ALL`] order.
+    weighting: [Vec<f64>; 5],
 }
 
 impl Grid {
-    fn new(road: &Iso8608, speed: f64, points: usize) -> Grid {
+    fn new(scenario: &Scenario, road: &Iso8608, speed: f64, delay: f64, points: usize) -> Grid {
         let n = frf::log_frequencies(road.n_min, road.n_max, points.max(2));
-        let f_hz = n.iter().map(|n| speed * n).collect();
-        Grid { n, f_hz }
+        let f_hz: Vec<f64> = n.iter().map(|n| speed * n).collect();
+        let right_lag = scenario.road.right_offset / speed;
+        let track = scenario.vehicle.track;
+        let on = |b: bool| if b { 1.0 } else { 0.0 };
+        let (left_on, right_on) = match scenario.road.side {
+            Side::Both => (true, true),
+            Side::Left => (true, false),
+            Side::Right => (false, true),
+        };
+        let last = n.len() - 1;
+        let weight = (0..=last)
+            .map(|j| 0.5 * (n[j.min(last - 1) + 1] - n[j.max(1) - 1]))
+            .collect();
+        Grid {
+            gd: n.iter().map(|&n| road.gd(n)).collect(),
+            rho: n.iter().map(|&n| road.coherence_at(n, track)).collect(),
+            shift: f_hz
+                .iter()
+                .map(|f| Complex::from_polar(1.0, -2.0 * PI * f * right_lag))
+                .collect(),
+            delay,
+            on: (on(left_on), on(right_on)),
+            weight,
+            weighting: Axis::ALL.map(|axis| {
+                f_hz.iter()
+                    .map(|&f| analog_magnitude(axis.weighting(), f).powi(2))
+                    .collect()
+            }),
+            n,
+            f_hz,
+        }
+    }
+
+    /// The one-sided PSD at point `j` of a response whose amplitudes to the left and the right
+    /// track alone are `hl` and `hr`.
+    #[inline]
+    fn psd(&self, j: usize, hl: Complex<f64>, hr: Complex<f64>) -> f64 {
+        let (a, b) = (hl * self.on.0, hr * self.shift[j] * self.on.1);
+        // Non-negative in exact arithmetic ((1 - rho)(|a|^2 + |b|^2) at least); rounding
+        // can leave a response that cancels by symmetry a hair below 0.
+        (self.gd[j] * (a.norm_sqr() + b.norm_sqr() + 2.0 * self.rho[j] * (a * b.conj()).re))
+            .max(0.0)
     }
 }
 
-/// The element motion of one solution `s` of `model`: the suspension deflections' sigmas, their
-/// rates' (`integral S_d (2 pi f)^2 dn`) and the tyre loads'.
-fn spread(model: &Model, s: &Spectral) -> Spread {
-    let sigma = |k: usize| s.sd[k];
-    let rate = |k: usize| {
-        let w2: Vec<f64> = s.psd[k]
-            .iter()
-            .zip(&s.f_hz)
-            .map(|(p, f)| p * (2.0 * PI * f).powi(2))
-            .collect();
-        trapezoid(&s.n, &w2).sqrt()
-    };
-    statistical::spread_of(
+/// The linearised model of `model` at rest at `mean`, or [`Error::Linearisation`].
+fn matrices(scenario: &Scenario, model: &Model, mean: &[f64; DOF]) -> Result<Matrices> {
+    Matrices::at(model, mean).map_err(|message| Error::Linearisation {
+        file: scenario.source.clone(),
+        message,
+    })
+}
+
+/// The element motion of `model` at rest at `mean` on `grid`, as a statistical linearisation's
+/// iteration needs it and nothing more: per corner the sigma of the suspension deflection, of
+/// its rate (`integral S_d (2 pi f)^2 dn`) and of the tyre load. One complex LU per frequency
+/// serves both tracks.
+fn spread(scenario: &Scenario, grid: &Grid, model: &Model, mean: &[f64; DOF]) -> Result<Spread> {
+    let Matrices { m, k, c } = matrices(scenario, model, mean)?;
+    let tyres = model.tyres();
+    let corners = model.corners();
+    let zero = Complex::new(0.0, 0.0);
+    let (mut var_d, mut var_v, mut var_l) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+    for j in 0..grid.n.len() {
+        if j % 4096 == 0 {
+            crate::interrupt::check()?;
+        }
+        let w = 2.0 * PI * grid.f_hz[j];
+        let dyn_k: [[Complex<f64>; DOF]; DOF] = std::array::from_fn(|r| {
+            std::array::from_fn(|s| {
+                Complex::new(
+                    k[(r, s)] - if r == s { w * w * m[r] } else { 0.0 },
+                    w * c[(r, s)],
+                )
+            })
+        });
+        let tyre: [Complex<f64>; 4] =
+            std::array::from_fn(|i| Complex::new(tyres[i].stiffness, w * tyres[i].damping));
+        let rear = Complex::from_polar(1.0, -w * grid.delay);
+        let one = Complex::new(1.0, 0.0);
+        // Wheel order 1 FL, 2 RL, 3 FR, 4 RR: the left track's inputs, then the right's.
+        let z = [[one, rear, zero, zero], [zero, zero, one, rear]];
+        let rhs = z.map(|z| std::array::from_fn(|i| if i < 4 { tyre[i] * z[i] } else { zero }));
+        let q = frf::solve_dof(&dyn_k, &rhs).unwrap_or([[zero; DOF]; 2]);
+        for i in 0..4 {
+            let defl = q.map(|q| corners[i].linear(&q) - q[i]);
+            let s_d = grid.psd(j, defl[0], defl[1]);
+            let load = [0, 1].map(|t| -(tyre[i] * (q[t][i] - z[t][i])));
+            let s_l = grid.psd(j, load[0], load[1]);
+            var_d[i] += grid.weight[j] * s_d;
+            var_v[i] += grid.weight[j] * w * w * s_d;
+            var_l[i] += grid.weight[j] * s_l;
+        }
+    }
+    Ok(statistical::spread_of(
         model,
-        &s.mean,
-        std::array::from_fn(|i| sigma(DOF + i)),
-        std::array::from_fn(|i| rate(DOF + i)),
-        std::array::from_fn(|i| sigma(DOF + 4 + i)),
-    )
+        mean,
+        var_d.map(f64::sqrt),
+        var_v.map(f64::sqrt),
+        var_l.map(f64::sqrt),
+    ))
 }
 
 /// One spectral solution of `model` linearised at rest at `mean` (its tangents there), on
@@ -292,11 +383,8 @@ fn solve(
 ) -> Result<Spectral> {
     let v = model.speed();
     let (n, f_hz) = (&grid.n, &grid.f_hz);
-    let lin = Linearisation::at(model, mean).map_err(|message| Error::Linearisation {
-        file: scenario.source.clone(),
-        message,
-    })?;
-    let left = frf::response(
+    let lin = matrices(scenario, model, mean)?;
+    let left = frf::response_of(
         model,
         &lin,
         FrfInput::Track {
@@ -306,20 +394,13 @@ fn solve(
         [0.0, 0.0],
         f_hz,
     );
-    let right = frf::response(
+    let right = frf::response_of(
         model,
         &lin,
         FrfInput::Track { right: true, delay },
         [0.0, 0.0],
         f_hz,
     );
-    let (left_on, right_on) = match scenario.road.side {
-        Side::Both => (true, true),
-        Side::Left => (true, false),
-        Side::Right => (false, true),
-    };
-    let right_lag = scenario.road.right_offset / v;
-    let track = scenario.vehicle.track;
     let seats: Vec<[f64; 3]> = scenario
         .comfort_points
         .iter()
@@ -337,6 +418,13 @@ fn solve(
         .iter()
         .map(|q| Vec::with_capacity(if q.axis.is_some() { n.len() } else { 0 }))
         .collect();
+    let slots: Vec<Option<usize>> = quantities
+        .iter()
+        .map(|q| {
+            q.axis
+                .and_then(|(_, axis)| Axis::ALL.iter().position(|a| *a == axis))
+        })
+        .collect();
     let mut hl = vec![Complex::new(0.0, 0.0); nq];
     let mut hr = vec![Complex::new(0.0, 0.0); nq];
     for j in 0..n.len() {
@@ -345,20 +433,13 @@ fn solve(
             crate::interrupt::check()?;
         }
         let w = 2.0 * PI * f_hz[j];
-        let shift = Complex::from_polar(1.0, -w * right_lag);
-        let on = |b: bool| if b { 1.0 } else { 0.0 };
         outputs(&left[j], w, &seats, &mut hl);
         outputs(&right[j], w, &seats, &mut hr);
-        let gd = road.gd(n[j]);
-        let rho = road.coherence_at(n[j], track);
         for k in 0..nq {
-            let (a, b) = (hl[k] * on(left_on), hr[k] * shift * on(right_on));
-            // Non-negative in exact arithmetic ((1 - rho)(|a|^2 + |b|^2) at least); rounding
-            // can leave a response that cancels by symmetry a hair below 0.
-            let s = (gd * (a.norm_sqr() + b.norm_sqr() + 2.0 * rho * (a * b.conj()).re)).max(0.0);
+            let s = grid.psd(j, hl[k], hr[k]);
             psd[k].push(s);
-            if let Some((_, axis)) = quantities[k].axis {
-                weighted_psd[k].push(s * analog_magnitude(axis.weighting(), f_hz[j]).powi(2));
+            if let Some(slot) = slots[k] {
+                weighted_psd[k].push(s * grid.weighting[slot][j]);
             }
         }
     }
