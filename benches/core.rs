@@ -67,6 +67,8 @@ fn benches(c: &mut Criterion) {
         ],
         shard: Shard::ALL,
         histories: None,
+        method: vdyn::sweep::SweepMethod::Time,
+        points: vdyn::analysis::spectral::DEFAULT_POINTS,
     };
     let jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
     g.throughput(Throughput::Elements(100));

@@ -290,7 +290,8 @@ pub struct SweepOutput {
 
 /// Run `plan`'s cases in parallel (results independent of `jobs`), keeping the results in
 /// memory. The key axes' values are checked first, as `vdyn sweep` checks them before it
-/// starts; a case's own failure is a failed row, not an error. A signal or cancelling
+/// starts, and for a spectral sweep ([`Sweep::method`]) its road and grid
+/// ([`Sweep::check`]); a case's own failure is a failed row, not an error. A signal or cancelling
 /// [`SweepOptions::cancel`] stops it with [`crate::Error::Interrupted`].
 pub fn sweep(plan: &Sweep, options: &SweepOptions) -> Result<SweepOutput> {
     sweep_with_progress(plan, options, &|| {})
@@ -313,8 +314,8 @@ fn sweep_here(
     progress: &(dyn Fn() + Sync),
 ) -> Result<SweepOutput> {
     plan.check()?;
-    let columns = crate::sweep::corner_columns(&plan.base);
-    let mut table = crate::sweep::CsvTable::new(&plan.axes, &columns);
+    let columns = plan.corner_columns();
+    let mut table = crate::sweep::CsvTable::new(plan.method, &plan.axes, &columns);
     let mut cases = Vec::new();
     let outcome = plan.run(options.jobs.max(1), progress, None, &mut |r| {
         table.push(r);
@@ -715,9 +716,11 @@ fn spectral_notes(sim: &Simulation) -> Vec<String> {
 pub fn spectral(scenario: &Scenario, options: &SpectralOptions) -> Result<SpectralOutput> {
     use crate::analysis::spectral;
     options.check()?;
-    let sim = Simulation::prepare(scenario.clone())?;
+    // The model at rest is all the method needs: the integrator's checks (RK4's step) are
+    // not its business.
+    let sim = Simulation::prepare_at_rest(scenario.clone())?;
     let started = std::time::Instant::now();
-    let s = spectral::spectral(&sim.scenario, &sim.model, &sim.equilibrium, options.points)?;
+    let s = sim.spectral(options.points)?;
     let elapsed = started.elapsed();
     let json = spectral::to_json(&sim.scenario.name, &s).map_err(|error| crate::Error::Json {
         path: "spectral.json".into(),

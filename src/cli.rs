@@ -6,7 +6,7 @@ use std::sync::LazyLock;
 use vdyn::comfort::Axis;
 use vdyn::integrate::Method;
 use vdyn::output::HistoryFormat;
-use vdyn::sweep::AxisKind;
+use vdyn::sweep::{AxisKind, SweepMethod};
 
 /// Ride (vertical) dynamics of road vehicles: the 7-DOF full-vehicle model with nonlinear
 /// suspension curves, over road obstacles.
@@ -45,7 +45,8 @@ pub enum Command {
         vdyn sweep scenarios/hole_loaded.toml --set run.speed_kmh=10..80:5 --set vehicle.front.tire_stiffness=8e5,1e6,1.2e6\n  \
         vdyn sweep scenarios/hole_loaded.toml --set vehicle.sprung_mass=8000..10000:500 --stiffness 0.8,1.2\n  \
         vdyn sweep scenarios/hole_loaded.toml --front-stiffness 0.8,1.0,1.2 --rear-damping 0.5..1.5:0.25\n  \
-        vdyn sweep --stiffness 0.7..1.3 --shard 0/4 -o shard0   (then: vdyn merge shard0 shard1 ...)")]
+        vdyn sweep --stiffness 0.7..1.3 --shard 0/4 -o shard0   (then: vdyn merge shard0 shard1 ...)\n  \
+        vdyn sweep scenarios/iso8608_class_c_loaded.toml --method spectral --front-damping 0.5..2:0.1 --rear-damping 0.5..2:0.1")]
     Sweep(SweepArgs),
     /// Merge the shard files of a sweep (`shard-K-of-N.json`, written by `vdyn sweep --shard
     /// K/N`) into the sweep's sweep.csv and sweep.json.
@@ -281,6 +282,15 @@ pub struct SweepArgs {
     /// dopri5.
     #[arg(long, value_name = "METHOD", value_parser = clap::value_parser!(Method))]
     pub integrator: Option<Method>,
+    /// How each case is evaluated: time (a run, as `vdyn run`) or spectral (the spectral
+    /// method on the scenario's ISO 8608 road, as `vdyn spectral`: r.m.s. responses without a
+    /// run; sweep.csv has spectral.json's numbers as columns).
+    #[arg(long, value_name = "METHOD", default_value_t = SweepMethod::Time, value_parser = clap::value_parser!(SweepMethod))]
+    pub method: SweepMethod,
+    /// With --method spectral: log-spaced spatial frequencies over the road's band, as
+    /// `vdyn spectral --points` [default: 2000].
+    #[arg(long, value_name = "N")]
+    pub points: Option<usize>,
     /// Output directory.
     #[arg(short, long, value_name = "DIR", default_value = "out/sweep")]
     pub output: PathBuf,

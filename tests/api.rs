@@ -140,6 +140,8 @@ fn a_sweep_in_memory_gives_the_sweep_csv_of_vdyn_sweep() {
         ],
         shard: Shard::ALL,
         histories: None,
+        method: vdyn::sweep::SweepMethod::Time,
+        points: vdyn::analysis::spectral::DEFAULT_POINTS,
     };
     let expected = read(&tmp.path().join("sw/sweep.csv"));
     for jobs in [1, 3] {
@@ -173,6 +175,8 @@ fn stiffness_sweep(n: usize) -> Sweep {
         )],
         shard: Shard::ALL,
         histories: None,
+        method: vdyn::sweep::SweepMethod::Time,
+        points: vdyn::analysis::spectral::DEFAULT_POINTS,
     }
 }
 

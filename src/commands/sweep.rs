@@ -12,7 +12,7 @@ use vdyn::output::{OutputLock, OutputSet};
 use vdyn::scenario::ScenarioSource;
 use vdyn::sweep::{
     self, Axis, AxisKind, CaseReader, CaseResult, CaseStatus, InputFile, Previous, Shard, Sweep,
-    SweepHeader, SweepWriter,
+    SweepHeader, SweepMethod, SweepWriter,
 };
 use vdyn::{Simulation, DOF_NAMES};
 
@@ -64,8 +64,37 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
         source.set("run.integrator", toml::Value::String(method.name().into()))?;
     }
     let base = source.scenario()?;
-    // The base case must be valid: a broken base makes every case fail.
-    Simulation::prepare(base.clone())?;
+    let spectral = args.method == SweepMethod::Spectral;
+    if spectral {
+        // What only a run has: refused rather than ignored.
+        for (given, flag) in [
+            (args.keep_histories, "--keep-histories"),
+            (args.integrator.is_some(), "--integrator"),
+        ] {
+            if given {
+                return Err(usage(format!(
+                    "{flag}: a spectral sweep (--method spectral) runs no time-domain case"
+                )));
+            }
+        }
+    } else if args.points.is_some() {
+        return Err(usage(
+            "--points: the grid of the spectral method, for --method spectral",
+        ));
+    }
+    let points = args
+        .points
+        .unwrap_or(vdyn::analysis::spectral::DEFAULT_POINTS);
+    if spectral {
+        // The grid and the road before anything else: a sweep of a road the method cannot
+        // take fails at once, not case by case.
+        // The base case must be valid (its road an ISO 8608 one): a broken base makes every
+        // case fail.
+        vdyn::SpectralOptions { points }.check()?;
+        Simulation::prepare_at_rest(base.clone())?.spectral(points)?;
+    } else {
+        Simulation::prepare(base.clone())?;
+    }
     if !(args.step > 0.0 && args.step.is_finite()) {
         return Err(usage(format!("--step must be > 0, got {}", args.step)));
     }
@@ -136,6 +165,8 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
         axes,
         shard,
         histories: args.keep_histories.then(|| args.output.join("cases")),
+        method: args.method,
+        points,
     };
     let bar = if args.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
@@ -157,12 +188,14 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     };
     let header = SweepHeader {
         vdyn_version: sweep::VERSION.into(),
+        method: sw.method,
+        points: spectral.then_some(points),
         scenario: sw.base.name.clone(),
         scenario_toml: source.recorded_text(),
         axes: sw.axes.clone(),
         total_cases: total,
         shard,
-        corner_columns: sweep::corner_columns(&sw.base),
+        corner_columns: sw.corner_columns(),
         files: source
             .files()
             .texts()
@@ -236,7 +269,7 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     let seconds = started.elapsed().as_secs_f64();
     if !args.quiet {
         if keep {
-            print_table(&sw.axes, &shown);
+            print_table(&sw.axes, &shown, spectral);
         }
         println!(
             "{done} of {total} cases ({failed} failed) in {seconds:.2} s on {jobs} thread(s) -> {}",
@@ -429,16 +462,19 @@ fn remove_stale_histories(dir: &Path, sw: &Sweep, total: usize, keep: bool, unke
     }
 }
 
-fn print_table(axes: &[Axis], cases: &[CaseResult]) {
+/// The table of a small sweep: each case's axis values and the amplitude of every DOF (a
+/// spectral sweep: the r.m.s., `rms.<dof>`).
+fn print_table(axes: &[Axis], cases: &[CaseResult], spectral: bool) {
     let mut head = String::from("  case");
     let widths: Vec<usize> = axes.iter().map(|a| a.param.name().len().max(15)).collect();
     for (a, w) in axes.iter().zip(&widths) {
         head += &format!(" {:>w$}", a.param.name());
     }
-    // Amplitudes, with the unit of each DOF.
+    let what = if spectral { "rms" } else { "amp" };
+    // With the unit of each DOF.
     for d in DOF_NAMES {
         let unit = if d.starts_with("theta") { "rad" } else { "m" };
-        head += &format!(" {:>16}", format!("{d}_amp ({unit})"));
+        head += &format!(" {:>16}", format!("{d}_{what} ({unit})"));
     }
     println!("{head}");
     for r in cases {
@@ -446,10 +482,24 @@ fn print_table(axes: &[Axis], cases: &[CaseResult]) {
         for (v, w) in r.values.iter().zip(&widths) {
             line += &format!(" {v:>w$}");
         }
-        match &r.dofs {
-            Some(d) => {
-                for st in d {
-                    line += &format!(" {:>16}", super::run::fixed6(st.amplitude));
+        let values: Option<Vec<f64>> = match (&r.dofs, &r.spectral) {
+            (Some(d), _) => Some(d.iter().map(|st| st.amplitude).collect()),
+            (None, Some(s)) => DOF_NAMES
+                .iter()
+                .map(|d| {
+                    let name = format!("rms.{d}");
+                    match s.0.iter().find(|(n, _)| *n == name) {
+                        Some((_, vdyn::metrics::Value::Number(x))) => Some(*x),
+                        _ => None,
+                    }
+                })
+                .collect(),
+            (None, None) => None,
+        };
+        match values {
+            Some(v) => {
+                for x in v {
+                    line += &format!(" {:>16}", super::run::fixed6(x));
                 }
             }
             None => line += "  failed",

@@ -1,13 +1,15 @@
 //! The figure of a sweep: amplitude of every DOF against the first axis, a factor (paper
 //! Figs. 9-10) or any key of the scenario (a speed sweep), drawn from a whole (merged)
-//! `sweep.json` checked before it is drawn.
+//! `sweep.json` checked before it is drawn; for a spectral sweep, the r.m.s. of every DOF
+//! (`rms.<dof>`) instead of its amplitude.
 
 use super::panel;
 use super::plot::{draw, draw_heat, Figure, HeatFigure, HeatPanel, Series};
 use super::tradeoff::{is_comfort_total, unit_of, Measure, SweepTable};
 use crate::error::{Error, Result};
+use crate::metrics::Value;
 use crate::model::DOF_NAMES;
-use crate::sweep::{Axis, CaseReader, CaseResult, Param, Shard, SweepFile};
+use crate::sweep::{Axis, CaseReader, CaseResult, Param, Shard, SweepFile, SweepMethod};
 use std::path::{Path, PathBuf};
 
 /// The results of a whole sweep that its figure can draw: one or two axes, each with finite
@@ -16,6 +18,7 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Clone)]
 pub struct SweepResults {
     scenario: String,
+    method: SweepMethod,
     /// The axis along the x axis of the figure.
     first: Axis,
     /// The axis whose values make one line each, if any.
@@ -44,12 +47,17 @@ impl SweepResults {
             });
         }
         let h = reader.header();
-        Self::check(path, h.scenario.clone(), h.shard, h.axes.clone(), cases)
+        let mut r = Self::check(path, h.scenario.clone(), h.shard, h.axes.clone(), cases)?;
+        r.method = h.method;
+        Ok(r)
     }
 
     /// Check the contents of a sweep file; `path` names it in errors.
     pub fn new(file: SweepFile, path: &Path) -> Result<SweepResults> {
-        Self::check(path, file.scenario, file.shard, file.axes, file.cases)
+        let method = file.method;
+        let mut r = Self::check(path, file.scenario, file.shard, file.axes, file.cases)?;
+        r.method = method;
+        Ok(r)
     }
 
     fn check(
@@ -109,6 +117,7 @@ impl SweepResults {
         };
         Ok(SweepResults {
             scenario,
+            method: SweepMethod::Time,
             first,
             second,
             cases,
@@ -133,6 +142,41 @@ impl SweepResults {
     /// The cases, in file order.
     pub fn cases(&self) -> &[CaseResult] {
         &self.cases
+    }
+
+    /// How the cases were evaluated.
+    pub fn method(&self) -> SweepMethod {
+        self.method
+    }
+
+    /// What the figures draw of DOF `k` of case `c`: its amplitude, or for a spectral sweep its
+    /// r.m.s. (`rms.<dof>`); `None` for a failed case.
+    fn dof_value(&self, c: &CaseResult, k: usize) -> Option<f64> {
+        match self.method {
+            SweepMethod::Time => Some(c.dofs?[k].amplitude),
+            SweepMethod::Spectral => {
+                let name = format!("rms.{}", DOF_NAMES[k]);
+                match c.spectral.as_ref()?.0.iter().find(|(n, _)| *n == name)? {
+                    (_, Value::Number(x)) => Some(*x),
+                    _ => None,
+                }
+            }
+        }
+    }
+
+    /// The label of DOF `k`'s panels: `x1 amplitude (m)`, or `x1 r.m.s. (m)`.
+    fn dof_label(&self, k: usize) -> String {
+        let dof = DOF_NAMES[k];
+        let unit = if dof.starts_with("theta") { "rad" } else { "m" };
+        format!("{dof} {} ({unit})", self.measure())
+    }
+
+    /// What the figures draw of each DOF, in words.
+    fn measure(&self) -> &'static str {
+        match self.method {
+            SweepMethod::Time => "amplitude",
+            SweepMethod::Spectral => "r.m.s.",
+        }
     }
 }
 
@@ -366,13 +410,20 @@ fn metric_panels(table: &SweepTable, metrics: &[String]) -> Result<Vec<MetricPan
             })
         };
         panels.extend(largest(
-            &["wheels.*.dynamic_load_coefficient"],
+            &[
+                "wheels.*.dynamic_load_coefficient",
+                "dynamic_load_coefficient.*",
+            ],
             "largest dynamic load coefficient (-)",
         ));
         panels.extend(largest(
             &["travel.*.max_compression_m", "travel.*.max_extension_m"],
             "largest suspension travel from static (m)",
         ));
+        // A spectral sweep's travel: the r.m.s. of each corner's deflection.
+        let travel_rms: Vec<String> = (1..=4).map(|i| format!("rms.susp_defl{i}")).collect();
+        let travel_rms: Vec<&str> = travel_rms.iter().map(String::as_str).collect();
+        panels.extend(largest(&travel_rms, "largest suspension travel r.m.s. (m)"));
         return Ok(panels);
     }
     metrics
@@ -510,11 +561,8 @@ pub fn metrics_figure(
 pub fn heat_figure(sweep: &SweepResults) -> Option<HeatFigure> {
     let second = sweep.second.as_ref()?;
     let first = &sweep.first;
-    let panels = DOF_NAMES
-        .iter()
-        .enumerate()
-        .map(|(k, dof)| {
-            let unit = if dof.starts_with("theta") { "rad" } else { "m" };
+    let panels = (0..DOF_NAMES.len())
+        .map(|k| {
             let z = second
                 .values
                 .iter()
@@ -524,12 +572,12 @@ pub fn heat_figure(sweep: &SweepResults) -> Option<HeatFigure> {
                             .cases
                             .iter()
                             .find(|c| c.values.first() == Some(a) && c.values.get(1) == Some(b))
-                            .and_then(|c| Some(c.dofs?[k].amplitude))
+                            .and_then(|c| sweep.dof_value(c, k))
                     })
                 })
                 .collect();
             HeatPanel {
-                label: format!("{dof} amplitude ({unit})"),
+                label: sweep.dof_label(k),
                 x: first.values.clone(),
                 y: second.values.clone(),
                 z,
@@ -538,8 +586,9 @@ pub fn heat_figure(sweep: &SweepResults) -> Option<HeatFigure> {
         .collect();
     Some(HeatFigure {
         title: format!(
-            "{}: amplitude over {} and {}",
+            "{}: {} over {} and {}",
             sweep.scenario,
+            sweep.measure(),
             first.param.name(),
             second.param.name()
         ),
@@ -560,13 +609,10 @@ pub fn amplitude_figure(sweep: &SweepResults) -> Figure {
             .iter()
             .map(|v| (format!("{} = {v}", b.param.name()), Some(*v)))
             .collect(),
-        None => vec![("amplitude".to_string(), None)],
+        None => vec![(sweep.measure().to_string(), None)],
     };
-    let panels = DOF_NAMES
-        .iter()
-        .enumerate()
-        .map(|(k, dof)| {
-            let unit = if dof.starts_with("theta") { "rad" } else { "m" };
+    let panels = (0..DOF_NAMES.len())
+        .map(|k| {
             let series = groups
                 .iter()
                 .map(|(label, group)| {
@@ -576,12 +622,12 @@ pub fn amplitude_figure(sweep: &SweepResults) -> Figure {
                             .cases
                             .iter()
                             .filter(|c| group.is_none_or(|v| c.values.get(1) == Some(&v)))
-                            .filter_map(|c| Some((*c.values.first()?, c.dofs?[k].amplitude)))
+                            .filter_map(|c| Some((*c.values.first()?, sweep.dof_value(c, k)?)))
                             .collect(),
                     )
                 })
                 .collect();
-            let mut panel = panel(&format!("{dof} amplitude ({unit})"), series);
+            let mut panel = panel(&sweep.dof_label(k), series);
             // A change of a few per cent is not drawn as a full-height swing.
             panel.include_zero = true;
             panel
@@ -590,7 +636,7 @@ pub fn amplitude_figure(sweep: &SweepResults) -> Figure {
     let what = axis_name(first);
     let x_label = axis_label(first);
     Figure {
-        title: format!("{}: amplitude vs {what}", sweep.scenario),
+        title: format!("{}: {} vs {what}", sweep.scenario, sweep.measure()),
         x_label,
         log_x: false,
         panels,

@@ -66,6 +66,23 @@ pub fn unit_of(column: &str) -> Option<&'static str> {
             .map(|m| m.unit),
         // Total vibration values and weighted r.m.s. of seat translations (ISO 2631-1).
         ["comfort", _, "av"] | ["comfort", _, _, "aw"] => Some("m/s^2"),
+        // A spectral sweep's columns (`spectral.json` flattened).
+        ["comfort", _, "x" | "y" | "z"] => Some("m/s^2"),
+        ["comfort", _, "roll" | "pitch"] => Some("rad/s^2"),
+        ["dynamic_load_coefficient", _] => Some("-"),
+        ["static_load_n", _] => Some("N"),
+        // The spectral method's own units: a DOF's, a travel's, a load's, a point's axis'.
+        ["rms", q] => crate::analysis::spectral::quantities(&[])
+            .iter()
+            .find(|x| x.name == *q)
+            .map(|x| x.unit)
+            .or_else(|| {
+                let axis = q.strip_prefix("a_")?.rsplit('_').next()?;
+                crate::comfort::Axis::ALL
+                    .into_iter()
+                    .find(|a| a.name() == axis)
+                    .map(|a| a.unit())
+            }),
         [single] => DOF_NAMES.iter().find_map(|dof| {
             let metric = single.strip_prefix(dof)?.strip_prefix('_')?;
             let m = DOF_METRICS.iter().find(|m| m.name == metric)?;

@@ -95,6 +95,17 @@ fn kinks_named(scenario: &Scenario) -> (&'static str, &'static str) {
 impl Simulation {
     /// Assemble and check. Errors are input errors ([`Error::is_input`]).
     pub fn prepare(scenario: Scenario) -> Result<Simulation> {
+        let mut sim = Simulation::prepare_at_rest(scenario)?;
+        sim.check_integrator()?;
+        Ok(sim)
+    }
+
+    /// Assemble the model, find its static equilibrium and check it (a state a vehicle could
+    /// rest in, a stable linearisation): what the analyses of the model at rest (the spectral
+    /// method) need. The integrator's own checks ([`Simulation::prepare`]: RK4's step against
+    /// its stability limit, the adaptive method's limits) are left out, and `stability` is
+    /// `None`. Errors are input errors.
+    pub fn prepare_at_rest(scenario: Scenario) -> Result<Simulation> {
         let model = assemble::model_of(&scenario)?;
         let mut equilibrium =
             analysis::static_equilibrium(&model).map_err(|message| Error::NoEquilibrium {
@@ -127,6 +138,20 @@ impl Simulation {
         if let Some(message) = analysis::stability::instability(&lin) {
             return Err(linearisation(message));
         }
+        Ok(Simulation {
+            initial_state: rest_state(&initial_q),
+            scenario,
+            model,
+            equilibrium,
+            stability: None,
+        })
+    }
+
+    /// The checks of the integrator that will run: for RK4 its step against the stability
+    /// limit of the model at rest (which sets `stability`), for the adaptive method the road's
+    /// breakpoints and step sizes against its limits.
+    fn check_integrator(&mut self) -> Result<()> {
+        let (scenario, model, equilibrium) = (&self.scenario, &self.model, &self.equilibrium);
         if scenario.run.integrator == Method::Dopri5 {
             // Each road breakpoint ends a step: past the method's step limit the run cannot
             // finish, and the list alone could exhaust the memory.
@@ -139,9 +164,9 @@ impl Simulation {
                         "has about {count:e} {} within the run, more than the {} steps the \
                          adaptive method may take: give {}, a shorter run or integrator = \
                          \"rk4\"",
-                        kinks_named(&scenario).0,
+                        kinks_named(scenario).0,
                         dopri5::MAX_STEPS,
-                        kinks_named(&scenario).1,
+                        kinks_named(scenario).1,
                     ),
                 });
             }
@@ -158,22 +183,24 @@ impl Simulation {
                 message,
             });
         }
-        let stability = match scenario.run.integrator {
+        self.stability = match scenario.run.integrator {
             Method::Rk4 => Some(Stability::check(
-                &model,
-                &equilibrium,
+                model,
+                equilibrium,
                 scenario.run.step,
                 &scenario.source,
             )?),
             Method::Dopri5 => None,
         };
-        Ok(Simulation {
-            initial_state: rest_state(&initial_q),
-            scenario,
-            model,
-            equilibrium,
-            stability,
-        })
+        Ok(())
+    }
+
+    /// The spectral method ([`analysis::spectral::spectral`]) for this scenario at its static
+    /// equilibrium, on `points` log-spaced spatial frequencies: what `vdyn spectral` and each
+    /// case of `vdyn sweep --method spectral` compute, from a simulation made by
+    /// [`Simulation::prepare_at_rest`].
+    pub fn spectral(&self, points: usize) -> Result<analysis::spectral::Spectral> {
+        analysis::spectral::spectral(&self.scenario, &self.model, &self.equilibrium, points)
     }
 
     /// What the wheel figures of a run are measured against: the vehicle at rest in static

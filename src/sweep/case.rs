@@ -25,13 +25,18 @@ pub struct CaseResult {
     /// (absent when failed).
     #[serde(default)]
     pub corners: Option<Flat>,
+    /// The spectral method's values of a case of a spectral sweep, named as the sweep's
+    /// `corner_columns` ([`super::spectral_columns`]); absent from the cases of a time-domain
+    /// sweep, and when failed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spectral: Option<Flat>,
 }
 
 /// Status of a case.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CaseStatus {
-    /// Ran to the end.
+    /// Ran to the end (a spectral case: evaluated).
     Ok,
     /// Bad parameters for this case, or diverged.
     Failed,

@@ -11,7 +11,7 @@
 //! ```
 
 use super::case::CaseResult;
-use super::plan::{case_count, Axis, Shard};
+use super::plan::{case_count, Axis, Shard, SweepMethod};
 use crate::error::{Error, Result};
 use crate::metrics::{Value, DOF_METRICS, SWEEP_DOF_METRICS};
 use crate::numtext::Shortest;
@@ -60,12 +60,18 @@ pub const WARNINGS_COLUMN: &str = "warnings";
 pub const WARNING_KINDS_COLUMN: &str = "warning_kinds";
 
 /// The header of `sweep.csv` for these axes: `case`, one column per axis, `status`,
-/// `message`, `warnings`, `warning_kinds`, then the statistics of each DOF.
-pub fn csv_header(axes: &[Axis], corner_columns: &[String]) -> Vec<String> {
+/// `message`, then for a time-domain sweep `warnings`, `warning_kinds`, the statistics of each
+/// DOF and the `corner_columns`; for a spectral one the `corner_columns` alone (the spectral
+/// columns, [`super::spectral_columns`]).
+pub fn csv_header(method: SweepMethod, axes: &[Axis], corner_columns: &[String]) -> Vec<String> {
     let mut h = vec!["case".to_string()];
     h.extend(axes.iter().map(|a| a.param.name().to_string()));
     h.push("status".into());
     h.push("message".into());
+    if method == SweepMethod::Spectral {
+        h.extend(corner_columns.iter().cloned());
+        return h;
+    }
     h.push(WARNINGS_COLUMN.into());
     h.push(WARNING_KINDS_COLUMN.into());
     for dof in crate::model::DOF_NAMES {
@@ -89,18 +95,20 @@ pub fn corner_columns(base: &crate::Scenario) -> Vec<String> {
 /// A `sweep.csv` table built in memory: [`csv_header`], then a row per [`CsvTable::push`].
 pub struct CsvTable {
     w: csv::Writer<Vec<u8>>,
+    method: SweepMethod,
     corner_columns: Vec<String>,
     fmt: Shortest,
 }
 
 impl CsvTable {
-    /// The table of a sweep over `axes` with these corner columns, header written.
-    pub fn new(axes: &[Axis], corner_columns: &[String]) -> CsvTable {
+    /// The table of a sweep by `method` over `axes` with these corner columns, header written.
+    pub fn new(method: SweepMethod, axes: &[Axis], corner_columns: &[String]) -> CsvTable {
         let mut w = csv::Writer::from_writer(Vec::new());
         // Writing into memory cannot fail.
-        let _ = w.write_record(csv_header(axes, corner_columns));
+        let _ = w.write_record(csv_header(method, axes, corner_columns));
         CsvTable {
             w,
+            method,
             corner_columns: corner_columns.to_vec(),
             fmt: Shortest::new(),
         }
@@ -108,7 +116,13 @@ impl CsvTable {
 
     /// Append one case's row.
     pub fn push(&mut self, r: &CaseResult) {
-        let _ = write_csv_row(&mut self.w, r, &self.corner_columns, &mut self.fmt);
+        let _ = write_csv_row(
+            &mut self.w,
+            r,
+            self.method,
+            &self.corner_columns,
+            &mut self.fmt,
+        );
     }
 
     /// The table's text.
@@ -122,6 +136,7 @@ impl CsvTable {
 fn write_csv_row<W: Write>(
     w: &mut csv::Writer<W>,
     r: &CaseResult,
+    method: SweepMethod,
     corner_columns: &[String],
     fmt: &mut Shortest,
 ) -> csv::Result<()> {
@@ -131,6 +146,10 @@ fn write_csv_row<W: Write>(
     }
     w.write_field(r.status.name())?;
     w.write_field(&r.message)?;
+    if method == SweepMethod::Spectral {
+        write_named(w, r.spectral.as_ref(), corner_columns, fmt)?;
+        return w.write_record(None::<&[u8]>);
+    }
     w.write_field(r.warnings.len().to_string())?;
     w.write_field(super::tally::kinds_column(&r.warnings))?;
     for k in 0..crate::model::DOF {
@@ -141,8 +160,19 @@ fn write_csv_row<W: Write>(
             }
         }
     }
-    let corners = r.corners.as_ref().map_or(&[][..], |c| c.0.as_slice());
-    for (k, name) in corner_columns.iter().enumerate() {
+    write_named(w, r.corners.as_ref(), corner_columns, fmt)?;
+    w.write_record(None::<&[u8]>)
+}
+
+/// The cells of the `columns` of a case, from its named values (`None`: failed, all empty).
+fn write_named<W: Write>(
+    w: &mut csv::Writer<W>,
+    named: Option<&crate::metrics::Flat>,
+    columns: &[String],
+    fmt: &mut Shortest,
+) -> csv::Result<()> {
+    let corners = named.map_or(&[][..], |c| c.0.as_slice());
+    for (k, name) in columns.iter().enumerate() {
         // Cases list their values in column order; look a name up only if one does not.
         let value = match corners.get(k) {
             Some((n, v)) if n == name => Some(*v),
@@ -157,7 +187,7 @@ fn write_csv_row<W: Write>(
             Some(Value::Missing) | None => w.write_field("")?,
         }
     }
-    w.write_record(None::<&[u8]>)
+    Ok(())
 }
 
 /// The version of vdyn that writes a sweep file (`vdyn_version`): a sweep is resumed and its
@@ -169,6 +199,10 @@ pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 pub struct SweepHeader {
     /// The version of vdyn that ran the sweep ([`VERSION`]).
     pub vdyn_version: String,
+    /// How the cases were evaluated.
+    pub method: SweepMethod,
+    /// The spectral method's grid size ([`super::Sweep::points`]); `None` for the time domain.
+    pub points: Option<usize>,
     /// Base scenario name.
     pub scenario: String,
     /// The base scenario's TOML text.
@@ -180,7 +214,8 @@ pub struct SweepHeader {
     /// Which shard.
     pub shard: Shard,
     /// The names of the wheel and travel columns after the per-DOF ones
-    /// ([`crate::metrics::flat_names`] of the base scenario's contact model).
+    /// ([`crate::metrics::flat_names`] of the base scenario's contact model, then the seats');
+    /// for a spectral sweep, the spectral columns ([`super::spectral_columns`]).
     pub corner_columns: Vec<String>,
     /// The curve and profile files the scenario read, with their contents.
     pub files: Vec<InputFile>,
@@ -243,6 +278,13 @@ pub struct SweepFile {
     /// The version of vdyn that ran the sweep (empty in files written before it was recorded).
     #[serde(default)]
     pub vdyn_version: String,
+    /// How the cases were evaluated; absent for the time domain (and in files written before
+    /// spectral sweeps existed).
+    #[serde(default, skip_serializing_if = "SweepMethod::is_time")]
+    pub method: SweepMethod,
+    /// The spectral method's grid size, for a spectral sweep.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub points: Option<usize>,
     /// Base scenario name.
     pub scenario: String,
     /// The base scenario's TOML text, so the sweep can be reproduced.
@@ -253,7 +295,8 @@ pub struct SweepFile {
     pub total_cases: usize,
     /// The shard these results are (`{index: 0, count: 1}` for a whole sweep).
     pub shard: Shard,
-    /// The wheel and travel columns of every case, in `sweep.csv` order.
+    /// The wheel and travel columns of every case, in `sweep.csv` order (a spectral sweep:
+    /// the spectral columns).
     #[serde(default)]
     pub corner_columns: Vec<String>,
     /// The curve and profile files the scenario read, with their contents.
@@ -313,6 +356,8 @@ impl SweepHeader {
     fn json_head(&self) -> serde_json::Result<String> {
         let empty = SweepFile {
             vdyn_version: self.vdyn_version.clone(),
+            method: self.method,
+            points: self.points,
             scenario: self.scenario.clone(),
             scenario_toml: self.scenario_toml.clone(),
             axes: self.axes.clone(),
@@ -334,12 +379,15 @@ impl SweepHeader {
         Ok(text)
     }
 
-    /// Whether `other` (a sweep file read back) is the same sweep as this header: same scenario
-    /// text, input files, axes, shard and columns. The fields that differ, for a message.
+    /// Whether `other` (a sweep file read back) is the same sweep as this header: same method,
+    /// scenario text, input files, axes, shard and columns. The fields that differ, for a message.
     pub fn differences(&self, other: &SweepFile) -> Vec<&'static str> {
         let mut d = Vec::new();
         if self.vdyn_version != other.vdyn_version {
             d.push("the vdyn version");
+        }
+        if self.method != other.method || self.points != other.points {
+            d.push("the method");
         }
         if self.scenario != other.scenario || self.scenario_toml != other.scenario_toml {
             d.push("the scenario");
@@ -366,6 +414,7 @@ impl SweepHeader {
 /// to `shard-K-of-N.json` (a shard). Files appear under their final names only on
 /// [`SweepWriter::finish`].
 pub struct SweepWriter {
+    method: SweepMethod,
     corner_columns: Vec<String>,
     csv: Option<(csv::Writer<AtomicFile>, PathBuf, Shortest)>,
     json: AtomicFile,
@@ -412,8 +461,12 @@ impl SweepWriter {
         let (csv, json_path) = match paths.as_slice() {
             [csv_path, json_path] => {
                 let mut w = csv::Writer::from_writer(AtomicFile::create(csv_path)?);
-                w.write_record(csv_header(&header.axes, &header.corner_columns))
-                    .map_err(|e| csv_err(csv_path, e))?;
+                w.write_record(csv_header(
+                    header.method,
+                    &header.axes,
+                    &header.corner_columns,
+                ))
+                .map_err(|e| csv_err(csv_path, e))?;
                 (Some((w, csv_path.clone(), Shortest::new())), json_path)
             }
             [json_path] => (None, json_path),
@@ -424,6 +477,7 @@ impl SweepWriter {
         json.write_all(head.as_bytes())
             .map_err(|e| write_err(json_path, e))?;
         Ok(SweepWriter {
+            method: header.method,
             corner_columns: header.corner_columns.clone(),
             csv,
             json,
@@ -434,7 +488,8 @@ impl SweepWriter {
     /// Append one result (in case order).
     pub fn push(&mut self, r: &CaseResult) -> Result<()> {
         if let Some((w, path, fmt)) = &mut self.csv {
-            write_csv_row(w, r, &self.corner_columns, fmt).map_err(|e| csv_err(path, e))?;
+            write_csv_row(w, r, self.method, &self.corner_columns, fmt)
+                .map_err(|e| csv_err(path, e))?;
         }
         let path = self.json.target();
         let text = serde_json::to_string(r).map_err(|e| json_err(path, e))?;
@@ -653,6 +708,8 @@ pub(crate) fn write_interrupted_file(dir: &Path) -> Vec<CaseResult> {
     let values = [0.5, 1.0, 2.0];
     let header = SweepHeader {
         vdyn_version: VERSION.into(),
+        method: SweepMethod::Time,
+        points: None,
         scenario: "s".into(),
         scenario_toml: String::new(),
         axes: vec![Axis::factor(AxisKind::Damping, values.to_vec())],
@@ -671,6 +728,7 @@ pub(crate) fn write_interrupted_file(dir: &Path) -> Vec<CaseResult> {
             warnings: Vec::new(),
             dofs: None,
             corners: None,
+            spectral: None,
         })
         .collect();
     let mut w = SweepWriter::create(&header, false, dir).unwrap();
@@ -717,7 +775,11 @@ mod tests {
             Axis::factor(AxisKind::RearDamping, vec![1.0]),
             Axis::key("run.speed_kmh", vec![10.0]),
         ];
-        let h = csv_header(&axes, &["wheels.1.min_load_n".to_string()]);
+        let h = csv_header(
+            SweepMethod::Time,
+            &axes,
+            &["wheels.1.min_load_n".to_string()],
+        );
         assert_eq!(
             h[..7],
             [
@@ -741,6 +803,8 @@ mod tests {
     fn json_head_opens_the_case_list_of_a_sweep_file() {
         let header = SweepHeader {
             vdyn_version: "1.2.3".into(),
+            method: SweepMethod::Time,
+            points: None,
             scenario: "s".into(),
             scenario_toml: "[run]\n".into(),
             axes: vec![Axis::factor(AxisKind::Damping, vec![0.5, 2.0])],
@@ -806,6 +870,8 @@ mod tests {
         let dir = tempfile::TempDir::new().unwrap();
         let header = SweepHeader {
             vdyn_version: VERSION.into(),
+            method: SweepMethod::Time,
+            points: None,
             scenario: "s".into(),
             scenario_toml: "[run]\n".into(),
             axes: vec![Axis::factor(AxisKind::Damping, vec![0.5])],

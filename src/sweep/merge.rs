@@ -47,6 +47,8 @@ pub fn merge(paths: &[PathBuf], dir: &Path) -> Result<Merged> {
         let h = r.header();
         let name = r.path().display();
         if h.vdyn_version != first.vdyn_version
+            || h.method != first.method
+            || h.points != first.points
             || h.scenario_toml != first.scenario_toml
             || h.files
                 .iter()
@@ -56,7 +58,7 @@ pub fn merge(paths: &[PathBuf], dir: &Path) -> Result<Merged> {
             || h.total_cases != first.total_cases
         {
             return Err(problem(format!(
-                "{name}: shard {}/{} belongs to another sweep (its vdyn version, scenario, files or axes differ)",
+                "{name}: shard {}/{} belongs to another sweep (its vdyn version, method, scenario, files or axes differ)",
                 h.shard.index, h.shard.count
             )));
         }
@@ -99,6 +101,8 @@ pub fn merge(paths: &[PathBuf], dir: &Path) -> Result<Merged> {
     };
     let header = SweepHeader {
         vdyn_version: first.vdyn_version.clone(),
+        method: first.method,
+        points: first.points,
         scenario: first.scenario.clone(),
         scenario_toml: first.scenario_toml.clone(),
         axes: first.axes.clone(),

@@ -7,6 +7,27 @@ use serde::{Deserialize, Serialize};
 /// Largest number of cases a sweep may have.
 pub const MAX_CASES: usize = 1_000_000;
 
+crate::named::named_enum! {
+    /// How each case of a sweep is evaluated (`vdyn sweep --method`).
+    #[derive(Default)]
+    pub enum SweepMethod: "sweep method" {
+        /// A time-domain run, as `vdyn run` makes it: per-DOF statistics, wheel, travel and
+        /// seat metrics.
+        #[default]
+        Time = "time",
+        /// The spectral method, as `vdyn spectral` computes it (an ISO 8608 road): r.m.s.
+        /// responses, weighted comfort values and dynamic load coefficients, without a run.
+        Spectral = "spectral",
+    }
+}
+
+impl SweepMethod {
+    /// Whether this is the time domain, the method of sweep files that do not name one.
+    pub fn is_time(&self) -> bool {
+        *self == SweepMethod::Time
+    }
+}
+
 /// A sweep axis: which factors it multiplies.
 ///
 /// The serde name of a kind is its [`AxisKind::name`] (a test holds them together).

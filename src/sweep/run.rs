@@ -3,7 +3,7 @@
 
 use super::case::{CaseResult, CaseStatus};
 use super::file::CaseReader;
-use super::plan::{case, case_count, Axis, Case, Param, Shard};
+use super::plan::{case, case_count, Axis, Case, Param, Shard, SweepMethod};
 use crate::error::{Error, Result};
 use crate::metrics::Summary;
 use crate::scenario::{Scenario, ScenarioSource};
@@ -28,8 +28,15 @@ pub struct Sweep {
     pub axes: Vec<Axis>,
     /// Which cases to run.
     pub shard: Shard,
-    /// Write each case's history into `histories/<case>/history.csv` under this directory.
+    /// Write each case's history into `histories/<case>/history.csv` under this directory
+    /// (time-domain sweeps only: a spectral case has no history).
     pub histories: Option<PathBuf>,
+    /// How each case is evaluated: a time-domain run, or the spectral method.
+    pub method: SweepMethod,
+    /// The spectral method's grid of log-spaced spatial frequencies over the road's band (2 ..
+    /// [`crate::api::MAX_ANALYSIS_POINTS`]; `vdyn spectral --points`, default
+    /// [`crate::analysis::spectral::DEFAULT_POINTS`]); unused by a time-domain sweep.
+    pub points: usize,
 }
 
 /// Cases per parallel block of [`Sweep::run`].
@@ -60,12 +67,53 @@ impl Sweep {
         Ok(s)
     }
 
+    /// The named columns of this sweep's `sweep.csv` after its fixed ones (the header's
+    /// `corner_columns`): the wheel, travel and seat columns of a time-domain sweep
+    /// ([`super::corner_columns`]), the spectral columns of a spectral one
+    /// ([`super::spectral_columns_of`]).
+    pub fn corner_columns(&self) -> Vec<String> {
+        match self.method {
+            SweepMethod::Time => super::file::corner_columns(&self.base),
+            SweepMethod::Spectral => super::spectral::spectral_columns_of(&self.base),
+        }
+    }
+
     /// Check every value of every key axis before anything runs: the base with that one key set
     /// must be a valid scenario. A bad key (unknown, not a number) or a value out of its range
     /// is an input error naming the key and the value. Values that are valid alone but not
     /// together (a case's `run.duration` not a multiple of its `run.step`) fail their case.
+    ///
+    /// A spectral sweep also needs an ISO 8608 road in its base scenario (no key makes one)
+    /// ([`Error::SpectralRoad`]), a grid of 2 .. [`crate::api::MAX_ANALYSIS_POINTS`] points
+    /// ([`Error::Option`]), and no histories.
     pub fn check(&self) -> Result<()> {
+        self.check_method()?;
         self.check_keys(true)
+    }
+
+    /// What a spectral sweep needs besides its keys (see [`Sweep::check`]).
+    fn check_method(&self) -> Result<()> {
+        if self.method != SweepMethod::Spectral {
+            return Ok(());
+        }
+        let max = crate::api::MAX_ANALYSIS_POINTS;
+        if !(2..=max).contains(&self.points) {
+            return Err(Error::Option {
+                message: format!("--points {}: expected 2 .. {max}", self.points),
+            });
+        }
+        if self.histories.is_some() {
+            return Err(Error::Option {
+                message: "--keep-histories: a spectral sweep runs no history".into(),
+            });
+        }
+        if self.base.road_generator.is_none() {
+            return Err(Error::SpectralRoad {
+                file: self.base.source.clone(),
+                road: self.base.road_label().to_string(),
+            });
+        }
+        Ok(())
     }
 
     /// The keys of the key axes (each swept once, each a number in the scenario), and with
@@ -122,6 +170,9 @@ impl Sweep {
     /// or a failure to write the case's history (a full disk), after which the case's history
     /// directory is removed.
     pub fn run_case(&self, c: &Case) -> Result<CaseResult> {
+        if self.method == SweepMethod::Spectral {
+            return self.spectral_case(c);
+        }
         let sim = self.scenario_for(c).and_then(Simulation::prepare);
         let outcome = sim.and_then(|sim| match &self.histories {
             None => sim.run_summary().map(|(s, _)| s),
@@ -136,17 +187,33 @@ impl Sweep {
                 dofs: Some(summary.dofs.0),
                 corners: Some(summary.corner_values()),
                 warnings: summary.warnings,
+                spectral: None,
             }),
-            Err(e) if stops_the_sweep(&e) => Err(e),
-            Err(e) => Ok(CaseResult {
+            Err(e) => failed(c, e),
+        }
+    }
+
+    /// Case `c` by the spectral method, as `vdyn spectral` evaluates its scenario: the model
+    /// prepared at rest ([`Simulation::prepare_at_rest`], no integrator checks) and
+    /// [`Simulation::spectral`] on [`Sweep::points`] frequencies. A case that does not
+    /// prepare or linearise fails.
+    fn spectral_case(&self, c: &Case) -> Result<CaseResult> {
+        let spectral = self
+            .scenario_for(c)
+            .and_then(Simulation::prepare_at_rest)
+            .and_then(|sim| sim.spectral(self.points));
+        match spectral {
+            Ok(s) => Ok(CaseResult {
                 case: c.index,
                 values: c.values.clone(),
-                status: CaseStatus::Failed,
-                message: e.to_string(),
+                status: CaseStatus::Ok,
+                message: String::new(),
                 warnings: Vec::new(),
                 dofs: None,
                 corners: None,
+                spectral: Some(super::spectral::spectral_values(&s)),
             }),
+            Err(e) => failed(c, e),
         }
     }
 
@@ -173,6 +240,7 @@ impl Sweep {
         sink: &mut dyn FnMut(&CaseResult) -> Result<()>,
     ) -> Result<Outcome> {
         let total = case_count(&self.axes).map_err(|e| self.invalid("sweep axes", e.0))?;
+        self.check_method()?;
         self.check_keys(false)?;
         let indices: Vec<usize> = self.shard.indices(total).collect();
         let threads = jobs.clamp(1, indices.len().clamp(1, MAX_JOBS));
@@ -291,6 +359,23 @@ pub struct Outcome {
     pub missing: Vec<usize>,
     /// The signal that interrupted it.
     pub signal: Option<i32>,
+}
+
+/// The failed result of case `c` for its own error `e`, or `e` when it stops the sweep.
+fn failed(c: &Case, e: Error) -> Result<CaseResult> {
+    if stops_the_sweep(&e) {
+        return Err(e);
+    }
+    Ok(CaseResult {
+        case: c.index,
+        values: c.values.clone(),
+        status: CaseStatus::Failed,
+        message: e.to_string(),
+        warnings: Vec::new(),
+        dofs: None,
+        corners: None,
+        spectral: None,
+    })
 }
 
 /// Errors of a case that stop its sweep rather than fail the case: a signal, and failures to
