@@ -23,6 +23,7 @@ mod roads;
 mod rough_edges;
 mod scenario_format;
 mod spectral;
+mod spectral_sweep;
 mod sweep;
 mod sweep_figures;
 mod text;
