@@ -265,7 +265,10 @@ mod tests {
     fn a_profile_is_summarised_with_its_file() {
         let left = Curve::new("p", vec![0.0, 5.0, 10.0], vec![0.0, 0.03, -0.01]).unwrap();
         let right = Curve::new("p", vec![0.0, 5.0, 10.0], vec![0.02, -0.04, 0.0]).unwrap();
-        let feature = Feature::Profile { left, right };
+        let feature = Feature::Profile {
+            left: left.into(),
+            right: right.into(),
+        };
         let label = RoadLabel {
             feature: &feature,
             file: Some(Path::new("roads/p.csv")),

@@ -464,8 +464,8 @@ impl<'a> Ctx<'a> {
                 let t = spec.generate(track);
                 let name = format!("{} (road.kind = \"iso8608\")", self.file.display());
                 let feature = Feature::Profile {
-                    left: Curve::new(&name, t.distance.clone(), t.left)?,
-                    right: Curve::new(&name, t.distance, t.right)?,
+                    left: Curve::new(&name, t.distance.clone(), t.left)?.into(),
+                    right: Curve::new(&name, t.distance, t.right)?.into(),
                 };
                 generator = Some(spec);
                 feature

@@ -836,8 +836,8 @@ mod tests {
                 .collect();
             let curve = Curve::new("random", xs.clone(), ys.clone()).unwrap();
             let profile = road(Feature::Profile {
-                left: curve.clone(),
-                right: curve,
+                left: curve.clone().into(),
+                right: curve.into(),
             });
             let c = envelope_track(&profile, true, -0.5, length + 0.5, r).unwrap();
             for (&s, &y) in c.x().iter().zip(c.y()) {
@@ -987,8 +987,8 @@ mod tests {
         let ys: Vec<f64> = noise(7, n + 1).into_iter().map(|v| 0.01 * v).collect();
         let curve = Curve::new("random", xs, ys).unwrap();
         let profile = road(Feature::Profile {
-            left: curve.clone(),
-            right: curve,
+            left: curve.clone().into(),
+            right: curve.into(),
         });
         let t = std::time::Instant::now();
         let c = envelope_track(&profile, false, 0.0, 1000.0, 0.4).unwrap();

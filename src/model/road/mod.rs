@@ -12,6 +12,7 @@ pub(crate) use profile::smooth_at as smooth_profile_at;
 use crate::curve::Curve;
 use crate::named::named_enum;
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 named_enum! {
     /// Which wheel track carries the feature (`road.side`).
@@ -49,7 +50,9 @@ pub enum Feature {
         cycles: f64,
     },
     /// Measured elevation: left and right tracks, linear interpolation, end values held.
-    Profile { left: Curve, right: Curve },
+    /// Shared, not copied, by the clones of a road (a sweep's cases, a model and its scenario):
+    /// a generated road holds a million points.
+    Profile { left: Arc<Curve>, right: Arc<Curve> },
 }
 
 /// A road: a feature placed at `start` on the chosen side, the right track optionally shifted.
@@ -87,9 +90,9 @@ impl Feature {
     pub fn profile_from_csv(source_name: &str, text: &str) -> crate::error::Result<Feature> {
         let t = crate::table::parse(source_name, text, &PROFILE_HEADER, &PROFILE_OPTIONAL)?;
         let x = &t.columns[0];
-        let left = Curve::new(source_name, x.clone(), t.columns[1].clone())?;
+        let left = Arc::new(Curve::new(source_name, x.clone(), t.columns[1].clone())?);
         let right = match t.columns.get(2) {
-            Some(r) => Curve::new(source_name, x.clone(), r.clone())?,
+            Some(r) => Arc::new(Curve::new(source_name, x.clone(), r.clone())?),
             None => left.clone(),
         };
         Ok(Feature::Profile { left, right })
@@ -545,8 +548,8 @@ mod tests {
                 cycles: 1.5,
             },
             Feature::Profile {
-                left: profile.clone(),
-                right: profile,
+                left: profile.clone().into(),
+                right: profile.into(),
             },
         ];
         let mut seg = 0;
@@ -602,8 +605,8 @@ mod tests {
     fn profile_interpolates_and_holds_ends() {
         let left = Curve::new("p", vec![0.0, 1.0, 3.0], vec![0.0, 0.1, -0.1]).unwrap();
         let f = Feature::Profile {
-            left: left.clone(),
-            right: left,
+            left: left.clone().into(),
+            right: left.into(),
         };
         let mut seg = 0;
         assert_eq!(f.eval(-1.0, false, &mut seg), (0.0, 0.0));
@@ -714,7 +717,10 @@ mod tests {
         assert_eq!(cob.breakpoints(false, f64::INFINITY), vec![0.0]);
         let left = Curve::new("p", vec![-1.0, 0.5, 2.0], vec![0.0, 0.1, 0.0]).unwrap();
         let right = Curve::new("p", vec![0.0, 3.0], vec![0.0, 0.1]).unwrap();
-        let profile = Feature::Profile { left, right };
+        let profile = Feature::Profile {
+            left: left.into(),
+            right: right.into(),
+        };
         assert_eq!(profile.breakpoints(false, 1.0), vec![-1.0, 0.5]);
         assert_eq!(profile.breakpoints(true, 5.0), vec![0.0, 3.0]);
     }
