@@ -268,9 +268,10 @@ fn run(
 
 /// The `sweep.csv` text of a sweep of scenario `text` over `axes`, a JSON list of `[name,
 /// values]` pairs: a scenario key or a factor (`stiffness`, `damping`, `front_stiffness`, ...)
-/// and a list of numbers or a range text (`"0.7..1.3"`, step `step`).
+/// and a list of numbers or a range text (`"0.7..1.3"`, step `step`). `method` is `time` or
+/// `spectral` (`vdyn sweep --method`), `points` the spectral method's grid (`--points`).
 #[pyfunction]
-#[pyo3(signature = (text, file, dir, axes, set=None, jobs=None, step=0.1, progress=None))]
+#[pyo3(signature = (text, file, dir, axes, set=None, jobs=None, step=0.1, progress=None, method="time", points=None))]
 #[allow(clippy::too_many_arguments)]
 fn sweep(
     py: Python<'_>,
@@ -282,7 +283,25 @@ fn sweep(
     jobs: Option<usize>,
     step: f64,
     progress: Option<Py<PyAny>>,
+    method: &str,
+    points: Option<i64>,
 ) -> PyResult<String> {
+    let method: vdyn::sweep::SweepMethod = method
+        .parse()
+        .map_err(|e: String| ScenarioError::new_err(e))?;
+    let spectral = method == vdyn::sweep::SweepMethod::Spectral;
+    if points.is_some() && !spectral {
+        return Err(ScenarioError::new_err(
+            "points: the grid of the spectral method, for method=\"spectral\"",
+        ));
+    }
+    let points = match points {
+        Some(p) => points_arg(p)?,
+        None => vdyn::analysis::spectral::DEFAULT_POINTS,
+    };
+    if spectral {
+        vdyn::SpectralOptions { points }.check().map_err(py_err)?;
+    }
     let (mut source, numbers) = source(text, file, dir, set)?;
     // Keys set on every case: written into the base, each checked as `--set` checks it.
     for (key, v) in &numbers {
@@ -295,8 +314,15 @@ fn sweep(
         source.set(key, value).map_err(py_err)?;
     }
     let base = source.scenario().map_err(py_err)?;
-    // A broken base fails every case: refused before any runs, as `vdyn sweep` refuses it.
-    vdyn::Simulation::prepare(base.clone()).map_err(py_err)?;
+    // A broken base fails every case: refused before any runs, as `vdyn sweep` refuses it (a
+    // spectral sweep's base must take the spectral method: an ISO 8608 road).
+    if spectral {
+        vdyn::Simulation::prepare_at_rest(base.clone())
+            .and_then(|sim| sim.spectral(points))
+            .map_err(py_err)?;
+    } else {
+        vdyn::Simulation::prepare(base.clone()).map_err(py_err)?;
+    }
     let given: Vec<(String, serde_json::Value)> =
         serde_json::from_str(axes).map_err(|e| ScenarioError::new_err(e.to_string()))?;
     let mut keys = Vec::new();
@@ -363,6 +389,8 @@ fn sweep(
         axes: keys,
         shard: Shard::ALL,
         histories: None,
+        method,
+        points,
     };
     let options = SweepOptions {
         keep_cases: false,

@@ -63,6 +63,46 @@ def test_sweep_equals_sweep_csv(tmp_path):
         pd.testing.assert_frame_equal(got, expected, check_exact=True)
 
 
+def test_a_spectral_sweep_equals_sweep_csv_and_vdyn_spectral_of_each_case(tmp_path):
+    s = ROOT / "scenarios" / "iso8608_class_c_loaded.toml"
+    args = ("--set", "suspension.damping_factor=0.8,1.25", "--rear-stiffness", "1,1.1")
+    done = cli("sweep", s, "-q", "--method", "spectral", "--points", "400", *args, "-o", tmp_path)
+    assert done.returncode == 0, done.stderr
+    expected = pd.read_csv(tmp_path / "sweep.csv")
+    got = vdyn.sweep(
+        s,
+        set={"suspension.damping_factor": [0.8, 1.25]},
+        factors={"rear_stiffness": [1.0, 1.1]},
+        method="spectral",
+        points=400,
+        progress=False,
+    )
+    pd.testing.assert_frame_equal(got, expected, check_exact=True)
+    assert "xp_amplitude" not in got.columns and "warnings" not in got.columns
+    # The rows of rear stiffness factor 1 are vdyn.spectral of their cases: its report
+    # flattened with dots.
+    for damping in (0.8, 1.25):
+        report = vdyn.spectral(s, set={"suspension.damping_factor": damping}, points=400).report
+        row = got[(got["suspension.damping_factor"] == damping) & (got["rear_stiffness"] == 1.0)]
+        assert len(row) == 1
+        row = row.iloc[0]
+        assert row["status"] == "ok"
+        assert row["comfort.driver.av"] == report["comfort"]["driver"]["av"]
+        for group in ("rms", "static_load_n", "dynamic_load_coefficient"):
+            for key, value in report[group].items():
+                assert row[f"{group}.{key}"] == value, (group, key)
+        # A stiffer rear is another case.
+        assert row["rms.x2"] != got[got["rear_stiffness"] == 1.1].iloc[0]["rms.x2"]
+    with pytest.raises(vdyn.ScenarioError, match="ISO 8608"):
+        vdyn.sweep(ROOT / "scenarios" / "hole_loaded.toml", damping=[1.0], method="spectral", progress=False)
+    with pytest.raises(vdyn.ScenarioError, match="spectral"):
+        vdyn.sweep(s, damping=[1.0], points=100, progress=False)
+    with pytest.raises(vdyn.ScenarioError, match="integrator"):
+        vdyn.sweep(s, damping=[1.0], method="spectral", integrator="dopri5", progress=False)
+    with pytest.raises(vdyn.ScenarioError, match="unknown sweep method"):
+        vdyn.sweep(s, damping=[1.0], method="frequency", progress=False)
+
+
 def test_dict_and_string_scenarios_equal_the_file():
     import tomllib
 

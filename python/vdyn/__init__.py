@@ -195,6 +195,8 @@ def sweep(
     jobs: Optional[int] = None,
     step: float = 0.1,
     progress: bool = True,
+    method: str = "time",
+    points: Optional[int] = None,
 ) -> Any:
     """Run a sweep, as ``vdyn sweep`` does, and return its ``sweep.csv`` table.
 
@@ -204,19 +206,28 @@ def sweep(
             (``"10..80:5"``); a single value sets the key on every case.
         stiffness, damping: factor axes (lists of factors, or range texts ``"0.7..1.3"``).
         factors: the other factor axes by name (``front_stiffness``, ``rear_damping``, ...).
-        integrator: ``"rk4"`` or ``"dopri5"`` for every case.
+        integrator: ``"rk4"`` or ``"dopri5"`` for every case (time domain only).
         jobs: worker threads (one per core by default). The results do not depend on it.
         step: the step of range texts without one (``--step``).
         progress: print ``done/total cases`` on stderr as the sweep runs.
+        method: ``"time"`` (a run per case) or ``"spectral"`` (each case by the spectral
+            method on the scenario's ISO 8608 road, as :func:`spectral` and ``vdyn sweep
+            --method spectral``: the columns are ``spectral.json``'s numbers, ``rms.x1``,
+            ``comfort.driver.av``, ``dynamic_load_coefficient.1``, ...).
+        points: with ``method="spectral"``, the spectral method's grid (``--points``;
+            default 2000).
 
     Returns:
         The table of ``sweep.csv`` (a row per case, in case order): a pandas DataFrame, or a
         dict of column lists when pandas is not installed.
 
     Raises:
-        ScenarioError: bad input (an unknown key, a value out of range, no axis).
+        ScenarioError: bad input (an unknown key, a value out of range, no axis; for
+            ``method="spectral"`` a scenario without an ISO 8608 road, or ``integrator``).
         KeyboardInterrupt: Ctrl-C; the cases under way end and the sweep stops.
     """
+    if method == "spectral" and integrator is not None:
+        raise ScenarioError("integrator: a spectral sweep (method=\"spectral\") runs no time-domain case")
     text, file, folder = _source(scenario)
     fixed: Dict[str, Any] = {}
     axes: List[Any] = []
@@ -245,6 +256,8 @@ def sweep(
         jobs,
         step,
         _progress_printer() if progress else None,
+        method,
+        points,
     )
     pd = _pandas()
     if pd is not None:
