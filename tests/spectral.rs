@@ -509,7 +509,7 @@ fn the_shipped_random_road_runs() {
     let stdout = String::from_utf8_lossy(&assert.get_output().stdout).into_owned();
     // Its tyres are unilateral and its curves nonlinear: the method says what it assumes.
     assert!(stdout.contains("unilateral"), "{stdout}");
-    assert!(stdout.contains("slopes"), "{stdout}");
+    assert!(stdout.contains("statistical linearisation"), "{stdout}");
     let json: serde_json::Value = serde_json::from_str(&read(
         &tmp.path().join("iso8608_class_c_loaded/spectral.json"),
     ))

@@ -482,12 +482,20 @@ mod tests {
         let k = Kinked::of_curve(&c);
         for (mu, s) in [(-0.03, 0.01), (-0.05, 0.02), (0.01, 0.03), (-0.2, 0.001)] {
             let mean = numeric_mean(|x| c.eval(x), mu, s);
-            let gain = numeric_mean(|x| c.slope_at(x), mu, s);
             assert!(
                 (k.mean(mu, s) - mean).abs() < 1e-6 * mean.abs().max(1.0),
                 "{mu} {s}"
             );
-            assert!((k.gain(mu, s) - gain).abs() < 1e-6 * gain.abs(), "{mu} {s}");
+            // The gain is d E[F] / d mu (Price): against the numeric mean's difference
+            // quotient, and loosely against the numeric mean of the slope (a step function,
+            // which the midpoint rule integrates to O(h) only).
+            let h = 1e-3 * s;
+            let dq = (numeric_mean(|x| c.eval(x), mu + h, s)
+                - numeric_mean(|x| c.eval(x), mu - h, s))
+                / (2.0 * h);
+            assert!((k.gain(mu, s) - dq).abs() < 1e-5 * dq.abs(), "{mu} {s} {dq}");
+            let gain = numeric_mean(|x| c.slope_at(x), mu, s);
+            assert!((k.gain(mu, s) - gain).abs() < 1e-3 * gain.abs(), "{mu} {s}");
         }
         // No spread: the curve and its tangent (the mean slope at a kink).
         assert_eq!(k.mean(-0.05, 0.0), c.eval(-0.05));
