@@ -27,15 +27,18 @@
 //! hair on the old side) is not an event.
 //!
 //! **Output.** The observer of the run (the summary) sees the initial sample, every accepted
-//! step's end, and the points of its grid and the extremes of the seven displacements and the
-//! four tyre forces inside each step, taken from the dense output (a displacement's extreme is
-//! where the dense velocity changes sign, located by bisection; a tyre force's is refined from
-//! the quarter points, see [`Run::extremes`]). Every [`GridFeed`] (history, comfort filters) sees the times of its own
-//! grid, also from the dense output. Each sample inside a step costs one evaluation of the
-//! equations of motion (for its derivative and corner record), counted apart from the method's.
+//! step as a whole ([`DenseStep`]: the displacements on the dense output, the suspension
+//! deflections and the tyre forces as interpolants, for statistics integrated over the step),
+//! the extremes inside each step of the seven displacements, the four tyre forces, the four
+//! suspension deflections and the bounce acceleration, located on the dense output (see
+//! [`Run::extremes`]), and every step's end; it samples no grid. Every [`GridFeed`] (history,
+//! comfort filters) sees the times of its own grid, also from the dense output. Each sample
+//! inside a step costs one evaluation of the equations of motion (for its derivative and corner
+//! record), counted apart from the method's.
 
+use super::poly::{self, Poly};
 use super::Stats;
-use super::{check_finite, GridFeed, Integrator, Interval, Method, Observer, OutputGrid, Sample};
+use super::{check_finite, DenseStep, GridFeed, Integrator, Interval, Method, Observer, Sample};
 use crate::error::{Error, Result};
 use crate::model::{CornerRecord, Derivative, Scratch, State, Switches, DOF, NSTATE};
 
@@ -155,8 +158,8 @@ impl Dense {
 
 /// Dormand–Prince 5(4) from `t = 0` to `t_end`, ending steps at `breakpoints` (sorted times;
 /// those outside `(0, t_end)` are ignored) and at the switches of `switches`. The observer sees
-/// the initial sample, the end of every step and the samples inside steps described in the
-/// module documentation, on `grid`; each feed sees its own grid.
+/// the initial sample, every step, the extremes inside it and its end, as the module
+/// documentation describes; each feed sees its own grid.
 #[derive(Debug, Clone)]
 pub struct Dopri5<'a, W: Switches> {
     /// End time, s (> 0).
@@ -167,8 +170,6 @@ pub struct Dopri5<'a, W: Switches> {
     pub breakpoints: &'a [f64],
     /// Where the forces switch.
     pub switches: W,
-    /// The times at which the observer also sees the solution inside steps.
-    pub grid: OutputGrid,
 }
 
 /// What a dopri5 integration cost.
@@ -209,7 +210,7 @@ impl<W: Switches> Integrator for Dopri5<'_, W> {
         observer: &mut O,
         feeds: &mut [GridFeed<'_>],
     ) -> Result<(State, Dopri5Stats)> {
-        Run::new(eqs, &self.settings, self.switches.count(), self.grid).solve(
+        Run::new(eqs, &self.settings, self.switches.count()).solve(
             y0,
             self.t_end,
             self.breakpoints,
@@ -221,7 +222,7 @@ impl<W: Switches> Integrator for Dopri5<'_, W> {
 }
 
 impl<D: Derivative> Run<D> {
-    fn new(eqs: D, settings: &Settings, switch_count: usize, grid: OutputGrid) -> Self {
+    fn new(eqs: D, settings: &Settings, switch_count: usize) -> Self {
         Run {
             eqs,
             settings: *settings,
@@ -229,14 +230,18 @@ impl<D: Derivative> Run<D> {
             stats: Dopri5Stats::default(),
             k: [[0.0; NSTATE]; 7],
             rec_end: CornerRecord::default(),
+            rec_start: CornerRecord::default(),
             unused: CornerRecord::default(),
             tyre_end: (f64::NAN, [0.0; 4]),
+            tyre_quarters: [[0.0; 4]; 5],
+            masses: {
+                let m = eqs.model().mass_diagonal();
+                [m[0], m[1], m[2], m[3]]
+            },
             extreme_segments: [0; 4],
             y1: [0.0; NSTATE],
             dense: Dense::default(),
             sides: Vec::with_capacity(switch_count),
-            stream_grid: grid,
-            stream_next: 0,
             prev: Prev {
                 t: 0.0,
                 y: [0.0; NSTATE],
@@ -263,12 +268,19 @@ struct Run<D: Derivative> {
     /// Stage derivatives; `k[0]` is the derivative at the current time (the step's start).
     k: [State; 7],
     rec_end: CornerRecord,
+    /// The record at the start of the current step (the end of the one before, or the initial
+    /// sample's).
+    rec_start: CornerRecord,
     unused: CornerRecord,
     /// The tyre forces [`Run::extremes`] computed at the end of the last accepted step and the
     /// time they were computed for (`t + h` as computed there, which may be an ulp from the
     /// step's end; they are reused only when the next step starts at exactly that time, so that
     /// the forces are bit for bit those computed afresh). NaN before the first step.
     tyre_end: (f64, [f64; 4]),
+    /// The tyre forces at the quarter points of the current step ([`Run::extremes`]), N.
+    tyre_quarters: [[f64; 4]; 5],
+    /// The unsprung masses, kg.
+    masses: [f64; 4],
     /// Road look-up hints of [`Run::extremes`], kept from step to step (a hint restarted at
     /// the start of a sampled road would cost a search per look-up).
     extreme_segments: [usize; 4],
@@ -276,8 +288,6 @@ struct Run<D: Derivative> {
     dense: Dense,
     /// Piece of every switch at the current time.
     sides: Vec<u32>,
-    stream_grid: OutputGrid,
-    stream_next: u64,
     prev: Prev,
 }
 
@@ -321,7 +331,7 @@ impl<D: Derivative> Run<D> {
             y,
             dy: self.k[0],
         };
-        self.stream_next = 1;
+        self.rec_start = rec;
         for f in feeds.iter_mut() {
             if f.grid.count > 0 {
                 f.observer.sample(&initial)?;
@@ -415,6 +425,7 @@ impl<D: Derivative> Run<D> {
             let y1 = self.y1;
             let dy1 = self.k[6];
             self.emit(t, &y, t1, &y1, &dy1, observer, feeds)?;
+            self.rec_start = self.rec_end;
             // Next step.
             if at_stop && next_bp.is_some_and(|b| (b - t1).abs() <= MIN_STEP) {
                 // Past a breakpoint the road input may turn: the first stage from just after.
@@ -616,9 +627,9 @@ impl<D: Derivative> Run<D> {
         best
     }
 
-    /// Deliver the samples of the accepted step `[t, t1]` (solution `y1`, derivative `dy1` and
-    /// record `rec_end` at its end): the stream's grid points and displacement extremes inside
-    /// it, the feeds' grid points, and the end.
+    /// Deliver the accepted step `[t, t1]` (solution `y1`, derivative `dy1` and record
+    /// `rec_end` at its end): the step as a whole ([`DenseStep`]), then the extremes inside it
+    /// and the feeds' grid points, and the end.
     #[allow(clippy::too_many_arguments)]
     fn emit<O: Observer + ?Sized>(
         &mut self,
@@ -632,19 +643,43 @@ impl<D: Derivative> Run<D> {
     ) -> Result<()> {
         // Times within this of the step's end are served by the end sample.
         let tol = 1e-9_f64.min(0.5 * (t1 - t));
+        let h = t1 - t;
         let extremes = self.extremes(t, y, t1, y1, tol);
+        {
+            let r = &self.dense.r;
+            let displacement: [Poly; DOF] = std::array::from_fn(|i| {
+                poly::from_dense([r[0][i], r[1][i], r[2][i], r[3][i], r[4][i]])
+            });
+            let (a, b) = (&self.rec_start, &self.rec_end);
+            let susp_defl: [Poly; 4] = std::array::from_fn(|i| {
+                poly::hermite(
+                    a.susp_defl[i],
+                    a.susp_vel[i],
+                    b.susp_defl[i],
+                    b.susp_vel[i],
+                    h,
+                )
+            });
+            let q = &self.tyre_quarters;
+            let tire_force: [Poly; 4] = std::array::from_fn(|i| {
+                poly::through_quarters([q[0][i], q[1][i], q[2][i], q[3][i], q[4][i]])
+            });
+            observer.dense_step(&DenseStep {
+                t0: t,
+                h,
+                displacement: &displacement,
+                susp_defl: &susp_defl,
+                tire_force: &tire_force,
+                tire_force_quarters: q,
+            })?;
+        }
         let mut ext = extremes.iter().copied().flatten().peekable();
         let mut rec = CornerRecord::default();
         loop {
             // The next time anyone wants inside the step.
-            let stream_t = (self.stream_next < self.stream_grid.count)
-                .then(|| self.stream_grid.time(self.stream_next));
             let mut next = f64::INFINITY;
-            if let Some(s) = stream_t {
-                next = next.min(s);
-            }
             if let Some(&e) = ext.peek() {
-                next = next.min(e);
+                next = e;
             }
             for f in feeds.iter() {
                 if let Some(s) = f.next_time() {
@@ -666,10 +701,6 @@ impl<D: Derivative> Run<D> {
                 rec: &rec,
             };
             let mut to_stream = false;
-            if stream_t.is_some_and(|s| s <= next + tol) {
-                self.stream_next += 1;
-                to_stream = true;
-            }
             while ext.peek().is_some_and(|&e| e <= next + tol) {
                 ext.next();
                 to_stream = true;
@@ -691,11 +722,6 @@ impl<D: Derivative> Run<D> {
             dy: dy1,
             rec: &rec_end,
         };
-        while self.stream_next < self.stream_grid.count
-            && self.stream_grid.time(self.stream_next) <= t1 + tol
-        {
-            self.stream_next += 1;
-        }
         self.send_to_stream(&end, observer)?;
         for f in feeds.iter_mut() {
             while let Some(s) = f.next_time().filter(|&s| s <= t1 + tol) {
@@ -721,11 +747,16 @@ impl<D: Derivative> Run<D> {
         Ok(())
     }
 
-    /// Times inside the step (farther than `tol` from its ends) where a displacement or a tyre
-    /// force has an extreme on the dense output: a displacement where its velocity changes sign
-    /// (checked at quarter steps, then bisected to 1e-6 of the step), a tyre force where its
-    /// value at an interior quarter point passes both neighbours (then moved to the vertex of
-    /// the parabola through the three). Sorted.
+    /// Times inside the step (farther than `tol` from its ends) where a displacement, a tyre
+    /// force, a suspension deflection or the bounce acceleration has an extreme on the dense
+    /// output: a displacement where its velocity changes sign (checked at quarter steps, then
+    /// bisected to 1e-6 of the step), a tyre force where its value at an interior quarter point
+    /// passes both neighbours (then moved to the vertex of the parabola through the three), a
+    /// suspension force likewise (its values at the quarter points from the wheel's equation of
+    /// motion, the dense output's wheel acceleration and the tyre force), a
+    /// deflection where its cubic Hermite interpolant (values and rates at the ends) is
+    /// stationary, the acceleration where the dense bounce velocity has an inflection. Sorted.
+    /// Keeps the tyre forces at the quarter points in `tyre_quarters`.
     ///
     /// Must be called once for every accepted step, in order, and for no other: it keeps the
     /// tyre forces at the step's end for the next call.
@@ -799,6 +830,7 @@ impl<D: Derivative> Run<D> {
             }
         }
         self.tyre_end = (t + h, f[4]);
+        self.tyre_quarters = f;
         self.extreme_segments = segments;
         #[allow(clippy::needless_range_loop)] // `i` indexes the wheels of every row of `f`
         for i in 0..4 {
@@ -820,14 +852,86 @@ impl<D: Derivative> Run<D> {
                 }
             }
         }
+        // Suspension forces: from the wheels' equations of motion, F2 = m (a + g) + F1 with
+        // the wheel's acceleration the derivative of its dense velocity, at the quarter points;
+        // an interior one beyond both neighbours is refined as the tyre forces are (the
+        // constant m g left out).
+        let r = &self.dense.r;
+        #[allow(clippy::needless_range_loop)] // `i` indexes the wheels of every row of `f`
+        for i in 0..4 {
+            let j = DOF + i;
+            let p = poly::from_dense([r[0][j], r[1][j], r[2][j], r[3][j], r[4][j]]);
+            let m = self.masses[i] / h;
+            let g: [f64; 5] = std::array::from_fn(|k| {
+                let th = k as f64 / 4.0;
+                m * (p[1] + th * (2.0 * p[2] + th * (3.0 * p[3] + th * 4.0 * p[4]))) + f[k][i]
+            });
+            for k in 1..4 {
+                let (l, c, r) = (g[k - 1], g[k], g[k + 1]);
+                if !((c > l && c >= r) || (c < l && c <= r)) {
+                    continue;
+                }
+                let curvature = l - 2.0 * c + r;
+                let offset = if curvature != 0.0 {
+                    (0.5 * (l - r) / curvature).clamp(-1.0, 1.0)
+                } else {
+                    0.0
+                };
+                let te = t + (k as f64 + offset) / 4.0 * h;
+                if te > t + tol && te < t1 - tol && n < EXTREMES {
+                    out[n] = Some(te);
+                    n += 1;
+                }
+            }
+        }
+        // Suspension deflections: where the derivative of the cubic Hermite interpolant of
+        // the deflection and its rate at the step's ends vanishes.
+        for i in 0..4 {
+            let p = poly::hermite(
+                self.rec_start.susp_defl[i],
+                self.rec_start.susp_vel[i],
+                self.rec_end.susp_defl[i],
+                self.rec_end.susp_vel[i],
+                h,
+            );
+            for th in poly::quadratic_roots_inside(3.0 * p[3], 2.0 * p[2], p[1])
+                .into_iter()
+                .flatten()
+            {
+                let te = t + th * h;
+                if te > t + tol && te < t1 - tol && n < EXTREMES {
+                    out[n] = Some(te);
+                    n += 1;
+                }
+            }
+        }
+        // The platform's bounce acceleration: where the second derivative of the dense
+        // output's bounce velocity vanishes (its first derivative matches the acceleration at
+        // both ends of the step).
+        {
+            let r = &self.dense.r;
+            let j = DOF + 4;
+            let p = poly::from_dense([r[0][j], r[1][j], r[2][j], r[3][j], r[4][j]]);
+            for th in poly::quadratic_roots_inside(12.0 * p[4], 6.0 * p[3], 2.0 * p[2])
+                .into_iter()
+                .flatten()
+            {
+                let te = t + th * h;
+                if te > t + tol && te < t1 - tol && n < EXTREMES {
+                    out[n] = Some(te);
+                    n += 1;
+                }
+            }
+        }
         out[..n].sort_by(|a, b| a.unwrap().total_cmp(&b.unwrap()));
         out
     }
 }
 
 /// Room for the extremes of one step: four quarters of seven displacements, three interior
-/// quarter points of four tyre forces.
-const EXTREMES: usize = 4 * DOF + 3 * 4;
+/// quarter points of four tyre forces and of four suspension forces, two roots for each of four
+/// suspension deflections and for the bounce acceleration.
+const EXTREMES: usize = 4 * DOF + 2 * 3 * 4 + 2 * 4 + 2;
 
 #[cfg(test)]
 mod tests {

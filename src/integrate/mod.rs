@@ -15,10 +15,11 @@
 
 pub mod dopri5;
 pub mod grid;
+pub mod poly;
 pub mod rk4;
 
 use crate::error::{Error, Result};
-use crate::model::{CornerRecord, Derivative, Model, State, WithDerivative};
+use crate::model::{CornerRecord, Derivative, Model, State, WithDerivative, DOF};
 use crate::named::named_enum;
 
 pub use dopri5::Dopri5;
@@ -129,11 +130,43 @@ pub struct Interval<'a> {
     pub dy0: &'a State,
 }
 
+/// An accepted step of a method with a continuous extension (dopri5), as a whole, for
+/// observers that integrate over time: time-weighted statistics taken as integrals over the
+/// step rather than as sums over samples. Each quantity is a polynomial in the fraction `theta`
+/// of the step, `p(theta) = sum_k c[k] theta^k`, `t = t0 + theta h`, in the monomial form of
+/// [`poly`].
+#[derive(Debug, Clone, Copy)]
+pub struct DenseStep<'a> {
+    /// Time the step started at, s.
+    pub t0: f64,
+    /// Its length, s.
+    pub h: f64,
+    /// The seven displacements on the method's dense output (fourth-order continuous
+    /// extension), DOF order.
+    pub displacement: &'a [poly::Poly; DOF],
+    /// Each corner's suspension deflection, m: the cubic Hermite interpolant of its values and
+    /// rates at the step's ends.
+    pub susp_defl: &'a [poly::Poly; 4],
+    /// Each tyre's force, N (tension +): the quartic through its values at the quarter points
+    /// of the step.
+    pub tire_force: &'a [poly::Poly; 4],
+    /// The tyre forces at `theta = 0, 1/4, 1/2, 3/4, 1`, N, of which `tire_force` is the
+    /// interpolant.
+    pub tire_force_quarters: &'a [[f64; 4]; 5],
+}
+
 /// Receives the solution as it is computed. An error stops the integration and is returned.
 pub trait Observer {
     /// The initial sample (`step` is `None`), then the sample at the end of every accepted step
     /// with the step it ended.
     fn observe(&mut self, sample: &Sample, step: Option<&Interval>) -> Result<()>;
+
+    /// A method with a continuous extension calls this for every accepted step, before the
+    /// samples inside it and at its end. The default ignores it.
+    #[inline(always)]
+    fn dense_step(&mut self, _step: &DenseStep) -> Result<()> {
+        Ok(())
+    }
 }
 
 /// An observer that does nothing.
@@ -159,6 +192,12 @@ impl<A: Observer + ?Sized, B: Observer + ?Sized> Observer for Both<'_, A, B> {
     fn observe(&mut self, sample: &Sample, step: Option<&Interval>) -> Result<()> {
         self.first.observe(sample, step)?;
         self.second.observe(sample, step)
+    }
+
+    #[inline(always)]
+    fn dense_step(&mut self, step: &DenseStep) -> Result<()> {
+        self.first.dense_step(step)?;
+        self.second.dense_step(step)
     }
 }
 

@@ -1,16 +1,21 @@
 //! Run summaries: per-DOF extremes, amplitude and RMS over every accepted integration step, peak
 //! platform acceleration, force extremes per wheel, and table extrapolation counts.
 //!
-//! Statistics are time-weighted: each sample stands for the step that ended at it (the initial
-//! sample for the first step), so an adaptive method's short and long steps count by their
-//! length. With equal steps (fixed-step RK4) every weight is exactly 1 and the RMS is the plain
-//! mean over the samples.
+//! Statistics are time-weighted. With a fixed-step method (RK4) each sample stands for the step
+//! that ended at it (the initial sample for the first step): every weight is exactly 1 and the
+//! RMS is the plain mean over the samples. A method with a continuous extension (dopri5) hands
+//! over every step as a whole ([`DenseStep`]), and the r.m.s. values are integrals over it: of
+//! the squared dense output for the displacements, of the squared interpolants of the
+//! suspension deflections and tyre loads for the wheels' figures ([`super::wheel`]), each
+//! exact for the polynomial (no sampling grid). Extremes are taken over the samples in both
+//! cases; the adaptive method delivers a sample at every extreme it locates inside a step.
 
 use super::dof::{DofStats, DOF_METRICS};
 use super::wheel::{CornerAccumulator, Travel, Value, WheelLoad, TRAVEL_METRICS, WHEEL_METRICS};
 use super::{lower, raise};
 use crate::error::Result;
-use crate::integrate::{Interval, Observer, Sample};
+use crate::integrate::poly;
+use crate::integrate::{DenseStep, Interval, Observer, Sample};
 use crate::model::{Contact, Reference};
 use crate::model::{DOF, DOF_NAMES};
 use crate::numtext;
@@ -157,18 +162,25 @@ pub struct SummaryBuilder {
     count: u64,
     /// Weights are step lengths divided by the first step's, so that equal steps weigh exactly 1.
     unit_step: f64,
+    /// The sum of the weights; with [`DenseStep`]s, the time covered in the window, s.
     weight: f64,
+    /// Steps arrive as [`DenseStep`]s: the r.m.s. values are integrals over them and samples
+    /// weigh nothing.
+    dense: bool,
     /// The initial sample's squared deviations are zero by definition; its weight is added with
     /// the first step.
     initial_pending: bool,
     last_t: f64,
-    /// The window of the r.m.s. values, s: samples outside it weigh 0 there.
+    /// The window of the r.m.s. values, s: samples outside it weigh 0 there (steps count by
+    /// the part of them inside it).
     window: crate::scenario::MetricsWindow,
     initial: [f64; DOF],
     min: [f64; DOF],
     max: [f64; DOF],
     t_min: [f64; DOF],
     t_max: [f64; DOF],
+    /// Weighted sums of the squared deviations from the initial displacements; with
+    /// [`DenseStep`]s, their integrals over time, unit^2 s.
     sum_sq: [f64; DOF],
     acc: Peak,
     tire: [(f64, f64); 4],
@@ -199,6 +211,7 @@ impl SummaryBuilder {
             count: 0,
             unit_step: 0.0,
             weight: 0.0,
+            dense: false,
             initial_pending: false,
             last_t: 0.0,
             window: crate::scenario::MetricsWindow {
@@ -294,6 +307,7 @@ impl Observer for SummaryBuilder {
                 self.initial_pending = inside;
                 0.0
             }
+            Some(_) if self.dense => 0.0,
             Some(s) => {
                 if self.unit_step == 0.0 {
                     self.unit_step = s.h;
@@ -336,6 +350,32 @@ impl Observer for SummaryBuilder {
         self.count += 1;
         self.last_t = t;
         Ok(())
+    }
+
+    /// The r.m.s. integrals over the part of the step inside the window.
+    fn dense_step(&mut self, step: &DenseStep) -> Result<()> {
+        self.dense = true;
+        let (a, b) = self.window_part(step);
+        if b > a {
+            self.weight += (b - a) * step.h;
+            for (i, p) in step.displacement.iter().enumerate() {
+                let mut d = *p;
+                d[0] -= self.initial[i];
+                self.sum_sq[i] += step.h * poly::square_integral_over(&d, a, b);
+            }
+        }
+        self.corners.dense_step(step, a, b);
+        Ok(())
+    }
+}
+
+impl SummaryBuilder {
+    /// The part of `step` inside the window, as fractions `(a, b)` of it (`b <= a`: none).
+    #[inline(always)]
+    fn window_part(&self, step: &DenseStep) -> (f64, f64) {
+        let a = ((self.window.from - step.t0) / step.h).clamp(0.0, 1.0);
+        let b = ((self.window.to - step.t0) / step.h).clamp(0.0, 1.0);
+        (a, b)
     }
 }
 

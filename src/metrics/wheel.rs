@@ -5,10 +5,13 @@
 //!
 //! Durations and crossing times are resolved within a step by linear interpolation of the
 //! quantity that changes sign (tyre deflection, tyre force, deflection past a stop), so they do
-//! not depend on the output grid and converge with the step.
+//! not depend on the output grid and converge with the step. With a method that hands over its
+//! steps whole ([`DenseStep`]), the r.m.s. figures are integrals of the squared interpolants
+//! over each step and the time in tension is interpolated between the step's quarter points.
 
 use super::{lower, raise};
-use crate::integrate::{Interval, Sample};
+use crate::integrate::poly;
+use crate::integrate::{DenseStep, Interval, Sample};
 use crate::model::{Contact, Reference};
 
 /// Road holding of one wheel over a run.
@@ -387,6 +390,8 @@ pub struct CornerAccumulator {
     load_sq: [f64; 4],
     travel_sq: [f64; 4],
     weight: f64,
+    /// Steps arrive as [`DenseStep`]s (see [`CornerAccumulator::dense_step`]).
+    dense: bool,
     /// Any corner has a stop (else the stop times are not followed).
     stops: bool,
     /// The previous sample's quantities that cross zero within a step, kept only for what the
@@ -426,6 +431,7 @@ impl CornerAccumulator {
             load_sq: [0.0; 4],
             travel_sq: [0.0; 4],
             weight: 0.0,
+            dense: false,
             stops: (0..4)
                 .any(|i| reference.bump_at[i].is_some() || reference.rebound_at[i].is_some()),
             prev_tire_defl: [0.0; 4],
@@ -476,7 +482,7 @@ impl CornerAccumulator {
                             l.first_lift_off_t = Some(step.t0 + h * crossing(delta0, delta1));
                         }
                     }
-                } else {
+                } else if !self.dense {
                     // A unilateral tyre never pulls: its time in tension stays 0.
                     let f0 = self.prev_tire_force[i];
                     l.tension_s += time_inside(f0, rec.tire_force[i], h, |f| f > 0.0);
@@ -502,6 +508,38 @@ impl CornerAccumulator {
             self.prev_susp_defl = rec.susp_defl;
         }
         self.has_prev = true;
+    }
+
+    /// A whole step of a method with a continuous extension, `[a, b]` the part of it inside the
+    /// window (fractions of the step): the squared deviations of the tyre load and of the
+    /// suspension deflection from their static values integrated over that part (their samples
+    /// then weigh nothing), and the time in tension of a bilateral tyre interpolated linearly
+    /// between the quarter points.
+    #[inline(always)]
+    pub fn dense_step(&mut self, step: &DenseStep, a: f64, b: f64) {
+        self.dense = true;
+        let r = &self.reference;
+        let h = step.h;
+        if b > a {
+            self.weight += (b - a) * h;
+            for i in 0..4 {
+                // load - static = -(tire_force + static).
+                let mut p = step.tire_force[i];
+                p[0] += r.static_load[i];
+                self.load_sq[i] += h * poly::square_integral_over(&p, a, b);
+                let mut d = step.susp_defl[i];
+                d[0] -= r.static_deflection[i];
+                self.travel_sq[i] += h * poly::square_integral_over(&d, a, b);
+            }
+        }
+        if r.contact == Contact::Bilateral {
+            let q = step.tire_force_quarters;
+            for (i, load) in self.loads.iter_mut().enumerate() {
+                for k in 0..4 {
+                    load.tension_s += time_inside(q[k][i], q[k + 1][i], 0.25 * h, |f| f > 0.0);
+                }
+            }
+        }
     }
 
     /// The figures so far.

@@ -198,7 +198,8 @@ impl Simulation {
     }
 
     /// Run, feeding the initial sample and every accepted step to `observer` (with `dopri5`,
-    /// also the samples inside steps described in [`dopri5`]); return the final state.
+    /// also the steps whole and the samples at the extremes inside them described in
+    /// [`dopri5`]); return the final state.
     pub fn run_with<O: Observer + ?Sized>(&self, observer: &mut O) -> Result<State> {
         Ok(self.integrate(observer, &mut [])?.0)
     }
@@ -232,22 +233,11 @@ impl Simulation {
                     },
                     breakpoints: &breakpoints,
                     switches: crate::model::ModelSwitches::new(&self.model),
-                    grid: self.summary_grid(),
                 };
                 let (last, stats) = integrate(&self.model, &mut dopri5, y0, observer, feeds)?;
                 Ok((last, stats.into()))
             }
         }
-    }
-
-    /// The grid on which the adaptive method samples its solution for the summary, besides
-    /// its steps' ends: the history's `output_step`, or 1 ms when that is longer.
-    pub fn summary_grid(&self) -> OutputGrid {
-        let run = &self.scenario.run;
-        OutputGrid::new(
-            run.output_step.min(crate::metrics::comfort::MAX_GRID_STEP),
-            run.duration,
-        )
     }
 
     /// The uniform grid the seat points' comfort is evaluated on: every step (RK4), or every
