@@ -161,8 +161,10 @@ fn halving_the_tolerance_converges() {
 fn evaluation_counts_are_pinned() {
     let tmp = TempDir::new().unwrap();
     for (name, steps, rejected, evaluations, events) in [
-        ("hole_loaded", 1_352_u64, 276_u64, 9_774_u64, 0_u64),
-        ("speed_bump_unloaded_realistic", 1_448, 268, 10_364, 8),
+        // The wheel velocities' errors measured together by their root mean square (before:
+        // each on its own, 1 352 / 276 / 9 774 / 0 and 1 448 / 268 / 10 364 / 8).
+        ("hole_loaded", 1_201_u64, 260_u64, 8_772_u64, 0_u64),
+        ("speed_bump_unloaded_realistic", 1_374, 258, 9_854, 9),
     ] {
         vdyn()
             .args(["run", "-q", "--integrator", "dopri5", "-o"])
@@ -367,4 +369,51 @@ fn adaptive_runs_past_the_step_limit_are_refused_before_they_start() {
         .args(["check", "long.toml"])
         .assert()
         .success();
+}
+
+/// With dopri5 the summary's r.m.s. values are integrals of the squared dense output over every
+/// step, not sums over a sampling grid: on the hole case (first second) each DOF's r.m.s.
+/// equals the r.m.s. of the same run's history, sampled from the dense output every 20 µs and
+/// integrated by the trapezoidal rule (its error, of order (dt omega)^2 / 12, is near 1e-7 at
+/// the wheel hop), to 1e-6 relative, and agrees with RK4 at 1e-5 s to 2e-5 relative (the sums
+/// over the 1 ms grid that the summary used before were off by 8e-5 to 5e-4).
+#[test]
+fn dopri5_rms_is_the_integral_of_its_dense_output() {
+    let toml = read(&shipped("hole_loaded.toml"))
+        .replace("duration = 3.0", "duration = 1.0")
+        .replace("output_step = 1.0e-3", "output_step = 2.0e-5");
+    assert!(toml.contains("duration = 1.0") && toml.contains("output_step = 2.0e-5"));
+    let d5 = scenario(&toml).with_integrator(Method::Dopri5).unwrap();
+    let with_history = vdyn::RunOptions {
+        history: true,
+        ..Default::default()
+    };
+    let out = vdyn::run(&d5, &with_history).unwrap();
+    let history = out.history.as_ref().unwrap();
+    let t = history.column("t").unwrap();
+    assert_eq!(t.len(), 50_001);
+    let mut fine = scenario(&toml);
+    fine.run.step = 1e-5;
+    let rk4 = vdyn::run(&fine, &vdyn::RunOptions::default()).unwrap();
+    for (i, dof) in DOF_NAMES.iter().enumerate() {
+        let x = history.column(dof).unwrap();
+        let x0 = x[0];
+        let integral: f64 = (1..t.len())
+            .map(|k| {
+                let (a, b) = (x[k - 1] - x0, x[k] - x0);
+                0.5 * (a * a + b * b) * (t[k] - t[k - 1])
+            })
+            .sum();
+        let sampled = (integral / t[t.len() - 1]).sqrt();
+        let rms = out.summary.dofs.0[i].rms;
+        assert!(
+            (rms / sampled - 1.0).abs() < 1e-6,
+            "{dof}: r.m.s. {rms} against {sampled} from the dense output every 20 us"
+        );
+        let reference = rk4.summary.dofs.0[i].rms;
+        assert!(
+            (rms / reference - 1.0).abs() < 2e-5,
+            "{dof}: r.m.s. {rms} against {reference} with RK4 at 1e-5 s"
+        );
+    }
 }

@@ -6,9 +6,12 @@
 //! (FSAL: it is the next step's first), the embedded fourth-order solution for the error
 //! estimate and the fourth-order continuous extension for dense output.
 //!
-//! **Step control.** The error of a step is the largest over the 14 state components of
-//! `|err_i| / (atol + rtol max(|y0_i|, |y1_i|))` (the maximum, not Hairer's root mean square,
-//! so that every component stays within its tolerance; see docs/model.md); a step with error `<= 1` is accepted. The next
+//! **Step control.** Each state component's error is scaled, `|err_i| / (atol + rtol
+//! max(|y0_i|, |y1_i|))`; the error of a step is the largest of them over the seven
+//! displacements and the bounce, pitch and roll rates, and the root mean square of the four
+//! wheel velocities' as one more (Hairer's root mean square over all 14 let the small roll of
+//! the cobblestone cases drift past the accuracy rule, the maximum over all 14 costs 11 % more
+//! evaluations on the hole case; see docs/model.md); a step with error `<= 1` is accepted. The next
 //! step is `h / fac` with the PI controller of Hairer's code: `fac = err^0.17 / err_prev^0.04 /
 //! 0.9`, limited to `[1/10, 5]` (at most five times longer, at most ten times shorter); after a
 //! rejection the step may not grow. `err_prev` is the error of the last accepted step (at least
@@ -36,7 +39,7 @@
 //! inside a step costs one evaluation of the equations of motion (for its derivative and corner
 //! record), counted apart from the method's.
 
-use super::poly::{self, Poly};
+use super::poly::{self, Polys};
 use super::Stats;
 use super::{check_finite, DenseStep, GridFeed, Integrator, Interval, Method, Observer, Sample};
 use crate::error::{Error, Result};
@@ -234,6 +237,8 @@ impl<D: Derivative> Run<D> {
             unused: CornerRecord::default(),
             tyre_end: (f64::NAN, [0.0; 4]),
             tyre_quarters: [[0.0; 4]; 5],
+            state_poly: [[0.0; NSTATE]; 5],
+            defl_poly: [[0.0; 4]; 5],
             masses: {
                 let m = eqs.model().mass_diagonal();
                 [m[0], m[1], m[2], m[3]]
@@ -279,6 +284,11 @@ struct Run<D: Derivative> {
     tyre_end: (f64, [f64; 4]),
     /// The tyre forces at the quarter points of the current step ([`Run::extremes`]), N.
     tyre_quarters: [[f64; 4]; 5],
+    /// The dense output of the current step in monomial form ([`Run::extremes`]).
+    state_poly: Polys<NSTATE>,
+    /// The suspension deflections of the current step, cubic Hermite interpolants of their
+    /// values and rates at its ends ([`Run::extremes`]).
+    defl_poly: Polys<4>,
     /// The unsprung masses, kg.
     masses: [f64; 4],
     /// Road look-up hints of [`Run::extremes`], kept from step to step (a hint restarted at
@@ -505,7 +515,10 @@ impl<D: Derivative> Run<D> {
             &mut self.rec_end,
         );
         let k = &self.k;
-        let mut sum = 0.0;
+        // Each component on its own (the largest counts), but the four wheel velocities
+        // together, by their root mean square (see the module documentation).
+        let mut worst = 0.0;
+        let mut wheel_sq = 0.0;
         for i in 0..NSTATE {
             let e = h
                 * (E1 * k[0][i]
@@ -515,8 +528,14 @@ impl<D: Derivative> Run<D> {
                     + E6 * k[5][i]
                     + E7 * k[6][i]);
             let sk = self.settings.atol + self.settings.rtol * y[i].abs().max(y1[i].abs());
-            sum = f64::max(sum, (e / sk).abs());
+            let r = (e / sk).abs();
+            if (DOF..DOF + 4).contains(&i) {
+                wheel_sq += r * r;
+            } else {
+                worst = f64::max(worst, r);
+            }
         }
+        let sum = f64::max(worst, (0.25 * wheel_sq).sqrt());
         // Dense output coefficients.
         let d = &mut self.dense;
         d.t0 = t;
@@ -646,31 +665,17 @@ impl<D: Derivative> Run<D> {
         let h = t1 - t;
         let extremes = self.extremes(t, y, t1, y1, tol);
         {
-            let r = &self.dense.r;
-            let displacement: [Poly; DOF] = std::array::from_fn(|i| {
-                poly::from_dense([r[0][i], r[1][i], r[2][i], r[3][i], r[4][i]])
-            });
-            let (a, b) = (&self.rec_start, &self.rec_end);
-            let susp_defl: [Poly; 4] = std::array::from_fn(|i| {
-                poly::hermite(
-                    a.susp_defl[i],
-                    a.susp_vel[i],
-                    b.susp_defl[i],
-                    b.susp_vel[i],
-                    h,
-                )
-            });
-            let q = &self.tyre_quarters;
-            let tire_force: [Poly; 4] = std::array::from_fn(|i| {
-                poly::through_quarters([q[0][i], q[1][i], q[2][i], q[3][i], q[4][i]])
-            });
+            let s = &self.state_poly;
+            let displacement: Polys<DOF> =
+                std::array::from_fn(|k| std::array::from_fn(|i| s[k][i]));
+            let tire_force = poly::through_quarters_all(&self.tyre_quarters);
             observer.dense_step(&DenseStep {
                 t0: t,
                 h,
                 displacement: &displacement,
-                susp_defl: &susp_defl,
+                susp_defl: &self.defl_poly,
                 tire_force: &tire_force,
-                tire_force_quarters: q,
+                tire_force_quarters: &self.tyre_quarters,
             })?;
         }
         let mut ext = extremes.iter().copied().flatten().peekable();
@@ -856,11 +861,10 @@ impl<D: Derivative> Run<D> {
         // the wheel's acceleration the derivative of its dense velocity, at the quarter points;
         // an interior one beyond both neighbours is refined as the tyre forces are (the
         // constant m g left out).
-        let r = &self.dense.r;
+        self.state_poly = poly::from_dense_all(&self.dense.r);
         #[allow(clippy::needless_range_loop)] // `i` indexes the wheels of every row of `f`
         for i in 0..4 {
-            let j = DOF + i;
-            let p = poly::from_dense([r[0][j], r[1][j], r[2][j], r[3][j], r[4][j]]);
+            let p = poly::lane(&self.state_poly, DOF + i);
             let m = self.masses[i] / h;
             let g: [f64; 5] = std::array::from_fn(|k| {
                 let th = k as f64 / 4.0;
@@ -886,14 +890,10 @@ impl<D: Derivative> Run<D> {
         }
         // Suspension deflections: where the derivative of the cubic Hermite interpolant of
         // the deflection and its rate at the step's ends vanishes.
+        let (a, b) = (&self.rec_start, &self.rec_end);
+        self.defl_poly = poly::hermite_all(&a.susp_defl, &a.susp_vel, &b.susp_defl, &b.susp_vel, h);
         for i in 0..4 {
-            let p = poly::hermite(
-                self.rec_start.susp_defl[i],
-                self.rec_start.susp_vel[i],
-                self.rec_end.susp_defl[i],
-                self.rec_end.susp_vel[i],
-                h,
-            );
+            let p = poly::lane(&self.defl_poly, i);
             for th in poly::quadratic_roots_inside(3.0 * p[3], 2.0 * p[2], p[1])
                 .into_iter()
                 .flatten()
@@ -909,9 +909,7 @@ impl<D: Derivative> Run<D> {
         // output's bounce velocity vanishes (its first derivative matches the acceleration at
         // both ends of the step).
         {
-            let r = &self.dense.r;
-            let j = DOF + 4;
-            let p = poly::from_dense([r[0][j], r[1][j], r[2][j], r[3][j], r[4][j]]);
+            let p = poly::lane(&self.state_poly, DOF + 4);
             for th in poly::quadratic_roots_inside(12.0 * p[4], 6.0 * p[3], 2.0 * p[2])
                 .into_iter()
                 .flatten()

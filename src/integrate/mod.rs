@@ -133,8 +133,8 @@ pub struct Interval<'a> {
 /// An accepted step of a method with a continuous extension (dopri5), as a whole, for
 /// observers that integrate over time: time-weighted statistics taken as integrals over the
 /// step rather than as sums over samples. Each quantity is a polynomial in the fraction `theta`
-/// of the step, `p(theta) = sum_k c[k] theta^k`, `t = t0 + theta h`, in the monomial form of
-/// [`poly`].
+/// of the step, `p(theta) = sum_k c[k] theta^k`, `t = t0 + theta h`, in the side-by-side
+/// monomial form of [`poly::Polys`].
 #[derive(Debug, Clone, Copy)]
 pub struct DenseStep<'a> {
     /// Time the step started at, s.
@@ -143,13 +143,13 @@ pub struct DenseStep<'a> {
     pub h: f64,
     /// The seven displacements on the method's dense output (fourth-order continuous
     /// extension), DOF order.
-    pub displacement: &'a [poly::Poly; DOF],
+    pub displacement: &'a poly::Polys<DOF>,
     /// Each corner's suspension deflection, m: the cubic Hermite interpolant of its values and
     /// rates at the step's ends.
-    pub susp_defl: &'a [poly::Poly; 4],
+    pub susp_defl: &'a poly::Polys<4>,
     /// Each tyre's force, N (tension +): the quartic through its values at the quarter points
     /// of the step.
-    pub tire_force: &'a [poly::Poly; 4],
+    pub tire_force: &'a poly::Polys<4>,
     /// The tyre forces at `theta = 0, 1/4, 1/2, 3/4, 1`, N, of which `tire_force` is the
     /// interpolant.
     pub tire_force_quarters: &'a [[f64; 4]; 5],

@@ -6,6 +6,96 @@
 /// Coefficients `c[0] ..= c[4]` of `sum_k c[k] theta^k`.
 pub type Poly = [f64; 5];
 
+/// `N` polynomials side by side, coefficient first: `c[k][i]` is the coefficient of `theta^k`
+/// of the `i`-th (so that the arithmetic runs over `i` in vector registers).
+pub type Polys<const N: usize> = [[f64; N]; 5];
+
+/// Polynomial `i` of `c`.
+#[inline(always)]
+pub fn lane<const N: usize>(c: &Polys<N>, i: usize) -> Poly {
+    [c[0][i], c[1][i], c[2][i], c[3][i], c[4][i]]
+}
+
+/// `integral over [0, 1] of (c_i(theta) - shift_i)^2` for every `i`, exactly (to rounding):
+/// `sum_jk c_j c_k / (j + k + 1)`.
+#[inline(always)]
+pub fn square_integrals<const N: usize>(c: &Polys<N>, shift: &[f64; N]) -> [f64; N] {
+    let mut out = [0.0; N];
+    for i in 0..N {
+        let c0 = c[0][i] - shift[i];
+        let (c1, c2, c3, c4) = (c[1][i], c[2][i], c[3][i], c[4][i]);
+        out[i] = c0 * (c0 + c1 + (2.0 / 3.0) * c2 + 0.5 * c3 + 0.4 * c4)
+            + c1 * ((1.0 / 3.0) * c1 + 0.5 * c2 + 0.4 * c3 + (1.0 / 3.0) * c4)
+            + c2 * (0.2 * c2 + (1.0 / 3.0) * c3 + (2.0 / 7.0) * c4)
+            + c3 * ((1.0 / 7.0) * c3 + 0.25 * c4)
+            + c4 * c4 * (1.0 / 9.0);
+    }
+    out
+}
+
+/// [`square_integrals`] over `[a, b]` (`0 <= a <= b <= 1`).
+pub fn square_integrals_over<const N: usize>(
+    c: &Polys<N>,
+    shift: &[f64; N],
+    a: f64,
+    b: f64,
+) -> [f64; N] {
+    if a == 0.0 && b == 1.0 {
+        return square_integrals(c, shift);
+    }
+    std::array::from_fn(|i| {
+        let mut p = lane(c, i);
+        p[0] -= shift[i];
+        square_integral_over(&p, a, b)
+    })
+}
+
+/// [`from_dense`] for every component of a state: `r[k][i]` the `k`-th coefficient of
+/// component `i` of the continuous extension.
+#[inline(always)]
+pub fn from_dense_all<const N: usize>(r: &[[f64; N]; 5]) -> Polys<N> {
+    let mut c = [[0.0; N]; 5];
+    for i in 0..N {
+        let p = from_dense([r[0][i], r[1][i], r[2][i], r[3][i], r[4][i]]);
+        for k in 0..5 {
+            c[k][i] = p[k];
+        }
+    }
+    c
+}
+
+/// [`hermite`] for `N` quantities.
+#[inline(always)]
+pub fn hermite_all<const N: usize>(
+    v0: &[f64; N],
+    d0: &[f64; N],
+    v1: &[f64; N],
+    d1: &[f64; N],
+    h: f64,
+) -> Polys<N> {
+    let mut c = [[0.0; N]; 5];
+    for i in 0..N {
+        let p = hermite(v0[i], d0[i], v1[i], d1[i], h);
+        for k in 0..5 {
+            c[k][i] = p[k];
+        }
+    }
+    c
+}
+
+/// [`through_quarters`] for `N` quantities, `v[k][i]` quantity `i` at `theta = k / 4`.
+#[inline(always)]
+pub fn through_quarters_all<const N: usize>(v: &[[f64; N]; 5]) -> Polys<N> {
+    let mut c = [[0.0; N]; 5];
+    for i in 0..N {
+        let p = through_quarters([v[0][i], v[1][i], v[2][i], v[3][i], v[4][i]]);
+        for k in 0..5 {
+            c[k][i] = p[k];
+        }
+    }
+    c
+}
+
 /// `1 / (m + 1)` for the powers of a squared polynomial, `m = 0 ..= 8`.
 const INV: [f64; 9] = [
     1.0,
@@ -165,6 +255,30 @@ mod tests {
         let p = through_quarters(v);
         for k in 0..5 {
             assert!((p[k] - q[k]).abs() < 1e-12, "{k}: {} vs {}", p[k], q[k]);
+        }
+    }
+
+    /// The side-by-side forms give what the single ones give.
+    #[test]
+    fn side_by_side_forms_match_the_single_ones() {
+        let c: Polys<2> = [
+            [0.3, 1.0],
+            [-1.2, 0.5],
+            [2.5, -0.25],
+            [-0.7, 0.0],
+            [1.9, 3.0],
+        ];
+        let shift = [0.1, -0.2];
+        let full = square_integrals(&c, &shift);
+        let part = square_integrals_over(&c, &shift, 0.3, 0.6);
+        for i in 0..2 {
+            let mut p = lane(&c, i);
+            p[0] -= shift[i];
+            assert!((full[i] - square_integral(&p)).abs() < 1e-13, "{i}");
+            assert!(
+                (part[i] - square_integral_over(&p, 0.3, 0.6)).abs() < 1e-15,
+                "{i}"
+            );
         }
     }
 

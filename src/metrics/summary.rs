@@ -358,10 +358,9 @@ impl Observer for SummaryBuilder {
         let (a, b) = self.window_part(step);
         if b > a {
             self.weight += (b - a) * step.h;
-            for (i, p) in step.displacement.iter().enumerate() {
-                let mut d = *p;
-                d[0] -= self.initial[i];
-                self.sum_sq[i] += step.h * poly::square_integral_over(&d, a, b);
+            let sq = poly::square_integrals_over(step.displacement, &self.initial, a, b);
+            for (s, q) in self.sum_sq.iter_mut().zip(sq) {
+                *s += step.h * q;
             }
         }
         self.corners.dense_step(step, a, b);

@@ -522,14 +522,13 @@ impl CornerAccumulator {
         let h = step.h;
         if b > a {
             self.weight += (b - a) * h;
+            // load - static = -(tire_force + static).
+            let minus_static = r.static_load.map(|l| -l);
+            let load = poly::square_integrals_over(step.tire_force, &minus_static, a, b);
+            let travel = poly::square_integrals_over(step.susp_defl, &r.static_deflection, a, b);
             for i in 0..4 {
-                // load - static = -(tire_force + static).
-                let mut p = step.tire_force[i];
-                p[0] += r.static_load[i];
-                self.load_sq[i] += h * poly::square_integral_over(&p, a, b);
-                let mut d = step.susp_defl[i];
-                d[0] -= r.static_deflection[i];
-                self.travel_sq[i] += h * poly::square_integral_over(&d, a, b);
+                self.load_sq[i] += h * load[i];
+                self.travel_sq[i] += h * travel[i];
             }
         }
         if r.contact == Contact::Bilateral {
