@@ -161,10 +161,8 @@ fn halving_the_tolerance_converges() {
 fn evaluation_counts_are_pinned() {
     let tmp = TempDir::new().unwrap();
     for (name, steps, rejected, evaluations, events) in [
-        // The wheel velocities' errors measured together by their root mean square (before:
-        // each on its own, 1 352 / 276 / 9 774 / 0 and 1 448 / 268 / 10 364 / 8).
-        ("hole_loaded", 1_201_u64, 260_u64, 8_772_u64, 0_u64),
-        ("speed_bump_unloaded_realistic", 1_374, 258, 9_854, 9),
+        ("hole_loaded", 1_352_u64, 276_u64, 9_774_u64, 0_u64),
+        ("speed_bump_unloaded_realistic", 1_448, 268, 10_364, 8),
     ] {
         vdyn()
             .args(["run", "-q", "--integrator", "dopri5", "-o"])

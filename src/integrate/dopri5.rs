@@ -6,12 +6,9 @@
 //! (FSAL: it is the next step's first), the embedded fourth-order solution for the error
 //! estimate and the fourth-order continuous extension for dense output.
 //!
-//! **Step control.** Each state component's error is scaled, `|err_i| / (atol + rtol
-//! max(|y0_i|, |y1_i|))`; the error of a step is the largest of them over the seven
-//! displacements and the bounce, pitch and roll rates, and the root mean square of the four
-//! wheel velocities' as one more (Hairer's root mean square over all 14 let the small roll of
-//! the cobblestone cases drift past the accuracy rule, the maximum over all 14 costs 11 % more
-//! evaluations on the hole case; see docs/model.md); a step with error `<= 1` is accepted. The next
+//! **Step control.** The error of a step is the largest over the 14 state components of
+//! `|err_i| / (atol + rtol max(|y0_i|, |y1_i|))` (the maximum, not Hairer's root mean square,
+//! so that every component stays within its tolerance; see docs/model.md); a step with error `<= 1` is accepted. The next
 //! step is `h / fac` with the PI controller of Hairer's code: `fac = err^0.17 / err_prev^0.04 /
 //! 0.9`, limited to `[1/10, 5]` (at most five times longer, at most ten times shorter); after a
 //! rejection the step may not grow. `err_prev` is the error of the last accepted step (at least
@@ -515,10 +512,7 @@ impl<D: Derivative> Run<D> {
             &mut self.rec_end,
         );
         let k = &self.k;
-        // Each component on its own (the largest counts), but the four wheel velocities
-        // together, by their root mean square (see the module documentation).
-        let mut worst = 0.0;
-        let mut wheel_sq = 0.0;
+        let mut sum = 0.0;
         for i in 0..NSTATE {
             let e = h
                 * (E1 * k[0][i]
@@ -528,14 +522,8 @@ impl<D: Derivative> Run<D> {
                     + E6 * k[5][i]
                     + E7 * k[6][i]);
             let sk = self.settings.atol + self.settings.rtol * y[i].abs().max(y1[i].abs());
-            let r = (e / sk).abs();
-            if (DOF..DOF + 4).contains(&i) {
-                wheel_sq += r * r;
-            } else {
-                worst = f64::max(worst, r);
-            }
+            sum = f64::max(sum, (e / sk).abs());
         }
-        let sum = f64::max(worst, (0.25 * wheel_sq).sqrt());
         // Dense output coefficients.
         let d = &mut self.dense;
         d.t0 = t;
