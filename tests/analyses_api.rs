@@ -82,7 +82,10 @@ fn spectral_in_memory_is_the_files_of_vdyn_spectral() {
     let dir = tmp.path().join(name);
     assert_eq!(out.json, read(&dir.join("spectral.json")));
     assert_eq!(out.csv, read(&dir.join("spectral_psd.csv")));
-    assert!(out.notes.iter().any(|n| n.contains("slopes at the static")));
+    assert!(out
+        .notes
+        .iter()
+        .any(|n| n.contains("statistical linearisation")));
 }
 
 #[test]

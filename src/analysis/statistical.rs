@@ -493,7 +493,10 @@ mod tests {
             let dq = (numeric_mean(|x| c.eval(x), mu + h, s)
                 - numeric_mean(|x| c.eval(x), mu - h, s))
                 / (2.0 * h);
-            assert!((k.gain(mu, s) - dq).abs() < 1e-5 * dq.abs(), "{mu} {s} {dq}");
+            assert!(
+                (k.gain(mu, s) - dq).abs() < 1e-5 * dq.abs(),
+                "{mu} {s} {dq}"
+            );
             let gain = numeric_mean(|x| c.slope_at(x), mu, s);
             assert!((k.gain(mu, s) - gain).abs() < 1e-3 * gain.abs(), "{mu} {s}");
         }

@@ -29,7 +29,11 @@ pub fn spectral_columns(points: &[String]) -> Vec<String> {
     let mut out: Vec<String> = q.iter().map(|q| format!("rms.{}", q.name)).collect();
     out.extend(q.iter().map(|q| format!("sd.{}", q.name)));
     // The mean state: the DOFs, the deflections and the tyre loads (the accelerations' is 0).
-    out.extend(q[..MEAN_QUANTITIES].iter().map(|q| format!("mean.{}", q.name)));
+    out.extend(
+        q[..MEAN_QUANTITIES]
+            .iter()
+            .map(|q| format!("mean.{}", q.name)),
+    );
     for p in points {
         out.extend(comfort_keys().map(|k| format!("comfort.{p}.{k}")));
     }
@@ -57,7 +61,12 @@ pub fn spectral_values(s: &Spectral) -> Flat {
     let points: Vec<String> = s.comfort.iter().map(|c| c.name.clone()).collect();
     let mut values: Vec<f64> = s.rms.clone();
     values.extend(&s.sd);
-    values.extend(s.mean.iter().chain(&s.mean_deflection).chain(&s.static_load));
+    values.extend(
+        s.mean
+            .iter()
+            .chain(&s.mean_deflection)
+            .chain(&s.static_load),
+    );
     for c in &s.comfort {
         values.extend(c.aw);
         values.push(c.metrics.av);
