@@ -9,7 +9,7 @@
 
 use super::linear::{Linearisation, Matrices};
 use crate::model::{ChassisPoint, Model, DOF, DOF_NAMES};
-use nalgebra::{Complex, SMatrix, SVector};
+use nalgebra::Complex;
 
 /// Road input of a frequency response.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -93,23 +93,24 @@ pub fn response_of(
             // The tyre's dynamic stiffness k + i w c (the linear tyre force of model::tyre).
             let tyre: [Complex<f64>; 4] =
                 std::array::from_fn(|i| Complex::new(tyres[i].stiffness, w * tyres[i].damping));
-            let dyn_k = SMatrix::<Complex<f64>, DOF, DOF>::from_fn(|i, j| {
-                Complex::new(
-                    k[(i, j)] - if i == j { w * w * m[i] } else { 0.0 },
-                    w * c[(i, j)],
-                )
+            let dyn_k: [[Complex<f64>; DOF]; DOF] = std::array::from_fn(|i| {
+                std::array::from_fn(|j| {
+                    Complex::new(
+                        k[(i, j)] - if i == j { w * w * m[i] } else { 0.0 },
+                        w * c[(i, j)],
+                    )
+                })
             });
-            let rhs = SVector::<Complex<f64>, DOF>::from_fn(|i, _| {
+            let rhs: [Complex<f64>; DOF] = std::array::from_fn(|i| {
                 if i < 4 {
                     tyre[i] * z[i]
                 } else {
                     Complex::new(0.0, 0.0)
                 }
             });
-            let q = dyn_k.lu().solve(&rhs).unwrap_or_else(SVector::zeros);
+            let [q] = solve_dof(&dyn_k, &[rhs]).unwrap_or([[Complex::new(0.0, 0.0); DOF]]);
             let mut out = [Complex::new(0.0, 0.0); NOUT];
-            out[..DOF].copy_from_slice(q.as_slice());
-            let q: [Complex<f64>; DOF] = std::array::from_fn(|i| q[i]);
+            out[..DOF].copy_from_slice(&q);
             for i in 0..4 {
                 out[DOF + i] = corners[i].linear(&q) - q[i];
                 out[DOF + 4 + i] = tyre[i] * (q[i] - z[i]);
@@ -228,6 +229,7 @@ pub fn solve_dof<const R: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::{SMatrix, SVector};
 
     #[test]
     fn the_written_out_solver_solves_what_the_generic_lu_solves() {

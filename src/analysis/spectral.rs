@@ -255,8 +255,8 @@ struct Grid {
     rho: Vec<f64>,
     /// The right track's lag behind the left (`road.right_offset`), `exp(-i w d / v)`.
     shift: Vec<Complex<f64>>,
-    /// The rear wheels' delay behind the front ones, s.
-    delay: f64,
+    /// The rear wheels' input relative to the front ones', `exp(-i w delay)`.
+    rear: Vec<Complex<f64>>,
     /// The tracks that see the road (left, right).
     on: (f64, f64),
     /// Trapezoid weights: `integral y dn = sum weight_j y_j`.
@@ -288,7 +288,10 @@ impl Grid {
                 .iter()
                 .map(|f| Complex::from_polar(1.0, -2.0 * PI * f * right_lag))
                 .collect(),
-            delay,
+            rear: f_hz
+                .iter()
+                .map(|f| Complex::from_polar(1.0, -(2.0 * PI * f) * delay))
+                .collect(),
             on: (on(left_on), on(right_on)),
             weight,
             weighting: Axis::ALL.map(|axis| {
@@ -346,7 +349,7 @@ fn spread(scenario: &Scenario, grid: &Grid, model: &Model, mean: &[f64; DOF]) ->
         });
         let tyre: [Complex<f64>; 4] =
             std::array::from_fn(|i| Complex::new(tyres[i].stiffness, w * tyres[i].damping));
-        let rear = Complex::from_polar(1.0, -w * grid.delay);
+        let rear = grid.rear[j];
         let one = Complex::new(1.0, 0.0);
         // Wheel order 1 FL, 2 RL, 3 FR, 4 RR: the left track's inputs, then the right's.
         let z = [[one, rear, zero, zero], [zero, zero, one, rear]];
