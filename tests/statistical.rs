@@ -111,8 +111,9 @@ fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-#[test]
-fn the_fixed_point_of_a_kinked_spring_is_the_hand_solved_one() {
+/// The fixed point of a front spring of rate `k1` below a kink and `k2` above it, the kink
+/// `kink_force` N above the static corner force, against the hand solution; its iterations.
+fn kinked_spring_fixed_point(k1: f64, k2: f64, kink_force: f64) -> usize {
     // One nonlinear element: the front springs, 200 kN/m in deep compression and 100 kN/m above
     // a kink just on the soft side of the static state; everything else linear. A synthetic
     // spectral solution gives each corner's deflection sigma A / sqrt(k_eq) (a spring-mass
@@ -128,8 +129,7 @@ fn the_fixed_point_of_a_kinked_spring_is_the_hand_solved_one() {
         .record(0.0, &vdyn::model::rest_state(&linear.equilibrium));
     let f_s = rec.susp_force[0];
     assert!(f_s < -1e4, "{f_s}");
-    let (k1, k2) = (2.0e5, 1.0e5);
-    let f_kink = f_s + 300.0; // the kink's force, N
+    let f_kink = f_s + kink_force; // the kink's force, N
     let x_kink = f_kink / k2;
     let table = format!(
         "deflection_m,force_n\n{},{}\n{x_kink},{f_kink}\n0.1,{}\n",
@@ -169,8 +169,8 @@ fn the_fixed_point_of_a_kinked_spring_is_the_hand_solved_one() {
     };
     let sigma = bisect(
         |s| s - a / expect(s1, s2, mean_for(s), s, x_kink).sqrt(),
-        0.005,
-        0.02,
+        0.0005,
+        0.03,
     );
     let mu = mean_for(sigma);
     let got = eq.spread;
@@ -193,7 +193,22 @@ fn the_fixed_point_of_a_kinked_spring_is_the_hand_solved_one() {
     // the tangent's static deflection.
     let k_eq = eq.model.suspensions()[0].spring.tangent(0.0);
     assert!(k_eq > k2 && k_eq < k1, "{k_eq}");
-    assert!(eq.iterations >= 3, "{}", eq.iterations);
+    eq.iterations
+}
+
+#[test]
+fn the_fixed_point_of_a_kinked_spring_is_the_hand_solved_one() {
+    let iterations = kinked_spring_fixed_point(2.0e5, 1.0e5, 300.0);
+    assert!(iterations >= 3, "{iterations}");
+}
+
+#[test]
+fn a_stiff_stop_two_sigmas_away_still_reaches_the_hand_solved_fixed_point() {
+    // 100 times the spring's rate 2 cm (two sigmas) below the static deflection: the gain
+    // jumps with the sigma, and plain substitution falls into a 2-cycle there (the map's slope
+    // passes -1); the halved steps reach the fixed point.
+    let iterations = kinked_spring_fixed_point(1.0e7, 1.0e5, -0.02 * 1.0e5);
+    assert!(iterations < statistical::MAX_ITERATIONS, "{iterations}");
 }
 
 #[test]

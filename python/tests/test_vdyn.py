@@ -49,7 +49,14 @@ def test_set_and_integrator_are_the_cli_flags(tmp_path):
     done = cli("run", s, "-q", "--set", "run.speed_kmh=60", "--integrator", "dopri5", "-o", tmp_path)
     assert done.returncode == 0, done.stderr
     r = vdyn.run(s, set={"run.speed_kmh": 60}, integrator="dopri5", history=False)
-    assert r.summary == json.loads((tmp_path / "hole_loaded" / "summary.json").read_text())
+    want = json.loads((tmp_path / "hole_loaded" / "summary.json").read_text())
+    # The adaptive method's summary comes from its dense output; the history's grid is sampled
+    # from it on top: a run without a history makes fewer output evaluations, and only that
+    # count differs.
+    got_outputs = r.summary["integrator"].pop("output_evaluations")
+    want_outputs = want["integrator"].pop("output_evaluations")
+    assert got_outputs < want_outputs
+    assert r.summary == want
     assert r.history is None
 
 

@@ -197,10 +197,14 @@ pub fn spectral(
         SpectralLinearisation::Statistical => {
             let mut evaluate = |m: &Model, mean: &[f64; DOF]| spread(scenario, &grid, m, mean);
             let eq = statistical::fixed_point(&scenario.source, model, equilibrium, &mut evaluate)?;
-            (
-                solve(scenario, road, &grid, &eq.model, &eq.mean, delay)?,
-                eq.iterations,
-            )
+            let mut s = solve(scenario, road, &grid, &eq.model, &eq.mean, delay)?;
+            if eq.iterations > 0 {
+                // The equivalent tyre's rates are scaled by its contact probability, and so is
+                // the sigma of its load: the probability is the linear tyre's, from the fixed
+                // point.
+                s.lift_off_probability = eq.lift_off;
+            }
+            (s, eq.iterations)
         }
     };
     // The rms about the static state: the mean shift of the DOFs and the suspension

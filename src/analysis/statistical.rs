@@ -250,6 +250,20 @@ impl Spread {
     }
 }
 
+impl Spread {
+    /// The spread a fraction `r` of the way from `self` to `other`.
+    fn toward(&self, other: &Spread, r: f64) -> Spread {
+        let mix = |a: [f64; 4], b: [f64; 4]| std::array::from_fn(|i| a[i] + r * (b[i] - a[i]));
+        Spread {
+            deflection_mean: mix(self.deflection_mean, other.deflection_mean),
+            deflection_sd: mix(self.deflection_sd, other.deflection_sd),
+            rate_sd: mix(self.rate_sd, other.rate_sd),
+            load_mean: mix(self.load_mean, other.load_mean),
+            load_sd: mix(self.load_sd, other.load_sd),
+        }
+    }
+}
+
 /// The force laws of a model's corners.
 #[derive(Debug, Clone)]
 struct Laws {
@@ -386,6 +400,7 @@ pub fn fixed_point(
         });
     }
     let mut last_change = f64::INFINITY;
+    let mut relax = 1.0f64;
     for iteration in 1..=MAX_ITERATIONS {
         crate::interrupt::check()?;
         let (next, contact) = equivalent(model, &laws, &spread)?;
@@ -403,8 +418,19 @@ pub fn fixed_point(
                 *sd /= c;
             }
         }
-        last_change = measured.change(&spread);
-        spread = measured;
+        let change = measured.change(&spread);
+        // Plain substitution converges where the map contracts; near a stiff stop a few sigmas
+        // away it can overshoot into a 2-cycle (the gain jumps with the sigma). A change that
+        // no longer shrinks halves the step towards the new spread, down to 1/16.
+        if change >= last_change {
+            relax = (relax * 0.5).max(1.0 / 16.0);
+        }
+        last_change = change;
+        spread = if relax < 1.0 {
+            spread.toward(&measured, relax)
+        } else {
+            measured
+        };
         if last_change < TOLERANCE {
             return Ok(Equivalent {
                 model: next,
